@@ -191,6 +191,29 @@ def build_solver(size: int, precision: str, geometry: str, device_name: str):
     return Solver(problem, grid)
 
 
+def build_contact_solver(size: int, precision: str, geometry: str, device_name: str, graphs: bool = True):
+    """The full contact step: a flat-ended punch (radius H/2) pressed at V = 0.01 c1 into a clamped plate from
+    rest, so that every timed step runs the contact-edge iteration on a contact of constant size; nx = 4 ny."""
+    from warpplate.grid import Grid
+    from warpplate.problem import Drive, Indenter, Numerics, Plate, Problem
+    from warpplate.solver import Solver
+
+    ny = max(6, int(round(math.sqrt(size / 4.0))))
+    h = 1.0 / (ny - 1)
+    steps = 200000 if size <= 1e6 else 20000
+    problem = Problem(
+        geometry=geometry, plate=Plate(bottom="clamped"), indenter=Indenter(shape="flat", radius=0.5),
+        drive=Drive(velocity=0.01), t_end=steps * 0.5 * h, observe=1.0,
+        numerics=Numerics(cells_per_h=ny - 1, precision=precision, device=device_name),
+    )
+    grid0 = Grid.for_problem(problem)
+    nx = max(8, int(round(size / grid0.ny)))
+    grid = dataclasses.replace(grid0, nx=nx, reason=f"benchmark grid {nx} x {grid0.ny} (nx replaced)")
+    solver = Solver(problem, grid)
+    solver.use_graphs = graphs
+    return solver
+
+
 def fill_random(solver, seed: int = 20240601) -> None:
     """Random displacement at rest (u^{n-1} = u^n), zero on the Dirichlet nodes and for u on the axis/mirror."""
     wp = solver._wp
@@ -216,12 +239,15 @@ def fill_random(solver, seed: int = 20240601) -> None:
 
 
 def run_case(wp, size: int, precision: str, geometry: str, device, device_name: str, repeats: int,
-             min_block: float) -> dict:
+             min_block: float, scene: str = "load", eager_up_to: float = 0.0) -> dict:
     from warpplate.solver import BoundaryNotConverged
 
     t0 = time.perf_counter()
-    solver = build_solver(size, precision, geometry, device_name)
-    fill_random(solver)
+    if scene == "contact":
+        solver = build_contact_solver(size, precision, geometry, device_name)
+    else:
+        solver = build_solver(size, precision, geometry, device_name)
+        fill_random(solver)
     setup = time.perf_counter() - t0
     g = solver.grid
     sync = lambda: wp.synchronize_device(device)  # noqa: E731
@@ -240,6 +266,17 @@ def run_case(wp, size: int, precision: str, geometry: str, device, device_name: 
     except BoundaryNotConverged as exc:
         row["error"] = f"Gauss-Seidel did not converge: {exc}"
         return row
+    if size <= eager_up_to:  # the same step with the same launches, not captured (a host loop on the conditions)
+        other = (build_contact_solver(size, precision, geometry, device_name, graphs=False) if scene == "contact"
+                 else build_solver(size, precision, geometry, device_name))
+        if scene != "contact":
+            other.use_graphs = False
+            fill_random(other)
+        for _ in range(3):
+            other.step()
+        sync()
+        row["eager_s"] = time_per_call(other.step, sync, repeats, min_block)[0]
+        del other
 
     # (a) the interior kernel alone, repeated on the same arrays (it maps level n-1 -> n+1 in place, so the
     # repeated launches alternate between two bounded states)
@@ -269,6 +306,11 @@ def parse_args(argv=None):
     p.add_argument("--precision", nargs="+", choices=("float32", "float64"), default=["float32", "float64"])
     p.add_argument("--repeats", type=int, default=5, help="timed blocks per measurement (median reported)")
     p.add_argument("--geometry", choices=("plane", "axisymmetric"), default="axisymmetric")
+    p.add_argument("--scene", choices=("load", "contact"), default="load",
+                   help="load: pressure on a free plate (both faces swept); contact: the full contact step (a flat "
+                        "punch pressed into a clamped plate)")
+    p.add_argument("--eager-up-to", type=float, default=1e6,
+                   help="also time the step run eagerly (not captured as a graph) up to this many points")
     p.add_argument("--min-block", type=float, default=0.2, help="minimum seconds per timed block (default 0.2)")
     p.add_argument("--copy-mib", type=int, default=None,
                    help="size of each copy array in MiB (>= 256; default 256 on cpu, 1024 on cuda)")
@@ -302,8 +344,12 @@ def main(argv=None) -> int:
         print(f"                {os.cpu_count()} logical CPUs; the Warp CPU backend runs each launch serially "
               f"on ONE core")
     print(f"  versions    : warp {wp.__version__}, numpy {np.__version__}, python {platform.python_version()}")
-    print(f"  precision   : {' '.join(args.precision)}; geometry {args.geometry}; free bottom (both faces swept), "
-          f"pressure load on top; random initial displacement at rest")
+    if args.scene == "contact":
+        print(f"  precision   : {' '.join(args.precision)}; geometry {args.geometry}; the full contact step: flat punch "
+              f"(radius H/2) at V = 0.01 c1 into a clamped plate from rest, nx = 4 ny")
+    else:
+        print(f"  precision   : {' '.join(args.precision)}; geometry {args.geometry}; free bottom (both faces swept), "
+              f"pressure load on top; random initial displacement at rest")
     print(f"  timing      : median of {args.repeats} blocks of >= {args.min_block} s (>= 3 calls), device "
           f"synchronised at both ends; warm-up excluded")
     print(f"  traffic     : {BYTES_PER_POINT_VALUES} values per point update (read u^n, w^n, u^n-1, w^n-1; write "
@@ -348,7 +394,8 @@ def main(argv=None) -> int:
                 print(f"  [skip] {size:.0e} {precision}: {why}", flush=True)
                 continue
             print(f"  [run ] {size:.0e} {precision} ...", end="", flush=True)
-            row = run_case(wp, size, precision, args.geometry, device, device_name, args.repeats, args.min_block)
+            row = run_case(wp, size, precision, args.geometry, device, device_name, args.repeats, args.min_block,
+                           args.scene, args.eager_up_to)
             row["bound"] = bandwidth / (BYTES_PER_POINT_VALUES * item)
             row["bound_cpu"] = bandwidth_cpu / (BYTES_PER_POINT_VALUES * item)
             rows.append(row)
@@ -361,7 +408,8 @@ def main(argv=None) -> int:
 
     print()
     head = (f"{'points':>9} {'nx x ny':>13} {'prec':>7} | {'interior':>10} {'Mpt/s':>9} {'%bound':>7} | "
-            f"{'step':>10} {'Mpt/s':>9} {'%bound':>7} {'GS/step':>7} {'int/step':>8} {'us/sweep':>8} | {'bound Mpt/s':>11}")
+            f"{'step':>10} {'Mpt/s':>9} {'%bound':>7} {'GS/step':>7} {'int/step':>8} {'us/sweep':>8} | {'bound Mpt/s':>11}"
+            f" | {'eager step':>10} {'graph x':>7}")
     print(head)
     print("-" * len(head))
     for r in rows:
@@ -375,10 +423,12 @@ def main(argv=None) -> int:
               f"{100 * pi / r['bound']:>6.1f}% | {fmt_t(r['step_s']):>10} {ps / 1e6:>9.1f} "
               f"{100 * ps / r['bound']:>6.1f}% {r['sweeps']:>7.1f} {100 * r['interior_s'] / r['step_s']:>7.1f}% "
               f"{fmt_sweep(r):>8} | "
-              f"{r['bound'] / 1e6:>11.1f}")
+              f"{r['bound'] / 1e6:>11.1f} | "
+              + (f"{fmt_t(r['eager_s']):>10} {r['eager_s'] / r['step_s']:>7.2f}" if "eager_s" in r else f"{'':>10} {'':>7}"))
     print()
-    print("interior: one advance_displacement launch; step: Solver.step() (interior + load + face sweeps to "
-          "tolerance);")
+    print("interior: the interior update (Solver.advance_interior); step: Solver.step() (interior + load or contact-edge "
+          "iteration + face sweeps to tolerance), captured as a graph where the device can;")
+    print("eager step: the same launches not captured (host loop on the device conditions); graph x = eager / graph;")
     print("Mpt/s = nx*ny point updates per second; %bound = fraction of the copy-bandwidth bound; GS/step = mean "
           "Gauss-Seidel")
     print("sweeps per step; int/step = interior time / step time (the rest is the face solve and launch/host "

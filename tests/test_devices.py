@@ -74,3 +74,23 @@ def test_cpu_and_gpu_agree_on_contact(case, bottom):
     df = np.abs(gpu.force - cpu.force).max() / np.abs(cpu.force).max()
     print(f"{case} {bottom}: force max |GPU - CPU| / max |F| = {df:.2e}; trials CPU {cpu.trials.sum()} GPU {gpu.trials.sum()}")
     assert df < 1e-11
+
+
+@pytest.mark.skipif(not _cuda_available(), reason="no CUDA device here (CI has none; run on a GPU machine)")
+@pytest.mark.parametrize("precision", ["float64", "float32"])
+def test_captured_step_equals_eager_step_on_gpu(precision):
+    """The step captured as a CUDA graph (device loops as conditional nodes) and the same launches run eagerly
+    (host loops on the same conditions) give the same history bit for bit: the graph changes only who launches."""
+    from warpplate.scenes import paper_case, run_contact
+    from warpplate.solver import Solver
+
+    problem = paper_case("sphere", "free", cells_per_h=16, t_end=3.0, device="cuda", precision=precision)
+    runs = []
+    for graphs in (True, False):
+        s = Solver(problem)
+        s.use_graphs = graphs
+        runs.append(run_contact(problem, solver=s)[0])
+        assert bool(s._graphs) == graphs
+    np.testing.assert_array_equal(runs[0].force, runs[1].force)
+    np.testing.assert_array_equal(runs[0].sweeps, runs[1].sweeps)
+    np.testing.assert_array_equal(runs[0].trials, runs[1].trials)

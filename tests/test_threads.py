@@ -12,7 +12,7 @@ def _run(monkeypatch, cores: int, split_points: int):
     monkeypatch.setattr(solver_module.os, "cpu_count", lambda: cores)
     monkeypatch.setattr(solver_module, "CPU_SPLIT_POINTS", split_points)
     s = Solver(paper_case("sphere", "free", cells_per_h=24, t_end=0.5, device="cpu"))
-    for _ in range(20):
+    for _ in range(s.n_steps):
         s.step()
     return len(s._row_blocks), s.displacement(), [c.force for c in s.contact.history]
 

@@ -10,10 +10,12 @@ outside. The set changes until both hold:
 - else nodes in tension leave it (for a disc: the edge node; under a thin plate that bends away, nodes near the
   axis, so that the contact becomes a ring, as it physically does);
 - a set met twice means the iteration cycles between sets that each violate one condition at this resolution:
-  the union of the last two (no interpenetration) is taken and the event counted ("chatter").
+  the union of the last two (no interpenetration) is taken and the event counted ("chatter"); the solve of
+  that union counts as a trial.
 It starts from the previous step's set (at first touch, from the paper's S0, the intersection with the undeformed
 face), so a step usually needs one or two trials. The trials, the outcome, the sweeps and the number of separate
-contact zones of every step are recorded.
+contact zones of every step are recorded. The iteration runs on the device (``kernels.contact``), launched from
+here and captured with the rest of the step.
 """
 
 from __future__ import annotations
@@ -22,7 +24,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-__all__ = ["Contact", "ContactStep", "ContactNotResolved"]
+__all__ = ["Contact", "ContactStep", "ContactNotResolved", "peak_tension"]
 
 MAX_TRIALS = 200
 
@@ -50,11 +52,33 @@ class ContactStep:
     zones: int  # separate runs of contact nodes along the face (1: one disc, strip or ring; 2 or more: several)
     inner_radius: float  # x of the innermost contact node: 0 for a disc (strip), > 0 for a ring
     overlap: float  # largest f - w outside the accepted contact (<= 0: condition (b) holds)
+    max_sigma_xx: float = 0.0  # largest sigma_xx (sigma_rr) on the face at this level (tension positive)
+    max_sigma_xx_at: float = 0.0  # where (x or r)
+    # energies at the half level after this one (whole body; NaN unless the solver logs energy): the plate's
+    # kinetic and strain energy, the indenter's (1/2) m v^2 (0 for a prescribed punch), the work done on the
+    # plate by the indenter so far, and plate + indenter (conserved in an impact; equal to the work for a punch)
+    plate_kinetic: float = float("nan")
+    plate_strain: float = float("nan")
+    indenter_kinetic: float = 0.0
+    work: float = 0.0
+    total_energy: float = float("nan")
+
+
+def peak_tension(history) -> tuple:
+    """The largest tensile sigma_xx (sigma_rr) on the face over the steps of ``history``: (value, x, t)."""
+    if not history:
+        return (-np.inf, 0.0, 0.0)
+    best = max(history, key=lambda h: h.max_sigma_xx)
+    return (best.max_sigma_xx, best.max_sigma_xx_at, best.time)
 
 
 @dataclass
 class Contact:
-    """The contact between the problem's indenter and the top face of ``solver``'s plate."""
+    """The contact between the problem's indenter and the top face of ``solver``'s plate.
+
+    ``search(u, w)`` is the contact part of the solver's step: launches only (device loops), so that it is
+    captured with the step. ``record(rows)`` turns the solver's device log into ``history``; the indenter's
+    ``p``, ``p_prev`` and ``force`` and ``separated`` are those of the last step read."""
 
     solver: object
     history: list = field(default_factory=list)
@@ -64,114 +88,122 @@ class Contact:
         wp = s._wp
         from .kernels import contact as kernels
 
-        self._k = kernels
+        self._k = k = kernels
         p = s.problem
         self.indenter, self.drive = p.indenter, p.drive
         x = s.grid.x
+        self.mirror_factor = 2.0 if (s.grid.mirror and not s.grid.axisymmetric) else 1.0
+        # level n-1: the impact's central velocity at t = 0 is V; a prescribed p(t) is continued to t = -dt
+        self.p, self.force, self.separated, self.touched = 0.0, 0.0, False, False
+        self.p_prev = -self.drive.velocity * s.dt if self.drive.impact else -self.drive.penetration(s.dt)
+        ind = np.zeros(k.IND_SIZE)
+        ind[k.P_PREV] = self.p_prev
         with wp.ScopedDevice(s.device):
             self._shape = wp.array(np.minimum(self.indenter.height(x), 1e30).astype(s.np_dtype), dtype=s.dtype)
+            self._x = wp.array(x.astype(np.float64), dtype=wp.float64)
             self._stress = wp.zeros(s.grid.nx, dtype=s.dtype)
             self._gap = wp.zeros(s.grid.nx, dtype=s.dtype)
-            self._force = wp.zeros(1, dtype=s.dtype)
+            self._sxx = wp.zeros(s.grid.nx, dtype=s.dtype)
             self._in_contact = wp.zeros(s.grid.nx, dtype=wp.int32)
-        self.mirror_factor = 2.0 if (s.grid.mirror and not s.grid.axisymmetric) else 1.0
-        self.p = 0.0  # level n
-        # level n-1: the impact's central velocity at t = 0 is V; a prescribed p(t) is continued to t = -dt
-        self.p_prev = -self.drive.velocity * s.dt if self.drive.impact else -self.drive.penetration(s.dt)
-        self.force = 0.0  # at level n
-        self.mask = np.zeros(s.grid.nx, dtype=bool)  # the contact set at level n
-        self.k = 0
-        self.separated = False
-        self.touched = False
+            self._verdict = wp.zeros(s.grid.nx, dtype=wp.int32)
+            self._ind = wp.array(ind, dtype=wp.float64)
+            self._cnt = wp.zeros(k.CNT_SIZE, dtype=wp.int32)
+            self._red = wp.zeros(k.RED_SIZE, dtype=s.dtype)
+            self._hashes = wp.zeros(k.HASH_SIZE, dtype=wp.float64)
+            self._seen = wp.zeros((MAX_TRIALS, 2), dtype=wp.float64)
+            self._searching = wp.zeros(1, dtype=wp.int32)
+            self._table = (wp.zeros(1, dtype=wp.float64) if self.drive.impact
+                           else s.time_table(self.drive.penetration))
 
-    # -- one time level -------------------------------------------------------------------------------------
-    def next_penetration(self) -> float:
-        dt = self.solver.dt
-        if self.drive.impact:
-            return 2.0 * self.p - self.p_prev + dt * dt * self.force / self.drive.mass
-        return self.drive.penetration((self.solver.state.step + 1) * dt)
+    def stop_at_separation(self, stop: bool = True) -> None:
+        """Make the device stop stepping at the step where the indenter leaves the plate."""
+        cnt = self._cnt.numpy()
+        cnt[self._k.STOP_AT_SEPARATION] = int(stop)
+        self._cnt.assign(cnt)
 
-    def apply(self, u, w) -> None:
+    # -- one time level (launches only) ---------------------------------------------------------------------
+    def search(self, u, w) -> None:
         """Find the contact at the new level (u, w hold the interior at level n+1) and advance the indenter."""
         s = self.solver
-        p_new = self.next_penetration()
-        x = s.grid.x
-        mask = self.mask.copy()
-        if not mask.any():  # first touch or after separation: the paper's S0 on the undeformed face
-            mask = x <= self.indenter.intersection(p_new)
-        mask[-1] = False
-        seen = set()
-        sweeps = 0
-        outcome = "converged"
-        tol_gap = 1e-9 * max(abs(p_new), 1e-30)
-        for trial in range(1, MAX_TRIALS + 1):
-            sweeps += self._solve(u, w, p_new, mask)
-            stress, gap, force = self._read()
-            seen.add(mask.tobytes())
-            tol_stress = 1e-9 * (np.abs(stress[mask]).max() if mask.any() else 0.0)
-            penetrating = ~mask & (gap > tol_gap)
-            tensile = mask & (stress > tol_stress)
-            if penetrating.any():
-                new = mask | penetrating
-            elif tensile.any():
-                new = mask & ~tensile
-            else:
-                break
-            if new.tobytes() in seen:  # a cycle: keep the union (no interpenetration)
-                outcome = "chatter"
-                new = new | mask
-                if not np.array_equal(new, mask):
-                    mask = new
-                    sweeps += self._solve(u, w, p_new, mask)
-                    stress, gap, force = self._read()
-                break
-            mask = new
-        else:
-            raise ContactNotResolved(f"contact iteration did not end at step {s.state.step + 1}")
-        force *= self.mirror_factor
-        nodes = np.nonzero(mask)[0]
-        k = int(nodes[-1]) + 1 if nodes.size else 0
-        if k > 0 and x[k - 1] > s.problem.observe:
-            raise ContactNotResolved(
-                f"the contact reached x = {x[k - 1]:.3g} H at step {s.state.step + 1}, beyond observe = "
-                f"{s.problem.observe:.3g} H, the region the domain keeps exact: allowed a larger observe")
-        if k == 0 and self.touched:
-            outcome = "separated"
-            self.separated = True
-        self.touched = self.touched or k > 0
-        self.p_prev, self.p = self.p, p_new
-        self.force = force
-        self.mask, self.k = mask, k
-        zones = int(np.count_nonzero(np.diff(np.concatenate([[0], mask.astype(np.int8), [0]])) == 1))
-        self.history.append(ContactStep(
-            step=s.state.step + 1, time=(s.state.step + 1) * s.dt, penetration=p_new,
-            velocity=(self.p - self.p_prev) / s.dt, force=force, contact_radius=max(k - 0.5, 0.0) * s.grid.h,
-            contact_nodes=k, trials=trial, sweeps=sweeps, outcome=outcome,
-            tension=float(stress[mask].max()) if k > 0 else 0.0,
-            overlap=float(gap[~mask].max()), zones=zones,
-            inner_radius=float(x[nodes[0]]) if nodes.size else 0.0))
-        s.last_sweeps = sweeps
+        wp = s._wp
+        k = self._k
+        axi, mirror = s._flags
+        dt2_m = s.dt * s.dt / self.drive.mass if self.drive.impact else 0.0
+        wp.launch(k.predict_penetration, dim=1,
+                  inputs=[self._ind, self._table, s._ctl, self._cnt, self._red, self._searching, wp.float64(dt2_m),
+                          int(self.drive.impact)])
+        wp.launch(k.first_contact_set, dim=s.grid.nx, inputs=[self._in_contact, self._shape, self._ind, self._cnt])
+        wp.capture_while(self._searching, self._trial, u=u, w=w)
+        nx = s.grid.nx
+        wp.launch(k.summarize_contact, dim=nx, inputs=[self._in_contact, self._stress, self._gap, self._cnt, self._red])
+        wp.launch(k.face_tension, dim=nx, inputs=[u, w, s._k2, s._h, axi, mirror, self._sxx, self._red])
+        wp.launch(k.locate_face_tension, dim=nx, inputs=[self._sxx, self._red, self._cnt])
+        wp.launch(k.finish_contact, dim=1,
+                  inputs=[self._ind, self._cnt, self._red, self._x, wp.float64(s.problem.observe), wp.float64(self.mirror_factor),
+                          s._ctl, s._running, s._log])
 
-    def _solve(self, u, w, p_new: float, mask: np.ndarray) -> int:
+    def _trial(self, u, w) -> None:
         s = self.solver
         wp = s._wp
+        k = self._k
         axi, mirror = s._flags
-        pen = s.dtype(p_new)
-        self._in_contact.assign(mask.astype(np.int32))
-        wp.launch(self._k.impose_contact, dim=s.grid.nx,
-                  inputs=[s.top_mode, s.top_value, self._in_contact, self._shape, pen])
-        sweeps = s.solve_surfaces(u, w)
-        self._force.zero_()
-        wp.launch(self._k.test_contact, dim=s.grid.nx,
-                  inputs=[u, w, self._in_contact, self._shape, pen, s._k2, s._h, axi, mirror, s._bottom_free,
-                          self._stress, self._gap, self._force])
-        return sweeps
-
-    def _read(self):
-        return (self._stress.numpy().astype(np.float64), self._gap.numpy().astype(np.float64),
-                float(self._force.numpy()[0]))
+        nx = s.grid.nx
+        wp.launch(k.begin_trial, dim=1, inputs=[self._red, self._cnt, self._hashes])
+        wp.launch(k.impose_contact, dim=nx, inputs=[s.top_mode, s.top_value, self._in_contact, self._shape, self._ind])
+        s.surface_solve(u, w)
+        wp.launch(k.test_contact, dim=nx,
+                  inputs=[u, w, self._in_contact, self._shape, self._ind, s._k2, s._h, axi, mirror, s._bottom_free,
+                          self._stress, self._gap, self._red])
+        wp.launch(k.classify_contact, dim=nx,
+                  inputs=[self._in_contact, self._stress, self._gap, self._ind, self._red, self._verdict, self._cnt,
+                          self._hashes])
+        wp.launch(k.decide_contact, dim=1, inputs=[self._cnt, self._hashes, self._seen, self._searching, s._ctl])
+        wp.launch(k.apply_contact_set, dim=nx, inputs=[self._in_contact, self._verdict, self._cnt])
 
     # -- results --------------------------------------------------------------------------------------------
+    def record(self, rows: np.ndarray) -> None:
+        """Append the steps of the solver's log ``rows`` (kernels.control columns) to ``history``."""
+        from .kernels import control as c
+
+        s = self.solver
+        x, h, dt, mf = s.grid.x, s.grid.h, s.dt, self.mirror_factor
+        mass = self.drive.mass if self.drive.impact else 0.0
+        for r in rows:
+            n, k = int(r[c.LOG_STEP]), int(r[c.LOG_NODES])
+            v = float(r[c.LOG_PENETRATION] - r[c.LOG_PREVIOUS]) / dt
+            kin, strain = mf * float(r[c.LOG_KINETIC]), mf * float(r[c.LOG_STRAIN])
+            outcome = self._k.OUTCOMES[int(r[c.LOG_OUTCOME])]
+            sxx_node = min(int(r[c.LOG_SXX_NODE]), s.grid.nx - 2)
+            self.history.append(ContactStep(
+                step=n, time=n * dt, penetration=float(r[c.LOG_PENETRATION]),
+                velocity=v, force=float(r[c.LOG_FORCE]),
+                contact_radius=max(k - 0.5, 0.0) * h, contact_nodes=k, trials=int(r[c.LOG_TRIALS]),
+                sweeps=int(r[c.LOG_SWEEPS]), outcome=outcome, tension=float(r[c.LOG_TENSION]) if k > 0 else 0.0,
+                zones=int(r[c.LOG_ZONES]), inner_radius=float(x[int(r[c.LOG_INNER])]) if k > 0 else 0.0,
+                overlap=float(r[c.LOG_OVERLAP]), max_sigma_xx=float(r[c.LOG_SXX]),
+                max_sigma_xx_at=float(x[sxx_node]), plate_kinetic=kin, plate_strain=strain,
+                indenter_kinetic=0.5 * mass * v * v, work=float(r[c.LOG_WORK]),
+                total_energy=kin + strain + 0.5 * mass * v * v))
+            self.touched = self.touched or k > 0
+            self.separated = self.separated or outcome == "separated"
+        if len(rows):
+            last = rows[-1]
+            self.p, self.p_prev, self.force = (float(last[c.LOG_PENETRATION]), float(last[c.LOG_PREVIOUS]),
+                                               float(last[c.LOG_FORCE]))
+
+    def error_message(self, error: int, step: int) -> str:
+        from .kernels import control as c
+
+        if error == c.CONTACT_BEYOND_OBSERVE:
+            return (f"the contact reached beyond observe = {self.solver.problem.observe:.3g} H at step {step}, "
+                    f"the region the domain keeps exact: allowed a larger observe")
+        return f"contact iteration did not end at step {step} within {MAX_TRIALS} trials"
+
+    @property
+    def mask(self) -> np.ndarray:
+        """The contact set at the last level (True on the contact nodes)."""
+        return self._in_contact.numpy().astype(bool)
+
     def surface_stress(self) -> np.ndarray:
         """sigma_yy on the face at the last level (the contact stress under the indenter, ~0 elsewhere)."""
         return self._stress.numpy().astype(np.float64)

@@ -91,14 +91,14 @@ def run_contact(problem: Problem, profile_times=(), profile_every: int | None = 
     """Run a contact problem; record face profiles at the steps nearest ``profile_times`` and every
     ``profile_every`` steps; with ``stop_at_separation`` an impact ends when the indenter leaves the face.
     Returns (ContactRun, RunSummary)."""
+    from .contact import peak_tension
     from .simulation import FaceMonitor, Simulation
     from .solver import Solver
 
     solver = solver or Solver(problem)
     wanted = {max(1, min(solver.n_steps, int(round(t / solver.dt)))) for t in profile_times}
     faces = FaceMonitor(keep_steps=wanted, keep_every=profile_every)
-    stop = (lambda s: s.contact.separated) if stop_at_separation else None
-    summary = Simulation(solver, [faces], stop_when=stop).run()
+    summary = Simulation(solver, [faces], stop_at_separation=stop_at_separation).run()
     h = solver.contact.history
     run = ContactRun(
         problem=problem, x=solver.grid.x.copy(),
@@ -109,7 +109,7 @@ def run_contact(problem: Problem, profile_times=(), profile_every: int | None = 
         tension=np.array([c.tension for c in h]), overlap=np.array([c.overlap for c in h]),
         zones=np.array([c.zones for c in h]), inner_radius=np.array([c.inner_radius for c in h]),
         profile_steps=np.array(faces.kept_steps, dtype=int), profiles={k: np.array(v) for k, v in faces.kept.items()},
-        max_tension=faces.max_tension,
+        max_tension=peak_tension(h),
     )
     return run, summary
 

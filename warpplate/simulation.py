@@ -67,26 +67,21 @@ class SurfaceHistory:
 
 
 class FaceMonitor:
-    """Writer: the top-face profiles (``Solver.face_profiles``) after every step. Tracks the largest tensile
-    sigma_xx (sigma_rr) on the face, (value, x, t), the far edge node left out; keeps ``profiles`` of the latest
-    step (``step``), and a copy of the profiles of the steps in ``keep_steps`` or every ``keep_every`` steps."""
+    """Writer: the top-face profiles (``Solver.face_profiles``) of the steps in ``keep_steps`` or every
+    ``keep_every`` steps, and of the last step (``profiles``, ``step``). (The largest tensile sigma_rr of every
+    step is in the contact history: ``contact.peak_tension``.)"""
 
     def __init__(self, keep_steps=(), keep_every: int | None = None):
         self.keep_steps, self.keep_every = set(keep_steps), keep_every
-        self.max_tension = (-np.inf, 0.0, 0.0)
         self.step, self.profiles = -1, None
         self.kept_steps, self.kept = [], {}
 
-    @staticmethod
-    def schedule(step: int, last: bool) -> bool:
-        return True
+    def schedule(self, step: int, last: bool) -> bool:
+        return last or step in self.keep_steps or bool(self.keep_every and step % self.keep_every == 0)
 
     def write(self, solver: Solver) -> None:
         prof = solver.face_profiles()
         n = solver.state.step
-        k = int(np.argmax(prof["sigma_xx"][:-1]))
-        if prof["sigma_xx"][k] > self.max_tension[0]:
-            self.max_tension = (float(prof["sigma_xx"][k]), float(solver.grid.x[k]), float(solver.state.time))
         self.step, self.profiles = n, prof
         if n in self.keep_steps or (self.keep_every and n % self.keep_every == 0):
             self.kept_steps.append(n)
@@ -119,22 +114,23 @@ class RunSummary:
 class Simulation:
     """Runs ``solver`` to ``problem.t_end``, calling each writer whose schedule fires after a step.
 
-    ``check_every``: steps between checks for blow-up (one host read each): the displacement must stay finite and,
-    in an impact, the total energy (plate + indenter) must not exceed the initial (1/2) m V^2 by more than
-    ``energy_growth`` (energy can only leave the indenter, never be created). A failed check raises
+    ``check_every``: steps between checks for blow-up (one host read each): the displacement must stay finite and
+    the energy bounded, by more than ``energy_growth``: in an impact the total (plate + indenter) by the initial
+    (1/2) m V^2 (energy can only leave the indenter, never be created); under a prescribed punch the plate's energy
+    by the work done on it (plus one step's work, the resolution of the scheme's work identity). A failed check raises
     :class:`SolutionBlewUp` naming the step, the time and the likely cause.
     """
 
     energy_growth = 0.05
 
     def __init__(self, solver: Solver, writers: list | tuple = (), check_every: int = 50,
-                 on_step: Callable[[int, int], None] | None = None,
-                 stop_when: Callable[[Solver], bool] | None = None):
+                 on_step: Callable[[int, int], None] | None = None, stop_at_separation: bool = False):
         self.solver = solver
         self.writers = list(writers)
         self.check_every = check_every
         self.on_step = on_step
-        self.stop_when = stop_when
+        if stop_at_separation:
+            solver.contact.stop_at_separation()
 
     def _check(self, n: int) -> None:
         s = self.solver
@@ -142,32 +138,46 @@ class Simulation:
         if not (np.all(np.isfinite(s.state.w.numpy())) and np.all(np.isfinite(s.state.u.numpy()))):
             raise SolutionBlewUp(f"the displacement is not finite {where}; {_likely_cause(s)}")
         c = s.contact
-        if c is not None and c.drive.impact:
-            v = (c.p - c.p_prev) / s.dt
-            e0 = 0.5 * c.drive.mass * c.drive.velocity**2
-            total = s.energy()["total"] + 0.5 * c.drive.mass * v * v
-            if not total <= (1.0 + self.energy_growth) * e0:
-                raise SolutionBlewUp(f"the energy grew to {total / e0:.3g} times the impact energy {where}; "
-                                     f"{_likely_cause(s)}")
+        if c is None or not c.history:
+            return
+        plate = s.energy()["total"] * c.mirror_factor  # the whole body
+        last = c.history[-1]
+        if c.drive.impact:  # energy can only leave the indenter, never be created
+            total, bound = plate + last.indenter_kinetic, 0.5 * c.drive.mass * c.drive.velocity**2
+            what = "the impact energy"
+        else:  # the plate holds the work done on it, to within about one step's work
+            total = plate
+            bound = last.work + abs(last.force * (c.p - c.p_prev))
+            what = "the work done by the punch"
+        if not total <= (1.0 + self.energy_growth) * bound:
+            raise SolutionBlewUp(f"the energy grew to {total / bound:.3g} times {what} {where}; "
+                                 f"{_likely_cause(s)}")
 
     def run(self) -> RunSummary:
+        """Steps to t_end, or until the device stops (a requested stop at separation). The host reads the device
+        log only at checks and where a writer fires."""
         s = self.solver
         n_steps = s.n_steps
-        sweeps = []
         t0 = time.perf_counter()
-        for n in range(1, n_steps + 1):
+        first = s.state.step
+        for n in range(first + 1, n_steps + 1):
             s.step()
-            sweeps.append(s.last_sweeps)
-            last = n == n_steps or (self.stop_when is not None and self.stop_when(s))
-            if n % self.check_every == 0 or last:
+            last = n == n_steps or s.stopped  # (known at once on the CPU, at the next read on CUDA)
+            fire = [w for w in self.writers if w.schedule(n, last)]
+            if n % self.check_every == 0 or last or fire:
+                s.sync()
+                n = s.state.step
+                last = last or s.stopped
                 self._check(n)
-            for w in self.writers:
-                if w.schedule(n, last):
-                    w.write(s)
+                for w in self.writers:
+                    if w in fire or (last and w.schedule(n, True)):
+                        w.write(s)
             if self.on_step is not None:
                 self.on_step(n, n_steps)
             if last:
                 break
+        s.sync()
+        sweeps = s.sweeps[first:]
         wall = time.perf_counter() - t0
         return RunSummary(
             steps=s.state.step, time=s.state.time, wall_seconds=wall,

@@ -17,6 +17,7 @@ __all__ = ["Solver", "State", "BoundaryNotConverged", "stable_time_step", "spect
 
 
 CPU_SPLIT_POINTS = 20000  # below this a single launch is faster than threads
+LOG_ROWS = 256  # steps the device log holds between two host reads
 _POOL = None
 
 
@@ -123,10 +124,12 @@ class State:
     step: int = 0
     time: float = 0.0
 
-    def swap(self, dt: float) -> None:
-        self.u, self.u_prev = self.u_prev, self.u
-        self.w, self.w_prev = self.w_prev, self.w
-        self.step += 1
+    def swap(self, dt: float, steps: int = 1) -> None:
+        """Advance the level counter by ``steps`` (negative: back), exchanging the levels once per step."""
+        if steps % 2:
+            self.u, self.u_prev = self.u_prev, self.u
+            self.w, self.w_prev = self.w_prev, self.w
+        self.step += steps
         self.time = self.step * dt
 
 
@@ -134,19 +137,27 @@ class Solver:
     """Explicit FD solver of Navier's equations on a plate, with the surface conditions solved each step.
 
     ``step()`` advances one time level: the interior update, the top-surface condition for the new time (a
-    prescribed pressure from ``problem.load``, or whatever the caller put in ``top_mode``/``top_value``), then
-    red-black Gauss-Seidel sweeps of the top (and a free bottom) to ``numerics.tolerance``. The sweeps used are
-    kept in ``last_sweeps``; a solve that does not converge raises :class:`BoundaryNotConverged`.
+    prescribed pressure from ``problem.load``, the contact-edge iteration of ``contact``, or whatever the caller
+    put in ``top_mode``/``top_value``), then red-black Gauss-Seidel sweeps of the top (and a free bottom) to
+    ``numerics.tolerance``. The step has no host read inside: its loops run on device conditions
+    (``kernels.control``), it is captured once as a graph (CUDA; on the CPU all but the multithreaded interior)
+    and replayed, and each step writes a row of a device log. ``sync()`` reads the log (every step on the CPU,
+    every ``LOG_ROWS`` steps or when asked on CUDA) into ``sweeps`` and the contact history, and raises
+    :class:`BoundaryNotConverged` (or the contact's errors) for the step where a solve failed; the device
+    does no step after an error. ``use_graphs = False`` runs the same launches eagerly.
     """
 
-    CHECK_EVERY = 2  # sweeps between convergence checks (one host read each)
+    CHECK_EVERY = 2  # sweeps between convergence checks
+    use_graphs = True
+    log_energy = False  # also log the plate's kinetic and strain energy at every step (two full-grid passes)
 
     def __init__(self, problem: Problem, grid: Grid | None = None, *, _time_step: float | None = None):
         import warp as wp
 
-        from .kernels import diagnostics, elastodynamics, surfaces
+        from .kernels import control, diagnostics, elastodynamics, surfaces
 
         self._wp, self._k_elasto, self._k_surf, self._k_diag = wp, elastodynamics, surfaces, diagnostics
+        self._k_ctl = control
         self.problem = problem
         self.grid = grid or Grid.for_problem(problem)
         num = problem.numerics
@@ -158,8 +169,10 @@ class Solver:
         self.tolerance = num.tolerance
         self.max_sweeps = num.boundary_max_sweeps
         self.free_faces = 2 if problem.plate.bottom == "free" else 1
-        self.last_sweeps = 0
-        self.total_sweeps = 0
+        self.sweeps: list[int] = []  # surface sweeps of every step done (all contact trials)
+        self.stopped = False  # the device does no more steps (after an error, or a requested stop)
+        self._synced = 0
+        self._graphs = self._captured = None
 
         dt_ = self.dtype
         self._k2, self._h = dt_(k2), dt_(h)
@@ -179,7 +192,11 @@ class Solver:
             self.top_value = wp.zeros(self.grid.nx, dtype=dt_)
             self._change = wp.zeros(2, dtype=dt_)
             self._energy = wp.zeros(3, dtype=wp.float64)
-            self._profile = None
+            self._ctl = wp.zeros(self._k_ctl.CTL_SIZE, dtype=wp.int32)
+            self._running = wp.ones(1, dtype=wp.int32)
+            self._sweeping = wp.zeros(1, dtype=wp.int32)
+            self._log = wp.zeros((LOG_ROWS, self._k_ctl.LOG_COLUMNS), dtype=wp.float64)
+            self._profile = self._load_factor = None
             if problem.load is not None:
                 self._profile = wp.array(problem.load.profile(self.grid.x).astype(self.np_dtype), dtype=dt_)
             self._diag_u, self._diag_w = self._face_stiffness()
@@ -203,6 +220,8 @@ class Solver:
             self.dt = problem.t_end / self.n_steps
         self._dt2 = dt_(self.dt**2)
         self.contact = None
+        if problem.load is not None:
+            self._load_factor = self.time_table(lambda t: -problem.load.amplitude * problem.load.ramp(t))
         if problem.indenter is not None:
             from .contact import Contact
 
@@ -248,32 +267,87 @@ class Solver:
         self.state.step, self.state.time = 0, 0.0
 
     # -- the time step --------------------------------------------------------------------------------------
+    def time_table(self, f) -> object:
+        """f at the levels n dt, n = 0 .. n_steps + 1, as a float64 device array (a prescribed history the
+        captured step reads at its device step counter)."""
+        wp = self._wp
+        n = np.arange(self.n_steps + 2, dtype=np.float64)
+        with wp.ScopedDevice(self.device):
+            return wp.array(np.array([f(t) for t in n * self.dt], dtype=np.float64), dtype=wp.float64)
+
     def step(self) -> None:
+        """One time level (nothing once ``stopped``)."""
         wp = self._wp
         s = self.state
-        axi, mirror = self._flags
+        if self.stopped:
+            return
+        tabled = self._load_factor is not None or (self.contact is not None and not self.contact.drive.impact)
+        if s.step >= self.n_steps and tabled:  # a prescribed history is tabulated to t_end
+            raise ValueError(f"step {s.step + 1} is out of range: allowed up to n_steps = {self.n_steps} "
+                             f"(t_end = {self.problem.t_end})")
         with wp.ScopedDevice(self.device):
-            self.advance_interior()
-            load = self.problem.load
-            if load is not None:
-                t_new = (s.step + 1) * self.dt
-                factor = self.dtype(-load.amplitude * load.ramp(t_new))
-                wp.launch(self._k_elasto.scale_profile, dim=self.grid.nx,
-                          inputs=[self.top_value, self._profile, factor])
-            if self.contact is not None:
-                self.contact.apply(s.u_prev, s.w_prev)
+            threaded = self.device.is_cpu and len(self._row_blocks) > 1
+            if threaded:
+                self.advance_interior()
+            key = (self._dt2, self.log_energy)
+            if self.use_graphs and (self._graphs is None or self._captured != key):
+                self._graphs = self._capture(interior=not threaded)  # (again if dt was changed since)
+                self._captured = key
+            if self._graphs:
+                wp.capture_launch(self._graphs[s.step % 2])
             else:
-                self.solve_surfaces(s.u_prev, s.w_prev)
+                wp.capture_if(self._running, self._step_body, interior=not threaded)
         s.swap(self.dt)
+        if self.device.is_cpu or not self._graphs or s.step - self._synced >= LOG_ROWS:
+            self.sync()
+
+    def _capture(self, interior: bool):
+        """The step captured as two graphs, for the two parities of the level arrays; [] if this device cannot
+        capture the loops (CUDA conditional nodes need CUDA 12.4)."""
+        wp = self._wp
+        if self.device.is_cuda and not wp.is_conditional_graph_supported():
+            return []
+        graphs = []
+        for parity in (0, 1):
+            with wp.ScopedCapture(device=self.device) as cap:
+                wp.capture_if(self._running, self._step_body, interior=interior)
+            graphs.append(cap.graph)
+            self.state.swap(self.dt)
+        self.state.swap(self.dt, -2)
+        if self.state.step % 2:  # graphs[k] serves the step that starts from an even / odd level count
+            graphs.reverse()
+        return graphs
+
+    def _step_body(self, interior: bool = True) -> None:
+        wp = self._wp
+        s = self.state
+        ctl = self._k_ctl
+        wp.launch(ctl.begin_step, dim=1, inputs=[self._ctl])
+        if interior:
+            wp.launch(self._k_elasto.advance_displacement, dim=self.grid.shape, inputs=self._interior_args() + [0])
+        if self._load_factor is not None:
+            wp.launch(ctl.load_at_step, dim=self.grid.nx,
+                      inputs=[self.top_value, self._profile, self._load_factor, self._ctl])
+        if self.contact is not None:
+            self.contact.search(s.u_prev, s.w_prev)
+        else:
+            self.surface_solve(s.u_prev, s.w_prev)
+        if self.log_energy:  # the energy between the new level (in u_prev) and level n
+            self._launch_energy(s.u_prev, s.w_prev, s.u, s.w)
+        wp.launch(ctl.finish_step, dim=1, inputs=[self._ctl, self._running, self._log, self._energy,
+                                                  int(self.log_energy)])
+
+    def _interior_args(self) -> list:
+        s = self.state
+        axi, mirror = self._flags
+        return [s.u, s.w, s.u_prev, s.w_prev, self._k2, self._h, self._dt2, axi, mirror, self._bottom_free]
 
     def advance_interior(self) -> None:
         """The interior update, level n-1 -> n+1 in place. On the CPU, where a Warp launch runs on one core, the rows
         are split into one block per core and the blocks are launched from parallel threads (Warp releases the
         GIL during a CPU launch); the blocks are independent, so the result is bitwise the same."""
         wp = self._wp
-        s = self.state
-        axi, mirror = self._flags
-        args = [s.u, s.w, s.u_prev, s.w_prev, self._k2, self._h, self._dt2, axi, mirror, self._bottom_free]
+        args = self._interior_args()
         blocks = self._row_blocks
         if len(blocks) == 1:
             wp.launch(self._k_elasto.advance_displacement, dim=self.grid.shape, inputs=args + [0])
@@ -287,34 +361,81 @@ class Solver:
         with wp.ScopedDevice(self.device):
             wp.launch(self._k_elasto.advance_displacement, dim=(j1 - j0, self.grid.nx), inputs=args + [j0])
 
-    def solve_surfaces(self, u, w) -> int:
+    def surface_solve(self, u, w) -> None:
         """Red-black Gauss-Seidel sweeps of the surface conditions on (u, w) until the largest change is at most
-        ``tolerance`` times the largest surface displacement. Returns the sweeps used."""
+        ``tolerance`` times the largest surface displacement: a device loop, capturable (the sweeps and a failure
+        are counted in the control array)."""
+        wp = self._wp
+        wp.launch(self._k_ctl.begin_surface_solve, dim=1, inputs=[self._ctl, self._sweeping, self._change])
+        wp.capture_while(self._sweeping, self._sweep_block, u=u, w=w)
+
+    def _sweep_block(self, u, w) -> None:
         wp = self._wp
         axi, mirror = self._flags
         sweep = self._k_surf.sweep_faces
         dim = (self.free_faces, self.grid.nx)
-        sweeps = 0
-        while True:
-            for _ in range(self.CHECK_EVERY):
-                self._change.zero_()
-                for color in (0, 1):
-                    wp.launch(sweep, dim=dim, inputs=[u, w, self.top_mode, self.top_value, self._diag_u,
-                                                      self._diag_w, self._k2, self._h, axi, mirror,
-                                                      self._bottom_free, self._omega, color, self._change])
-                sweeps += 1
-            change, scale = self._change.numpy()
-            if change <= self.tolerance * scale:
-                break
-            if sweeps >= self.max_sweeps or not np.isfinite(change):
-                raise BoundaryNotConverged(
-                    f"surface Gauss-Seidel did not converge at step {self.state.step + 1}: change {change:.3e} "
-                    f"> {self.tolerance:.1e} x {scale:.3e} after {sweeps} sweeps (boundary_max_sweeps = "
-                    f"{self.max_sweeps})"
-                )
-        self.last_sweeps = sweeps
-        self.total_sweeps += sweeps
-        return sweeps
+        for k in range(self.CHECK_EVERY):  # the convergence test looks at the last sweep only
+            track = int(k == self.CHECK_EVERY - 1)
+            for color in (0, 1):
+                wp.launch(sweep, dim=dim, inputs=[u, w, self.top_mode, self.top_value, self._diag_u, self._diag_w,
+                                                  self._k2, self._h, axi, mirror, self._bottom_free, self._omega,
+                                                  color, track, self._change])
+        wp.launch(self._k_ctl.end_sweeps, dim=1,
+                  inputs=[self._change, self._ctl, self._sweeping, self.dtype(self.tolerance), self.max_sweeps,
+                          self.CHECK_EVERY])
+
+    def solve_surfaces(self, u, w) -> int:
+        """The surface solve on its own, run now (not part of a step): returns the sweeps used, raises
+        :class:`BoundaryNotConverged`."""
+        wp = self._wp
+        with wp.ScopedDevice(self.device):
+            self.surface_solve(u, w)
+            ctl = self._ctl.numpy()
+        c = self._k_ctl
+        if ctl[c.ERROR] == c.BOUNDARY_NOT_CONVERGED:
+            self._ctl.zero_()
+            raise BoundaryNotConverged(self._boundary_message(int(ctl[c.STEP]) + 1))
+        return int(ctl[c.SWEEPS])
+
+    def _boundary_message(self, step: int) -> str:
+        return (f"surface Gauss-Seidel did not converge at step {step}: the change stayed above "
+                f"{self.tolerance:.1e} x the largest face displacement (or was not finite) after "
+                f"{self.max_sweeps} sweeps (boundary_max_sweeps = {self.max_sweeps})")
+
+    def sync(self) -> None:
+        """Read the device log of the steps since the last read: ``sweeps``, the contact history, ``stopped``;
+        raise the error of a failed step (the state is then that of the failed step)."""
+        c = self._k_ctl
+        ctl = self._ctl.numpy()
+        done = int(ctl[c.STEP])
+        if done > self._synced:
+            log = self._log.numpy()
+            rows = log[(np.arange(self._synced, done)) % LOG_ROWS]
+            self.sweeps.extend(int(r) for r in rows[:, c.LOG_SWEEPS])
+            if self.contact is not None:
+                self.contact.record(rows)
+            self._synced = done
+        if self.state.step != done:  # the device stopped before the steps launched since
+            self.state.swap(self.dt, done - self.state.step)
+        self.stopped = bool(self._running.numpy()[0] == 0)
+        error, at = int(ctl[c.ERROR]), int(ctl[c.ERROR_STEP])
+        if error == c.BOUNDARY_NOT_CONVERGED:
+            raise BoundaryNotConverged(self._boundary_message(at))
+        if error:
+            from .contact import ContactNotResolved
+
+            raise ContactNotResolved(self.contact.error_message(error, at))
+
+    @property
+    def last_sweeps(self) -> int:
+        """Surface sweeps of the last step."""
+        self.sync()
+        return self.sweeps[-1] if self.sweeps else 0
+
+    @property
+    def total_sweeps(self) -> int:
+        self.sync()
+        return int(sum(self.sweeps))
 
     def _face_stiffness(self):
         """Diagonal stiffness K_ss of the face nodes, by probing F = -K u with unit displacements on every fifth
@@ -402,15 +523,19 @@ class Solver:
         (1/2) m |u^n - u^{n-1}|^2 / dt^2 and strain (1/2) u^n.K u^{n-1}. Plane strain: per unit length (only
         x >= 0 with a mirror); axisymmetric: the whole body (2 pi r weights)."""
         wp = self._wp
-        axi, mirror = self._flags
         s = self.state
-        common = [self._k2, self._h, axi, mirror, self._bottom_free]
         with wp.ScopedDevice(self.device):
-            self._energy.zero_()
-            wp.launch(self._k_diag.kinetic_energy, dim=self.grid.shape,
-                      inputs=[s.u, s.w, s.u_prev, s.w_prev, self.dtype(self.dt), self._h, axi, mirror,
-                              self._bottom_free, self._energy[0:1]])
-            wp.launch(self._k_diag.strain_product, dim=self.grid.shape,
-                      inputs=[s.u, s.w, s.u_prev, s.w_prev, *common, self._energy[1:2]])
+            self._launch_energy(s.u, s.w, s.u_prev, s.w_prev)
         kin, strain, _ = self._energy.numpy()
         return {"kinetic": float(kin), "strain": float(strain), "total": float(kin + strain)}
+
+    def _launch_energy(self, u_new, w_new, u_old, w_old) -> None:
+        wp = self._wp
+        axi, mirror = self._flags
+        self._energy.zero_()
+        wp.launch(self._k_diag.kinetic_energy, dim=self.grid.shape,
+                  inputs=[u_new, w_new, u_old, w_old, self.dtype(self.dt), self._h, axi, mirror,
+                          self._bottom_free, self._energy[0:1]])
+        wp.launch(self._k_diag.strain_product, dim=self.grid.shape,
+                  inputs=[u_new, w_new, u_old, w_old, self._k2, self._h, axi, mirror, self._bottom_free,
+                          self._energy[1:2]])

@@ -1,4 +1,4 @@
-"""Contact between a rigid indenter and the top face: impose a trial contact set, test it, reduce the force.
+"""Contact between a rigid indenter and the top face: the contact-edge iteration as device kernels.
 
 The indenter's lower surface sits at depth f_i = p - shape_i below the undeformed face (shape_i = shape(x_i) >= 0,
 precomputed on the nodes). A trial contact set is a set of face nodes (``in_contact[i] = 1``):
@@ -7,14 +7,141 @@ precomputed on the nodes). A trial contact set is a set of face nodes (``in_cont
 and its test is the paper's pair of conditions:
     (a) sigma_i = F_w(i) / A_i <= 0 in contact        (compressive contact stress; F = -dE/du, the reaction)
     (b) w_i >= f_i outside                            (no interpenetration)
+A failed test moves the set: penetrating nodes join (all at once), else tensile nodes leave; a set met before in
+this step (found by two 20-bit hashes of its members, sums exact in float64) means a cycle: the union of the last
+two sets is kept (``CHATTER``). One step: predict_penetration, first_contact_set, then while searching:
+begin_trial, impose_contact, surface solve, test_contact, classify_contact, decide_contact, apply_contact_set;
+then summarize_contact, face_tension, locate_face_tension and finish_contact.
+
+``ind`` (float64): the indenter, ``cnt`` (int32): the search's counters, ``red`` (field dtype): reductions.
 """
 
 from typing import Any
 
 import warp as wp
 
+from .control import (CONTACT_BEYOND_OBSERVE, CONTACT_NOT_RESOLVED, ERROR, ERROR_STEP, LOG_FORCE, LOG_INNER,
+                      LOG_NODES, LOG_OUTCOME, LOG_OVERLAP, LOG_PENETRATION, LOG_PREVIOUS, LOG_SXX,
+                      LOG_SXX_NODE, LOG_TENSION, LOG_TRIALS, LOG_WORK, LOG_ZONES, STEP)
+from .diagnostics import stress_at
 from .elastodynamics import lateral_weight, nodal_force
 from .surfaces import DISPLACEMENT, TRACTION
+
+# ind slots
+P = wp.constant(0)  # penetration at level n
+P_PREV = wp.constant(1)  # at level n - 1
+FORCE = wp.constant(2)  # total contact force at level n (negative in compression)
+P_NEW = wp.constant(3)  # at level n + 1
+WORK = wp.constant(4)  # work done on the plate, sum_n -F^n (p^{n+1} - p^{n-1}) / 2 (the scheme's identity)
+IND_SIZE = 5
+
+# cnt slots
+N_PEN = wp.constant(0)
+N_TEN = wp.constant(1)
+TRIAL = wp.constant(2)
+ACTION = wp.constant(3)
+FINAL = wp.constant(4)  # one last solve after a cycle, then stop
+OUTCOME = wp.constant(5)
+K = wp.constant(6)  # outermost contact node + 1
+ZONES = wp.constant(7)
+INNER = wp.constant(8)
+N_CONTACT = wp.constant(9)  # K of the accepted set at level n
+TOUCHED = wp.constant(10)
+SEPARATED = wp.constant(11)
+STOP_AT_SEPARATION = wp.constant(12)
+SXX_NODE = wp.constant(13)
+CNT_SIZE = 14
+
+# red slots
+RED_FORCE = wp.constant(0)  # sum of the reactions F_w over the trial set
+RED_STRESS = wp.constant(1)  # largest |sigma| over the trial set
+RED_TENSION = wp.constant(2)  # largest sigma over the accepted set
+RED_OVERLAP = wp.constant(3)  # largest f - w outside it
+RED_SXX = wp.constant(4)  # largest sigma_xx on the face
+RED_SIZE = 5
+
+# hash slots: members, penetrating, tensile (two hashes each)
+HASH_SIZE = 6
+
+# actions and outcomes
+NONE = wp.constant(0)
+JOIN = wp.constant(1)
+LEAVE = wp.constant(2)
+CONVERGED = wp.constant(0)
+CHATTER = wp.constant(1)
+SEPARATION = wp.constant(2)
+OUTCOMES = ("converged", "chatter", "separated")
+
+PENETRATING = wp.constant(1)
+TENSILE = wp.constant(2)
+
+
+@wp.func
+def node_hash(i: int, salt: int):
+    # a 20-bit pseudo-random weight of node i (integer-valued float64: sums of nx of them are exact)
+    x = wp.uint32(i) * wp.uint32(747796405) + wp.uint32(salt * 40503 + 12345)
+    x = (x ^ (x >> wp.uint32(16))) * wp.uint32(73244475)
+    x = (x ^ (x >> wp.uint32(16))) * wp.uint32(73244475)
+    x = x ^ (x >> wp.uint32(16))
+    return wp.float64(x & wp.uint32(1048575)) + wp.float64(1.0)
+
+
+@wp.kernel
+def predict_penetration(
+    ind: wp.array(dtype=wp.float64),
+    table: wp.array(dtype=wp.float64),
+    ctl: wp.array(dtype=wp.int32),
+    cnt: wp.array(dtype=wp.int32),
+    red: wp.array(dtype=Any),
+    searching: wp.array(dtype=wp.int32),
+    dt2_over_mass: wp.float64,
+    impact: int,
+):
+    # p^{n+1}: the rigid body's leapfrog p^{n+1} = 2 p^n - p^{n-1} + dt^2 F^n / m, or the prescribed table
+    if impact == 1:
+        ind[P_NEW] = wp.float64(2.0) * ind[P] - ind[P_PREV] + dt2_over_mass * ind[FORCE]
+    else:
+        ind[P_NEW] = table[ctl[STEP] + 1]
+    cnt[TRIAL] = 0
+    cnt[FINAL] = 0
+    cnt[OUTCOME] = CONVERGED
+    cnt[K] = 0
+    cnt[ZONES] = 0
+    cnt[INNER] = 1 << 30
+    cnt[SXX_NODE] = 1 << 30
+    big = red.dtype(1.0e30)
+    red[RED_TENSION] = -big
+    red[RED_OVERLAP] = -big
+    red[RED_SXX] = -big
+    searching[0] = 1
+
+
+@wp.kernel
+def first_contact_set(
+    in_contact: wp.array(dtype=wp.int32),
+    shape: wp.array(dtype=Any),
+    ind: wp.array(dtype=wp.float64),
+    cnt: wp.array(dtype=wp.int32),
+):
+    # with no contact at level n (first touch, or after separation): the paper's S0, the nodes of the undeformed
+    # face inside the indenter; otherwise the search starts from the set of level n
+    i = wp.tid()
+    if cnt[N_CONTACT] != 0:
+        return
+    p = ind[P_NEW]
+    in_contact[i] = 0
+    if i < in_contact.shape[0] - 1 and p > wp.float64(0.0) and wp.float64(shape[i]) <= p:
+        in_contact[i] = 1
+
+
+@wp.kernel
+def begin_trial(red: wp.array(dtype=Any), cnt: wp.array(dtype=wp.int32), hashes: wp.array(dtype=wp.float64)):
+    red[RED_FORCE] = red.dtype(0.0)
+    red[RED_STRESS] = red.dtype(0.0)
+    cnt[N_PEN] = 0
+    cnt[N_TEN] = 0
+    for k in range(6):
+        hashes[k] = wp.float64(0.0)
 
 
 @wp.kernel
@@ -23,15 +150,16 @@ def impose_contact(
     top_value: wp.array(dtype=Any),
     in_contact: wp.array(dtype=wp.int32),
     shape: wp.array(dtype=Any),
-    penetration: Any,
+    ind: wp.array(dtype=wp.float64),
 ):
+    # w = f = p - shape in contact, zero traction outside
     i = wp.tid()
     if in_contact[i] == 1:
         top_mode[i] = DISPLACEMENT
-        top_value[i] = penetration - shape[i]
+        top_value[i] = top_value.dtype(ind[P_NEW] - wp.float64(shape[i]))
     else:
         top_mode[i] = TRACTION
-        top_value[i] = penetration * penetration.dtype(0.0)
+        top_value[i] = top_value.dtype(0.0)
 
 
 @wp.kernel
@@ -40,7 +168,7 @@ def test_contact(
     w: wp.array2d(dtype=Any),
     in_contact: wp.array(dtype=wp.int32),
     shape: wp.array(dtype=Any),
-    penetration: Any,
+    ind: wp.array(dtype=wp.float64),
     k2: Any,
     h: Any,
     axisymmetric: int,
@@ -48,10 +176,10 @@ def test_contact(
     bottom_free: int,
     stress: wp.array(dtype=Any),
     gap: wp.array(dtype=Any),
-    force: wp.array(dtype=Any),
+    red: wp.array(dtype=Any),
 ):
     # stress[i]: sigma_yy in contact (0 outside); gap[i]: f_i - w_i outside (> 0: penetration; 0 in contact);
-    # force[0]: sum of the reactions F_w over the contact (half domain in plane strain)
+    # red: the sum of the reactions F_w over the contact (half domain in plane strain), the largest |sigma|
     i = wp.tid()
     nx = u.shape[1]
     zero = h.dtype(0.0)
@@ -61,9 +189,196 @@ def test_contact(
         return
     fu, fw = nodal_force(u, w, 0, i, k2, h, axisymmetric, mirror, bottom_free)
     if in_contact[i] == 1:
-        stress[i] = fw / lateral_weight(i, h, axisymmetric)
+        sigma = fw / lateral_weight(i, h, axisymmetric)
+        stress[i] = sigma
         gap[i] = zero
-        wp.atomic_add(force, 0, fw)
+        wp.atomic_add(red, RED_FORCE, fw)
+        wp.atomic_max(red, RED_STRESS, wp.abs(sigma))
     else:
         stress[i] = zero
-        gap[i] = (penetration - shape[i]) - w[0, i]
+        gap[i] = h.dtype(ind[P_NEW] - wp.float64(shape[i])) - w[0, i]
+
+
+@wp.kernel
+def classify_contact(
+    in_contact: wp.array(dtype=wp.int32),
+    stress: wp.array(dtype=Any),
+    gap: wp.array(dtype=Any),
+    ind: wp.array(dtype=wp.float64),
+    red: wp.array(dtype=Any),
+    verdict: wp.array(dtype=wp.int32),
+    cnt: wp.array(dtype=wp.int32),
+    hashes: wp.array(dtype=wp.float64),
+):
+    # (b) violated: outside and f - w > 1e-9 |p|; (a) violated: in contact and sigma > 1e-9 max |sigma|
+    i = wp.tid()
+    tol_gap = stress.dtype(wp.float64(1.0e-9) * wp.max(wp.abs(ind[P_NEW]), wp.float64(1.0e-30)))
+    tol_stress = stress.dtype(1.0e-9) * red[RED_STRESS]
+    h1 = node_hash(i, 1)
+    h2 = node_hash(i, 2)
+    v = 0
+    if in_contact[i] == 1:
+        wp.atomic_add(hashes, 0, h1)
+        wp.atomic_add(hashes, 1, h2)
+        if stress[i] > tol_stress:
+            v = TENSILE
+            wp.atomic_add(cnt, N_TEN, 1)
+            wp.atomic_add(hashes, 4, h1)
+            wp.atomic_add(hashes, 5, h2)
+    elif gap[i] > tol_gap:
+        v = PENETRATING
+        wp.atomic_add(cnt, N_PEN, 1)
+        wp.atomic_add(hashes, 2, h1)
+        wp.atomic_add(hashes, 3, h2)
+    verdict[i] = v
+
+
+@wp.kernel
+def decide_contact(
+    cnt: wp.array(dtype=wp.int32),
+    hashes: wp.array(dtype=wp.float64),
+    seen: wp.array2d(dtype=wp.float64),
+    searching: wp.array(dtype=wp.int32),
+    ctl: wp.array(dtype=wp.int32),
+):
+    # one thread: join the penetrating nodes, else release the tensile ones, else accept; a new set met before
+    # in this step is a cycle
+    t = cnt[TRIAL]
+    seen[t, 0] = hashes[0]
+    seen[t, 1] = hashes[1]
+    action = NONE
+    h1 = hashes[0]
+    h2 = hashes[1]
+    if cnt[FINAL] == 0:
+        if cnt[N_PEN] > 0:
+            action = JOIN
+            h1 = hashes[0] + hashes[2]
+            h2 = hashes[1] + hashes[3]
+        elif cnt[N_TEN] > 0:
+            action = LEAVE
+            h1 = hashes[0] - hashes[4]
+            h2 = hashes[1] - hashes[5]
+    if action != NONE:
+        for k in range(t + 1):
+            if seen[k, 0] == h1 and seen[k, 1] == h2:
+                cnt[OUTCOME] = CHATTER
+        if cnt[OUTCOME] == CHATTER:
+            if action == JOIN:
+                cnt[FINAL] = 1  # the union is the joined set: solve it once more, then stop
+            else:
+                action = NONE  # the union is the current set
+    cnt[ACTION] = action
+    cnt[TRIAL] = t + 1
+    if action == NONE:
+        searching[0] = 0
+    elif t + 1 >= seen.shape[0]:
+        searching[0] = 0
+        cnt[ACTION] = NONE
+        if ctl[ERROR] == 0:
+            ctl[ERROR] = CONTACT_NOT_RESOLVED
+            ctl[ERROR_STEP] = ctl[STEP] + 1
+
+
+@wp.kernel
+def apply_contact_set(in_contact: wp.array(dtype=wp.int32), verdict: wp.array(dtype=wp.int32),
+                      cnt: wp.array(dtype=wp.int32)):
+    i = wp.tid()
+    action = cnt[ACTION]
+    if action == JOIN and verdict[i] == PENETRATING:
+        in_contact[i] = 1
+    elif action == LEAVE and verdict[i] == TENSILE:
+        in_contact[i] = 0
+
+
+@wp.kernel
+def summarize_contact(
+    in_contact: wp.array(dtype=wp.int32),
+    stress: wp.array(dtype=Any),
+    gap: wp.array(dtype=Any),
+    cnt: wp.array(dtype=wp.int32),
+    red: wp.array(dtype=Any),
+):
+    # the accepted set: outermost and innermost node, separate zones, largest sigma in it, largest f - w outside
+    i = wp.tid()
+    if in_contact[i] == 1:
+        wp.atomic_max(cnt, K, i + 1)
+        wp.atomic_min(cnt, INNER, i)
+        wp.atomic_max(red, RED_TENSION, stress[i])
+        if i == 0 or in_contact[i - 1] == 0:
+            wp.atomic_add(cnt, ZONES, 1)
+    else:
+        wp.atomic_max(red, RED_OVERLAP, gap[i])
+
+
+@wp.kernel
+def face_tension(
+    u: wp.array2d(dtype=Any),
+    w: wp.array2d(dtype=Any),
+    k2: Any,
+    h: Any,
+    axisymmetric: int,
+    mirror: int,
+    sxx: wp.array(dtype=Any),
+    red: wp.array(dtype=Any),
+):
+    # sigma_xx (sigma_rr) along the face and its largest value (the far edge node left out): where a crack starts
+    i = wp.tid()
+    a, b, c, d = stress_at(u, w, 0, i, k2, h, axisymmetric, mirror)
+    sxx[i] = a
+    if i < sxx.shape[0] - 1:
+        wp.atomic_max(red, RED_SXX, a)
+
+
+@wp.kernel
+def locate_face_tension(sxx: wp.array(dtype=Any), red: wp.array(dtype=Any), cnt: wp.array(dtype=wp.int32)):
+    # the first node of the largest sigma_xx
+    i = wp.tid()
+    if i < sxx.shape[0] - 1 and sxx[i] == red[RED_SXX]:
+        wp.atomic_min(cnt, SXX_NODE, i)
+
+
+@wp.kernel
+def finish_contact(
+    ind: wp.array(dtype=wp.float64),
+    cnt: wp.array(dtype=wp.int32),
+    red: wp.array(dtype=Any),
+    x: wp.array(dtype=wp.float64),
+    observe: wp.float64,
+    mirror_factor: wp.float64,
+    ctl: wp.array(dtype=wp.int32),
+    running: wp.array(dtype=wp.int32),
+    log: wp.array2d(dtype=wp.float64),
+):
+    # one thread: accept the set, advance the indenter, log the step
+    n = ctl[STEP] + 1
+    row = (n - 1) % log.shape[0]
+    k = cnt[K]
+    force = wp.float64(red[RED_FORCE]) * mirror_factor
+    if k > 0 and x[k - 1] > observe and ctl[ERROR] == 0:
+        ctl[ERROR] = CONTACT_BEYOND_OBSERVE
+        ctl[ERROR_STEP] = n
+    if k == 0 and cnt[TOUCHED] == 1:
+        cnt[OUTCOME] = SEPARATION
+        cnt[SEPARATED] = 1
+        if cnt[STOP_AT_SEPARATION] == 1:
+            running[0] = 0
+    if k > 0:
+        cnt[TOUCHED] = 1
+    log[row, LOG_PENETRATION] = ind[P_NEW]
+    log[row, LOG_PREVIOUS] = ind[P]
+    log[row, LOG_FORCE] = force
+    log[row, LOG_NODES] = wp.float64(k)
+    log[row, LOG_TRIALS] = wp.float64(cnt[TRIAL])
+    log[row, LOG_OUTCOME] = wp.float64(cnt[OUTCOME])
+    log[row, LOG_TENSION] = wp.float64(red[RED_TENSION])
+    log[row, LOG_OVERLAP] = wp.float64(red[RED_OVERLAP])
+    log[row, LOG_ZONES] = wp.float64(cnt[ZONES])
+    log[row, LOG_INNER] = wp.float64(cnt[INNER])
+    log[row, LOG_SXX] = wp.float64(red[RED_SXX])
+    log[row, LOG_SXX_NODE] = wp.float64(cnt[SXX_NODE])
+    ind[WORK] = ind[WORK] - ind[FORCE] * (ind[P_NEW] - ind[P_PREV]) * wp.float64(0.5)
+    log[row, LOG_WORK] = ind[WORK]
+    ind[P_PREV] = ind[P]
+    ind[P] = ind[P_NEW]
+    ind[FORCE] = force
+    cnt[N_CONTACT] = k

@@ -43,9 +43,11 @@ def sweep_faces(
     bottom_free: int,
     omega: Any,
     color: int,
+    track: int,
     change: wp.array(dtype=Any),
 ):
-    # launched over (number of free faces, nx); side 0 = top, side 1 = free bottom
+    # launched over (number of free faces, nx); side 0 = top, side 1 = free bottom; with track = 1 the largest
+    # change and the largest face displacement are accumulated in change (zeroed by the caller)
     side, i = wp.tid()
     ny = u.shape[0]
     nx = u.shape[1]
@@ -68,10 +70,11 @@ def sweep_faces(
     if mode == TRACTION:
         fu, fw = nodal_force(u, w, j, i, k2, h, axisymmetric, mirror, bottom_free)
         w[j, i] = w_old + omega * (fw + load) / diag_w[side, i]
-    du = wp.abs(u[j, i] - u_old)
-    dw = wp.abs(w[j, i] - w_old)
-    wp.atomic_max(change, 0, wp.max(du, dw))
-    wp.atomic_max(change, 1, wp.max(wp.abs(u[j, i]), wp.abs(w[j, i])))
+    if track == 1:
+        du = wp.abs(u[j, i] - u_old)
+        dw = wp.abs(w[j, i] - w_old)
+        wp.atomic_max(change, 0, wp.max(du, dw))
+        wp.atomic_max(change, 1, wp.max(wp.abs(u[j, i]), wp.abs(w[j, i])))
 
 
 @wp.kernel

@@ -8,8 +8,9 @@ What is logged (entity paths):
 
 - ``/contact/force``, ``/contact/radius``, ``/indenter/penetration``, ``/indenter/velocity``: every step, from the
   contact history, buffered and sent with ``send_columns`` every ``flush_every`` steps;
-- ``/energy/{plate_kinetic, plate_strain, indenter_kinetic, total}``: every ``profile_every`` steps (impact only
-  for the indenter; plane strain values are for the full width, per unit length);
+- ``/energy/{plate_kinetic, plate_strain, indenter_kinetic, total, work}``: every step, from the contact history
+  when the solver logs energy (indenter_kinetic in an impact, work under a prescribed punch; plane strain values
+  are for the full width, per unit length);
 - ``/profiles/{sigma_zz, sigma_rr, sigma_rz, u_z}``: top-face profiles as line strips of points (r, value) (rerun
   stores the points as float32; the float64 values are in ``RecordingWriter.logged``), every ``profile_every`` steps (all buffered and sent in bulk with the scalars);
 - ``/geometry/surface`` and ``/geometry/indenter``: the deformed face (r, u_z) and the indenter outline
@@ -38,9 +39,9 @@ __all__ = ["RecordingWriter", "diverging_rgb", "default_cadence"]
 
 
 def default_cadence(n_steps: int) -> tuple[int, int, int]:
-    """(profile_every, field_every, flush_every) for a run of ``n_steps``: about 32 profile and energy samples,
-    20 field snapshots, and a columnar send every 64 steps (measured to keep the recording under 10% of the run
-    at the default resolution: the plate energy costs about a quarter of a CPU step)."""
+    """(profile_every, field_every, flush_every) for a run of ``n_steps``: about 32 profile samples, 20 field
+    snapshots, and a columnar send every 64 steps (measured to keep the recording under 10% of the run at the
+    default resolution)."""
     return max(1, n_steps // 32), max(1, n_steps // 20), 64
 
 
@@ -117,7 +118,7 @@ class RecordingWriter:
         self._buf = self._empty_buffers()
         self.logged = {k: [] for k in ("step", "time", "force", "radius", "penetration", "velocity")}
         self.logged.update({"profile_step": [], "profile_time": [], "plate_kinetic": [], "plate_strain": [],
-                            "indenter_kinetic": [], "total": [], "field_step": []})
+                            "indenter_kinetic": [], "total": [], "work": [], "field_step": []})
         self.logged.update({f"profile_{k}": [] for k in PROFILES})
         self.rec = rr.RecordingStream("warpplate", recording_id=recording_id or str(uuid.uuid4()))
         self.rec.set_log_time_enabled(False)
@@ -142,8 +143,7 @@ class RecordingWriter:
 
     # -- buffering and sending ---------------------------------------------------------------------------------
     def _empty_buffers(self):
-        b = {k: [] for k in ("step", "time", "plate_kinetic", "plate_strain", "indenter_kinetic", "total",
-                             "surface", "indenter")}
+        b = {k: [] for k in ("step", "time", "surface", "indenter")}
         b.update({k: [] for k in PROFILES})
         b.update({f"field_step": [], "field_time": []})
         b.update({f"field_{k}": [] for k in FIELDS})
@@ -155,17 +155,9 @@ class RecordingWriter:
         last = c.history[-1]
         f = self.faces
         prof = f.profiles if f is not None and f.step == solver.state.step else solver.face_profiles()
-        e = solver.energy()
         b = self._buf
         b["step"].append(solver.state.step)
         b["time"].append(solver.state.time)
-        kin = e["kinetic"] * self.energy_factor
-        strain = e["strain"] * self.energy_factor
-        ind = 0.5 * self.mass * last.velocity**2 if self.impact else 0.0
-        b["plate_kinetic"].append(kin)
-        b["plate_strain"].append(strain)
-        b["indenter_kinetic"].append(ind)
-        b["total"].append(kin + strain + ind)
         for name, (key, _) in PROFILES.items():
             b[name].append(prof[key])
         b["surface"].append(np.column_stack([self._xm, _mirror(prof["w"])]))
@@ -187,6 +179,14 @@ class RecordingWriter:
                 "penetration": ("indenter/penetration", [h.penetration for h in hist]),
                 "velocity": ("indenter/velocity", [h.velocity for h in hist]),
             }
+            if np.isfinite(hist[-1].total_energy):  # the solver logs energy: every step
+                cols["plate_kinetic"] = ("energy/plate_kinetic", [h.plate_kinetic for h in hist])
+                cols["plate_strain"] = ("energy/plate_strain", [h.plate_strain for h in hist])
+                cols["total"] = ("energy/total", [h.total_energy for h in hist])
+                if self.impact:
+                    cols["indenter_kinetic"] = ("energy/indenter_kinetic", [h.indenter_kinetic for h in hist])
+                else:
+                    cols["work"] = ("energy/work", [h.work for h in hist])
             for key, (entity, vals) in cols.items():
                 a = np.asarray(vals, dtype=np.float64)
                 rec.send_columns(entity, indexes=idx, columns=rr.Scalars.columns(scalars=a))
@@ -201,12 +201,6 @@ class RecordingWriter:
             times = np.array(b["time"], dtype=np.float64)
             idx = [rr.TimeColumn("step", sequence=steps), rr.TimeColumn("time", duration=times)]
             ones = np.ones(m, dtype=np.int32)
-            for key in ("plate_kinetic", "plate_strain", "indenter_kinetic", "total"):
-                if key == "indenter_kinetic" and not self.impact:
-                    continue
-                a = np.asarray(b[key], dtype=np.float64)
-                rec.send_columns(f"energy/{key}", indexes=idx, columns=rr.Scalars.columns(scalars=a))
-                self.logged[key].extend(a.tolist())
             for name in PROFILES:
                 strips = [np.column_stack([self.x, v]) for v in b[name]]
                 rec.send_columns(f"profiles/{name}", indexes=idx,
@@ -293,8 +287,8 @@ class RecordingWriter:
         for entity, col in colors.items():
             rec.log(entity, rr.SeriesLines(colors=[col], names=[names[entity]]), static=True)
         for key, col in (("plate_kinetic", [230, 150, 40]), ("plate_strain", [60, 160, 200]),
-                         ("indenter_kinetic", [200, 70, 70]), ("total", [30, 30, 30])):
-            if key == "indenter_kinetic" and not self.impact:
+                         ("indenter_kinetic", [200, 70, 70]), ("total", [30, 30, 30]), ("work", [120, 120, 120])):
+            if key == ("work" if self.impact else "indenter_kinetic"):
                 continue
             rec.log(f"energy/{key}", rr.SeriesLines(colors=[col], names=[key]), static=True)
 

@@ -43,11 +43,13 @@ def run_with_outputs(problem, *, record: str | Path | None = None, csv: str | Pa
     ``KeyboardInterrupt``: then the recording and the CSV of the steps done are completed and renamed into place,
     and the result has ``status == "interrupted"``; likewise a blow-up (:class:`SolutionBlewUp`), with
     ``status == "blew up"`` and the message in ``failure``."""
+    from warpplate.contact import peak_tension
     from warpplate.simulation import FaceMonitor, Simulation, SolutionBlewUp
     from warpplate.solver import Solver
 
     writer = None
     solver = solver or Solver(problem)
+    solver.log_energy = True  # energies and work in the CSV, every step
     try:
         tracker = FaceMonitor()
         writers = [tracker]
@@ -57,16 +59,17 @@ def run_with_outputs(problem, *, record: str | Path | None = None, csv: str | Pa
             writer = RecordingWriter(record, solver, scene=scene, profile_every=profile_every,
                                      field_every=field_every, faces=tracker)
             writers.append(writer)
-        stop = (lambda s: s.contact.separated) if stop_at_separation else None
         t0 = time.perf_counter()
         status, summary, failure = "completed", None, ""
         try:
-            summary = Simulation(solver, writers, on_step=on_step, stop_when=stop).run()
+            summary = Simulation(solver, writers, on_step=on_step, stop_at_separation=stop_at_separation).run()
         except KeyboardInterrupt:
             status = "interrupted"
         except SolutionBlewUp as err:  # keep what was computed, readable, and say why
             status, failure = "blew up", str(err)
         wall = time.perf_counter() - t0
+        if status == "interrupted":
+            solver.sync()  # the steps the device finished before the interrupt
         history = list(solver.contact.history)
         rec_path = csv_path = None
         if writer is not None:
@@ -75,7 +78,7 @@ def run_with_outputs(problem, *, record: str | Path | None = None, csv: str | Pa
         if csv is not None:
             csv_path = write_history_csv(csv, history)
         return RunResult(status=status, solver=solver, history=history, summary=summary, wall_seconds=wall,
-                         max_tension=tracker.max_tension, record=rec_path, csv=csv_path,
+                         max_tension=peak_tension(history), record=rec_path, csv=csv_path,
                          logged=writer.logged if writer is not None else {}, failure=failure)
     except BaseException:
         if writer is not None:

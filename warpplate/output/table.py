@@ -23,6 +23,14 @@ HISTORY_COLUMNS = {
     "trials": "trials",
     "sweeps": "sweeps",
     "outcome": "outcome",
+    "max_sigma_rr": "max_sigma_xx",  # largest tensile radial (plane: sigma_xx) face stress at this step
+    "max_sigma_rr_at": "max_sigma_xx_at",  # where, r / H (x / H)
+    # energies (units (lambda + 2 mu) H^3 axisymmetric, (lambda + 2 mu) H^2 per unit length in plane strain)
+    "plate_kinetic": "plate_kinetic",
+    "plate_strain": "plate_strain",
+    "indenter_kinetic": "indenter_kinetic",
+    "work": "work",  # done on the plate by the indenter
+    "total_energy": "total_energy",  # plate + indenter
 }
 
 

@@ -1,0 +1,115 @@
+"""Device-side control of a time step: loop conditions, counters and the per-step log.
+
+With these the whole step (interior, surface sweeps to tolerance, contact-edge search, force, indenter ODE) is a
+fixed sequence of launches with no host read inside, so it can be captured once as a graph (CUDA, or Warp's CPU
+graphs) and replayed; the iterative parts are ``wp.capture_while`` loops on int32 conditions written here.
+
+``ctl`` (int32) slots, and the error codes a step can stop with (the host turns them into exceptions):
+"""
+
+from typing import Any
+
+import warp as wp
+
+STEP = wp.constant(0)  # time levels completed on the device
+SWEEPS = wp.constant(1)  # sweeps of the current surface solve
+STEP_SWEEPS = wp.constant(2)  # sweeps of the current step, all contact trials
+ERROR = wp.constant(3)  # 0, or the first error code
+ERROR_STEP = wp.constant(4)  # the step that raised it
+CTL_SIZE = 5
+
+BOUNDARY_NOT_CONVERGED = wp.constant(1)
+CONTACT_NOT_RESOLVED = wp.constant(2)
+CONTACT_BEYOND_OBSERVE = wp.constant(3)
+
+# columns of the per-step log (float64 rows, one per step, a ring of LOG_ROWS rows)
+LOG_STEP = wp.constant(0)
+LOG_SWEEPS = wp.constant(1)
+LOG_PENETRATION = wp.constant(2)
+LOG_PREVIOUS = wp.constant(3)  # penetration at the level before
+LOG_FORCE = wp.constant(4)
+LOG_NODES = wp.constant(5)  # outermost contact node + 1
+LOG_TRIALS = wp.constant(6)
+LOG_OUTCOME = wp.constant(7)
+LOG_TENSION = wp.constant(8)
+LOG_OVERLAP = wp.constant(9)
+LOG_ZONES = wp.constant(10)
+LOG_INNER = wp.constant(11)  # innermost contact node
+LOG_SXX = wp.constant(12)  # largest sigma_xx (sigma_rr) on the face
+LOG_SXX_NODE = wp.constant(13)
+LOG_KINETIC = wp.constant(14)  # plate kinetic energy at n + 1/2 (NaN where not logged)
+LOG_STRAIN = wp.constant(15)  # plate strain energy (1/2) u^{n+1}.K u^n
+LOG_WORK = wp.constant(16)  # work done on the plate by the indenter so far
+LOG_COLUMNS = 17
+
+
+@wp.kernel
+def begin_surface_solve(ctl: wp.array(dtype=wp.int32), sweeping: wp.array(dtype=wp.int32), change: wp.array(dtype=Any)):
+    ctl[SWEEPS] = 0
+    sweeping[0] = 1
+    change[0] = change.dtype(0.0)
+    change[1] = change.dtype(0.0)
+
+
+@wp.kernel
+def end_sweeps(
+    change: wp.array(dtype=Any),
+    ctl: wp.array(dtype=wp.int32),
+    sweeping: wp.array(dtype=wp.int32),
+    tolerance: Any,
+    max_sweeps: int,
+    every: int,
+):
+    # after `every` sweeps: converged when the largest change of the last one <= tolerance * largest face
+    # displacement; change is zeroed for the next block
+    n = ctl[SWEEPS] + every
+    ctl[SWEEPS] = n
+    ctl[STEP_SWEEPS] = ctl[STEP_SWEEPS] + every
+    change_max = change[0]
+    scale = change[1]
+    change[0] = change.dtype(0.0)
+    change[1] = change.dtype(0.0)
+    if change_max <= tolerance * scale:
+        sweeping[0] = 0
+    elif n >= max_sweeps or not wp.isfinite(change_max):
+        sweeping[0] = 0
+        if ctl[ERROR] == 0:
+            ctl[ERROR] = BOUNDARY_NOT_CONVERGED
+            ctl[ERROR_STEP] = ctl[STEP] + 1
+
+
+@wp.kernel
+def begin_step(ctl: wp.array(dtype=wp.int32)):
+    ctl[STEP_SWEEPS] = 0
+
+
+@wp.kernel
+def finish_step(ctl: wp.array(dtype=wp.int32), running: wp.array(dtype=wp.int32), log: wp.array2d(dtype=wp.float64),
+                energy: wp.array(dtype=wp.float64), logged: int):
+    # close the step: its row of the log (with the plate's energies if they were computed), the step counter;
+    # an error stops all further steps
+    n = ctl[STEP] + 1
+    row = (n - 1) % log.shape[0]
+    log[row, LOG_STEP] = wp.float64(n)
+    log[row, LOG_SWEEPS] = wp.float64(ctl[STEP_SWEEPS])
+    nan = wp.float64(wp.nan)
+    log[row, LOG_KINETIC] = nan
+    log[row, LOG_STRAIN] = nan
+    if logged == 1:
+        log[row, LOG_KINETIC] = energy[0]
+        log[row, LOG_STRAIN] = energy[1]
+    ctl[STEP] = n
+    if ctl[ERROR] != 0:
+        running[0] = 0
+
+
+@wp.kernel
+def load_at_step(
+    top_value: wp.array(dtype=Any),
+    profile: wp.array(dtype=Any),
+    factor: wp.array(dtype=wp.float64),
+    ctl: wp.array(dtype=wp.int32),
+):
+    # prescribed normal stress at the new level: factor[n + 1] * profile
+    i = wp.tid()
+    top_value[i] = profile.dtype(factor[ctl[STEP] + 1]) * profile[i]
