@@ -217,3 +217,28 @@ def test_impact_conserves_total_energy_through_separation(bottom):
         worst = max(worst, abs((s.energy()["total"] + 0.5 * m * v * v) / e0 - 1.0))
     assert worst < 1e-3, worst
     assert v < 0
+
+
+def test_logged_energy_of_an_impact_through_separation():
+    """The energies the solver logs every step (``log_energy``, the CSV's columns): for the paper's sphere on a
+    clamped plate (10 cells/H) through separation the total (plate + (1/2) m v^2) stays within 1e-3 of (1/2) m V^2
+    (measured 1.3e-4 in 233 steps: the residual is the O(h) error of nodes joining and leaving the contact between levels),
+    and the logged work done on the plate equals the indenter's lost kinetic energy to rounding (the discrete
+    identity of the leapfrog for p, independent of the plate)."""
+    from warpplate.solver import Solver
+
+    p = paper_case("sphere", "clamped", cells_per_h=10, t_end=40.0, device="cpu")
+    s = Solver(p)
+    s.log_energy = True
+    run, _ = run_contact(p, solver=s, stop_at_separation=True)
+    h = s.contact.history
+    assert h[-1].outcome == "separated"
+    e0 = 0.5 * p.drive.mass * p.drive.velocity**2
+    total = np.array([c.total_energy for c in h])
+    lost = e0 - np.array([c.indenter_kinetic for c in h])
+    work = np.array([c.work for c in h])
+    drift = np.abs(total / e0 - 1.0).max()
+    print(f"steps {len(h)}: max |E / E0 - 1| = {drift:.2e}; max |W - lost| / E0 = {np.abs(work - lost).max() / e0:.1e}")
+    assert drift < 1e-3
+    assert np.abs(work - lost).max() < 1e-9 * e0
+    assert np.all(np.isfinite([c.plate_strain for c in h]))
