@@ -236,6 +236,7 @@ def fill_random(solver, seed: int = 20240601) -> None:
             wp.copy(prev, cur)
         wp.synchronize_device(solver.device)
     s.step, s.time = 0, 0.0
+    solver.from_rest = False  # the whole grid carries data
 
 
 def run_case(wp, size: int, precision: str, geometry: str, device, device_name: str, repeats: int,

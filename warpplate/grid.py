@@ -42,7 +42,15 @@ class Grid:
         margin = MARGIN_CELLS * h
         xs, xo, t = problem.source_extent, problem.observe, problem.t_end
         lateral = max(xo + margin, 0.5 * (t + xs + xo) + margin)
-        if problem.plate.bottom == "halfspace":
+        lateral_why = f"max(observe + margin, (c1 t_end + load extent {xs:.3g} + observe {xo:.3g}) / 2 + margin)"
+        layer = problem.absorbing
+        if layer is not None:
+            lateral = layer.extent + margin + layer.width
+            lateral_why = f"exact region {layer.extent:.3g} + margin + absorbing layer {layer.width:.3g}"
+        if problem.plate.bottom == "halfspace" and layer is not None:
+            depth = layer.extent + margin + layer.width
+            depth_why = f"half-space depth {depth:.4g} H = exact region + margin + absorbing layer"
+        elif problem.plate.bottom == "halfspace":
             depth = max(0.5 * t + margin, 4 * h)
             depth_why = f"half-space depth {depth:.4g} H = c1 t_end / 2 + {MARGIN_CELLS} cells"
         else:
@@ -56,10 +64,7 @@ class Grid:
         else:
             nx, x0 = 2 * ncell + 1, -ncell * h
         side = "0 <= x" if mirror else "|x|"
-        reason = (
-            f"lateral {side} <= {ncell * h:.4g} H = max(observe + margin, (c1 t_end + load extent {xs:.3g} + "
-            f"observe {xo:.3g}) / 2 + margin); {depth_why}; {nx} x {ny} nodes"
-        )
+        reason = f"lateral {side} <= {ncell * h:.4g} H = {lateral_why}; {depth_why}; {nx} x {ny} nodes"
         return cls(nx=nx, ny=ny, h=h, x0=x0, mirror=mirror,
                    axisymmetric=problem.geometry == "axisymmetric", reason=reason)
 

@@ -148,6 +148,30 @@ class Plate:
 
 
 @dataclass(frozen=True)
+class AbsorbingLayer:
+    """A damping layer that ends the domain instead of causality sizing: the exact region is
+    ``x <= extent`` (and, for a half-space, depth ``<= extent``), beyond it a layer of ``width`` where the
+    equations carry a damping ``gamma(d) u_t`` growing as ``gamma_max (d / width)^2`` (d: distance into the
+    layer; corners add), ending on a fixed edge. ``gamma_max = 3 ln(1 / reflection) / (2 width)`` (c1 = 1):
+    a normally incident P wave crossing the layer and back is damped by ``reflection``, shear waves more.
+    For long runs, where a causality-sized domain would grow like (c1 t_end)^2. Lengths in H."""
+
+    extent: float = 3.0
+    width: float = 2.0
+    reflection: float = 1.0e-3
+
+    def __post_init__(self):
+        _require(_finite(self.extent) and 0 < self.extent <= 1e4, "absorbing.extent", "0 < x/H <= 1e4", self.extent)
+        _require(_finite(self.width) and 0 < self.width <= 1e4, "absorbing.width", "0 < width/H <= 1e4", self.width)
+        _require(_finite(self.reflection) and 0 < self.reflection < 1, "absorbing.reflection", "0 < R < 1",
+                 self.reflection)
+
+    @property
+    def gamma_max(self) -> float:
+        return 1.5 * math.log(1.0 / self.reflection) / self.width
+
+
+@dataclass(frozen=True)
 class PressureLoad:
     """A prescribed normal surface pressure ``sigma_yy(x, 0, t) = -amplitude * q(x) * f(t)``, with the
     smooth profile q(s) = (1 - (s/half_width)^2)^4 on |s| < half_width and the C3 ramp f(t) rising from 0 to 1
@@ -329,7 +353,8 @@ class Problem:
     ``observe``: the surface region ``0 <= x <= observe`` (x/H; r/H when axisymmetric) whose answer must be
     exact up to ``t_end``; the lateral extent (and a half-space's depth) are sized from it by causality.
     ``symmetric``: plane strain only: simulate ``x >= 0`` with mirror symmetry at x = 0 (the load must be
-    symmetric) instead of the full width.
+    symmetric) instead of the full width. ``absorbing``: end the domain with a damping layer
+    (:class:`AbsorbingLayer`) instead of sizing it by causality.
     """
 
     material: Material = field(default_factory=lambda: Material(poisson=0.25))
@@ -342,9 +367,14 @@ class Problem:
     symmetric: bool = True
     indenter: Indenter | None = None
     drive: Drive | None = None
+    absorbing: AbsorbingLayer | None = None
 
     def __post_init__(self):
         _require(self.geometry in GEOMETRIES, "geometry", " | ".join(GEOMETRIES), self.geometry)
+        if self.absorbing is not None:
+            _require(self.absorbing.extent >= self.observe, "absorbing.extent", f">= observe ({self.observe})",
+                     self.absorbing.extent)
+            _require(self.symmetric, "symmetric", "True with an absorbing layer", self.symmetric)
         _require(_finite(self.t_end) and 0 < self.t_end <= 1e4, "t_end", "0 < c1 t/H <= 1e4", self.t_end)
         _require(_finite(self.observe) and 0 < self.observe <= 1e4, "observe", "0 < x/H <= 1e4", self.observe)
         if self.geometry == "axisymmetric":

@@ -17,6 +17,8 @@ __all__ = ["Solver", "State", "BoundaryNotConverged", "stable_time_step", "spect
 
 
 CPU_SPLIT_POINTS = 20000  # below this a single launch is faster than threads
+ACTIVE_MARGIN_CELLS = 24  # cells beyond c1 t that the active region keeps (the scheme's signal ahead of c1 t)
+ACTIVE_CHUNKS = 8  # the active region grows in steps of 1/8 of the grid (one captured graph per size)
 LOG_ROWS = 256  # steps the device log holds between two host reads
 _POOL = None
 
@@ -105,7 +107,7 @@ def _largest_eigenvalue(problem: Problem, patch: Grid, iterations: int) -> float
             # u_prev <- 2 x + F(x) / m on the moving nodes: the acceleration is F/m = -M^-1 K x
             wp.launch(probe._k_elasto.advance_displacement, dim=patch.shape,
                       inputs=[st.u, st.w, st.u_prev, st.w_prev, probe._k2, probe._h, probe.dtype(1.0), axi,
-                              mirror, probe._bottom_free, 0])
+                              mirror, probe._bottom_free, *probe._layer, 0])
             cur = [st.u.numpy().astype(np.float64), st.w.numpy().astype(np.float64)]
             acc = [np.where(moving, b.numpy() - 2.0 * a, 0.0) for a, b in zip(cur, (st.u_prev, st.w_prev))]
             lam = -float(np.sum(mass * (cur[0] * acc[0] + cur[1] * acc[1])))
@@ -149,6 +151,7 @@ class Solver:
 
     CHECK_EVERY = 2  # sweeps between convergence checks
     use_graphs = True
+    use_active_region = True  # from rest, update only where the waves can have reached (``active_region``)
     log_energy = False  # also log the plate's kinetic and strain energy at every step (two full-grid passes)
 
     def __init__(self, problem: Problem, grid: Grid | None = None, *, _time_step: float | None = None):
@@ -172,18 +175,17 @@ class Solver:
         self.sweeps: list[int] = []  # surface sweeps of every step done (all contact trials)
         self.stopped = False  # the device does no more steps (after an error, or a requested stop)
         self._synced = 0
-        self._graphs = self._captured = None
+        self._graphs = {}
 
         dt_ = self.dtype
         self._k2, self._h = dt_(k2), dt_(h)
         self._flags = (int(self.grid.axisymmetric), int(self.grid.mirror))
         self._bottom_free = int(self.free_faces == 2)
         self.omega = face_relaxation(k2)
-        self._row_blocks = [(0, self.grid.ny)]
-        threads = min(os.cpu_count() or 1, self.grid.ny // 8) if self.device.is_cpu else 1
-        if threads > 1 and self.grid.points >= CPU_SPLIT_POINTS:
-            edges = np.linspace(0, self.grid.ny, threads + 1).round().astype(int)
-            self._row_blocks = [(int(a), int(b)) for a, b in zip(edges[:-1], edges[1:])]
+        self._threads = min(os.cpu_count() or 1, self.grid.ny // 8) if self.device.is_cpu else 1
+        self._row_blocks = self.row_blocks(self.grid.ny, self.grid.nx)
+        self.from_rest = True  # the plate starts at rest: only the region the waves can have reached is updated
+        self._box = self.grid.shape
         self._omega = dt_(self.omega)
         with wp.ScopedDevice(self.device):
             z = lambda: wp.zeros(self.grid.shape, dtype=dt_)  # noqa: E731
@@ -203,6 +205,7 @@ class Solver:
         if _time_step is not None:  # a probe for the stability limit
             self.dt_limit = self.dt = _time_step
             self._dt2 = dt_(1.0)
+            self._layer = [1 << 30, 1 << 30, dt_(1.0), dt_(0.0)]  # the undamped operator
             self.n_steps = 0
             self.contact = None
             return
@@ -219,6 +222,7 @@ class Solver:
             self.n_steps = int(math.ceil(problem.t_end / (num.cfl * self.dt_limit) - 1e-9))
             self.dt = problem.t_end / self.n_steps
         self._dt2 = dt_(self.dt**2)
+        self._layer = self._absorbing_layer()
         self.contact = None
         if problem.load is not None:
             self._load_factor = self.time_table(lambda t: -problem.load.amplitude * problem.load.ramp(t))
@@ -251,11 +255,13 @@ class Solver:
 
     def set_initial(self, u0: np.ndarray, w0: np.ndarray) -> None:
         """Start at rest from the displacement (u0, w0) (arrays of the grid's shape; u^{-1} = u^0). Values on the
-        Dirichlet nodes and u on the axis / mirror are set to zero."""
+        Dirichlet nodes and u on the axis / mirror are set to zero. The whole grid is updated from then on (set
+        ``from_rest = False`` likewise before writing the state arrays directly)."""
         wp = self._wp
         for name, a in (("u0", u0), ("w0", w0)):
             if np.shape(a) != self.grid.shape:
                 raise ValueError(f"{name} has shape {np.shape(a)}: allowed {self.grid.shape} (ny, nx)")
+        self.from_rest = False
         fixed = self.fixed_mask()
         u0 = np.where(fixed, 0.0, u0)
         w0 = np.where(fixed, 0.0, w0)
@@ -267,6 +273,33 @@ class Solver:
         self.state.step, self.state.time = 0, 0.0
 
     # -- the time step --------------------------------------------------------------------------------------
+    def row_blocks(self, rows: int, cols: int) -> list[tuple[int, int]]:
+        """The interior's rows split into one block per core on the CPU (one block on CUDA, or below
+        CPU_SPLIT_POINTS points, where a single launch is faster)."""
+        if self._threads > 1 and rows * cols >= CPU_SPLIT_POINTS:
+            edges = np.linspace(0, rows, self._threads + 1).round().astype(int)
+            return [(int(a), int(b)) for a, b in zip(edges[:-1], edges[1:])]
+        return [(0, rows)]
+
+    def active_region(self, step: int) -> tuple[int, int]:
+        """(rows, columns) updated by the step that computes level ``step + 1``. From rest, the waves leave the loaded
+        part of the face (|x| <= the problem's source extent) at c1 = 1, so at t = (step + 1) dt they fill at
+        most x <= source extent + t, depth <= t; the scheme's signal ahead of c1 t decays exponentially, and
+        ACTIVE_MARGIN_CELLS more cells keep it to rounding (tests/test_active_region.py). Outside, the
+        displacement is exactly zero and is not touched. The region grows in ACTIVE_CHUNKS steps (each size is
+        one captured graph). Full-width grids, runs from a given initial state and runs whose top load the caller
+        sets (no ``load`` or ``indenter`` in the problem: the source is unknown) update everything."""
+        g, p = self.grid, self.problem
+        if not (self.use_active_region and self.from_rest and g.mirror and (p.load is not None or p.indenter is not None)):
+            return g.ny, g.nx
+        reach = (step + 1) * self.dt / g.h + ACTIVE_MARGIN_CELLS
+
+        def size(n, cells):
+            chunk = max(8, -(-n // ACTIVE_CHUNKS))
+            return min(n, -(-int(math.ceil(cells)) // chunk) * chunk)
+
+        return size(g.ny, reach + 1), size(g.nx, self.problem.source_extent / g.h + reach + 1)
+
     def time_table(self, f) -> object:
         """f at the levels n dt, n = 0 .. n_steps + 1, as a float64 device array (a prescribed history the
         captured step reads at its device step counter)."""
@@ -285,23 +318,27 @@ class Solver:
         if s.step >= self.n_steps and tabled:  # a prescribed history is tabulated to t_end
             raise ValueError(f"step {s.step + 1} is out of range: allowed up to n_steps = {self.n_steps} "
                              f"(t_end = {self.problem.t_end})")
+        box = self._box = self.active_region(s.step)
+        self._row_blocks = self.row_blocks(*box)
+        threaded = len(self._row_blocks) > 1
         with wp.ScopedDevice(self.device):
-            threaded = self.device.is_cpu and len(self._row_blocks) > 1
             if threaded:
                 self.advance_interior()
-            key = (self._dt2, self.log_energy)
-            if self.use_graphs and (self._graphs is None or self._captured != key):
-                self._graphs = self._capture(interior=not threaded)  # (again if dt was changed since)
-                self._captured = key
-            if self._graphs:
-                wp.capture_launch(self._graphs[s.step % 2])
+            graphs = None
+            if self.use_graphs:
+                key = (box, threaded, self._dt2, self.log_energy)  # (captured again if dt was changed since)
+                if key not in self._graphs:
+                    self._graphs[key] = self._capture(box, interior=not threaded)
+                graphs = self._graphs[key]
+            if graphs:
+                wp.capture_launch(graphs[s.step % 2])
             else:
-                wp.capture_if(self._running, self._step_body, interior=not threaded)
+                wp.capture_if(self._running, self._step_body, box=box, interior=not threaded)
         s.swap(self.dt)
-        if self.device.is_cpu or not self._graphs or s.step - self._synced >= LOG_ROWS:
+        if self.device.is_cpu or not graphs or s.step - self._synced >= LOG_ROWS:
             self.sync()
 
-    def _capture(self, interior: bool):
+    def _capture(self, box, interior: bool):
         """The step captured as two graphs, for the two parities of the level arrays; [] if this device cannot
         capture the loops (CUDA conditional nodes need CUDA 12.4)."""
         wp = self._wp
@@ -310,7 +347,7 @@ class Solver:
         graphs = []
         for parity in (0, 1):
             with wp.ScopedCapture(device=self.device) as cap:
-                wp.capture_if(self._running, self._step_body, interior=interior)
+                wp.capture_if(self._running, self._step_body, box=box, interior=interior)
             graphs.append(cap.graph)
             self.state.swap(self.dt)
         self.state.swap(self.dt, -2)
@@ -318,13 +355,14 @@ class Solver:
             graphs.reverse()
         return graphs
 
-    def _step_body(self, interior: bool = True) -> None:
+    def _step_body(self, box, interior: bool = True) -> None:
         wp = self._wp
         s = self.state
         ctl = self._k_ctl
+        self._box = box
         wp.launch(ctl.begin_step, dim=1, inputs=[self._ctl])
         if interior:
-            wp.launch(self._k_elasto.advance_displacement, dim=self.grid.shape, inputs=self._interior_args() + [0])
+            wp.launch(self._k_elasto.advance_displacement, dim=box, inputs=self._interior_args() + [0])
         if self._load_factor is not None:
             wp.launch(ctl.load_at_step, dim=self.grid.nx,
                       inputs=[self.top_value, self._profile, self._load_factor, self._ctl])
@@ -340,7 +378,19 @@ class Solver:
     def _interior_args(self) -> list:
         s = self.state
         axi, mirror = self._flags
-        return [s.u, s.w, s.u_prev, s.w_prev, self._k2, self._h, self._dt2, axi, mirror, self._bottom_free]
+        return [s.u, s.w, s.u_prev, s.w_prev, self._k2, self._h, self._dt2, axi, mirror, self._bottom_free,
+                *self._layer]
+
+    def _absorbing_layer(self) -> list:
+        """(first column, first row, width in cells, gamma_max dt / 2) of the absorbing layer (none: beyond the
+        grid)."""
+        layer, g = self.problem.absorbing, self.grid
+        if layer is None:
+            return [1 << 30, 1 << 30, self.dtype(1.0), self.dtype(0.0)]
+        cells = layer.width / g.h
+        i0 = g.nx - 1 - int(round(cells))
+        j0 = g.ny - 1 - int(round(cells)) if self.problem.plate.bottom == "halfspace" else 1 << 30
+        return [i0, j0, self.dtype(cells), self.dtype(0.5 * layer.gamma_max * self.dt)]
 
     def advance_interior(self) -> None:
         """The interior update, level n-1 -> n+1 in place. On the CPU, where a Warp launch runs on one core, the rows
@@ -350,7 +400,7 @@ class Solver:
         args = self._interior_args()
         blocks = self._row_blocks
         if len(blocks) == 1:
-            wp.launch(self._k_elasto.advance_displacement, dim=self.grid.shape, inputs=args + [0])
+            wp.launch(self._k_elasto.advance_displacement, dim=(blocks[0][1], self._box[1]), inputs=args + [0])
             return
         futures = [_cpu_pool().submit(self._launch_rows, args, j0, j1) for j0, j1 in blocks]
         for f in futures:
@@ -359,7 +409,7 @@ class Solver:
     def _launch_rows(self, args, j0: int, j1: int) -> None:
         wp = self._wp
         with wp.ScopedDevice(self.device):
-            wp.launch(self._k_elasto.advance_displacement, dim=(j1 - j0, self.grid.nx), inputs=args + [j0])
+            wp.launch(self._k_elasto.advance_displacement, dim=(j1 - j0, self._box[1]), inputs=args + [j0])
 
     def surface_solve(self, u, w) -> None:
         """Red-black Gauss-Seidel sweeps of the surface conditions on (u, w) until the largest change is at most
@@ -373,7 +423,7 @@ class Solver:
         wp = self._wp
         axi, mirror = self._flags
         sweep = self._k_surf.sweep_faces
-        dim = (self.free_faces, self.grid.nx)
+        dim = (self.free_faces, self._box[1])
         for k in range(self.CHECK_EVERY):  # the convergence test looks at the last sweep only
             track = int(k == self.CHECK_EVERY - 1)
             for color in (0, 1):

@@ -327,10 +327,17 @@ def advance_displacement(
     axisymmetric: int,
     mirror: int,
     bottom_free: int,
+    layer_i: int,
+    layer_j: int,
+    layer_cells: Any,
+    layer_gamma: Any,
     first_row: int,
 ):
     # u, w: level n; u_prev, w_prev: level n-1 in, level n+1 out (in place); launched over a block of rows
-    # from first_row (each node reads level n around it and only its own level n-1: blocks are independent)
+    # from first_row (each node reads level n around it and only its own level n-1: blocks are independent).
+    # Absorbing layer beyond column layer_i / row layer_j: u_tt + gamma u_t = a with
+    # gamma dt / 2 = layer_gamma (d / layer_cells)^2 (d in cells; corners add), centred in time:
+    #     u^{n+1} = (2 u^n - (1 - g) u^{n-1} + dt^2 a) / (1 + g),   g = gamma dt / 2
     jb, i = wp.tid()
     j = first_row + jb
     ny = u.shape[0]
@@ -353,6 +360,14 @@ def advance_displacement(
         m = m * lateral_weight(i, h, axisymmetric)
         au = fu / m
         aw = fw / m
+    if i >= layer_i or j >= layer_j:
+        one = h.dtype(1.0)
+        di = wp.max(h.dtype(i - layer_i), h.dtype(0.0)) / layer_cells
+        dj = wp.max(h.dtype(j - layer_j), h.dtype(0.0)) / layer_cells
+        g = layer_gamma * (di * di + dj * dj)
+        u_prev[j, i] = (two * u[j, i] - (one - g) * u_prev[j, i] + dt2 * au) / (one + g)
+        w_prev[j, i] = (two * w[j, i] - (one - g) * w_prev[j, i] + dt2 * aw) / (one + g)
+        return
     u_prev[j, i] = two * u[j, i] - u_prev[j, i] + dt2 * au
     w_prev[j, i] = two * w[j, i] - w_prev[j, i] + dt2 * aw
 

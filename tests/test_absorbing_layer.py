@@ -1,0 +1,45 @@
+"""The absorbing layer (Problem.absorbing): validated input, the domain it gives, and causality (until a wave has
+reached the layer and come back the answer is the causality-sized domain's to rounding), then a bounded
+difference."""
+
+import dataclasses
+
+import numpy as np
+import pytest
+
+from warpplate.problem import AbsorbingLayer
+from warpplate.scenes import paper_case, run_contact
+from warpplate.solver import Solver
+
+
+@pytest.mark.parametrize("kwargs,name", [({"extent": -1.0}, "absorbing.extent"), ({"width": 0.0}, "absorbing.width"),
+                                         ({"reflection": 1.5}, "absorbing.reflection")])
+def test_absorbing_layer_validation(kwargs, name):
+    with pytest.raises(ValueError, match=name):
+        AbsorbingLayer(**kwargs)
+
+
+def test_absorbing_layer_is_causal_and_bounded():
+    """The paper's sphere on a half-space, 10 cells/H, through separation (c1 t/H = 28): layer from
+    x, depth = 7 H (width 4 H), 2.4x fewer points than the causality-sized domain. Until t = 2 (7 - observe)
+    (a wave from the observed region reaches the layer and returns) the force equals the causality-sized run's to
+    1e-12; over the whole impact it differs by 2.0% of the peak (benchmarks/absorbing_layer.py: 3.4x the
+    discretisation error at this resolution; the slow impact's quasi-static near field reaches the layer's fixed
+    edge); asserted < 3%, and the rebound within 3%."""
+    base = paper_case("sphere", "halfspace", cells_per_h=10, t_end=30.0, device="cpu")
+    layered = dataclasses.replace(base, absorbing=AbsorbingLayer(extent=7.0, width=4.0))
+    ref, _ = run_contact(base, stop_at_separation=True)
+    s = Solver(layered)
+    run, _ = run_contact(layered, solver=s, stop_at_separation=True)
+    big = Solver(base).grid.points
+    print(f"points {s.grid.points} vs {big}")
+    assert s.grid.points * 2 < big
+    n = min(len(run.time), len(ref.time))
+    early = run.time[:n] < 2 * (7.0 - base.observe)
+    scale = np.abs(ref.force).max()
+    d_early = np.abs(run.force[:n][early] - ref.force[:n][early]).max() / scale
+    d_all = np.abs(run.force[:n] - ref.force[:n]).max() / scale
+    print(f"early {d_early:.1e}, all {d_all:.2e}, rebound {run.rebound_velocity:.4f} vs {ref.rebound_velocity:.4f}")
+    assert early.sum() > 20 and d_early < 1e-12
+    assert d_all < 0.03
+    assert run.rebound_velocity == pytest.approx(ref.rebound_velocity, rel=0.03)
