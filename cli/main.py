@@ -68,6 +68,7 @@ OPTION_OF = {
     "boundary_tol": "--boundary-tol", "boundary_max_sweeps": "--boundary-max-sweeps", "device": "--device",
     "precision": "--precision", "record": "--record", "csv": "--csv", "profile_every": "--profile-every",
     "field_every": "--field-every", "exact_sphere": "--exact-sphere", "stop_at_separation": "--stop-at-separation",
+    "accuracy": "--accuracy",
 }
 # scene-file keys and their types (the same names as the options, with underscores or dashes)
 SCENE_TYPES = {
@@ -75,7 +76,7 @@ SCENE_TYPES = {
     "radius": float, "tan_theta": float, "mass": float, "thickness": float, "observe": float, "cfl": float,
     "dt": float, "boundary_tol": float, "boundary_max_sweeps": int, "device": str, "precision": str,
     "record": str, "csv": str, "profile_every": int, "field_every": int, "exact_sphere": bool,
-    "stop_at_separation": bool,
+    "stop_at_separation": bool, "accuracy": float,
 }
 CHOICES = {"case": Case, "bottom": Bottom, "device": DeviceName, "precision": Precision}
 
@@ -305,6 +306,12 @@ def simulate(
     field_every: Optional[int] = typer.Option(None, "--field-every", show_default=False,
                                               help="Steps between recorded stress-field images, >= 1 (default: "
                                               "about 20 per run)."),
+    accuracy: Optional[float] = typer.Option(None, "--accuracy", show_default=False,
+                                             help="Ask for an error level instead of a grid: the relative error "
+                                             "of the force history, 0 < accuracy < 1 (e.g. 1e-2). Two coarse "
+                                             "pilot runs (10 and 20 cells/H) measure the first-order convergence "
+                                             "and the run uses the cells/H that reach it; not with "
+                                             "--cells-per-h."),
     quiet: bool = typer.Option(False, "--quiet", "-q", help="No progress bar."),
 ):
     """Run one of the paper's cases (default: the sphere impact on a clamped plate, 40 cells/H, to c1 t/H = 5),
@@ -319,7 +326,7 @@ def simulate(
         radius=radius, tan_theta=tan_theta, mass=mass, exact_sphere=exact_sphere, thickness=thickness,
         observe=observe, cfl=cfl, dt=dt, boundary_tol=boundary_tol, boundary_max_sweeps=boundary_max_sweeps,
         stop_at_separation=stop_at_separation, device=device, precision=precision, record=record, csv=csv,
-        profile_every=profile_every, field_every=field_every).items() if v is not None}
+        profile_every=profile_every, field_every=field_every, accuracy=accuracy).items() if v is not None}
     given = {k: (v.value if isinstance(v, Enum) else v) for k, v in given.items()}
     try:
         params = read_scene_file(scene) if scene is not None else {}
@@ -329,8 +336,19 @@ def simulate(
         for name in ("profile_every", "field_every"):
             if params.get(name) is not None and params[name] < 1:
                 raise BadInput(f"{OPTION_OF[name]} = {params[name]!r} is out of range: allowed an integer >= 1")
+        acc = params.get("accuracy")
+        if acc is not None and not (math.isfinite(acc) and 0 < acc < 1):
+            raise BadInput(f"--accuracy = {acc!r} is out of range: allowed 0 < accuracy < 1 (the relative error of "
+                           f"the force history)")
+        if acc is not None and params.get("cells_per_h") is not None:
+            raise BadInput(f"--accuracy = {params['accuracy']!r} together with --cells-per-h = "
+                           f"{params['cells_per_h']!r}: allowed one of them")
         try:
             problem = build_problem(params)
+            choice = None
+            if params.get("accuracy") is not None:
+                choice = choose_resolution(problem, params)
+                problem = build_problem({**params, "cells_per_h": choice.cells_per_h})
         except ValueError as err:
             raise BadInput(_from_library(err)) from None
         check_resolution(problem)
@@ -342,10 +360,25 @@ def simulate(
             raise BadInput("--csv: the same path as --record: allowed a different file")
     except BadInput as err:
         _fail(str(err))
-    _run_and_report(problem, params, rec_path, csv_path, quiet)
+    _run_and_report(problem, params, rec_path, csv_path, quiet, choice)
 
 
-def _run_and_report(problem, params, rec_path, csv_path, quiet):
+def choose_resolution(problem, params):
+    """The cells/H for --accuracy (warpplate.accuracy), pilots at 10 (or the coarsest allowed) and twice that."""
+    from warpplate.accuracy import resolution_for
+
+    s0 = problem.indenter.intersection(problem.drive.velocity * problem.t_end)
+    pilot = max(10, math.ceil(MIN_CONTACT_CELLS / s0 - 1e-9) if s0 > 0 else 10)
+    typer.echo(f"--accuracy {params['accuracy']:g}: pilot runs at {pilot} and {2 * pilot} cells/H ...")
+    choice = resolution_for(problem, params["accuracy"], pilot=pilot,
+                            stop_at_separation=bool(params.get("stop_at_separation")))
+    typer.echo(f"  force-history error ~ {choice.constant:.3g} / (cells/H) (first order, from the pilots, "
+               f"{choice.pilot_seconds:.1f} s): {choice.cells_per_h} cells/H, predicted "
+               f"{choice.predicted_error:.2e}")
+    return choice
+
+
+def _run_and_report(problem, params, rec_path, csv_path, quiet, choice=None):
     from warpplate.output.atomic import check_writable, remove_created
 
     created = []
@@ -396,6 +429,9 @@ def _run_and_report(problem, params, rec_path, csv_path, quiet):
         _fail(f"the run failed: {type(err).__name__}: {err}", code=1)
     for line in summary_lines(result):
         typer.echo(line)
+    if choice is not None and result.status == "completed":
+        typer.echo(f"estimated force-history error: {choice.a_posteriori(result.history):.2e} of max |F| "
+                   f"(a posteriori, against the {choice.pilots[1]} cells/H pilot; asked {params['accuracy']:g})")
     outputs = [str(p) for p in (result.record, result.csv) if p is not None]
     if result.status == "blew up":
         typer.secho(f"error: the solution blew up: {result.failure}; "

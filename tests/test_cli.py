@@ -223,3 +223,19 @@ def test_simulate_help_names_every_option():
     for opt in ("--case", "--bottom", "--t-end", "--cells-per-h", "--velocity", "--poisson", "--radius",
                 "--tan-theta", "--mass", "--device", "--precision", "--record", "--csv", "--scene"):
         assert opt in text, opt
+
+
+def test_accuracy_chooses_the_resolution(tmp_path):
+    """--accuracy: two pilots, the chosen cells/H and an a-posteriori estimate are printed, the CSV is written;
+    with --cells-per-h, or out of range, it is refused (exit 2, nothing written)."""
+    csv = tmp_path / "a.csv"
+    res = invoke("simulate", "--case", "cone", "--bottom", "halfspace", "--t-end", "1.5", "--accuracy", "0.05",
+                 "--no-record", "--csv", csv, "-q")
+    assert res.exit_code == 0, res.output
+    assert "pilot runs at" in res.output and "estimated force-history error" in res.output
+    chosen = int(res.output.split(" cells/H, predicted")[0].rsplit(" ", 1)[-1])
+    assert chosen >= 20 and csv.exists()
+    for bad in (["--accuracy", "2"], ["--accuracy", "0.01", "--cells-per-h", "20"]):
+        out = tmp_path / "b.csv"
+        res = invoke("simulate", *bad, "--no-record", "--csv", out)
+        assert res.exit_code == 2 and "--accuracy" in res.output and not out.exists()
