@@ -1,7 +1,7 @@
 #!/usr/bin/env python
 """The saving of updating only the active region (Solver.active_region), side by side with the full update in one
 run: for each scene, the fraction of point updates done (sum over steps of the region's area / the grid's), the
-wall time of the run (median of --repeats, a warm-up run first), and the largest difference of the force history.
+process CPU time of the run (all threads; median of --repeats, a warm-up run first), and the largest difference of the force history.
 
     python benchmarks/bench_active_region.py --cells 40 80 --repeats 3
 """
@@ -24,9 +24,9 @@ def run(problem, active: bool):
     s = Solver(problem)
     s.use_active_region = active
     area = sum(np.prod(s.active_region(n)) for n in range(s.n_steps)) / (s.n_steps * s.grid.points)
-    t0 = time.perf_counter()
+    t0 = time.process_time()
     result, _ = run_contact(problem, solver=s)
-    return result, time.perf_counter() - t0, area, s
+    return result, time.process_time() - t0, area, s
 
 
 def main(argv=None) -> int:
@@ -45,7 +45,7 @@ def main(argv=None) -> int:
 
     dev = select_device(args.device)
     print(f"active region vs full update, to c1 t/H = {args.t_end}; device {dev.alias} "
-          f"({dev.name if dev.is_cuda else 'CPU'}), warp {wp.__version__}; wall: median of {args.repeats}")
+          f"({dev.name if dev.is_cuda else 'CPU'}), warp {wp.__version__}; process CPU time: median of {args.repeats}")
     head = (f"{'scene':>16} {'cells/H':>7} {'grid':>10} {'steps':>6} | {'updates':>8} | {'full s':>8} {'active s':>8} "
             f"{'speed-up':>8} | {'max dF/|F|':>10}")
     print(head)

@@ -211,7 +211,8 @@ def build_contact_solver(size: int, precision: str, geometry: str, device_name: 
     grid = dataclasses.replace(grid0, nx=nx, reason=f"benchmark grid {nx} x {grid0.ny} (nx replaced)")
     solver = Solver(problem, grid)
     solver.use_graphs = graphs
-    return solver
+    solver.use_active_region = False  # every step updates the whole grid (throughput; the saving of the active
+    return solver                     # region is benchmarks/bench_active_region.py)
 
 
 def fill_random(solver, seed: int = 20240601) -> None:

@@ -95,7 +95,7 @@ def test_long_run_near_the_axis_is_bounded():
 
 def test_time_step_limit_is_sharp_at_nu_049():
     """Axisymmetric clamped plate, nu = 0.49, 12 cells/H, 25 x 13 nodes, i.i.d. random initial data. dt_limit is
-    0.9979 of the von Neumann limit h / sqrt(1 + k2) (0.976 at nu = 1/4). Measured over 400 steps: growth of
+    about 0.994 of the von Neumann limit h / sqrt(1 + k2) (0.970 at nu = 1/4). Measured over 400 steps: growth of
     max|u| 10x at dt_limit (the axis node's small mass), 2.6e12 at 1.005 dt_limit. Here 150 steps: at the
     limit < 100x; 1.01 above (forced after construction, bypassing the refusal) > 1e4."""
     s = hc.plate("axisymmetric", "clamped", nu=0.49, cells=12, t_end=1.0, nx=25)

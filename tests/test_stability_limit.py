@@ -29,10 +29,9 @@ def grid(p):
 @pytest.mark.parametrize("geometry", ["plane", "axisymmetric"])
 def test_dt_limit_matches_von_neumann(geometry, bottom):
     """dt_limit = min(von Neumann, spectral). Plane strain: equal to stable_time_step(h, k2) = h / sqrt(1 + k2)
-    within the spectral estimate's 1% margin on lambda_max (0.5% on dt): measured ratio 1 exactly for the
-    half-space (the spectral estimate lies above), 0.99967 (free) and 0.99927 (clamped): the power iteration's
-    Rayleigh quotient of a plate gets within 1% of 4 (1 + k2) / h^2, the interior bound. Axisymmetric: at most
-    the von Neumann limit; measured 0.974 .. 0.977 (the axis and the 1/r terms raise lambda_max)."""
+    within the spectral estimate's 1% margin on lambda_max (0.5% on dt): the Lanczos Ritz value of a plate
+    reaches 4 (1 + k2) / h^2, the interior bound, so the ratio is ~0.996. Axisymmetric: at most the von Neumann
+    limit; measured ~0.970 (the axis mode lies 5% above the interior bound at nu = 1/4)."""
     p = problem(geometry, bottom)
     g = grid(p) if bottom != "halfspace" else Grid.for_problem(p)
     s = Solver(p, g)

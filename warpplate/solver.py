@@ -56,19 +56,23 @@ def face_relaxation(k2: float) -> float:
     return 2.0 / (1.0 + math.sqrt(1.0 - rho * rho))
 
 
-def spectral_time_step(problem: Problem, grid: Grid, iterations: int = 300) -> float:
+def spectral_time_step(problem: Problem, grid: Grid, iterations: int = 120) -> float:
     """Stability limit 2 / sqrt(lambda_max(M^-1 K)) of the leapfrog, from the scheme's own operator.
 
     K is symmetric and M diagonal, so the three-level scheme is stable exactly when dt^2 lambda_max <= 4.
-    lambda_max is found by power iteration (with the faces condensed by the Gauss-Seidel solve) on a patch of
-    the grid that keeps its corner at the axis / mirror, its top face and its bottom condition: the largest
-    eigenvalues live on the finest local features (axis, faces), which the patch has. The Rayleigh quotient
-    approaches lambda_max from below, so 1% is added. M^-1 K scales as 1/h^2, so lambda_max h^2 is computed once
-    per (geometry, bottom, material, patch shape) and cached.
+    lambda_max is found by a Lanczos iteration (in the M inner product, fully reorthogonalised, faces condensed
+    by the Gauss-Seidel solve) on a patch of the grid that keeps its corner at the axis / mirror, its top face and
+    its bottom condition, PATCH_COLUMNS wide and up to PATCH_ROWS deep: the largest eigenvalues live on the finest
+    local features (the axis, the faces). The axisymmetric axis mode is spread along the axis and its eigenvalue
+    grows with depth (1.044, 1.0515, 1.0526 x the interior bound at 16, 41, 321 rows, nu = 1/4:
+    docs/stability.md section 7), hence the deep patch; a power iteration on a 24 x 16 patch missed it for
+    0.42 <= nu <= 0.48, where it is ~1% above a dense cluster of interior modes, and Lanczos separates it.
+    The Ritz value approaches lambda_max from below, so 1% is added. M^-1 K scales as 1/h^2, so lambda_max h^2
+    is computed once per (geometry, bottom, material, patch shape) and cached.
     """
     import dataclasses
 
-    patch = dataclasses.replace(grid, nx=min(grid.nx, 24), ny=min(grid.ny, 16))
+    patch = dataclasses.replace(grid, nx=min(grid.nx, PATCH_COLUMNS), ny=min(grid.ny, PATCH_ROWS))
     key = (problem.material.k2, problem.plate.bottom, problem.numerics.precision, problem.numerics.device,
            patch.nx, patch.ny, patch.mirror, patch.axisymmetric, iterations)
     if key not in _SPECTRAL_CACHE:
@@ -76,6 +80,7 @@ def spectral_time_step(problem: Problem, grid: Grid, iterations: int = 300) -> f
     return 2.0 * grid.h / math.sqrt(1.01 * _SPECTRAL_CACHE[key])
 
 
+PATCH_COLUMNS, PATCH_ROWS = 16, 64
 _SPECTRAL_CACHE: dict = {}
 
 
@@ -88,19 +93,19 @@ def _largest_eigenvalue(problem: Problem, patch: Grid, iterations: int) -> float
     if probe.free_faces == 2:
         faces[-1] = True
     moving = ~fixed & ~faces
+    if patch.mirror:
+        moving_u = moving.copy()
+        moving_u[:, 0] = False  # u = 0 on the axis / mirror
+    else:
+        moving_u = moving
     mass = probe.node_mass()
-    rng = np.random.default_rng(12345)
-    x = [np.where(moving, rng.standard_normal(patch.shape), 0.0) for _ in range(2)]
-    x[0][:, 0] = 0.0
-    lam = 0.0
     st = probe.state
     axi, mirror = probe._flags
-    with wp.ScopedDevice(probe.device):
-        for _ in range(iterations):
-            norm = math.sqrt(float(np.sum(mass * (x[0] ** 2 + x[1] ** 2))))
-            x = [a / norm for a in x]
-            st.u.assign(x[0].astype(probe.np_dtype))
-            st.w.assign(x[1].astype(probe.np_dtype))
+
+    def apply(v):  # M^-1 K v on the moving nodes (the faces condensed)
+        with wp.ScopedDevice(probe.device):
+            st.u.assign(np.where(moving_u, v[0], 0.0).astype(probe.np_dtype))
+            st.w.assign(np.where(moving, v[1], 0.0).astype(probe.np_dtype))
             probe.solve_surfaces(st.u, st.w)
             st.u_prev.zero_()
             st.w_prev.zero_()
@@ -109,9 +114,33 @@ def _largest_eigenvalue(problem: Problem, patch: Grid, iterations: int) -> float
                       inputs=[st.u, st.w, st.u_prev, st.w_prev, probe._k2, probe._h, probe.dtype(1.0), axi,
                               mirror, probe._bottom_free, *probe._layer, 0])
             cur = [st.u.numpy().astype(np.float64), st.w.numpy().astype(np.float64)]
-            acc = [np.where(moving, b.numpy() - 2.0 * a, 0.0) for a, b in zip(cur, (st.u_prev, st.w_prev))]
-            lam = -float(np.sum(mass * (cur[0] * acc[0] + cur[1] * acc[1])))
-            x = [-a for a in acc]
+            nxt = [st.u_prev.numpy().astype(np.float64), st.w_prev.numpy().astype(np.float64)]
+        return np.stack([np.where(moving_u, 2.0 * cur[0] - nxt[0], 0.0), np.where(moving, 2.0 * cur[1] - nxt[1], 0.0)])
+
+    def dot(a, b):  # the M inner product (A = M^-1 K is self-adjoint in it)
+        return float(np.sum(mass * (a[0] * b[0] + a[1] * b[1])))
+
+    rng = np.random.default_rng(12345)
+    v = np.stack([np.where(moving_u, rng.standard_normal(patch.shape), 0.0),
+                  np.where(moving, rng.standard_normal(patch.shape), 0.0)])
+    v /= math.sqrt(dot(v, v))
+    basis, alphas, betas = [v], [], []
+    lam = 0.0
+    for k in range(min(iterations, 2 * int(moving.sum()))):
+        w = apply(basis[-1])
+        alphas.append(dot(w, basis[-1]))
+        for q in basis:  # full reorthogonalisation
+            w -= dot(w, q) * q
+        for q in basis:
+            w -= dot(w, q) * q
+        beta = math.sqrt(max(dot(w, w), 0.0))
+        t = np.diag(alphas) + np.diag(betas, 1) + np.diag(betas, -1)
+        lam_new = float(np.linalg.eigvalsh(t)[-1])
+        if beta < 1e-12 * max(abs(lam_new), 1e-300) or (k > 20 and abs(lam_new - lam) <= 1e-12 * lam_new):
+            return lam_new
+        lam = lam_new
+        betas.append(beta)
+        basis.append(w / beta)
     return lam
 
 
