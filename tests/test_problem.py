@@ -237,3 +237,19 @@ def test_solver_refuses_dt_above_limit():
     ok = dataclasses.replace(base, numerics=dataclasses.replace(base.numerics, dt=0.999 * limit))
     s = Solver(ok, grid)
     assert s.dt == 0.999 * limit and s.n_steps == math.ceil(1.0 / (0.999 * limit) - 1e-9)
+
+
+def test_material_scales_convert_si_once():
+    """Material.scales(H): soda-lime glass (E 70 GPa, nu 0.22, rho 2500 kg/m^3) on a 4 mm plate: time unit
+    H / c1, stress unit rho c1^2 = lambda + 2 mu."""
+    import math
+
+    from warpplate.problem import Material
+
+    m = Material.from_young(70e9, 0.22, 2500.0)
+    sc = m.scales(0.004)
+    lam_2mu = 70e9 * (1 - 0.22) / ((1 + 0.22) * (1 - 2 * 0.22))
+    assert sc.stress == pytest.approx(lam_2mu, rel=1e-12)
+    assert sc.time == pytest.approx(0.004 / math.sqrt(lam_2mu / 2500.0), rel=1e-12)
+    with pytest.raises(ValueError, match="thickness"):
+        m.scales(-1.0)

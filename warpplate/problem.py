@@ -5,7 +5,8 @@ Everything here is plain Python (no warp, no rerun) and validated at constructio
 
 Units. Internally warpplate is nondimensional: lengths in H (plate thickness), time in H/c1, density in rho,
 stress in (lambda + 2 mu). A :class:`Material` may be given in SI (``Material.from_young`` and friends); its
-``scales`` then convert SI quantities once, at the edge, and nothing below this module sees SI.
+``scales(H)`` (a :class:`Scales`) then convert SI quantities once, at the edge, and nothing below this module
+sees SI.
 """
 
 from __future__ import annotations
@@ -83,6 +84,11 @@ class Material:
         _require(_finite(self.density) and self.density > 0, "density", "density > 0", self.density)
 
     # -- constructors from the usual pairs of constants ------------------------------------------------------
+    def scales(self, thickness: float) -> "Scales":
+        """The SI reference scales of this material on a plate of ``thickness`` H [m]."""
+        _require(_finite(thickness) and thickness > 0, "thickness", "H > 0", thickness)
+        return Scales(length=float(thickness), speed=self.c1, density=self.density)
+
     @classmethod
     def from_young(cls, young: float, poisson: float, density: float) -> "Material":
         _require(_finite(young) and young > 0, "young", "E > 0", young)
