@@ -94,3 +94,33 @@ def test_captured_step_equals_eager_step_on_gpu(precision):
     np.testing.assert_array_equal(runs[0].force, runs[1].force)
     np.testing.assert_array_equal(runs[0].sweeps, runs[1].sweeps)
     np.testing.assert_array_equal(runs[0].trials, runs[1].trials)
+
+
+@pytest.mark.skipif(not _cuda_available(), reason="no CUDA device here (CI has none; run on a GPU machine)")
+def test_cpu_and_gpu_agree_on_random_scenes():
+    """Property-based: random material, geometry, bottom and load; CPU and GPU (float64) agree to 1e-12 of max |w|
+    after 40 steps, with the same sweeps."""
+    from hypothesis import given, settings
+    from hypothesis import strategies as st
+
+    @settings(max_examples=6, deadline=None)
+    @given(nu=st.floats(0.0, 0.45), geometry=st.sampled_from(["plane", "axisymmetric"]),
+           bottom=st.sampled_from(["clamped", "free", "halfspace"]), half=st.floats(0.2, 0.8),
+           rise=st.floats(0.2, 1.0))
+    def check(nu, geometry, bottom, half, rise):
+        out = []
+        for device in ("cpu", "cuda"):
+            p = Problem(material=Material(poisson=nu), plate=Plate(bottom=bottom), geometry=geometry, t_end=1.0,
+                        observe=1.0, load=PressureLoad(half_width=half, rise_time=rise, amplitude=1e-3),
+                        numerics=Numerics(cells_per_h=12, device=device))
+            s = Solver(p)
+            for _ in range(min(40, s.n_steps)):
+                s.step()
+            out.append((s.displacement(), list(s.sweeps)))
+        (uc, wc), sc = out[0]
+        (ug, wg), sg = out[1]
+        scale = np.abs(wc).max()
+        assert max(np.abs(ug - uc).max(), np.abs(wg - wc).max()) <= 1e-12 * scale
+        assert sc == sg
+
+    check()
