@@ -13,26 +13,10 @@ does not cover the growth with depth: at dt = dt_limit the axis mode grows (meas
 iteration) and pass since dt_limit covers the axis mode.
 """
 
-import importlib.util
-import sys
-from pathlib import Path
 
 import pytest
 
-SCRIPT = Path(__file__).resolve().parents[1] / "benchmarks" / "one_step_eigen.py"
-
-
-def _load_script():
-    """benchmarks/one_step_eigen.py as a module (registered, so that its dataclass resolves; loaded once)."""
-    if "one_step_eigen" not in sys.modules:
-        spec = importlib.util.spec_from_file_location("one_step_eigen", SCRIPT)
-        mod = importlib.util.module_from_spec(spec)
-        sys.modules["one_step_eigen"] = mod
-        spec.loader.exec_module(mod)
-    return sys.modules["one_step_eigen"]
-
-
-ose = _load_script()
+from benchmarks import one_step_eigen as ose
 
 
 def test_dt_limit_covers_the_axis_mode_eigen():

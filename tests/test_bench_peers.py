@@ -2,21 +2,15 @@
 launch of ``advance_displacement`` (always run), and the Devito plane-strain operator with numpy (skipped where
 devito is not installed). Tiny grids, no timing."""
 
-import importlib.util
-import pathlib
 
 import numpy as np
 import pytest
 
-_PATH = pathlib.Path(__file__).resolve().parents[1] / "benchmarks" / "bench_peers.py"
-
-
 @pytest.fixture(scope="module")
 def bench():
-    spec = importlib.util.spec_from_file_location("bench_peers", _PATH)
-    mod = importlib.util.module_from_spec(spec)
-    spec.loader.exec_module(mod)
-    return mod
+    from benchmarks import bench_peers
+
+    return bench_peers
 
 
 @pytest.mark.parametrize("axisymmetric", [False, True], ids=["plane", "axisymmetric"])

@@ -4,6 +4,7 @@ Units as in the README: lengths H, time H/c1, stress lambda + 2 mu, force F/((la
 compression). E* = E / (1 - nu^2) is, in these units, mu (3 lambda + 2 mu) / ((lambda + mu) (1 - nu^2)).
 """
 
+import dataclasses
 import math
 
 import numpy as np
@@ -40,8 +41,12 @@ def test_plate_equals_halfspace_until_the_bottom_echo(case):
     per step (~1.35 c1), so the discrete echo starts before t = 2: measured (16 cells/H, cone) differences
     0 up to t = 1.41, then 1e-11 growing to 8e-5 of max |F| at t = 1.9. Tolerances: 1e-9 for t < 1.4,
     1e-3 for t < 1.9."""
-    runs = {b: run_contact(paper_case(case, b, cells_per_h=16, t_end=3.5, device="cpu"))[0]
-            for b in ("halfspace", "clamped", "free")}
+    problems = {b: paper_case(case, b, cells_per_h=16, t_end=3.5, device="cpu") for b in ("halfspace", "clamped", "free")}
+    from warpplate.solver import Solver
+
+    dt = min(Solver(p).dt for p in problems.values())  # one time step for all (each bottom has its own limit)
+    runs = {b: run_contact(dataclasses.replace(p, numerics=dataclasses.replace(p.numerics, dt=dt)))[0]
+            for b, p in problems.items()}
     ref = runs["halfspace"]
     scale = np.abs(ref.force).max()
     for b in ("clamped", "free"):

@@ -3,9 +3,7 @@ benchmarks/hard_cases.py, whose helpers these tests use). CPU, float64 unless st
 the measurements quoted in each docstring (2 shared CPU cores).
 """
 
-import importlib.util
 import math
-from pathlib import Path
 
 import numpy as np
 import pytest
@@ -14,17 +12,7 @@ from warpplate.problem import Drive, Material
 from warpplate.scenes import lamb_problem, paper_case, run_lamb
 from warpplate.solver import BoundaryNotConverged, face_relaxation
 
-SCRIPT = Path(__file__).resolve().parents[1] / "benchmarks" / "hard_cases.py"
-
-
-def _load_script():
-    spec = importlib.util.spec_from_file_location("hard_cases", SCRIPT)
-    mod = importlib.util.module_from_spec(spec)
-    spec.loader.exec_module(mod)
-    return mod
-
-
-hc = _load_script()
+from benchmarks import hard_cases as hc
 
 
 def test_nearly_incompressible_plate_conserves_energy():

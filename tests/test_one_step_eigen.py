@@ -8,27 +8,11 @@ The leapfrog of a symmetric positive definite K (mass M) is stable with all eige
 dt^2 lambda_max(M^-1 K) <= 4: so K = M A must be symmetric positive definite and |z| = 1 to rounding.
 """
 
-import importlib.util
-import sys
-from pathlib import Path
 
 import numpy as np
 import pytest
 
-SCRIPT = Path(__file__).resolve().parents[1] / "benchmarks" / "one_step_eigen.py"
-
-
-def _load_script():
-    """benchmarks/one_step_eigen.py as a module (registered, so that its dataclass resolves; loaded once)."""
-    if "one_step_eigen" not in sys.modules:
-        spec = importlib.util.spec_from_file_location("one_step_eigen", SCRIPT)
-        mod = importlib.util.module_from_spec(spec)
-        sys.modules["one_step_eigen"] = mod
-        spec.loader.exec_module(mod)
-    return sys.modules["one_step_eigen"]
-
-
-ose = _load_script()
+from benchmarks import one_step_eigen as ose
 NX, CELLS = 8, 11  # 8 x 12 nodes: 130 DOFs (deep enough that the axis mode is the highest, axisymmetric)
 CASES = [(g, b, nu) for nu in (0.25, 0.49) for g in ("plane", "axisymmetric") for b in ("clamped", "free")]
 _CACHE = {}

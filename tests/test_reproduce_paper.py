@@ -15,25 +15,14 @@ Measured (float64, CPU; about 12 s for all six runs):
 * every step of every run: outcome 'converged' (no chatter), at most 2 trials.
 """
 
-import importlib.util
-from pathlib import Path
 
 import numpy as np
 import pytest
 
+from benchmarks import reproduce_paper as rp
+
 CELLS = (16, 24)
 T_END = 3.75
-SCRIPT = Path(__file__).resolve().parents[1] / "benchmarks" / "reproduce_paper.py"
-
-
-def _load_script():
-    spec = importlib.util.spec_from_file_location("reproduce_paper", SCRIPT)
-    mod = importlib.util.module_from_spec(spec)
-    spec.loader.exec_module(mod)
-    return mod
-
-
-rp = _load_script()
 
 
 @pytest.fixture(scope="module")
