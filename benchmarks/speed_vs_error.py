@@ -1,6 +1,7 @@
 #!/usr/bin/env python
 """Speed against error: the paper's sphere impact (clamped plate, to c1 t/H = T) at a ladder of resolutions,
-each against a converged fine-grid reference run in the same invocation.
+each against a converged fine-grid reference run in the same invocation; or (``--exact``) the cone or wedge on a
+half-space against the exact self-similar solution (``warpplate.self_similar``).
 
 Errors (relative): the peak contact force max |F|, the contact radius S at the time of the peak force of the
 reference, the largest tensile sigma_rr on the face over the run (its value), and the force history
@@ -9,6 +10,12 @@ median of ``--repeats`` runs of the whole simulation (set-up and graph capture e
 
     python benchmarks/speed_vs_error.py --device cpu --cells 10 14 20 28 40 --reference 80
     python benchmarks/speed_vs_error.py --device cuda --cells 10 14 20 28 40 56 --reference 112 --plot docs/figures/speed_vs_error.png
+    python benchmarks/speed_vs_error.py --case cone --bottom halfspace --exact --cells 10 14 20 28 40 56 80
+
+Errors against the exact solution: the force history max_t |F - F_exact| / max |F_exact|, the force at t_end,
+the contact radius at t_end (|S - alpha t| / (alpha t); S is node-quantised, so this falls like h), and the
+contact stress profile at t_end (max |sigma - s| / A over 0.1 a <= x <= 0.9 a, A the stress scale of the
+solution, which is log-singular at x = 0).
 """
 
 from __future__ import annotations
@@ -30,7 +37,7 @@ def run(case: str, bottom: str, cells: int, t_end: float, device: str, precision
     problem = paper_case(case, bottom, cells_per_h=cells, t_end=t_end, device=device, precision=precision)
     solver = Solver(problem)
     t0 = time.perf_counter()
-    result, _ = run_contact(problem, solver=solver)
+    result, _ = run_contact(problem, solver=solver, profile_times=(t_end,))
     return result, time.perf_counter() - t0, solver.grid.points
 
 
@@ -47,6 +54,24 @@ def errors(r, ref) -> dict:
     }
 
 
+def exact_errors(r, sol) -> dict:
+    t = r.time
+    f = sol.force(t)
+    last = r.profile_at(t[-1])["sigma_yy"] if r.profiles else None
+    out = {
+        "force history": float(np.abs(r.force - f).max() / np.abs(f).max()),
+        "force at t_end": abs(r.force[-1] / f[-1] - 1.0),
+        "radius at t_end": abs(r.contact_radius[-1] / sol.contact_radius(t[-1]) - 1.0),
+    }
+    if last is not None:
+        x = r.x
+        a = sol.contact_radius(t[-1])
+        inside = (x >= 0.1 * a) & (x <= 0.9 * a)  # away from the log singularity at the axis and the edge
+        exact = sol.stress(x[inside], t[-1])
+        out["stress profile"] = float(np.abs(last[inside] - exact).max() / sol.amplitude)
+    return out
+
+
 def main(argv=None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     ap.add_argument("--case", default="sphere", choices=("sphere", "cone", "wedge"))
@@ -58,6 +83,8 @@ def main(argv=None) -> int:
     ap.add_argument("--precision", default="float64", choices=("float32", "float64"))
     ap.add_argument("--repeats", type=int, default=3)
     ap.add_argument("--plot", default=None, help="write a PNG of error against wall time (needs matplotlib)")
+    ap.add_argument("--exact", action="store_true", help="against the exact self-similar half-space solution "
+                    "(cone or wedge, --bottom halfspace)")
     args = ap.parse_args(argv)
     sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), os.pardir))
     import warp as wp
@@ -68,9 +95,18 @@ def main(argv=None) -> int:
     print(f"speed against error: {args.case} on a {args.bottom} plate to c1 t/H = {args.t_end}, {args.precision}")
     print(f"device {dev.alias} ({dev.name if dev.is_cuda else platform.processor() or 'CPU'}), {os.cpu_count()} "
           f"cores here; warp {wp.__version__}, numpy {np.__version__}; wall = median of {args.repeats} runs")
-    ref, ref_wall, ref_pts = run(args.case, args.bottom, args.reference, args.t_end, args.device, "float64")
-    print(f"reference: {args.reference} cells/H (float64), {ref_pts} points, {len(ref.time)} steps, {ref_wall:.2f} s; "
-          f"max |F| = {np.abs(ref.force).max():.6g}, peak tension {ref.max_tension[0]:.5g}")
+    if args.exact:
+        from warpplate.self_similar import paper_preset
+
+        if args.case == "sphere" or args.bottom != "halfspace":
+            ap.error("--exact needs --case cone or wedge and --bottom halfspace")
+        sol = paper_preset(args.case)
+        print(f"reference: the exact self-similar solution, alpha = {sol.alpha:.6f}, F = {sol.force(1.0):.7g} "
+              f"t^{sol.force_power}")
+    else:
+        ref, ref_wall, ref_pts = run(args.case, args.bottom, args.reference, args.t_end, args.device, "float64")
+        print(f"reference: {args.reference} cells/H (float64), {ref_pts} points, {len(ref.time)} steps, "
+              f"{ref_wall:.2f} s; max |F| = {np.abs(ref.force).max():.6g}, peak tension {ref.max_tension[0]:.5g}")
     rows = []
     for cells in args.cells:
         run(args.case, args.bottom, cells, args.t_end, args.device, args.precision)  # warm-up
@@ -78,7 +114,7 @@ def main(argv=None) -> int:
         for _ in range(args.repeats):
             r, wall, pts = run(args.case, args.bottom, cells, args.t_end, args.device, args.precision)
             walls.append(wall)
-        e = errors(r, ref)
+        e = exact_errors(r, sol) if args.exact else errors(r, ref)
         rows.append((cells, pts, len(r.time), statistics.median(walls), e))
     names = list(rows[0][4])
     head = f"{'cells/H':>7} {'points':>8} {'steps':>6} {'wall s':>8} | " + " | ".join(f"{n:>14}" for n in names)
@@ -101,10 +137,11 @@ def main(argv=None) -> int:
         walls = [r[3] for r in rows]
         for n in names:
             ax.loglog(walls, [max(r[4][n], 1e-16) for r in rows], "o-", label=n)
+        first = names[0]
         for r in rows:
-            ax.annotate(f"{r[0]}", (r[3], r[4]["peak force"]), textcoords="offset points", xytext=(3, 3), fontsize=7)
+            ax.annotate(f"{r[0]}", (r[3], r[4][first]), textcoords="offset points", xytext=(3, 3), fontsize=7)
         ax.set_xlabel(f"wall time per run [s] ({dev.alias})")
-        ax.set_ylabel("relative error vs reference")
+        ax.set_ylabel("relative error vs " + ("the exact solution" if args.exact else "reference"))
         ax.set_title(f"{args.case}, {args.bottom}, c1 t/H = {args.t_end}: error against time (labels: cells/H)",
                      fontsize=9)
         ax.grid(True, which="both", alpha=0.3)
