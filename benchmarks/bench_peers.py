@@ -58,6 +58,10 @@ from concurrent.futures import ThreadPoolExecutor
 
 import numpy as np
 
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from bench_step import cpu_model  # noqa: E402  (one copy of the machine probes, run as a script or imported)
+from bench_step import mem_available_bytes as mem_available  # noqa: E402
+
 K2 = 1.0 / 3.0  # nu = 1/4
 CFL = 0.9
 DEFAULT_SIZES = [1e4, 1e5, 1e6, 1e7, 1e8]
@@ -67,28 +71,6 @@ TOL = {"float64": {"warp": 1e-13, "devito": 1e-12}, "float32": {"warp": 1e-5, "d
 
 
 # -- environment -------------------------------------------------------------------------------------------
-def cpu_model() -> str:
-    try:
-        out = subprocess.run(["lscpu"], capture_output=True, text=True, timeout=10).stdout
-        for line in out.splitlines():
-            if line.strip().startswith("Model name"):
-                return line.split(":", 1)[1].strip()
-    except (OSError, subprocess.SubprocessError):
-        pass
-    return platform.processor() or platform.machine()
-
-
-def mem_available() -> int | None:
-    try:
-        with open("/proc/meminfo") as f:
-            for line in f:
-                if line.startswith("MemAvailable:"):
-                    return int(line.split()[1]) * 1024
-    except OSError:
-        pass
-    return None
-
-
 def grid_shape(size: float) -> tuple[int, int]:
     ny = max(8, int(round(math.sqrt(size))))
     nx = max(8, int(round(size / ny)))
