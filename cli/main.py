@@ -471,6 +471,14 @@ def summary_lines(result) -> list[str]:
                      f"c1 t/H = {tt:.4g}")
     else:
         lines.append("no tensile radial surface stress")
+    if h:
+        trials = np.array([c.trials for c in h])
+        released = np.array([c.released for c in h])
+        chatter = sum(c.outcome == "chatter" for c in h)
+        rings = sum(c.zones > 1 or c.inner_radius > 0 for c in h)
+        lines.append(f"contact-edge iteration: trials per step mean {trials.mean():.2f}, max {trials.max()}; "
+                     f"{int((released > 0).sum())} steps released {int(released.sum())} contact nodes in tension; "
+                     f"{rings} steps with a ring or several zones; {chatter} chatter steps")
     gone = [c for c in h if c.outcome == "separated"]
     if gone:
         v0 = result.solver.problem.drive.velocity

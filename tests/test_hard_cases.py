@@ -8,8 +8,8 @@ import math
 import numpy as np
 import pytest
 
-from warpplate.problem import Drive, Material
-from warpplate.scenes import lamb_problem, paper_case, run_lamb
+from warpplate.problem import Drive, Indenter, Material, Numerics, Plate, Problem
+from warpplate.scenes import lamb_problem, paper_case, run_contact, run_lamb
 from warpplate.solver import BoundaryNotConverged, face_relaxation
 
 from benchmarks import hard_cases as hc
@@ -142,3 +142,20 @@ def test_fast_impact_v03_converges_every_step():
     assert np.all(run.tension <= 0.0)
     assert np.abs(total / (0.5 * p.drive.mass * V * V) - 1).max() < 2e-3
     assert -run.force.min() == pytest.approx(3.76, rel=0.02)
+
+
+def test_thin_free_plate_releases_tensile_contact_nodes_and_counts_them():
+    """Waves and bending pull a thin free plate (H/R0 = 0.02: paraboloid R0 = 50 H, m = 40, V = 0.05 c1, 10
+    cells/H, to c1 t/H = 12) away from the middle of the sphere: contact nodes go into tension, which no move of
+    the edge can cure. The iteration releases them (the plate may leave the indenter anywhere) so the accepted
+    contact never carries tension, the contact becomes a ring, and every release is counted in the history and
+    the CSV (``released``). Measured: 157 steps, 103 with releases, 2914 nodes released in all, 62 ring steps
+    (innermost contact node up to r = 4.4 H), trials <= 4, no chatter, max tension 0."""
+    p = Problem(material=Material(poisson=0.25), plate=Plate(bottom="free"), geometry="axisymmetric", t_end=12.0,
+                observe=8.0, indenter=Indenter("paraboloid", radius=50.0), drive=Drive(velocity=0.05, mass=40.0),
+                numerics=Numerics(cells_per_h=10, device="cpu"))
+    run, _ = run_contact(p)
+    ring = (run.inner_radius > 0) | (run.zones > 1)
+    assert (run.released > 0).sum() > 50 and ring.sum() > 30
+    assert run.tension.max() <= 0.0 and "chatter" not in set(run.outcome)
+    assert run.trials.max() <= 6

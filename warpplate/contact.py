@@ -54,6 +54,7 @@ class ContactStep:
     overlap: float  # largest f - w outside the accepted contact (<= 0: condition (b) holds)
     max_sigma_xx: float = 0.0  # largest sigma_xx (sigma_rr) on the face at this level (tension positive)
     max_sigma_xx_at: float = 0.0  # where (x or r)
+    released: int = 0  # contact nodes released in tension during this step's search (waves pulling the face)
     # energies at the half level after this one (whole body; NaN unless the solver logs energy): the plate's
     # kinetic and strain energy, the indenter's (1/2) m v^2 (0 for a prescribed punch), the work done on the
     # plate by the indenter so far, and plate + indenter (conserved in an impact; equal to the work for a punch)
@@ -182,7 +183,7 @@ class Contact:
                 zones=int(r[c.LOG_ZONES]), inner_radius=float(x[int(r[c.LOG_INNER])]) if k > 0 else 0.0,
                 overlap=float(r[c.LOG_OVERLAP]), max_sigma_xx=float(r[c.LOG_SXX]),
                 max_sigma_xx_at=float(x[sxx_node]), plate_kinetic=kin, plate_strain=strain,
-                indenter_kinetic=0.5 * mass * v * v, work=float(r[c.LOG_WORK]),
+                indenter_kinetic=0.5 * mass * v * v, work=float(r[c.LOG_WORK]), released=int(r[c.LOG_RELEASED]),
                 total_energy=kin + strain + 0.5 * mass * v * v))
             self.touched = self.touched or k > 0
             self.separated = self.separated or outcome == "separated"

@@ -65,6 +65,7 @@ class ContactRun:
     overlap: np.ndarray
     zones: np.ndarray  # separate contact zones per step (1: one disc, strip or ring; more: several)
     inner_radius: np.ndarray  # innermost contact node per step (0: a disc or strip; > 0: a ring)
+    released: np.ndarray  # contact nodes released in tension during each step's search
     profile_steps: np.ndarray
     profiles: dict  # name -> array (len(profile_steps), nx): sigma_yy, sigma_xx, sigma_tt, sigma_xy, w
     max_tension: tuple  # (largest tensile sigma_xx on the face, x, t) over every step
@@ -108,6 +109,7 @@ def run_contact(problem: Problem, profile_times=(), profile_every: int | None = 
         sweeps=np.array([c.sweeps for c in h]), outcome=np.array([c.outcome for c in h]),
         tension=np.array([c.tension for c in h]), overlap=np.array([c.overlap for c in h]),
         zones=np.array([c.zones for c in h]), inner_radius=np.array([c.inner_radius for c in h]),
+        released=np.array([c.released for c in h]),
         profile_steps=np.array(faces.kept_steps, dtype=int), profiles={k: np.array(v) for k, v in faces.kept.items()},
         max_tension=peak_tension(h),
     )

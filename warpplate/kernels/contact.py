@@ -22,7 +22,7 @@ import warp as wp
 
 from .control import (CONTACT_BEYOND_OBSERVE, CONTACT_NOT_RESOLVED, ERROR, ERROR_STEP, LOG_FORCE, LOG_INNER,
                       LOG_NODES, LOG_OUTCOME, LOG_OVERLAP, LOG_PENETRATION, LOG_PREVIOUS, LOG_SXX,
-                      LOG_SXX_NODE, LOG_TENSION, LOG_TRIALS, LOG_WORK, LOG_ZONES, STEP)
+                      LOG_RELEASED, LOG_SXX_NODE, LOG_TENSION, LOG_TRIALS, LOG_WORK, LOG_ZONES, STEP)
 from .diagnostics import stress_at
 from .elastodynamics import lateral_weight, nodal_force
 from .surfaces import DISPLACEMENT, TRACTION
@@ -50,7 +50,8 @@ TOUCHED = wp.constant(10)
 SEPARATED = wp.constant(11)
 STOP_AT_SEPARATION = wp.constant(12)
 SXX_NODE = wp.constant(13)
-CNT_SIZE = 14
+RELEASED = wp.constant(14)  # nodes released in tension this step
+CNT_SIZE = 15
 
 # red slots
 RED_FORCE = wp.constant(0)  # sum of the reactions F_w over the trial set
@@ -109,6 +110,7 @@ def predict_penetration(
     cnt[ZONES] = 0
     cnt[INNER] = 1 << 30
     cnt[SXX_NODE] = 1 << 30
+    cnt[RELEASED] = 0
     big = red.dtype(1.0e30)
     red[RED_TENSION] = -big
     red[RED_OVERLAP] = -big
@@ -268,6 +270,8 @@ def decide_contact(
             else:
                 action = NONE  # the union is the current set
     cnt[ACTION] = action
+    if action == LEAVE:
+        cnt[RELEASED] = cnt[RELEASED] + cnt[N_TEN]
     cnt[TRIAL] = t + 1
     if action == NONE:
         searching[0] = 0
@@ -376,6 +380,7 @@ def finish_contact(
     log[row, LOG_INNER] = wp.float64(cnt[INNER])
     log[row, LOG_SXX] = wp.float64(red[RED_SXX])
     log[row, LOG_SXX_NODE] = wp.float64(cnt[SXX_NODE])
+    log[row, LOG_RELEASED] = wp.float64(cnt[RELEASED])
     ind[WORK] = ind[WORK] - ind[FORCE] * (ind[P_NEW] - ind[P_PREV]) * wp.float64(0.5)
     log[row, LOG_WORK] = ind[WORK]
     ind[P_PREV] = ind[P]

@@ -40,7 +40,8 @@ LOG_SXX_NODE = wp.constant(13)
 LOG_KINETIC = wp.constant(14)  # plate kinetic energy at n + 1/2 (NaN where not logged)
 LOG_STRAIN = wp.constant(15)  # plate strain energy (1/2) u^{n+1}.K u^n
 LOG_WORK = wp.constant(16)  # work done on the plate by the indenter so far
-LOG_COLUMNS = 17
+LOG_RELEASED = wp.constant(17)  # contact nodes released in tension during this step's search
+LOG_COLUMNS = 18
 
 
 @wp.kernel

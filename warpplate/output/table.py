@@ -25,6 +25,7 @@ HISTORY_COLUMNS = {
     "outcome": "outcome",
     "max_sigma_rr": "max_sigma_xx",  # largest tensile radial (plane: sigma_xx) face stress at this step
     "max_sigma_rr_at": "max_sigma_xx_at",  # where, r / H (x / H)
+    "released": "released",  # contact nodes released in tension in this step's search
     # energies (units (lambda + 2 mu) H^3 axisymmetric, (lambda + 2 mu) H^2 per unit length in plane strain)
     "plate_kinetic": "plate_kinetic",
     "plate_strain": "plate_strain",
