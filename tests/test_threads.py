@@ -22,3 +22,25 @@ def test_row_blocks_are_bitwise_equal_to_one_launch(monkeypatch):
     blocks3, (u3, w3), f3 = _run(monkeypatch, 3, 0)
     assert blocks1 == 1 and blocks3 == 3
     assert np.array_equal(u1, u3) and np.array_equal(w1, w3) and f1 == f3
+
+
+def test_a_failed_graph_capture_falls_back_to_eager_launches(monkeypatch):
+    """If the device cannot capture the step (a driver without conditional nodes, a capture error), the solver
+    warns once and runs the same launches eagerly: the same history bit for bit."""
+    import pytest
+
+    problem = paper_case("cone", "free", cells_per_h=12, t_end=1.0, device="cpu")
+    ref = Solver(problem)
+    for _ in range(ref.n_steps):
+        ref.step()
+    s = Solver(problem)
+
+    def broken(*args, **kwargs):
+        raise RuntimeError("capture not supported here")
+
+    monkeypatch.setattr(s, "_capture", broken)
+    with pytest.warns(RuntimeWarning, match="running the same launches eagerly"):
+        for _ in range(s.n_steps):
+            s.step()
+    assert not s.use_graphs
+    assert [c.force for c in s.contact.history] == [c.force for c in ref.contact.history]

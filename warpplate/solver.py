@@ -357,7 +357,16 @@ class Solver:
             if self.use_graphs:
                 key = (box, threaded, self._dt2, self.log_energy)  # (captured again if dt was changed since)
                 if key not in self._graphs:
-                    self._graphs[key] = self._capture(box, interior=not threaded)
+                    try:
+                        self._graphs[key] = self._capture(box, interior=not threaded)
+                    except Exception as err:  # a speed-up only: the eager launches give the same result
+                        import warnings
+
+                        warnings.warn(f"warpplate: capturing the step as a graph failed on {self.device} "
+                                      f"({type(err).__name__}: {err}); running the same launches eagerly",
+                                      RuntimeWarning, stacklevel=2)
+                        self.use_graphs = False
+                        self._graphs[key] = []
                 graphs = self._graphs[key]
             if graphs:
                 wp.capture_launch(graphs[s.step % 2])
