@@ -10,7 +10,10 @@ from warpplate.scenes import paper_case, run_contact
 from warpplate.solver import Solver
 
 
-def _both(problem):
+def _both(problem, monkeypatch):
+    import warpplate.solver as solver_module
+
+    monkeypatch.setattr(solver_module, "ACTIVE_MIN_POINTS", 0)  # small grids exercise it too
     out = []
     for active in (True, False):
         s = Solver(problem)
@@ -24,9 +27,9 @@ def _both(problem):
 
 
 @pytest.mark.parametrize("case,bottom", [("cone", "halfspace"), ("sphere", "free")])
-def test_active_region_equals_full_update_in_contact(case, bottom):
+def test_active_region_equals_full_update_in_contact(case, bottom, monkeypatch):
     problem = paper_case(case, bottom, cells_per_h=48, t_end=2.0, device="cpu")
-    (a, sizes), (f, _) = _both(problem)
+    (a, sizes), (f, _) = _both(problem, monkeypatch)
     fa = np.array([c.force for c in a.contact.history])
     ff = np.array([c.force for c in f.contact.history])
     ua, wa = a.displacement()
@@ -39,11 +42,11 @@ def test_active_region_equals_full_update_in_contact(case, bottom):
     assert dF < 1e-12 and dw < 1e-12
 
 
-def test_active_region_equals_full_update_under_a_load():
+def test_active_region_equals_full_update_under_a_load(monkeypatch):
     problem = Problem(material=Material(poisson=0.25), plate=Plate(bottom="halfspace"), geometry="plane", t_end=3.0,
                       observe=1.0, load=PressureLoad(half_width=0.25, rise_time=0.25, amplitude=1e-3),
                       numerics=Numerics(cells_per_h=20, device="cpu"))
-    (a, sizes), (f, _) = _both(problem)
+    (a, sizes), (f, _) = _both(problem, monkeypatch)
     ua, wa = a.displacement()
     uf, wf = f.displacement()
     dw = max(np.abs(ua - uf).max(), np.abs(wa - wf).max()) / np.abs(wf).max()

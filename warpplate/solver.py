@@ -19,6 +19,7 @@ __all__ = ["Solver", "State", "BoundaryNotConverged", "stable_time_step", "spect
 CPU_SPLIT_POINTS = 20000  # below this a single launch is faster than threads
 ACTIVE_MARGIN_CELLS = 24  # cells beyond c1 t that the active region keeps (the scheme's signal ahead of c1 t)
 ACTIVE_CHUNKS = 8  # the active region grows in steps of 1/8 of the grid (one captured graph per size)
+ACTIVE_MIN_POINTS = 20000  # below this the captures of the region's sizes cost more than the region saves
 LOG_ROWS = 256  # steps the device log holds between two host reads
 _POOL = None
 
@@ -316,10 +317,12 @@ class Solver:
         most x <= source extent + t, depth <= t; the scheme's signal ahead of c1 t decays exponentially, and
         ACTIVE_MARGIN_CELLS more cells keep it to rounding (tests/test_active_region.py). Outside, the
         displacement is exactly zero and is not touched. The region grows in ACTIVE_CHUNKS steps (each size is
-        one captured graph). Full-width grids, runs from a given initial state and runs whose top load the caller
-        sets (no ``load`` or ``indenter`` in the problem: the source is unknown) update everything."""
+        one captured graph). Full-width grids, grids under ACTIVE_MIN_POINTS, runs from a given initial state and
+        runs whose top load the caller sets (no ``load`` or ``indenter`` in the problem: the source is unknown)
+        update everything."""
         g, p = self.grid, self.problem
-        if not (self.use_active_region and self.from_rest and g.mirror and (p.load is not None or p.indenter is not None)):
+        if not (self.use_active_region and self.from_rest and g.mirror and g.points >= ACTIVE_MIN_POINTS
+                and (p.load is not None or p.indenter is not None)):
             return g.ny, g.nx
         reach = (step + 1) * self.dt / g.h + ACTIVE_MARGIN_CELLS
 
