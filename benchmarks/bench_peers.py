@@ -59,7 +59,7 @@ from concurrent.futures import ThreadPoolExecutor
 import numpy as np
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-from bench_step import cpu_model  # noqa: E402  (one copy of the machine probes, run as a script or imported)
+from bench_step import cpu_model, time_per_call  # noqa: E402  (one copy of the probes and the timer)
 from bench_step import mem_available_bytes as mem_available  # noqa: E402
 
 K2 = 1.0 / 3.0  # nu = 1/4
@@ -344,28 +344,11 @@ def check_devito_vs_numpy(shape=(13, 17), precision: str = "float64", centred_cr
 
 # -- timing ------------------------------------------------------------------------------------------------
 def time_blocks(fn, repeats: int, min_block: float, min_calls: int = 1) -> tuple[float, float]:
-    """(median wall s per call, median process-CPU s per call) over ``repeats`` blocks of >= min_block s. The
-    first call is a warm-up; block length is calibrated by doubling."""
+    """(median wall s per call, median process-CPU s per call) over ``repeats`` blocks of >= min_block s
+    (bench_step's timer; the CPU launches here are synchronous). The first call is a warm-up."""
     fn()  # warm-up
-    n = 1
-    while True:
-        t0 = time.perf_counter()
-        for _ in range(n):
-            fn()
-        dt = time.perf_counter() - t0
-        if dt >= 0.25 * min_block or n >= 1 << 20:
-            break
-        n *= 2
-    calls = max(min_calls, int(math.ceil(min_block / (dt / n))))
-    wall, cpu = [], []
-    for _ in range(repeats):
-        c0, t0 = time.process_time(), time.perf_counter()
-        for _ in range(calls):
-            fn()
-        t1, c1 = time.perf_counter(), time.process_time()
-        wall.append((t1 - t0) / calls)
-        cpu.append((c1 - c0) / calls)
-    return statistics.median(wall), statistics.median(cpu)
+    wall, cpu, _ = time_per_call(fn, lambda: None, repeats, min_block, min_calls)
+    return wall, cpu
 
 
 def time_devito(d: DevitoPlaneStrain, nthreads: int, repeats: int, min_block: float):
