@@ -90,7 +90,7 @@ def test_captured_step_equals_eager_step_on_gpu(precision):
         s = Solver(problem)
         s.use_graphs = graphs
         runs.append(run_contact(problem, solver=s)[0])
-        assert bool(s._graphs) == graphs
+        assert any(s._graphs.values()) == graphs and s.use_graphs == graphs  # captured (no eager fallback)
     np.testing.assert_array_equal(runs[0].force, runs[1].force)
     np.testing.assert_array_equal(runs[0].sweeps, runs[1].sweeps)
     np.testing.assert_array_equal(runs[0].trials, runs[1].trials)

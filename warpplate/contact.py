@@ -95,7 +95,7 @@ class Contact:
         x = s.grid.x
         self.mirror_factor = 2.0 if (s.grid.mirror and not s.grid.axisymmetric) else 1.0
         # level n-1: the impact's central velocity at t = 0 is V; a prescribed p(t) is continued to t = -dt
-        self.p, self.force, self.separated, self.touched = 0.0, 0.0, False, False
+        self.p, self.force, self.separated = 0.0, 0.0, False
         self.p_prev = -self.drive.velocity * s.dt if self.drive.impact else -self.drive.penetration(s.dt)
         ind = np.zeros(k.IND_SIZE)
         ind[k.P_PREV] = self.p_prev
@@ -185,7 +185,6 @@ class Contact:
                 max_sigma_xx_at=float(x[sxx_node]), plate_kinetic=kin, plate_strain=strain,
                 indenter_kinetic=0.5 * mass * v * v, work=float(r[c.LOG_WORK]), released=int(r[c.LOG_RELEASED]),
                 total_energy=kin + strain + 0.5 * mass * v * v))
-            self.touched = self.touched or k > 0
             self.separated = self.separated or outcome == "separated"
         if len(rows):
             last = rows[-1]
@@ -199,12 +198,3 @@ class Contact:
             return (f"the contact reached beyond observe = {self.solver.problem.observe:.3g} H at step {step}, "
                     f"the region the domain keeps exact: allowed a larger observe")
         return f"contact iteration did not end at step {step} within {MAX_TRIALS} trials"
-
-    @property
-    def mask(self) -> np.ndarray:
-        """The contact set at the last level (True on the contact nodes)."""
-        return self._in_contact.numpy().astype(bool)
-
-    def surface_stress(self) -> np.ndarray:
-        """sigma_yy on the face at the last level (the contact stress under the indenter, ~0 elsewhere)."""
-        return self._stress.numpy().astype(np.float64)

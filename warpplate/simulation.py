@@ -140,8 +140,10 @@ class Simulation:
         c = s.contact
         if c is None or not c.history:
             return
-        plate = s.energy()["total"] * c.mirror_factor  # the whole body
         last = c.history[-1]
+        plate = last.plate_kinetic + last.plate_strain  # the whole body, logged by the step ...
+        if not np.isfinite(plate):  # ... or, where the solver does not log energy, computed now
+            plate = s.energy()["total"] * c.mirror_factor
         if c.drive.impact:  # energy can only leave the indenter, never be created
             total, bound = plate + last.indenter_kinetic, 0.5 * c.drive.mass * c.drive.velocity**2
             what = "the impact energy"

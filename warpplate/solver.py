@@ -235,7 +235,7 @@ class Solver:
         if _time_step is not None:  # a probe for the stability limit
             self.dt_limit = self.dt = _time_step
             self._dt2 = dt_(1.0)
-            self._layer = [1 << 30, 1 << 30, dt_(1.0), dt_(0.0)]  # the undamped operator
+            self._layer = self._absorbing_layer(damped=False)  # the undamped operator
             self.n_steps = 0
             self.contact = None
             return
@@ -400,7 +400,6 @@ class Solver:
         wp = self._wp
         s = self.state
         ctl = self._k_ctl
-        self._box = box
         wp.launch(ctl.begin_step, dim=1, inputs=[self._ctl])
         if interior:
             wp.launch(self._k_elasto.advance_displacement, dim=box, inputs=self._interior_args() + [0])
@@ -422,11 +421,11 @@ class Solver:
         return [s.u, s.w, s.u_prev, s.w_prev, self._k2, self._h, self._dt2, axi, mirror, self._bottom_free,
                 *self._layer]
 
-    def _absorbing_layer(self) -> list:
-        """(first column, first row, width in cells, gamma_max dt / 2) of the absorbing layer (none: beyond the
-        grid)."""
+    def _absorbing_layer(self, damped: bool = True) -> list:
+        """(first column, first row, width in cells, gamma_max dt / 2) of the absorbing layer (none, or not
+        ``damped``: beyond the grid)."""
         layer, g = self.problem.absorbing, self.grid
-        if layer is None:
+        if layer is None or not damped:
             return [1 << 30, 1 << 30, self.dtype(1.0), self.dtype(0.0)]
         cells = layer.width / g.h
         i0 = g.nx - 1 - int(round(cells))

@@ -370,10 +370,3 @@ def advance_displacement(
         return
     u_prev[j, i] = two * u[j, i] - u_prev[j, i] + dt2 * au
     w_prev[j, i] = two * w[j, i] - w_prev[j, i] + dt2 * aw
-
-
-@wp.kernel
-def scale_profile(out: wp.array(dtype=Any), profile: wp.array(dtype=Any), factor: Any):
-    # out = factor * profile  (surface load at the new time level)
-    i = wp.tid()
-    out[i] = factor * profile[i]

@@ -152,7 +152,6 @@ class RecordingWriter:
 
     def _sample_profiles(self, solver) -> None:
         c = solver.contact
-        last = c.history[-1]
         f = self.faces
         prof = f.profiles if f is not None and f.step == solver.state.step else solver.face_profiles()
         b = self._buf
