@@ -1,9 +1,9 @@
 #!/usr/bin/env python
 """warpplate's interior displacement update against peers: plain numpy and Devito, on the same grid, in one run.
 
-The update is the interior of warpplate's explicit three-level scheme (``advance_displacement`` in
-``warpplate/kernels/elastodynamics.py``; its branch-free fast path ``interior_acceleration`` is used for
-2 <= j <= ny-3, 2 <= i <= nx-3). In plane strain (nondimensional c1 = 1, k2 = (c2/c1)^2) it is the central scheme
+The update is the interior of warpplate's explicit three-level scheme (the kernel ``advance_interior`` in
+``warpplate/kernels/elastodynamics.py``, branch-free, for 2 <= j <= ny-3, 2 <= i <= nx-3; the nodes near the
+faces and edges have their own kernel, ``advance_edges``). In plane strain (nondimensional c1 = 1, k2 = (c2/c1)^2) it is the central scheme
 
     u^{n+1} = 2 u^n - u^{n-1} + dt^2 [u_xx + k2 u_yy + (1 - k2) w_xy]
     w^{n+1} = 2 w^n - w^{n-1} + dt^2 [k2 w_xx + w_yy + (1 - k2) u_xy]
@@ -12,7 +12,7 @@ The update is the interior of warpplate's explicit three-level scheme (``advance
 the 1/r terms exactly as the kernel writes them. Three implementations:
 
 (a) numpy: vectorised slices on the interior block [2:ny-2, 2:nx-2], both geometries, written to follow the
-    kernel's arithmetic. CHECKED against a direct ``wp.launch(advance_displacement, ...)`` on random data: the
+    kernel's arithmetic. CHECKED against a direct ``wp.launch(advance_interior, ...)`` on random data: the
     interior block must agree to 1e-13 relative (float64) / 1e-5 (float32).
 (b) Devito (plane strain): ``TimeFunction(time_order=2, space_order=2)``, an ``Eq`` per component and one
     ``Operator``; OpenMP (DEVITO_LANGUAGE=openmp) with ``nthreads`` = 1 and = 2 at apply time. CHECKED against
@@ -20,14 +20,14 @@ the 1/r terms exactly as the kernel writes them. Three implementations:
     derivative at space_order=2 defaults to the 2-point (one-sided, half-node) stencil, so ``w.dydx`` is the
     compact 4-point stencil centred at (j+1/2, i+1/2); the scheme's centred cross derivative is
     ``w.dydx(side=centered)`` (= ``w.dyc.dxc``), which is what is used (the default is reported for contrast).
-(c) warpplate: the ``advance_displacement`` kernel alone, one launch over the whole grid (the Warp CPU backend
+(c) warpplate: the ``advance_interior`` kernel alone, one launch over the interior block (the Warp CPU backend
     runs a launch on ONE core), and split in one row block per core launched from parallel threads (what
     ``Solver.advance_interior`` does; 2 cores here); plus the whole ``Solver.step()`` (plane strain, free bottom,
     pressure load, random data at rest: interior + load + face Gauss-Seidel sweeps) on the same grid, with the
     Solver's own core split.
 
-Throughput: Mpt/s = points updated per second: nx * ny for Devito and warpplate (they update the whole grid;
-warpplate's boundary nodes take the general, slower path), (nx - 4) * (ny - 4) for numpy (interior only).
+Throughput: Mpt/s = points updated per second: nx * ny for Devito (it updates the whole grid) and the whole
+``Solver.step()``, (nx - 4) * (ny - 4) for numpy and the warpplate kernel (interior only).
 Timing: warm-up excluded (JIT compilation included in neither); each figure is the MEDIAN over ``--repeats``
 (>= 5) blocks, each block >= ``--min-block`` seconds (numpy / warp: repeated calls on the same arrays, which
 the in-place update maps between two bounded states; Devito: one ``apply`` of many time steps, wall clock per
@@ -192,50 +192,48 @@ def _warp_cpu():
 
 
 def advance_inputs(kernel, **values) -> list:
-    """The launch inputs of ``advance_displacement`` by argument name (so a reordering of its arguments is
+    """The launch inputs of ``advance_interior`` by argument name (so a reordering of its arguments is
     followed; a new argument is reported instead of guessed). Values for arguments the kernel does not take
     (an older kernel: no absorbing layer) are dropped."""
     names = [a.label for a in kernel.adj.args]
     missing = [n for n in names if n not in values]
     if missing:
-        raise RuntimeError(f"advance_displacement now takes {names}; bench_peers has no value for {missing}: "
+        raise RuntimeError(f"advance_interior now takes {names}; bench_peers has no value for {missing}: "
                            f"adapt bench_peers.WarpUpdate")
     return [values[n] for n in names]
 
 
 class WarpUpdate:
-    """warpplate's interior update on given host data: one launch over the grid, or one per row block from
-    parallel threads (``Solver.advance_interior``'s CPU split)."""
+    """warpplate's interior update on given host data: one launch over the interior block [2, ny-2) x [2, nx-2),
+    or one per row block from parallel threads (``Solver.advance_interior``'s CPU split)."""
 
-    def __init__(self, u, w, u_prev, w_prev, k2: float, h: float, dt2: float, axisymmetric: bool,
-                 mirror: bool = True, bottom_free: bool = True):
+    def __init__(self, u, w, u_prev, w_prev, k2: float, h: float, dt2: float, axisymmetric: bool):
         wp, device = _warp_cpu()
         from warpplate.kernels import elastodynamics
 
-        self.wp, self.device, self.kernel = wp, device, elastodynamics.advance_displacement
+        self.wp, self.device, self.kernel = wp, device, elastodynamics.advance_interior
         dt = {np.dtype(np.float32): wp.float32, np.dtype(np.float64): wp.float64}[u.dtype]
         self.shape = u.shape
         with wp.ScopedDevice(device):
             self.u, self.w, self.u_prev, self.w_prev = (wp.array(np.ascontiguousarray(a), dtype=dt)
                                                         for a in (u, w, u_prev, w_prev))
         self.values = dict(u=self.u, w=self.w, u_prev=self.u_prev, w_prev=self.w_prev, k2=dt(k2), h=dt(h),
-                           dt2=dt(dt2), axisymmetric=int(axisymmetric), mirror=int(mirror),
-                           bottom_free=int(bottom_free),
+                           dt2=dt(dt2), axisymmetric=int(axisymmetric),
                            # no absorbing layer (the Solver's values without Problem.absorbing: beyond the grid)
                            layer_i=1 << 30, layer_j=1 << 30, layer_cells=dt(1.0), layer_gamma=dt(0.0))
         self._pool = None
         self._blocks = None
 
-    def launch(self, j0: int = 0, j1: int | None = None) -> None:
-        j1 = self.shape[0] if j1 is None else j1
+    def launch(self, j0: int = 2, j1: int | None = None) -> None:
+        j1 = self.shape[0] - 2 if j1 is None else j1
         inputs = advance_inputs(self.kernel, first_row=j0, **self.values)
-        self.wp.launch(self.kernel, dim=(j1 - j0, self.shape[1]), inputs=inputs, device=self.device)
+        self.wp.launch(self.kernel, dim=(j1 - j0, self.shape[1] - 4), inputs=inputs, device=self.device)
 
     def launch_split(self, threads: int) -> None:
         if self._pool is None or self._pool._max_workers != threads:
             self.close()
             self._pool = ThreadPoolExecutor(max_workers=threads, thread_name_prefix="bench-peers")
-            edges = np.linspace(0, self.shape[0], threads + 1).round().astype(int)
+            edges = np.linspace(2, self.shape[0] - 2, threads + 1).round().astype(int)
             self._blocks = [(int(a), int(b)) for a, b in zip(edges[:-1], edges[1:])]
         for f in [self._pool.submit(self.launch, a, b) for a, b in self._blocks]:
             f.result()
@@ -614,8 +612,8 @@ def print_tables(rows, axi_rows, nthr: int, have_devito: bool) -> None:
         n_np = mpts(r["inner"], r["np"][0])
         d1 = mpts(r["points"], r["d1"][0]) if "d1" in r else float("nan")
         dn = mpts(r["points"], r["dn"][0]) if "dn" in r else float("nan")
-        w1 = mpts(r["points"], r["w1"][0])
-        wn = mpts(r["points"], r["wn"][0])
+        w1 = mpts(r["inner"], r["w1"][0])
+        wn = mpts(r["inner"], r["wn"][0])
         st = mpts(r["points"], r["step"][0]) if "step" in r else float("nan")
         print(f"{r['points']:>9.2e} {g:>11} {r['precision']:>7} | {fmt(n_np, 7)} | {fmt(d1, 7)} {fmt(dn, 7)} | "
               f"{fmt(w1, 7)} {fmt(wn, 7)} {fmt(st, 7)} | {fmt(w1 / n_np, 6, 2)} {fmt(w1 / d1, 6, 2)} "
@@ -626,7 +624,7 @@ def print_tables(rows, axi_rows, nthr: int, have_devito: bool) -> None:
     print()
     print("columns: numpy = numpy_advance (interior block only); DevitoN = Operator.apply, nthreads=N, wall clock per "
           "step of a many-step apply;")
-    print("warp1 = one advance_displacement launch (one core); warpN = N row blocks launched from N threads; step = "
+    print("warp1 = one advance_interior launch (one core); warpN = N row blocks launched from N threads; step = "
           "Solver.step() (interior +")
     print("load + face Gauss-Seidel sweeps to tolerance, the Solver's own core split); ratios from the Mpt/s figures.")
     print()
@@ -644,7 +642,7 @@ def print_tables(rows, axi_rows, nthr: int, have_devito: bool) -> None:
     for r, b, own in busy:
         c_np = mpts(r["inner"], r["np"][1])
         c_d1 = mpts(r["points"], r["d1"][1]) if "d1" in r else nan
-        c_w1 = mpts(r["points"], r["w1"][1])
+        c_w1 = mpts(r["inner"], r["w1"][1])
         cols = " ".join(fmt(b.get(k, nan), 5, 2) for k in ("np", "d1", "dn", "w1", "wn", "step"))
         print(f"{r['points']:>9.2e} {r['precision']:>7} | {fmt(c_np, 7)} {fmt(c_d1, 7)} {fmt(c_w1, 7)} "
               f"{fmt(c_w1 / c_np, 6, 2)} {fmt(c_w1 / c_d1, 6, 2)} | {cols} | {fmt(own.get('d1', nan), 7)} "
@@ -658,7 +656,7 @@ def print_tables(rows, axi_rows, nthr: int, have_devito: bool) -> None:
         print("-" * len(head))
         for r in axi_rows:
             n_np = mpts(r["inner"], r["np"][0])
-            w1, wn = mpts(r["points"], r["w1"][0]), mpts(r["points"], r["wn"][0])
+            w1, wn = mpts(r["inner"], r["w1"][0]), mpts(r["inner"], r["wn"][0])
             g = f"{r['nx']}x{r['ny']}"
             print(f"{r['points']:>9.2e} {g:>11} {r['precision']:>7} | "
                   f"{fmt(n_np, 7)} | {fmt(w1, 7)} {fmt(wn, 7)} | {fmt(w1 / n_np, 6, 2)} | "

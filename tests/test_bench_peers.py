@@ -3,6 +3,10 @@ launch of ``advance_displacement`` (always run), and the Devito plane-strain ope
 devito is not installed). Tiny grids, no timing."""
 
 
+import subprocess
+import sys
+from pathlib import Path
+
 import numpy as np
 import pytest
 
@@ -48,5 +52,11 @@ def test_numpy_update_is_the_papers_scheme(bench):
 
 @pytest.mark.parametrize("precision", ["float64", "float32"])
 def test_devito_matches_numpy(bench, precision):
+    """In a child process: Devito's operators are built with -ffast-math, and loading one sets the CPU to flush
+    subnormals for the whole process (which later tests would inherit)."""
     pytest.importorskip("devito")
-    assert bench.check_devito_vs_numpy((10, 13), precision) <= bench.TOL[precision]["devito"]
+    code = f"from benchmarks import bench_peers; print(bench_peers.check_devito_vs_numpy((10, 13), {precision!r}))"
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=600,
+                         cwd=Path(__file__).resolve().parents[1])
+    assert out.returncode == 0, out.stderr
+    assert float(out.stdout.split()[-1]) <= bench.TOL[precision]["devito"]

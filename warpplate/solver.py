@@ -101,7 +101,6 @@ def _largest_eigenvalue(problem: Problem, patch: Grid, iterations: int) -> float
         moving_u = moving
     mass = probe.node_mass()
     st = probe.state
-    axi, mirror = probe._flags
 
     def apply(v):  # M^-1 K v on the moving nodes (the faces condensed)
         with wp.ScopedDevice(probe.device):
@@ -111,9 +110,7 @@ def _largest_eigenvalue(problem: Problem, patch: Grid, iterations: int) -> float
             st.u_prev.zero_()
             st.w_prev.zero_()
             # u_prev <- 2 x + F(x) / m on the moving nodes: the acceleration is F/m = -M^-1 K x
-            wp.launch(probe._k_elasto.advance_displacement, dim=patch.shape,
-                      inputs=[st.u, st.w, st.u_prev, st.w_prev, probe._k2, probe._h, probe.dtype(1.0), axi,
-                              mirror, probe._bottom_free, *probe._layer, 0])
+            probe.advance_interior()
             cur = [st.u.numpy().astype(np.float64), st.w.numpy().astype(np.float64)]
             nxt = [st.u_prev.numpy().astype(np.float64), st.w_prev.numpy().astype(np.float64)]
         return np.stack([np.where(moving_u, 2.0 * cur[0] - nxt[0], 0.0), np.where(moving, 2.0 * cur[1] - nxt[1], 0.0)])
@@ -217,16 +214,16 @@ class Solver:
         self.from_rest = True  # the plate starts at rest: only the region the waves can have reached is updated
         self._box = self.grid.shape
         self._omega = dt_(self.omega)
+        # one block solves the faces: a thread per node of a colour (at most 1024), one thread on the CPU
+        self._face_threads = 1 if self.device.is_cpu else int(min(1024, 32 * -(-self.free_faces * self.grid.nx // 64)))
         with wp.ScopedDevice(self.device):
             z = lambda: wp.zeros(self.grid.shape, dtype=dt_)  # noqa: E731
             self.state = State(z(), z(), z(), z())
             self.top_mode = wp.zeros(self.grid.nx, dtype=wp.int32)
             self.top_value = wp.zeros(self.grid.nx, dtype=dt_)
-            self._change = wp.zeros(2, dtype=dt_)
             self._energy = wp.zeros(3, dtype=wp.float64)
             self._ctl = wp.zeros(self._k_ctl.CTL_SIZE, dtype=wp.int32)
             self._running = wp.ones(1, dtype=wp.int32)
-            self._sweeping = wp.zeros(1, dtype=wp.int32)
             self._log = wp.zeros((LOG_ROWS, self._k_ctl.LOG_COLUMNS), dtype=wp.float64)
             self._profile = self._load_factor = None
             if problem.load is not None:
@@ -304,12 +301,15 @@ class Solver:
 
     # -- the time step --------------------------------------------------------------------------------------
     def row_blocks(self, rows: int, cols: int) -> list[tuple[int, int]]:
-        """The interior's rows split into one block per core on the CPU (one block on CUDA, or below
-        CPU_SPLIT_POINTS points, where a single launch is faster)."""
+        """The interior rows [2, min(rows, ny - 2)) of a box rows x cols, split into one block per core on the CPU
+        (one block on CUDA, or below CPU_SPLIT_POINTS points, where a single launch is faster)."""
+        last = min(rows, self.grid.ny - 2)
+        if last <= 2:
+            return []
         if self._threads > 1 and rows * cols >= CPU_SPLIT_POINTS:
-            edges = np.linspace(0, rows, self._threads + 1).round().astype(int)
+            edges = np.linspace(2, last, self._threads + 1).round().astype(int)
             return [(int(a), int(b)) for a, b in zip(edges[:-1], edges[1:])]
-        return [(0, rows)]
+        return [(2, last)]
 
     def active_region(self, step: int) -> tuple[int, int]:
         """(rows, columns) updated by the step that computes level ``step + 1``. From rest, the waves leave the loaded
@@ -402,7 +402,7 @@ class Solver:
         ctl = self._k_ctl
         wp.launch(ctl.begin_step, dim=1, inputs=[self._ctl])
         if interior:
-            wp.launch(self._k_elasto.advance_displacement, dim=box, inputs=self._interior_args() + [0])
+            self.advance_interior()
         if self._load_factor is not None:
             wp.launch(ctl.load_at_step, dim=self.grid.nx,
                       inputs=[self.top_value, self._profile, self._load_factor, self._ctl])
@@ -417,9 +417,7 @@ class Solver:
 
     def _interior_args(self) -> list:
         s = self.state
-        axi, mirror = self._flags
-        return [s.u, s.w, s.u_prev, s.w_prev, self._k2, self._h, self._dt2, axi, mirror, self._bottom_free,
-                *self._layer]
+        return [s.u, s.w, s.u_prev, s.w_prev, self._k2, self._h, self._dt2, self._flags[0], *self._layer]
 
     def _absorbing_layer(self, damped: bool = True) -> list:
         """(first column, first row, width in cells, gamma_max dt / 2) of the absorbing layer (none, or not
@@ -433,46 +431,55 @@ class Solver:
         return [i0, j0, self.dtype(cells), self.dtype(0.5 * layer.gamma_max * self.dt)]
 
     def advance_interior(self) -> None:
-        """The interior update, level n-1 -> n+1 in place. On the CPU, where a Warp launch runs on one core, the rows
-        are split into one block per core and the blocks are launched from parallel threads (Warp releases the
-        GIL during a CPU launch); the blocks are independent, so the result is bitwise the same."""
+        """The update of every moving node of the box ``_box``, level n-1 -> n+1 in place: the nodes within two
+        of a face or an edge with the general force (one launch over them), the interior with the branch-free
+        one (``advance_interior``). On the CPU, where a Warp launch runs on one core, the interior rows are split
+        into one block per core and the blocks are launched from parallel threads (Warp releases the GIL during
+        a CPU launch); all nodes are independent, so the result is bitwise the same."""
         wp = self._wp
-        args = self._interior_args()
+        s, g = self.state, self.grid
+        rows, cols = self._box
+        axi, mirror = self._flags
+        edges = self._edge_nodes(rows, cols)
+        if edges:
+            wp.launch(self._k_elasto.advance_edges, dim=edges,
+                      inputs=[s.u, s.w, s.u_prev, s.w_prev, self._k2, self._h, self._dt2, axi, mirror,
+                              self._bottom_free, *self._layer, rows, cols])
+        width = min(cols, g.nx - 2) - 2
         blocks = self._row_blocks
-        if len(blocks) == 1:
-            wp.launch(self._k_elasto.advance_displacement, dim=(blocks[0][1], self._box[1]), inputs=args + [0])
+        if width <= 0 or not blocks:
             return
-        futures = [_cpu_pool().submit(self._launch_rows, args, j0, j1) for j0, j1 in blocks]
+        args = self._interior_args()
+        if len(blocks) == 1:
+            self._launch_rows(args, *blocks[0], width)
+            return
+        futures = [_cpu_pool().submit(self._launch_rows, args, j0, j1, width) for j0, j1 in blocks]
         for f in futures:
             f.result()
 
-    def _launch_rows(self, args, j0: int, j1: int) -> None:
+    def _edge_nodes(self, rows: int, cols: int) -> int:
+        """The number of nodes of the box outside the interior [2, ny-2) x [2, nx-2) (``edge_node``'s order)."""
+        ny, nx = self.grid.ny, self.grid.nx
+        middle = max(0, min(rows, ny - 2) - 2)
+        per_row = min(cols, 2) + max(0, cols - max(2, nx - 2))
+        return (min(rows, 2) + max(0, rows - max(2, ny - 2))) * cols + middle * per_row
+
+    def _launch_rows(self, args, j0: int, j1: int, width: int) -> None:
         wp = self._wp
         with wp.ScopedDevice(self.device):
-            wp.launch(self._k_elasto.advance_displacement, dim=(j1 - j0, self._box[1]), inputs=args + [j0])
+            wp.launch(self._k_elasto.advance_interior, dim=(j1 - j0, width), inputs=args + [j0])
 
     def surface_solve(self, u, w) -> None:
         """Red-black Gauss-Seidel sweeps of the surface conditions on (u, w) until the largest change is at most
-        ``tolerance`` times the largest surface displacement: a device loop, capturable (the sweeps and a failure
-        are counted in the control array)."""
-        wp = self._wp
-        wp.launch(self._k_ctl.begin_surface_solve, dim=1, inputs=[self._ctl, self._sweeping, self._change])
-        wp.capture_while(self._sweeping, self._sweep_block, u=u, w=w)
-
-    def _sweep_block(self, u, w) -> None:
+        ``tolerance`` times the largest surface displacement: one launch of one block (``solve_faces``), its
+        sweeps and a failure counted in the control array."""
         wp = self._wp
         axi, mirror = self._flags
-        sweep = self._k_surf.sweep_faces
-        dim = (self.free_faces, self._box[1])
-        for k in range(self.CHECK_EVERY):  # the convergence test looks at the last sweep only
-            track = int(k == self.CHECK_EVERY - 1)
-            for color in (0, 1):
-                wp.launch(sweep, dim=dim, inputs=[u, w, self.top_mode, self.top_value, self._diag_u, self._diag_w,
-                                                  self._k2, self._h, axi, mirror, self._bottom_free, self._omega,
-                                                  color, track, self._change])
-        wp.launch(self._k_ctl.end_sweeps, dim=1,
-                  inputs=[self._change, self._ctl, self._sweeping, self.dtype(self.tolerance), self.max_sweeps,
-                          self.CHECK_EVERY])
+        threads = self._face_threads
+        wp.launch(self._k_surf.solve_faces, dim=threads, block_dim=threads,
+                  inputs=[u, w, self.top_mode, self.top_value, self._diag_u, self._diag_w, self._k2, self._h, axi,
+                          mirror, self._bottom_free, self._omega, self.free_faces, self._box[1],
+                          self.dtype(self.tolerance), self.max_sweeps, self.CHECK_EVERY, self._ctl])
 
     def solve_surfaces(self, u, w) -> int:
         """The surface solve on its own, run now (not part of a step): returns the sweeps used, raises

@@ -45,41 +45,6 @@ LOG_COLUMNS = 18
 
 
 @wp.kernel
-def begin_surface_solve(ctl: wp.array(dtype=wp.int32), sweeping: wp.array(dtype=wp.int32), change: wp.array(dtype=Any)):
-    ctl[SWEEPS] = 0
-    sweeping[0] = 1
-    change[0] = change.dtype(0.0)
-    change[1] = change.dtype(0.0)
-
-
-@wp.kernel
-def end_sweeps(
-    change: wp.array(dtype=Any),
-    ctl: wp.array(dtype=wp.int32),
-    sweeping: wp.array(dtype=wp.int32),
-    tolerance: Any,
-    max_sweeps: int,
-    every: int,
-):
-    # after `every` sweeps: converged when the largest change of the last one <= tolerance * largest face
-    # displacement; change is zeroed for the next block
-    n = ctl[SWEEPS] + every
-    ctl[SWEEPS] = n
-    ctl[STEP_SWEEPS] = ctl[STEP_SWEEPS] + every
-    change_max = change[0]
-    scale = change[1]
-    change[0] = change.dtype(0.0)
-    change[1] = change.dtype(0.0)
-    if change_max <= tolerance * scale:
-        sweeping[0] = 0
-    elif n >= max_sweeps or not wp.isfinite(change_max):
-        sweeping[0] = 0
-        if ctl[ERROR] == 0:
-            ctl[ERROR] = BOUNDARY_NOT_CONVERGED
-            ctl[ERROR_STEP] = ctl[STEP] + 1
-
-
-@wp.kernel
 def begin_step(ctl: wp.array(dtype=wp.int32)):
     ctl[STEP_SWEEPS] = 0
 

@@ -240,83 +240,141 @@ def nodal_force(u: wp.array2d(dtype=Any), w: wp.array2d(dtype=Any), j: int, i: i
 
 
 @wp.func
-def radial_gradient(f: wp.array2d(dtype=Any), j: int, n: int, axisymmetric: int, h: Any):
-    # Gr f at a node n >= 1: (rho+ f[n+1] - (rho+ - rho-) f[n] - rho- f[n-1]) / (2 rho_n h)
-    if axisymmetric == 1:
-        rn = h.dtype(n)
-        return ((rn + h.dtype(0.5)) * f[j, n + 1] - f[j, n] - (rn - h.dtype(0.5)) * f[j, n - 1]) / (
-            h.dtype(2.0) * rn * h)
-    return (f[j, n + 1] - f[j, n - 1]) / (h.dtype(2.0) * h)
-
-
-@wp.func
-def radial_divergence(xm: Any, x0: Any, xp: Any, i: int, axisymmetric: int, h: Any):
-    # D* X = (rho+ X[i+1] + (rho+ - rho-) X[i] - rho- X[i-1]) / (2 rho_i h), minus the adjoint of Gr
-    if axisymmetric == 1:
-        ri = h.dtype(i)
-        return ((ri + h.dtype(0.5)) * xp + x0 - (ri - h.dtype(0.5)) * xm) / (h.dtype(2.0) * ri * h)
-    return (xp - xm) / (h.dtype(2.0) * h)
-
-
-@wp.func
 def interior_acceleration(u: wp.array2d(dtype=Any), w: wp.array2d(dtype=Any), j: int, i: int, k2: Any, h: Any,
                           axisymmetric: int):
     # F / m at a node whose neighbours within two nodes are all interior (2 <= j <= ny-3, 2 <= i <= nx-3):
-    # the same force as nodal_force, written out without branches:
+    # the same force as nodal_force, written out without branches and with three reciprocals (q = g / i):
+    #   Gr f = ((1 + q/2) f[i+1] - q f[i] - (1 - q/2) f[i-1]) / 2h,   D* X = ((1 + q/2) X+ + q X0 - (1 - q/2) X-) / 2h
     #   a_u = edges + lam D*(Gz w + g u/r) + mu dz(Gr w) - g/r (u/r + lam (Gr u + Gz w))
     #   a_w = edges + lam dz(Gr u + g u/r) + mu D*(Gz u)
     one = h.dtype(1.0)
-    two = h.dtype(2.0)
-    lam = one - two * k2
-    g = h.dtype(axisymmetric)
-    ih2 = one / (h * h)
-    i2h = one / (two * h)
-    uc = u[j, i]
-    wc = w[j, i]
-    # compact edge terms (r+ / r and r- / r weights axisymmetric)
-    ep = one
-    em = one
-    ri = one
+    half = h.dtype(0.5)
+    lam = one - h.dtype(2.0) * k2
+    ih = one / h
+    ih2 = ih * ih
+    i2h = half * ih
+    q = h.dtype(0.0)  # g / i: 1 / r in units of 1 / h, zero in plane strain
+    qm = q
+    qp = q
     if axisymmetric == 1:
         ri = h.dtype(i)
-        ep = (ri + h.dtype(0.5)) / ri
-        em = (ri - h.dtype(0.5)) / ri
-    au = ih2 * (ep * (u[j, i + 1] - uc) + em * (u[j, i - 1] - uc) + k2 * (u[j + 1, i] - two * uc + u[j - 1, i]))
-    aw = ih2 * (k2 * (ep * (w[j, i + 1] - wc) + em * (w[j, i - 1] - wc)) + w[j + 1, i] - two * wc + w[j - 1, i])
-    # node gradients
-    r = ri * h
-    zero = h.dtype(0.0)
-    hoop_m = zero
-    hoop_c = zero
-    hoop_p = zero
-    hoop_up = zero
-    hoop_dn = zero
-    if axisymmetric == 1:
-        hoop_m = u[j, i - 1] / (r - h)
-        hoop_c = uc / r
-        hoop_p = u[j, i + 1] / (r + h)
-        hoop_up = u[j - 1, i] / r
-        hoop_dn = u[j + 1, i] / r
-    gzw_m = (w[j + 1, i - 1] - w[j - 1, i - 1]) * i2h
-    gzw_c = (w[j + 1, i] - w[j - 1, i]) * i2h
-    gzw_p = (w[j + 1, i + 1] - w[j - 1, i + 1]) * i2h
-    gzu_m = (u[j + 1, i - 1] - u[j - 1, i - 1]) * i2h
-    gzu_c = (u[j + 1, i] - u[j - 1, i]) * i2h
-    gzu_p = (u[j + 1, i + 1] - u[j - 1, i + 1]) * i2h
-    gru_c = radial_gradient(u, j, i, axisymmetric, h)
-    gru_up = radial_gradient(u, j - 1, i, axisymmetric, h)
-    gru_dn = radial_gradient(u, j + 1, i, axisymmetric, h)
-    grw_up = radial_gradient(w, j - 1, i, axisymmetric, h)
-    grw_dn = radial_gradient(w, j + 1, i, axisymmetric, h)
-    au = au + lam * radial_divergence(gzw_m + hoop_m, gzw_c + hoop_c, gzw_p + hoop_p, i, axisymmetric, h)
-    au = au + k2 * (grw_dn - grw_up) * i2h - g * (hoop_c + lam * (gru_c + gzw_c)) / r
-    aw = aw + lam * ((gru_dn + hoop_dn) - (gru_up + hoop_up)) * i2h
-    aw = aw + k2 * radial_divergence(gzu_m, gzu_c, gzu_p, i, axisymmetric, h)
+        q = one / ri
+        qm = one / (ri - one)
+        qp = one / (ri + one)
+    ep = one + half * q
+    em = one - half * q
+    uc = u[j, i]
+    wc = w[j, i]
+    um = u[j, i - 1]
+    up = u[j, i + 1]
+    wm = w[j, i - 1]
+    wq = w[j, i + 1]
+    uu = u[j - 1, i]
+    ud = u[j + 1, i]
+    wu = w[j - 1, i]
+    wd = w[j + 1, i]
+    # compact edge terms (r+ / r and r- / r weights axisymmetric)
+    au = ih2 * (ep * (up - uc) + em * (um - uc) + k2 * (ud - h.dtype(2.0) * uc + uu))
+    aw = ih2 * (k2 * (ep * (wq - wc) + em * (wm - wc)) + wd - h.dtype(2.0) * wc + wu)
+    # u / r at the node and its neighbours (in units of 1 / h)
+    hoop_m = qm * um
+    hoop_c = q * uc
+    hoop_p = qp * up
+    # node gradients (times 2h)
+    gzw_m = w[j + 1, i - 1] - w[j - 1, i - 1]
+    gzw_c = wd - wu
+    gzw_p = w[j + 1, i + 1] - w[j - 1, i + 1]
+    gzu_m = u[j + 1, i - 1] - u[j - 1, i - 1]
+    gzu_c = ud - uu
+    gzu_p = u[j + 1, i + 1] - u[j - 1, i + 1]
+    gru_c = ep * up - q * uc - em * um
+    gru_up = ep * u[j - 1, i + 1] - q * uu - em * u[j - 1, i - 1]
+    gru_dn = ep * u[j + 1, i + 1] - q * ud - em * u[j + 1, i - 1]
+    grw_up = ep * w[j - 1, i + 1] - q * wu - em * w[j - 1, i - 1]
+    grw_dn = ep * w[j + 1, i + 1] - q * wd - em * w[j + 1, i - 1]
+    # lam D*(Gz w + g u/r): the hoop terms are 2 x (u/r) in the 2h units of the gradients
+    div_m = half * gzw_m + hoop_m
+    div_c = half * gzw_c + hoop_c
+    div_p = half * gzw_p + hoop_p
+    au = au + lam * ih2 * half * (ep * div_p + q * div_c - em * div_m)
+    au = au + k2 * ih2 * half * half * (grw_dn - grw_up)
+    au = au - ih2 * q * (hoop_c + lam * half * (gru_c + gzw_c))
+    aw = aw + lam * ih2 * half * (half * (gru_dn - gru_up) + q * (ud - uu))
+    aw = aw + k2 * ih2 * half * half * (ep * gzu_p + q * gzu_c - em * gzu_m)
     return au, aw
 
 
+@wp.func
+def leapfrog(u: wp.array2d(dtype=Any), w: wp.array2d(dtype=Any), u_prev: wp.array2d(dtype=Any),
+             w_prev: wp.array2d(dtype=Any), j: int, i: int, au: Any, aw: Any, dt2: Any, layer_i: int, layer_j: int,
+             layer_cells: Any, layer_gamma: Any):
+    # u^{n+1} = 2 u^n - u^{n-1} + dt^2 a, written over u^{n-1}. Absorbing layer beyond column layer_i / row
+    # layer_j: u_tt + gamma u_t = a with gamma dt / 2 = layer_gamma (d / layer_cells)^2 (d in cells; corners
+    # add), centred in time:  u^{n+1} = (2 u^n - (1 - g) u^{n-1} + dt^2 a) / (1 + g),   g = gamma dt / 2
+    two = au.dtype(2.0)
+    if i >= layer_i or j >= layer_j:
+        one = au.dtype(1.0)
+        di = wp.max(au.dtype(i - layer_i), au.dtype(0.0)) / layer_cells
+        dj = wp.max(au.dtype(j - layer_j), au.dtype(0.0)) / layer_cells
+        g = layer_gamma * (di * di + dj * dj)
+        u_prev[j, i] = (two * u[j, i] - (one - g) * u_prev[j, i] + dt2 * au) / (one + g)
+        w_prev[j, i] = (two * w[j, i] - (one - g) * w_prev[j, i] + dt2 * aw) / (one + g)
+        return
+    u_prev[j, i] = two * u[j, i] - u_prev[j, i] + dt2 * au
+    w_prev[j, i] = two * w[j, i] - w_prev[j, i] + dt2 * aw
+
+
 @wp.kernel
-def advance_displacement(
+def advance_interior(
+    u: wp.array2d(dtype=Any),
+    w: wp.array2d(dtype=Any),
+    u_prev: wp.array2d(dtype=Any),
+    w_prev: wp.array2d(dtype=Any),
+    k2: Any,
+    h: Any,
+    dt2: Any,
+    axisymmetric: int,
+    layer_i: int,
+    layer_j: int,
+    layer_cells: Any,
+    layer_gamma: Any,
+    first_row: int,
+):
+    # the interior nodes (2 <= j <= ny-3, 2 <= i <= nx-3), level n-1 -> n+1 in place (u, w: level n; u_prev,
+    # w_prev: level n-1 in, n+1 out), launched over (rows, columns - 2) from row first_row >= 2, column 2: each
+    # node reads level n around it and only its own level n-1, so blocks of rows are independent
+    jb, ib = wp.tid()
+    j = first_row + jb
+    i = 2 + ib
+    au, aw = interior_acceleration(u, w, j, i, k2, h, axisymmetric)
+    leapfrog(u, w, u_prev, w_prev, j, i, au, aw, dt2, layer_i, layer_j, layer_cells, layer_gamma)
+
+
+@wp.func
+def edge_node(k: int, rows: int, cols: int, ny: int, nx: int):
+    # the k-th node of the box rows x cols outside the interior [2, ny-2) x [2, nx-2): the top rows 0, 1, the
+    # bottom rows from ny-2, then the columns 0, 1 and those from nx-2 of the rows in between
+    top = wp.min(rows, 2) * cols
+    if k < top:
+        return k / cols, k % cols
+    k = k - top
+    j_bottom = wp.max(2, ny - 2)
+    bottom = wp.max(0, rows - j_bottom) * cols
+    if k < bottom:
+        return j_bottom + k / cols, k % cols
+    k = k - bottom
+    left = wp.min(cols, 2)
+    i_right = wp.max(2, nx - 2)
+    per_row = left + wp.max(0, cols - i_right)
+    c = k % per_row
+    i = c
+    if c >= left:
+        i = i_right + c - left
+    return 2 + k / per_row, i
+
+
+@wp.kernel
+def advance_edges(
     u: wp.array2d(dtype=Any),
     w: wp.array2d(dtype=Any),
     u_prev: wp.array2d(dtype=Any),
@@ -331,42 +389,22 @@ def advance_displacement(
     layer_j: int,
     layer_cells: Any,
     layer_gamma: Any,
-    first_row: int,
+    rows: int,
+    cols: int,
 ):
-    # u, w: level n; u_prev, w_prev: level n-1 in, level n+1 out (in place); launched over a block of rows
-    # from first_row (each node reads level n around it and only its own level n-1: blocks are independent).
-    # Absorbing layer beyond column layer_i / row layer_j: u_tt + gamma u_t = a with
-    # gamma dt / 2 = layer_gamma (d / layer_cells)^2 (d in cells; corners add), centred in time:
-    #     u^{n+1} = (2 u^n - (1 - g) u^{n-1} + dt^2 a) / (1 + g),   g = gamma dt / 2
-    jb, i = wp.tid()
-    j = first_row + jb
+    # the nodes of the box rows x cols that advance_interior does not update (launched over their number,
+    # ``edge_node``): the general force (faces, axis, edges); the faces get an extrapolated first guess
     ny = u.shape[0]
     nx = u.shape[1]
+    j, i = edge_node(wp.tid(), rows, cols, ny, nx)
     if is_fixed(j, i, ny, nx, mirror, bottom_free):
         return
-    two = h.dtype(2.0)
     m = row_mass(j, ny, bottom_free, h)
     if m == h.dtype(0.0):
         # massless face: extrapolated first guess, solved by the surface sweeps
-        u_prev[j, i] = two * u[j, i] - u_prev[j, i]
-        w_prev[j, i] = two * w[j, i] - w_prev[j, i]
+        u_prev[j, i] = h.dtype(2.0) * u[j, i] - u_prev[j, i]
+        w_prev[j, i] = h.dtype(2.0) * w[j, i] - w_prev[j, i]
         return
-    au = h.dtype(0.0)
-    aw = h.dtype(0.0)
-    if j >= 2 and j <= ny - 3 and i >= 2 and i <= nx - 3:
-        au, aw = interior_acceleration(u, w, j, i, k2, h, axisymmetric)
-    else:
-        fu, fw = nodal_force(u, w, j, i, k2, h, axisymmetric, mirror, bottom_free)
-        m = m * lateral_weight(i, h, axisymmetric)
-        au = fu / m
-        aw = fw / m
-    if i >= layer_i or j >= layer_j:
-        one = h.dtype(1.0)
-        di = wp.max(h.dtype(i - layer_i), h.dtype(0.0)) / layer_cells
-        dj = wp.max(h.dtype(j - layer_j), h.dtype(0.0)) / layer_cells
-        g = layer_gamma * (di * di + dj * dj)
-        u_prev[j, i] = (two * u[j, i] - (one - g) * u_prev[j, i] + dt2 * au) / (one + g)
-        w_prev[j, i] = (two * w[j, i] - (one - g) * w_prev[j, i] + dt2 * aw) / (one + g)
-        return
-    u_prev[j, i] = two * u[j, i] - u_prev[j, i] + dt2 * au
-    w_prev[j, i] = two * w[j, i] - w_prev[j, i] + dt2 * aw
+    fu, fw = nodal_force(u, w, j, i, k2, h, axisymmetric, mirror, bottom_free)
+    m = m * lateral_weight(i, h, axisymmetric)
+    leapfrog(u, w, u_prev, w_prev, j, i, fu / m, fw / m, dt2, layer_i, layer_j, layer_cells, layer_gamma)

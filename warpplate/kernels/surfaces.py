@@ -1,4 +1,4 @@
-"""Free faces: the discretised surface conditions dE/du_s = applied force, one red-black Gauss-Seidel sweep.
+"""Free faces: the discretised surface conditions dE/du_s = applied force, solved by red-black Gauss-Seidel.
 
 A face node is massless (see ``elastodynamics``), so at every time level its displacement satisfies
     F_s(u) + f_s = 0,      F = -dE/du (one-sided difference into the body, central along the face),
@@ -7,7 +7,7 @@ A_i the node's surface measure), zero shear, zero on a free bottom. Where the to
 prescribed (contact), w_s is set and only the shear condition is solved for u_s. The Gauss-Seidel update is
     u_s <- u_s + omega (F_s + f_s) / K_ss
 with K_ss the diagonal stiffness and omega the over-relaxation (omega = 1: plain Gauss-Seidel). Nodes of one
-colour (i even / odd) do not interact, so a colour is one launch, and the red-black ordering is consistently
+colour (i even / odd) do not interact, so a colour is one parallel pass, and the red-black ordering is consistently
 ordered, so Young's optimal omega = 2 / (1 + sqrt(1 - rho_J^2)) applies (rho_J: Jacobi spectral radius).
 """
 
@@ -15,6 +15,7 @@ from typing import Any
 
 import warp as wp
 
+from .control import BOUNDARY_NOT_CONVERGED, ERROR, ERROR_STEP, STEP, STEP_SWEEPS, SWEEPS
 from .elastodynamics import lateral_weight, nodal_force
 
 TRACTION = wp.constant(0)  # top_mode: prescribed normal traction, zero shear
@@ -28,8 +29,8 @@ def face_row(side: int, ny: int):
     return ny - 1
 
 
-@wp.kernel
-def sweep_faces(
+@wp.func
+def relax_face_node(
     u: wp.array2d(dtype=Any),
     w: wp.array2d(dtype=Any),
     top_mode: wp.array(dtype=wp.int32),
@@ -42,17 +43,12 @@ def sweep_faces(
     mirror: int,
     bottom_free: int,
     omega: Any,
-    color: int,
-    track: int,
-    change: wp.array(dtype=Any),
+    side: int,
+    i: int,
 ):
-    # launched over (number of free faces, nx); side 0 = top, side 1 = free bottom; with track = 1 the largest
-    # change and the largest face displacement are accumulated in change (zeroed by the caller)
-    side, i = wp.tid()
+    # one Gauss-Seidel update of face node i (side 0 = top, 1 = free bottom): u_s <- u_s + omega (F_s + f_s) / K_ss;
+    # returns (the largest change, the largest displacement) of the node, the change infinite if not finite
     ny = u.shape[0]
-    nx = u.shape[1]
-    if (i % 2) != color or i == nx - 1 or (i == 0 and mirror == 0):
-        return
     j = face_row(side, ny)
     u_old = u[j, i]
     w_old = w[j, i]
@@ -70,11 +66,77 @@ def sweep_faces(
     if mode == TRACTION:
         fu, fw = nodal_force(u, w, j, i, k2, h, axisymmetric, mirror, bottom_free)
         w[j, i] = w_old + omega * (fw + load) / diag_w[side, i]
-    if track == 1:
-        du = wp.abs(u[j, i] - u_old)
-        dw = wp.abs(w[j, i] - w_old)
-        wp.atomic_max(change, 0, wp.max(du, dw))
-        wp.atomic_max(change, 1, wp.max(wp.abs(u[j, i]), wp.abs(w[j, i])))
+    change = wp.max(wp.abs(u[j, i] - u_old), wp.abs(w[j, i] - w_old))
+    if not wp.isfinite(change):
+        change = h.dtype(wp.inf)
+    return change, wp.max(wp.abs(u[j, i]), wp.abs(w[j, i]))
+
+
+@wp.kernel
+def solve_faces(
+    u: wp.array2d(dtype=Any),
+    w: wp.array2d(dtype=Any),
+    top_mode: wp.array(dtype=wp.int32),
+    top_value: wp.array(dtype=Any),
+    diag_u: wp.array2d(dtype=Any),
+    diag_w: wp.array2d(dtype=Any),
+    k2: Any,
+    h: Any,
+    axisymmetric: int,
+    mirror: int,
+    bottom_free: int,
+    omega: Any,
+    faces: int,
+    cols: int,
+    tolerance: Any,
+    max_sweeps: int,
+    every: int,
+    ctl: wp.array(dtype=wp.int32),
+):
+    # The whole surface solve in one block (launched with dim = block_dim; one thread on the CPU): red-black
+    # sweeps of the first `cols` nodes of the free faces, `every` at a time, until the largest change of the
+    # last sweep is <= tolerance x the largest face displacement; or an error after max_sweeps (or a change
+    # that is not finite). A block reduction closes each colour, so the next colour sees all of its updates
+    # (a barrier). Sweeps are counted in ctl.
+    lane = wp.tid()
+    threads = wp.block_dim()
+    nx = u.shape[1]
+    zero = h.dtype(0.0)
+    sweeps = int(0)
+    going = int(1)
+    failed = int(0)
+    while going == 1:
+        change = zero
+        size = zero
+        for k in range(every):
+            for color in range(2):
+                half = (cols - color + 1) / 2  # nodes i = 2 q + color < cols of one face
+                node = lane
+                while node < faces * half:
+                    side = node / half
+                    i = 2 * (node - side * half) + color
+                    if i < nx - 1 and (i > 0 or mirror == 1):
+                        d, a = relax_face_node(u, w, top_mode, top_value, diag_u, diag_w, k2, h, axisymmetric,
+                                               mirror, bottom_free, omega, side, i)
+                        if k == every - 1:
+                            change = wp.max(change, d)
+                            size = wp.max(size, a)
+                    node = node + threads
+                barrier = wp.tile_max(wp.tile(change))
+        change_max = wp.tile_extract(wp.tile_max(wp.tile(change)), 0)
+        scale = wp.tile_extract(wp.tile_max(wp.tile(size)), 0)
+        sweeps = sweeps + every
+        if change_max <= tolerance * scale:
+            going = 0
+        elif sweeps >= max_sweeps or not wp.isfinite(change_max):
+            going = 0
+            failed = 1
+    if lane == 0:
+        ctl[SWEEPS] = sweeps
+        ctl[STEP_SWEEPS] = ctl[STEP_SWEEPS] + sweeps
+        if failed == 1 and ctl[ERROR] == 0:
+            ctl[ERROR] = BOUNDARY_NOT_CONVERGED
+            ctl[ERROR_STEP] = ctl[STEP] + 1
 
 
 @wp.kernel
