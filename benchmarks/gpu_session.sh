@@ -1,21 +1,35 @@
 #!/usr/bin/env bash
-# One GPU session's checks and measurements, in order of importance, each log to $OUT (or ./gpu-logs):
-#   1. CPU/GPU agreement and captured-vs-eager equality (tests/test_devices.py)
-#   2. the full contact step on the device, captured and eager (bench_step.py --scene contact)
-#   3. the pressure-load step (bench_step.py --scene load)
-# usage (on the GPU host, warp importable): bash benchmarks/gpu_session.sh [budget seconds, default 480]
+# One GPU session's checks and measurements, each logged to $OUT (or ./gpu-logs); run the parts in order:
+#   bash benchmarks/gpu_session.sh devices   CPU/GPU agreement, captured-vs-eager equality (tests/test_devices.py)
+#   bash benchmarks/gpu_session.sh contact   the full contact step, captured and eager (bench_step --scene contact)
+#   bash benchmarks/gpu_session.sh baseline  the same with the tree in .baseline (an older commit, side by side)
+#   bash benchmarks/gpu_session.sh load      the pressure-load step (bench_step --scene load)
+# (on the GPU host, warp importable; each part fits one 10-minute device call)
 set -u
 out=${OUT:-gpu-logs}
 mkdir -p "$out"
 export PYTHONUNBUFFERED=1
-budget=${1:-480}
-start=$(date +%s)
-left() { echo $(( budget - ($(date +%s) - start) )); }
-nvidia-smi --query-gpu=name,driver_version,memory.total --format=csv | tee "$out/gpu.txt"
-timeout $(( $(left) * 2 / 5 )) python3 -m pytest -q -p no:cacheprovider tests/test_devices.py -s 2>&1 \
-  | grep -v "^Module\|^Warp" | tee "$out/devices.log" | tail -25
-timeout $(( $(left) * 2 / 3 )) python3 benchmarks/bench_step.py --device cuda --scene contact --repeats 3 \
-  --min-block 0.1 --eager-up-to 1e5 --sizes 1e4 1e5 2e5 1e6 1e7 1.6e7 1e8 2>&1 | tee "$out/bench_contact.log" | tail -22
-timeout $(( $(left) - 10 )) python3 benchmarks/bench_step.py --device cuda --scene load --repeats 3 --min-block 0.1 \
-  --eager-up-to 1e5 --sizes 1e4 1e6 1e8 2>&1 | tee "$out/bench_load.log" | tail -16
-echo "gpu session done in $(( $(date +%s) - start )) s"
+here=$(cd "$(dirname "$0")/.." && pwd)
+nvidia-smi --query-gpu=name,driver_version,memory.total,clocks.max.sm --format=csv >"$out/gpu.txt"
+for part in "$@"; do
+  start=$(date +%s)
+  case $part in
+    devices)
+      timeout 540 python3 -m pytest -q -p no:cacheprovider tests/test_devices.py -s 2>&1 \
+        | grep -v "^Module\|^Warp" | tee "$out/devices.log" | tail -30 ;;
+    contact)
+      timeout 560 python3 benchmarks/bench_step.py --device cuda --scene contact --repeats 3 --min-block 0.1 \
+        --eager-up-to 2e5 --sizes 1e4 1e5 2e5 1e6 1.6e7 1e8 --copy-mib 512 2>&1 \
+        | grep -v "^Module\|^Warp" | tee "$out/bench_contact.log" | tail -40 ;;
+    baseline)
+      (cd "$here/.baseline" && PYTHONPATH=${PYTHONPATH:-}:$PWD timeout 300 python3 benchmarks/bench_step.py --device cuda \
+        --scene contact --repeats 3 --min-block 0.1 --eager-up-to 0 --sizes 1e4 2e5 1.6e7 --copy-mib 512 2>&1) \
+        | grep -v "^Module\|^Warp" | tee "$out/bench_contact_baseline.log" | tail -30 ;;
+    load)
+      timeout 240 python3 benchmarks/bench_step.py --device cuda --scene load --repeats 3 --min-block 0.1 \
+        --eager-up-to 1e5 --sizes 1e4 1e6 1e8 --copy-mib 512 2>&1 \
+        | grep -v "^Module\|^Warp" | tee "$out/bench_load.log" | tail -25 ;;
+    *) echo "unknown part $part"; exit 2 ;;
+  esac
+  echo "== $part done in $(( $(date +%s) - start )) s"
+done

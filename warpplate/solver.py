@@ -21,6 +21,8 @@ ACTIVE_MARGIN_CELLS = 24  # cells beyond c1 t that the active region keeps (the 
 ACTIVE_CHUNKS = 8  # the active region grows in steps of 1/8 of the grid (one captured graph per size)
 ACTIVE_MIN_POINTS = 20000  # below this the captures of the region's sizes cost more than the region saves
 LOG_ROWS = 256  # steps the device log holds between two host reads
+FACE_BLOCK = 256  # threads of the one block that solves the faces on CUDA (one thread on the CPU; a module is
+# compiled per block size, so it is fixed)
 _POOL = None
 
 
@@ -214,8 +216,7 @@ class Solver:
         self.from_rest = True  # the plate starts at rest: only the region the waves can have reached is updated
         self._box = self.grid.shape
         self._omega = dt_(self.omega)
-        # one block solves the faces: a thread per node of a colour (at most 1024), one thread on the CPU
-        self._face_threads = 1 if self.device.is_cpu else int(min(1024, 32 * -(-self.free_faces * self.grid.nx // 64)))
+        self._face_threads = 1 if self.device.is_cpu else FACE_BLOCK
         with wp.ScopedDevice(self.device):
             z = lambda: wp.zeros(self.grid.shape, dtype=dt_)  # noqa: E731
             self.state = State(z(), z(), z(), z())

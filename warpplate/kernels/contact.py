@@ -27,6 +27,8 @@ from .diagnostics import stress_at
 from .elastodynamics import lateral_weight, nodal_force
 from .surfaces import DISPLACEMENT, TRACTION
 
+wp.set_module_options({"enable_backward": False})  # no adjoints: compile the forward kernels only
+
 # ind slots
 P = wp.constant(0)  # penetration at level n
 P_PREV = wp.constant(1)  # at level n - 1

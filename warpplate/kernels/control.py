@@ -11,6 +11,8 @@ from typing import Any
 
 import warp as wp
 
+wp.set_module_options({"enable_backward": False})  # no adjoints: compile the forward kernels only
+
 STEP = wp.constant(0)  # time levels completed on the device
 SWEEPS = wp.constant(1)  # sweeps of the current surface solve
 STEP_SWEEPS = wp.constant(2)  # sweeps of the current step, all contact trials

@@ -16,6 +16,8 @@ import warp as wp
 
 from .elastodynamics import is_fixed, lateral_weight, nodal_force, row_mass
 
+wp.set_module_options({"enable_backward": False})  # no adjoints: compile the forward kernels only
+
 
 @wp.func
 def d_lateral(a: wp.array2d(dtype=Any), j: int, i: int, odd: Any, mirror: int):

@@ -25,6 +25,8 @@ from typing import Any
 
 import warp as wp
 
+wp.set_module_options({"enable_backward": False})  # no adjoints: compile the forward kernels only
+
 
 @wp.func
 def row_weight(j: int, ny: int, bottom_free: int, h: Any):

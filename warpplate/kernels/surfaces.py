@@ -18,6 +18,8 @@ import warp as wp
 from .control import BOUNDARY_NOT_CONVERGED, ERROR, ERROR_STEP, STEP, STEP_SWEEPS, SWEEPS
 from .elastodynamics import lateral_weight, nodal_force
 
+wp.set_module_options({"enable_backward": False})  # no adjoints: compile the forward kernels only
+
 TRACTION = wp.constant(0)  # top_mode: prescribed normal traction, zero shear
 DISPLACEMENT = wp.constant(1)  # top_mode: prescribed normal displacement, zero shear
 
