@@ -4,6 +4,8 @@
 #   bash benchmarks/gpu_session.sh contact   the full contact step, captured and eager (bench_step --scene contact)
 #   bash benchmarks/gpu_session.sh baseline  the same with the tree in .baseline (an older commit, side by side)
 #   bash benchmarks/gpu_session.sh load      the pressure-load step (bench_step --scene load)
+#   bash benchmarks/gpu_session.sh accuracy  speed against error on the GPU (speed_vs_error: sphere float64 and
+#                                            float32 against an 80 cells/H reference, cone against the exact solution)
 # (on the GPU host, warp importable; each part fits one 10-minute device call)
 set -u
 out=${OUT:-gpu-logs}
@@ -29,6 +31,13 @@ for part in "$@"; do
       timeout 240 python3 benchmarks/bench_step.py --device cuda --scene load --repeats 3 --min-block 0.1 \
         --eager-up-to 1e5 --sizes 1e4 1e6 1e8 --copy-mib 512 2>&1 \
         | grep -v "^Module\|^Warp" | tee "$out/bench_load.log" | tail -25 ;;
+    accuracy)
+      for prec in float64 float32; do
+        timeout 200 python3 benchmarks/speed_vs_error.py --device cuda --precision $prec --cells 10 14 20 28 40 \
+          --reference 80 --repeats 3 2>&1 | grep -v "^Module\|^Warp" | tee "$out/speed_sphere_$prec.log" | tail -12
+      done
+      timeout 200 python3 benchmarks/speed_vs_error.py --device cuda --case cone --bottom halfspace --exact \
+        --cells 10 14 20 28 40 56 80 --repeats 3 2>&1 | grep -v "^Module\|^Warp" | tee "$out/speed_cone.log" | tail -12 ;;
     *) echo "unknown part $part"; exit 2 ;;
   esac
   echo "== $part done in $(( $(date +%s) - start )) s"

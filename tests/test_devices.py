@@ -116,6 +116,7 @@ def test_cpu_and_gpu_agree_on_random_scenes():
             s = Solver(p)
             for _ in range(min(40, s.n_steps)):
                 s.step()
+            s.sync()  # CUDA reads the device log in blocks
             out.append((s.displacement(), list(s.sweeps)))
         (uc, wc), sc = out[0]
         (ug, wg), sg = out[1]

@@ -229,7 +229,8 @@ class Solver:
             self._profile = self._load_factor = None
             if problem.load is not None:
                 self._profile = wp.array(problem.load.profile(self.grid.x).astype(self.np_dtype), dtype=dt_)
-            self._diag_u, self._diag_w = self._face_stiffness()
+            self._band = self._face_band()
+            self._body = wp.zeros((self.free_faces, self.grid.nx, 2), dtype=dt_)
         if _time_step is not None:  # a probe for the stability limit
             self.dt_limit = self.dt = _time_step
             self._dt2 = dt_(1.0)
@@ -472,15 +473,19 @@ class Solver:
 
     def surface_solve(self, u, w) -> None:
         """Red-black Gauss-Seidel sweeps of the surface conditions on (u, w) until the largest change is at most
-        ``tolerance`` times the largest surface displacement: one launch of one block (``solve_faces``), its
-        sweeps and a failure counted in the control array."""
+        ``tolerance`` times the largest surface displacement: the body's part of the face forces (one launch over
+        the face nodes), then all sweeps in one launch of one block (``solve_faces``), its sweeps and a failure
+        counted in the control array."""
         wp = self._wp
         axi, mirror = self._flags
+        cols = self._box[1]
+        wp.launch(self._k_surf.face_body_force, dim=(self.free_faces, cols),
+                  inputs=[u, w, self._band, self._k2, self._h, axi, mirror, self._bottom_free, self._body])
         threads = self._face_threads
         wp.launch(self._k_surf.solve_faces, dim=threads, block_dim=threads,
-                  inputs=[u, w, self.top_mode, self.top_value, self._diag_u, self._diag_w, self._k2, self._h, axi,
-                          mirror, self._bottom_free, self._omega, self.free_faces, self._box[1],
-                          self.dtype(self.tolerance), self.max_sweeps, self.CHECK_EVERY, self._ctl])
+                  inputs=[u, w, self.top_mode, self.top_value, self._band, self._body, self._h, axi, mirror,
+                          self._omega, self.free_faces, cols, self.dtype(self.tolerance), self.max_sweeps,
+                          self.CHECK_EVERY, self._ctl])
 
     def solve_surfaces(self, u, w) -> int:
         """The surface solve on its own, run now (not part of a step): returns the sweeps used, raises
@@ -535,39 +540,44 @@ class Solver:
         self.sync()
         return int(sum(self.sweeps))
 
-    def _face_stiffness(self):
-        """Diagonal stiffness K_ss of the face nodes, by probing F = -K u with unit displacements on every fifth
-        face node (the force stencil reaches two nodes, so probes five apart do not interact)."""
+    def _face_band(self):
+        """dF/d(u, w) of every face node on the face values within two nodes (``surfaces.band_force``'s layout
+        band[side, i, 10 out + 5 in + d + 2]), by probing F = -K u with unit displacements on every fifth face
+        node (the force stencil reaches two nodes, so probes five apart do not interact, and each face node
+        sees exactly one probe of each offset). The diagonal -dF_s/du_s must be positive."""
         wp = self._wp
         axi, mirror = self._flags
         nx, ny = self.grid.nx, self.grid.ny
-        rows = [0, ny - 1][: self.free_faces]
-        diag = []
+        faces = self.free_faces
+        rows = [0, ny - 1][:faces]
+        band = np.zeros((faces, nx, 20))
+        s = np.arange(nx)
         for comp in (0, 1):
-            k = np.zeros((self.free_faces, nx))
             for off in range(5):
                 field = np.zeros(self.grid.shape, dtype=self.np_dtype)
                 field[np.ix_(rows, np.arange(off, nx, 5))] = 1.0
                 zero = wp.zeros(self.grid.shape, dtype=self.dtype)
                 probe = wp.array(field, dtype=self.dtype)
                 uu, ww = (probe, zero) if comp == 0 else (zero, probe)
-                fu = wp.zeros((self.free_faces, nx), dtype=self.dtype)
-                fw = wp.zeros((self.free_faces, nx), dtype=self.dtype)
-                wp.launch(self._k_surf.face_force, dim=(self.free_faces, nx),
+                fu = wp.zeros((faces, nx), dtype=self.dtype)
+                fw = wp.zeros((faces, nx), dtype=self.dtype)
+                wp.launch(self._k_surf.face_force, dim=(faces, nx),
                           inputs=[uu, ww, self._k2, self._h, axi, mirror, self._bottom_free, fu, fw])
-                f = (fu if comp == 0 else fw).numpy()
-                k[:, off::5] = -f[:, off::5]
-            k[:, -1] = 1.0  # fixed nodes are never swept
-            if not mirror:
-                k[:, 0] = 1.0
-            if comp == 0:
-                k[:, 0] = 1.0  # u = 0 on the axis / mirror
-            if np.any(k <= 0):
-                raise RuntimeError("face stiffness is not positive: the discrete energy is not convex")
-            diag.append(wp.array(k.astype(self.np_dtype), dtype=self.dtype))
-        return diag
+                d = (off - s + 2) % 5 - 2  # the probe node t = s + d that node s sees
+                inside = (s + d >= 0) & (s + d < nx)
+                for out, f in ((0, fu), (1, fw)):
+                    k = 10 * out + 5 * comp + d + 2
+                    band[:, s[inside], k[inside]] = f.numpy()[:, inside]
+        swept = np.ones((faces, nx), dtype=bool)
+        swept[:, -1] = False  # fixed nodes are never swept
+        if not mirror:
+            swept[:, 0] = False
+        swept_u = swept.copy()
+        swept_u[:, 0] = False  # u = 0 on the axis / mirror
+        if np.any(-band[:, :, 2][swept_u] <= 0) or np.any(-band[:, :, 17][swept] <= 0):
+            raise RuntimeError("face stiffness is not positive: the discrete energy is not convex")
+        return wp.array(band.astype(self.np_dtype), dtype=self.dtype)
 
-    # -- diagnostics ----------------------------------------------------------------------------------------
     def displacement(self) -> tuple[np.ndarray, np.ndarray]:
         """(u, w) at the current level as float64 numpy arrays of shape (ny, nx)."""
         return self.state.u.numpy().astype(np.float64), self.state.w.numpy().astype(np.float64)

@@ -6,7 +6,10 @@ with f_s the applied force: f_w = -sigma * A_i on the top (sigma = prescribed no
 A_i the node's surface measure), zero shear, zero on a free bottom. Where the top normal displacement is
 prescribed (contact), w_s is set and only the shear condition is solved for u_s. The Gauss-Seidel update is
     u_s <- u_s + omega (F_s + f_s) / K_ss
-with K_ss the diagonal stiffness and omega the over-relaxation (omega = 1: plain Gauss-Seidel). Nodes of one
+with K_ss the diagonal stiffness and omega the over-relaxation (omega = 1: plain Gauss-Seidel). F is linear and a
+face node's force depends on the face values within two nodes, so during a solve (the body fixed)
+    F_s = body_s + sum_{|d| <= 2} dF_s/du_{s+d} u_{s+d} + dF_s/dw_{s+d} w_{s+d}
+with the band dF/du probed once (``Solver._face_band``) and body_s from one full force evaluation per solve. Nodes of one
 colour (i even / odd) do not interact, so a colour is one parallel pass, and the red-black ordering is consistently
 ordered, so Young's optimal omega = 2 / (1 + sqrt(1 - rho_J^2)) applies (rho_J: Jacobi spectral radius).
 """
@@ -32,24 +35,61 @@ def face_row(side: int, ny: int):
 
 
 @wp.func
-def relax_face_node(
+def band_force(u: wp.array2d(dtype=Any), w: wp.array2d(dtype=Any), band: wp.array3d(dtype=Any), side: int, j: int,
+               i: int, out: int):
+    # the face values' part of component `out` (0: u, 1: w) of F at face node i (row j):
+    #   sum_d dF/du[i+d] u[i+d] + dF/dw[i+d] w[i+d],  d = -2 .. 2;  band[side, i, 10 out + 5 in + d + 2]
+    nx = u.shape[1]
+    f = u.dtype(0.0)
+    for d in range(-2, 3):
+        t = i + d
+        if t >= 0 and t < nx:
+            f = f + band[side, i, 10 * out + d + 2] * u[j, t] + band[side, i, 10 * out + 5 + d + 2] * w[j, t]
+    return f
+
+
+@wp.kernel
+def face_body_force(
     u: wp.array2d(dtype=Any),
     w: wp.array2d(dtype=Any),
-    top_mode: wp.array(dtype=wp.int32),
-    top_value: wp.array(dtype=Any),
-    diag_u: wp.array2d(dtype=Any),
-    diag_w: wp.array2d(dtype=Any),
+    band: wp.array3d(dtype=Any),
     k2: Any,
     h: Any,
     axisymmetric: int,
     mirror: int,
     bottom_free: int,
+    body: wp.array3d(dtype=Any),
+):
+    # launched over (faces, columns): the part of F at the face nodes that the face values do not change during a surface solve:
+    #   body = F(u) - sum_d dF/du[i+d] u[i+d] + dF/dw[i+d] w[i+d]   (F linear: the rest of the face solve is banded)
+    side, i = wp.tid()
+    ny = u.shape[0]
+    nx = u.shape[1]
+    if i == nx - 1 or (i == 0 and mirror == 0):
+        return
+    j = face_row(side, ny)
+    fu, fw = nodal_force(u, w, j, i, k2, h, axisymmetric, mirror, bottom_free)
+    body[side, i, 0] = fu - band_force(u, w, band, side, j, i, 0)
+    body[side, i, 1] = fw - band_force(u, w, band, side, j, i, 1)
+
+
+@wp.func
+def relax_face_node(
+    u: wp.array2d(dtype=Any),
+    w: wp.array2d(dtype=Any),
+    top_mode: wp.array(dtype=wp.int32),
+    top_value: wp.array(dtype=Any),
+    band: wp.array3d(dtype=Any),
+    body: wp.array3d(dtype=Any),
+    h: Any,
+    axisymmetric: int,
     omega: Any,
     side: int,
     i: int,
 ):
-    # one Gauss-Seidel update of face node i (side 0 = top, 1 = free bottom): u_s <- u_s + omega (F_s + f_s) / K_ss;
-    # returns (the largest change, the largest displacement) of the node, the change infinite if not finite
+    # one Gauss-Seidel update of face node i (side 0 = top, 1 = free bottom): u_s <- u_s + omega (F_s + f_s) / K_ss
+    # (K_ss = -dF_s/du_s); returns (the largest change, the largest displacement) of the node, the change
+    # infinite if it is not finite
     ny = u.shape[0]
     j = face_row(side, ny)
     u_old = u[j, i]
@@ -63,11 +103,9 @@ def relax_face_node(
         else:
             w[j, i] = top_value[i]
     if i > 0:
-        fu, fw = nodal_force(u, w, j, i, k2, h, axisymmetric, mirror, bottom_free)
-        u[j, i] = u_old + omega * fu / diag_u[side, i]
+        u[j, i] = u_old - omega * (body[side, i, 0] + band_force(u, w, band, side, j, i, 0)) / band[side, i, 2]
     if mode == TRACTION:
-        fu, fw = nodal_force(u, w, j, i, k2, h, axisymmetric, mirror, bottom_free)
-        w[j, i] = w_old + omega * (fw + load) / diag_w[side, i]
+        w[j, i] = w_old - omega * (body[side, i, 1] + band_force(u, w, band, side, j, i, 1) + load) / band[side, i, 17]
     change = wp.max(wp.abs(u[j, i] - u_old), wp.abs(w[j, i] - w_old))
     if not wp.isfinite(change):
         change = h.dtype(wp.inf)
@@ -80,13 +118,11 @@ def solve_faces(
     w: wp.array2d(dtype=Any),
     top_mode: wp.array(dtype=wp.int32),
     top_value: wp.array(dtype=Any),
-    diag_u: wp.array2d(dtype=Any),
-    diag_w: wp.array2d(dtype=Any),
-    k2: Any,
+    band: wp.array3d(dtype=Any),
+    body: wp.array3d(dtype=Any),
     h: Any,
     axisymmetric: int,
     mirror: int,
-    bottom_free: int,
     omega: Any,
     faces: int,
     cols: int,
@@ -95,11 +131,11 @@ def solve_faces(
     every: int,
     ctl: wp.array(dtype=wp.int32),
 ):
-    # The whole surface solve in one block (launched with dim = block_dim; one thread on the CPU): red-black
-    # sweeps of the first `cols` nodes of the free faces, `every` at a time, until the largest change of the
-    # last sweep is <= tolerance x the largest face displacement; or an error after max_sweeps (or a change
-    # that is not finite). A block reduction closes each colour, so the next colour sees all of its updates
-    # (a barrier). Sweeps are counted in ctl.
+    # The whole surface solve in one block (launched with dim = block_dim; one thread on the CPU), after
+    # face_body_force: red-black sweeps of the first `cols` nodes of the free faces, `every` at a time, until the
+    # largest change of the last sweep is <= tolerance x the largest face displacement; or an error after
+    # max_sweeps (or a change that is not finite). A block reduction closes each colour, so the next colour
+    # sees all of its updates (a barrier). Sweeps are counted in ctl.
     lane = wp.tid()
     threads = wp.block_dim()
     nx = u.shape[1]
@@ -118,8 +154,8 @@ def solve_faces(
                     side = node / half
                     i = 2 * (node - side * half) + color
                     if i < nx - 1 and (i > 0 or mirror == 1):
-                        d, a = relax_face_node(u, w, top_mode, top_value, diag_u, diag_w, k2, h, axisymmetric,
-                                               mirror, bottom_free, omega, side, i)
+                        d, a = relax_face_node(u, w, top_mode, top_value, band, body, h, axisymmetric, omega,
+                                               side, i)
                         if k == every - 1:
                             change = wp.max(change, d)
                             size = wp.max(size, a)

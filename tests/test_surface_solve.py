@@ -1,0 +1,129 @@
+"""The surface solve against the discretised surface conditions themselves, evaluated by the general force
+(``nodal_force``, the kernel that the banded solve replaces during the sweeps):
+
+* the banded form is the force: for any field, F at the face nodes = body + band . (face values), where body
+  is computed from another field with the same interior (F is linear and reaches two nodes along the face);
+* after ``solve_surfaces`` the face nodes satisfy F_s + f_s = 0 (prescribed traction on the top, free bottom)
+  and, where the top displacement is prescribed, w_s equals it and the shear condition holds;
+on plane strain and axisymmetric grids, clamped and free bottoms, half (mirror) and full-width grids.
+"""
+
+import dataclasses
+
+import numpy as np
+import pytest
+
+from warpplate.kernels.surfaces import DISPLACEMENT
+from warpplate.scenes import lamb_problem
+from warpplate.solver import Solver
+
+CASES = [(g, b, sym) for g in ("plane", "axisymmetric") for b in ("clamped", "free") for sym in (True, False)
+         if sym or g == "plane"]
+
+
+def make_solver(geometry, bottom, symmetric):
+    p = lamb_problem(geometry, cells_per_h=8, t_end=0.5, observe=1.0, device="cpu")
+    p = dataclasses.replace(p, plate=dataclasses.replace(p.plate, bottom=bottom), symmetric=symmetric)
+    return Solver(p)
+
+
+def face_forces(s, u, w):
+    wp = s._wp
+    axi, mirror = s._flags
+    nx = s.grid.nx
+    fu = wp.zeros((s.free_faces, nx), dtype=s.dtype, device=s.device)
+    fw = wp.zeros((s.free_faces, nx), dtype=s.dtype, device=s.device)
+    wp.launch(s._k_surf.face_force, dim=(s.free_faces, nx), device=s.device,
+              inputs=[u, w, s._k2, s._h, axi, mirror, s._bottom_free, fu, fw])
+    return fu.numpy(), fw.numpy()
+
+
+def random_field(s, seed):
+    rng = np.random.default_rng(seed)
+    u = rng.standard_normal(s.grid.shape)
+    w = rng.standard_normal(s.grid.shape)
+    fixed = s.fixed_mask()
+    u[fixed] = w[fixed] = 0.0
+    if s.grid.mirror:
+        u[:, 0] = 0.0
+    return u, w
+
+
+def to_device(s, a):
+    return s._wp.array(a.astype(s.np_dtype), dtype=s.dtype, device=s.device)
+
+
+def moving_faces(s):
+    rows = [0, s.grid.ny - 1][: s.free_faces]
+    swept = np.ones((s.free_faces, s.grid.nx), dtype=bool)
+    swept[:, -1] = False
+    if not s.grid.mirror:
+        swept[:, 0] = False
+    return rows, swept
+
+
+@pytest.mark.parametrize("geometry,bottom,symmetric", CASES)
+def test_banded_force_is_the_force(geometry, bottom, symmetric):
+    s = make_solver(geometry, bottom, symmetric)
+    wp = s._wp
+    rows, swept = moving_faces(s)
+    u0, w0 = random_field(s, 1)
+    u1, w1 = u0.copy(), w0.copy()
+    du, dw = random_field(s, 2)
+    u1[rows] = du[rows]  # new face values, same body
+    w1[rows] = dw[rows]
+    a0, b0, a1, b1 = (to_device(s, x) for x in (u0, w0, u1, w1))
+    axi, mirror = s._flags
+    wp.launch(s._k_surf.face_body_force, dim=(s.free_faces, s.grid.nx), device=s.device,
+              inputs=[a0, b0, s._band, s._k2, s._h, axi, mirror, s._bottom_free, s._body])
+    body = s._body.numpy()
+    band = s._band.numpy()
+    fu, fw = face_forces(s, a1, b1)
+    nx = s.grid.nx
+    for side, j in enumerate(rows):
+        for out, f in ((0, fu), (1, fw)):
+            pred = body[side, :, out].copy()
+            for d in range(-2, 3):
+                t = np.arange(nx) + d
+                ok = (t >= 0) & (t < nx)
+                pred[ok] += band[side, ok, 10 * out + d + 2] * u1[j, t[ok]]
+                pred[ok] += band[side, ok, 10 * out + 5 + d + 2] * w1[j, t[ok]]
+            m = swept[side] if out == 1 else swept[side] & (np.arange(nx) > 0 if s.grid.mirror else True)
+            scale = np.abs(f[side][m]).max()
+            assert scale > 1.0
+            assert np.abs(pred[m] - f[side][m]).max() <= 1e-12 * scale
+
+
+@pytest.mark.parametrize("geometry,bottom,symmetric", CASES)
+def test_solve_satisfies_the_surface_conditions(geometry, bottom, symmetric):
+    s = make_solver(geometry, bottom, symmetric)
+    rows, swept = moving_faces(s)
+    nx = s.grid.nx
+    u, w = random_field(s, 3)
+    rng = np.random.default_rng(4)
+    sigma = -rng.uniform(0.0, 1.0, nx)  # prescribed normal stress on the top (compressive)
+    mode = np.zeros(nx, dtype=np.int32)
+    mode[: nx // 4] = int(DISPLACEMENT)  # and a prescribed displacement over the first quarter
+    value = np.where(mode == int(DISPLACEMENT), 0.3, sigma)
+    s.top_mode.assign(mode)
+    s.top_value.assign(value.astype(s.np_dtype))
+    a, b = to_device(s, u), to_device(s, w)
+    sweeps = s.solve_surfaces(a, b)
+    assert sweeps > 2
+    fu, fw = face_forces(s, a, b)
+    wn = b.numpy()
+    area = s.lateral_measure()
+    scale = max(np.abs(fu).max(), np.abs(fw).max(), np.abs(sigma * area).max())
+    # the interior forces of the random field are O(1 / h^2); the solve must cancel them at the faces
+    top_u = swept[0] & ((np.arange(nx) > 0) if s.grid.mirror else True)
+    assert np.abs(fu[0][top_u]).max() <= 1e-9 * scale
+    trac = swept[0] & (mode == 0)
+    assert np.abs(fw[0][trac] + (-value * area)[trac]).max() <= 1e-9 * scale
+    pressed = swept[0] & (mode == int(DISPLACEMENT))
+    assert pressed.sum() >= 2 and np.all(wn[0][pressed] == s.np_dtype(0.3))
+    if s.free_faces == 2:
+        bot_u = swept[1] & ((np.arange(nx) > 0) if s.grid.mirror else True)
+        assert max(np.abs(fu[1][bot_u]).max(), np.abs(fw[1][swept[1]]).max()) <= 1e-9 * scale
+    # the random body forces are far from satisfying the conditions before the solve (the check can fail)
+    fu0, fw0 = face_forces(s, to_device(s, u), to_device(s, w))
+    assert np.abs(fw0[0][trac]).max() > 1e-3 * scale
