@@ -178,10 +178,12 @@ def build_solver(size: int, precision: str, geometry: str, device_name: str):
     from warpplate.solver import Solver
 
     ny = max(5, int(round(math.sqrt(size))))
+    steps = 200000 if size <= 1e6 else 20000  # the load history is tabulated to t_end: enough for every timed step
     problem = Problem(
         geometry=geometry,
         plate=Plate(bottom="free"),
         load=PressureLoad(),
+        t_end=steps * 0.5 / (ny - 1),
         numerics=Numerics(cells_per_h=ny - 1, precision=precision, device=device_name),
         symmetric=True,
     )

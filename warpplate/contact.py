@@ -110,9 +110,7 @@ class Contact:
             self._ind = wp.array(ind, dtype=wp.float64)
             self._cnt = wp.zeros(k.CNT_SIZE, dtype=wp.int32)
             self._red = wp.zeros(k.RED_SIZE, dtype=s.dtype)
-            self._hashes = wp.zeros(k.HASH_SIZE, dtype=wp.float64)
             self._seen = wp.zeros((MAX_TRIALS, 2), dtype=wp.float64)
-            self._searching = wp.zeros(1, dtype=wp.int32)
             self._table = (wp.zeros(1, dtype=wp.float64) if self.drive.impact
                            else s.time_table(self.drive.penetration))
 
@@ -124,42 +122,32 @@ class Contact:
 
     # -- one time level (launches only) ---------------------------------------------------------------------
     def search(self, u, w) -> None:
-        """Find the contact at the new level (u, w hold the interior at level n+1) and advance the indenter."""
+        """Find the contact at the new level (u, w hold the interior at level n+1) and advance the indenter: the
+        rigid body's prediction, the first trial set, the body's part of the face forces, then the whole
+        contact-edge iteration (with its surface solves) in one launch of one block, the summary and the log."""
         s = self.solver
         wp = s._wp
         k = self._k
         axi, mirror = s._flags
+        nx = s.grid.nx
         dt2_m = s.dt * s.dt / self.drive.mass if self.drive.impact else 0.0
         wp.launch(k.predict_penetration, dim=1,
-                  inputs=[self._ind, self._table, s._ctl, self._cnt, self._red, self._searching, wp.float64(dt2_m),
+                  inputs=[self._ind, self._table, s._ctl, self._cnt, self._red, wp.float64(dt2_m),
                           int(self.drive.impact)])
-        wp.launch(k.first_contact_set, dim=s.grid.nx, inputs=[self._in_contact, self._shape, self._ind, self._cnt])
-        wp.capture_while(self._searching, self._trial, u=u, w=w)
-        nx = s.grid.nx
+        wp.launch(k.first_contact_set, dim=nx, inputs=[self._in_contact, self._shape, self._ind, self._cnt])
+        s.face_body_force(u, w)
+        threads = s._face_threads
+        wp.launch(k.search_contact, dim=threads, block_dim=threads,
+                  inputs=[u, w, s.top_mode, s.top_value, s._band, s._body, self._in_contact, self._shape, self._ind,
+                          self._stress, self._gap, self._verdict, s._h, axi, mirror, s._omega, s.free_faces,
+                          s._box[1], s.dtype(s.tolerance), s.max_sweeps, s.CHECK_EVERY, self._cnt, self._red,
+                          self._seen, s._ctl])
         wp.launch(k.summarize_contact, dim=nx, inputs=[self._in_contact, self._stress, self._gap, self._cnt, self._red])
         wp.launch(k.face_tension, dim=nx, inputs=[u, w, s._k2, s._h, axi, mirror, self._sxx, self._red])
         wp.launch(k.locate_face_tension, dim=nx, inputs=[self._sxx, self._red, self._cnt])
         wp.launch(k.finish_contact, dim=1,
-                  inputs=[self._ind, self._cnt, self._red, self._x, wp.float64(s.problem.observe), wp.float64(self.mirror_factor),
-                          s._ctl, s._running, s._log])
-
-    def _trial(self, u, w) -> None:
-        s = self.solver
-        wp = s._wp
-        k = self._k
-        axi, mirror = s._flags
-        nx = s.grid.nx
-        wp.launch(k.begin_trial, dim=1, inputs=[self._red, self._cnt, self._hashes])
-        wp.launch(k.impose_contact, dim=nx, inputs=[s.top_mode, s.top_value, self._in_contact, self._shape, self._ind])
-        s.surface_solve(u, w)
-        wp.launch(k.test_contact, dim=nx,
-                  inputs=[u, w, self._in_contact, self._shape, self._ind, s._k2, s._h, axi, mirror, s._bottom_free,
-                          self._stress, self._gap, self._red])
-        wp.launch(k.classify_contact, dim=nx,
-                  inputs=[self._in_contact, self._stress, self._gap, self._ind, self._red, self._verdict, self._cnt,
-                          self._hashes])
-        wp.launch(k.decide_contact, dim=1, inputs=[self._cnt, self._hashes, self._seen, self._searching, s._ctl])
-        wp.launch(k.apply_contact_set, dim=nx, inputs=[self._in_contact, self._verdict, self._cnt])
+                  inputs=[self._ind, self._cnt, self._red, self._x, wp.float64(s.problem.observe),
+                          wp.float64(self.mirror_factor), s._ctl, s._running, s._log])
 
     # -- results --------------------------------------------------------------------------------------------
     def record(self, rows: np.ndarray) -> None:

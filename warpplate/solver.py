@@ -170,8 +170,9 @@ class Solver:
     ``step()`` advances one time level: the interior update, the top-surface condition for the new time (a
     prescribed pressure from ``problem.load``, the contact-edge iteration of ``contact``, or whatever the caller
     put in ``top_mode``/``top_value``), then red-black Gauss-Seidel sweeps of the top (and a free bottom) to
-    ``numerics.tolerance``. The step has no host read inside: its loops run on device conditions
-    (``kernels.control``), it is captured once as a graph (CUDA; on the CPU all but the multithreaded interior)
+    ``numerics.tolerance``. The step has no host read inside: its loops run inside one-block kernels (the
+    sweeps, the contact-edge iteration) and its counters on the device (``kernels.control``); it is captured
+    once as a graph (CUDA; on the CPU all but the multithreaded interior)
     and replayed, and each step writes a row of a device log. ``sync()`` reads the log (every step on the CPU,
     every ``LOG_ROWS`` steps or when asked on CUDA) into ``sweeps`` and the contact history, and raises
     :class:`BoundaryNotConverged` (or the contact's errors) for the step where a solve failed; the device
@@ -383,7 +384,7 @@ class Solver:
 
     def _capture(self, box, interior: bool):
         """The step captured as two graphs, for the two parities of the level arrays; [] if this device cannot
-        capture the loops (CUDA conditional nodes need CUDA 12.4)."""
+        capture the step's condition (CUDA conditional nodes need CUDA 12.4)."""
         wp = self._wp
         if self.device.is_cuda and not wp.is_conditional_graph_supported():
             return []
@@ -473,19 +474,23 @@ class Solver:
 
     def surface_solve(self, u, w) -> None:
         """Red-black Gauss-Seidel sweeps of the surface conditions on (u, w) until the largest change is at most
-        ``tolerance`` times the largest surface displacement: the body's part of the face forces (one launch over
-        the face nodes), then all sweeps in one launch of one block (``solve_faces``), its sweeps and a failure
-        counted in the control array."""
+        ``tolerance`` times the largest surface displacement: the body's part of the face forces, then all sweeps
+        in one launch of one block (``solve_faces``), its sweeps and a failure counted in the control array."""
         wp = self._wp
         axi, mirror = self._flags
-        cols = self._box[1]
-        wp.launch(self._k_surf.face_body_force, dim=(self.free_faces, cols),
-                  inputs=[u, w, self._band, self._k2, self._h, axi, mirror, self._bottom_free, self._body])
+        self.face_body_force(u, w)
         threads = self._face_threads
         wp.launch(self._k_surf.solve_faces, dim=threads, block_dim=threads,
                   inputs=[u, w, self.top_mode, self.top_value, self._band, self._body, self._h, axi, mirror,
-                          self._omega, self.free_faces, cols, self.dtype(self.tolerance), self.max_sweeps,
+                          self._omega, self.free_faces, self._box[1], self.dtype(self.tolerance), self.max_sweeps,
                           self.CHECK_EVERY, self._ctl])
+
+    def face_body_force(self, u, w) -> None:
+        """The part of the face forces that the face values do not change (``surfaces.face_body_force``), for the
+        banded sweeps that follow on the same interior."""
+        axi, mirror = self._flags
+        self._wp.launch(self._k_surf.face_body_force, dim=(self.free_faces, self._box[1]),
+                        inputs=[u, w, self._band, self._k2, self._h, axi, mirror, self._bottom_free, self._body])
 
     def solve_surfaces(self, u, w) -> int:
         """The surface solve on its own, run now (not part of a step): returns the sweeps used, raises

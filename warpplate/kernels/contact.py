@@ -9,9 +9,10 @@ and its test is the paper's pair of conditions:
     (b) w_i >= f_i outside                            (no interpenetration)
 A failed test moves the set: penetrating nodes join (all at once), else tensile nodes leave; a set met before in
 this step (found by two 20-bit hashes of its members, sums exact in float64) means a cycle: the union of the last
-two sets is kept (``CHATTER``). One step: predict_penetration, first_contact_set, then while searching:
-begin_trial, impose_contact, surface solve, test_contact, classify_contact, decide_contact, apply_contact_set;
-then summarize_contact, face_tension, locate_face_tension and finish_contact.
+two sets is kept (``CHATTER``). One step: predict_penetration, first_contact_set, (the solver's face_body_force),
+then the whole iteration with its surface solves in one block (search_contact: the face forces are banded during
+it, so it touches only the face rows), then summarize_contact, face_tension, locate_face_tension and
+finish_contact.
 
 ``ind`` (float64): the indenter, ``cnt`` (int32): the search's counters, ``red`` (field dtype): reductions.
 """
@@ -20,12 +21,13 @@ from typing import Any
 
 import warp as wp
 
-from .control import (CONTACT_BEYOND_OBSERVE, CONTACT_NOT_RESOLVED, ERROR, ERROR_STEP, LOG_FORCE, LOG_INNER,
-                      LOG_NODES, LOG_OUTCOME, LOG_OVERLAP, LOG_PENETRATION, LOG_PREVIOUS, LOG_SXX,
-                      LOG_RELEASED, LOG_SXX_NODE, LOG_TENSION, LOG_TRIALS, LOG_WORK, LOG_ZONES, STEP)
+from .control import (BOUNDARY_NOT_CONVERGED, CONTACT_BEYOND_OBSERVE, CONTACT_NOT_RESOLVED, ERROR, ERROR_STEP,
+                      LOG_FORCE, LOG_INNER, LOG_NODES, LOG_OUTCOME, LOG_OVERLAP, LOG_PENETRATION, LOG_PREVIOUS,
+                      LOG_RELEASED, LOG_SXX, LOG_SXX_NODE, LOG_TENSION, LOG_TRIALS, LOG_WORK, LOG_ZONES, STEP,
+                      STEP_SWEEPS, SWEEPS)
 from .diagnostics import stress_at
-from .elastodynamics import lateral_weight, nodal_force
-from .surfaces import DISPLACEMENT, TRACTION
+from .elastodynamics import lateral_weight
+from .surfaces import DISPLACEMENT, TRACTION, band_force, block_barrier, sweep_to_tolerance
 
 wp.set_module_options({"enable_backward": False})  # no adjoints: compile the forward kernels only
 
@@ -38,22 +40,19 @@ WORK = wp.constant(4)  # work done on the plate, sum_n -F^n (p^{n+1} - p^{n-1}) 
 IND_SIZE = 5
 
 # cnt slots
-N_PEN = wp.constant(0)
-N_TEN = wp.constant(1)
-TRIAL = wp.constant(2)
-ACTION = wp.constant(3)
-FINAL = wp.constant(4)  # one last solve after a cycle, then stop
-OUTCOME = wp.constant(5)
-K = wp.constant(6)  # outermost contact node + 1
-ZONES = wp.constant(7)
-INNER = wp.constant(8)
-N_CONTACT = wp.constant(9)  # K of the accepted set at level n
-TOUCHED = wp.constant(10)
-SEPARATED = wp.constant(11)
-STOP_AT_SEPARATION = wp.constant(12)
-SXX_NODE = wp.constant(13)
-RELEASED = wp.constant(14)  # nodes released in tension this step
-CNT_SIZE = 15
+TRIAL = wp.constant(0)
+FINAL = wp.constant(1)  # one last solve after a cycle, then stop
+OUTCOME = wp.constant(2)
+K = wp.constant(3)  # outermost contact node + 1
+ZONES = wp.constant(4)
+INNER = wp.constant(5)
+N_CONTACT = wp.constant(6)  # K of the accepted set at level n
+TOUCHED = wp.constant(7)
+SEPARATED = wp.constant(8)
+STOP_AT_SEPARATION = wp.constant(9)
+SXX_NODE = wp.constant(10)
+RELEASED = wp.constant(11)  # nodes released in tension this step
+CNT_SIZE = 12
 
 # red slots
 RED_FORCE = wp.constant(0)  # sum of the reactions F_w over the trial set
@@ -63,8 +62,8 @@ RED_OVERLAP = wp.constant(3)  # largest f - w outside it
 RED_SXX = wp.constant(4)  # largest sigma_xx on the face
 RED_SIZE = 5
 
-# hash slots: members, penetrating, tensile (two hashes each)
-HASH_SIZE = 6
+vec8d = wp.types.vector(length=8, dtype=wp.float64)  # a trial's tally: hashes (members, penetrating, tensile; two
+# each) and the penetrating and tensile counts
 
 # actions and outcomes
 NONE = wp.constant(0)
@@ -96,7 +95,6 @@ def predict_penetration(
     ctl: wp.array(dtype=wp.int32),
     cnt: wp.array(dtype=wp.int32),
     red: wp.array(dtype=Any),
-    searching: wp.array(dtype=wp.int32),
     dt2_over_mass: wp.float64,
     impact: int,
 ):
@@ -105,19 +103,14 @@ def predict_penetration(
         ind[P_NEW] = wp.float64(2.0) * ind[P] - ind[P_PREV] + dt2_over_mass * ind[FORCE]
     else:
         ind[P_NEW] = table[ctl[STEP] + 1]
-    cnt[TRIAL] = 0
-    cnt[FINAL] = 0
-    cnt[OUTCOME] = CONVERGED
     cnt[K] = 0
     cnt[ZONES] = 0
     cnt[INNER] = 1 << 30
     cnt[SXX_NODE] = 1 << 30
-    cnt[RELEASED] = 0
     big = red.dtype(1.0e30)
     red[RED_TENSION] = -big
     red[RED_OVERLAP] = -big
     red[RED_SXX] = -big
-    searching[0] = 1
 
 
 @wp.kernel
@@ -139,161 +132,182 @@ def first_contact_set(
 
 
 @wp.kernel
-def begin_trial(red: wp.array(dtype=Any), cnt: wp.array(dtype=wp.int32), hashes: wp.array(dtype=wp.float64)):
-    red[RED_FORCE] = red.dtype(0.0)
-    red[RED_STRESS] = red.dtype(0.0)
-    cnt[N_PEN] = 0
-    cnt[N_TEN] = 0
-    for k in range(6):
-        hashes[k] = wp.float64(0.0)
-
-
-@wp.kernel
-def impose_contact(
-    top_mode: wp.array(dtype=wp.int32),
-    top_value: wp.array(dtype=Any),
-    in_contact: wp.array(dtype=wp.int32),
-    shape: wp.array(dtype=Any),
-    ind: wp.array(dtype=wp.float64),
-):
-    # w = f = p - shape in contact, zero traction outside
-    i = wp.tid()
-    if in_contact[i] == 1:
-        top_mode[i] = DISPLACEMENT
-        top_value[i] = top_value.dtype(ind[P_NEW] - wp.float64(shape[i]))
-    else:
-        top_mode[i] = TRACTION
-        top_value[i] = top_value.dtype(0.0)
-
-
-@wp.kernel
-def test_contact(
+def search_contact(
     u: wp.array2d(dtype=Any),
     w: wp.array2d(dtype=Any),
+    top_mode: wp.array(dtype=wp.int32),
+    top_value: wp.array(dtype=Any),
+    band: wp.array3d(dtype=Any),
+    body: wp.array3d(dtype=Any),
     in_contact: wp.array(dtype=wp.int32),
     shape: wp.array(dtype=Any),
     ind: wp.array(dtype=wp.float64),
-    k2: Any,
+    stress: wp.array(dtype=Any),
+    gap: wp.array(dtype=Any),
+    verdict: wp.array(dtype=wp.int32),
     h: Any,
     axisymmetric: int,
     mirror: int,
-    bottom_free: int,
-    stress: wp.array(dtype=Any),
-    gap: wp.array(dtype=Any),
-    red: wp.array(dtype=Any),
-):
-    # stress[i]: sigma_yy in contact (0 outside); gap[i]: f_i - w_i outside (> 0: penetration; 0 in contact);
-    # red: the sum of the reactions F_w over the contact (half domain in plane strain), the largest |sigma|
-    i = wp.tid()
-    nx = u.shape[1]
-    zero = h.dtype(0.0)
-    if i == nx - 1 or (i == 0 and mirror == 0):
-        stress[i] = zero
-        gap[i] = -h.dtype(1.0e30)
-        return
-    fu, fw = nodal_force(u, w, 0, i, k2, h, axisymmetric, mirror, bottom_free)
-    if in_contact[i] == 1:
-        sigma = fw / lateral_weight(i, h, axisymmetric)
-        stress[i] = sigma
-        gap[i] = zero
-        wp.atomic_add(red, RED_FORCE, fw)
-        wp.atomic_max(red, RED_STRESS, wp.abs(sigma))
-    else:
-        stress[i] = zero
-        gap[i] = h.dtype(ind[P_NEW] - wp.float64(shape[i])) - w[0, i]
-
-
-@wp.kernel
-def classify_contact(
-    in_contact: wp.array(dtype=wp.int32),
-    stress: wp.array(dtype=Any),
-    gap: wp.array(dtype=Any),
-    ind: wp.array(dtype=wp.float64),
-    red: wp.array(dtype=Any),
-    verdict: wp.array(dtype=wp.int32),
+    omega: Any,
+    faces: int,
+    cols: int,
+    tolerance: Any,
+    max_sweeps: int,
+    every: int,
     cnt: wp.array(dtype=wp.int32),
-    hashes: wp.array(dtype=wp.float64),
-):
-    # (b) violated: outside and f - w > 1e-9 |p|; (a) violated: in contact and sigma > 1e-9 max |sigma|
-    i = wp.tid()
-    tol_gap = stress.dtype(wp.float64(1.0e-9) * wp.max(wp.abs(ind[P_NEW]), wp.float64(1.0e-30)))
-    tol_stress = stress.dtype(1.0e-9) * red[RED_STRESS]
-    h1 = node_hash(i, 1)
-    h2 = node_hash(i, 2)
-    v = 0
-    if in_contact[i] == 1:
-        wp.atomic_add(hashes, 0, h1)
-        wp.atomic_add(hashes, 1, h2)
-        if stress[i] > tol_stress:
-            v = TENSILE
-            wp.atomic_add(cnt, N_TEN, 1)
-            wp.atomic_add(hashes, 4, h1)
-            wp.atomic_add(hashes, 5, h2)
-    elif gap[i] > tol_gap:
-        v = PENETRATING
-        wp.atomic_add(cnt, N_PEN, 1)
-        wp.atomic_add(hashes, 2, h1)
-        wp.atomic_add(hashes, 3, h2)
-    verdict[i] = v
-
-
-@wp.kernel
-def decide_contact(
-    cnt: wp.array(dtype=wp.int32),
-    hashes: wp.array(dtype=wp.float64),
+    red: wp.array(dtype=Any),
     seen: wp.array2d(dtype=wp.float64),
-    searching: wp.array(dtype=wp.int32),
     ctl: wp.array(dtype=wp.int32),
 ):
-    # one thread: join the penetrating nodes, else release the tensile ones, else accept; a new set met before
-    # in this step is a cycle
-    t = cnt[TRIAL]
-    seen[t, 0] = hashes[0]
-    seen[t, 1] = hashes[1]
+    # The contact-edge iteration of one step in one block (dim = block_dim; one thread on the CPU), after
+    # first_contact_set and face_body_force. Each trial: impose the set (w = f = p - shape in contact, zero
+    # traction outside), sweep the faces to tolerance, test
+    #   stress[i] = sigma_yy = F_w / A_i in contact (F_w banded: body + band . face), gap[i] = f_i - w_i outside,
+    # classify (a) violated: sigma > 1e-9 max |sigma|; (b) violated: f - w > 1e-9 |p|, and decide: join the
+    # penetrating nodes, else release the tensile ones, else accept; a new set met before in this step is a
+    # cycle (two 20-bit hashes of the members, sums exact in float64). Thread `lane` owns nodes lane + k threads.
+    lane = wp.tid()
+    threads = wp.block_dim()
+    nx = u.shape[1]
+    zero = h.dtype(0.0)
+    p_new = ind[P_NEW]
+    tol_gap = h.dtype(wp.float64(1.0e-9) * wp.max(wp.abs(p_new), wp.float64(1.0e-30)))
+    trial = int(0)
+    final = int(0)
+    outcome = CONVERGED
+    released = int(0)
     action = NONE
-    h1 = hashes[0]
-    h2 = hashes[1]
-    if cnt[FINAL] == 0:
-        if cnt[N_PEN] > 0:
-            action = JOIN
-            h1 = hashes[0] + hashes[2]
-            h2 = hashes[1] + hashes[3]
-        elif cnt[N_TEN] > 0:
-            action = LEAVE
-            h1 = hashes[0] - hashes[4]
-            h2 = hashes[1] - hashes[5]
-    if action != NONE:
-        for k in range(t + 1):
-            if seen[k, 0] == h1 and seen[k, 1] == h2:
-                cnt[OUTCOME] = CHATTER
-        if cnt[OUTCOME] == CHATTER:
-            if action == JOIN:
-                cnt[FINAL] = 1  # the union is the joined set: solve it once more, then stop
+    total = int(0)
+    sweeps = int(0)
+    failed = int(0)
+    unresolved = int(0)
+    force = zero
+    smax = zero
+    searching = int(1)
+    while searching == 1:
+        i = lane
+        while i < nx:
+            if in_contact[i] == 1:
+                top_mode[i] = DISPLACEMENT
+                top_value[i] = h.dtype(p_new - wp.float64(shape[i]))
             else:
-                action = NONE  # the union is the current set
-    cnt[ACTION] = action
-    if action == LEAVE:
-        cnt[RELEASED] = cnt[RELEASED] + cnt[N_TEN]
-    cnt[TRIAL] = t + 1
-    if action == NONE:
-        searching[0] = 0
-    elif t + 1 >= seen.shape[0]:
-        searching[0] = 0
-        cnt[ACTION] = NONE
+                top_mode[i] = TRACTION
+                top_value[i] = zero
+            i = i + threads
+        block_barrier(zero)
+        sweeps, failed = sweep_to_tolerance(u, w, top_mode, top_value, band, body, h, axisymmetric, mirror, omega,
+                                            faces, cols, tolerance, max_sweeps, every, lane, threads)
+        total = total + sweeps
+        # (a), (b): the reactions over the set, the gaps outside
+        f_sum = zero
+        s_max = zero
+        i = lane
+        while i < nx:
+            stress[i] = zero
+            gap[i] = zero
+            if i == nx - 1 or (i == 0 and mirror == 0):
+                gap[i] = -h.dtype(1.0e30)
+            elif in_contact[i] == 1:
+                fw = body[0, i, 1] + band_force(u, w, band, 0, 0, i, 1)
+                sigma = fw / lateral_weight(i, h, axisymmetric)
+                stress[i] = sigma
+                f_sum = f_sum + fw
+                s_max = wp.max(s_max, wp.abs(sigma))
+            else:
+                gap[i] = h.dtype(p_new - wp.float64(shape[i])) - w[0, i]
+            i = i + threads
+        force = wp.tile_extract(wp.tile_sum(wp.tile(f_sum)), 0)
+        smax = block_barrier(s_max)
+        tol_stress = h.dtype(1.0e-9) * smax
+        # classify: hashes of the members, the penetrating and the tensile nodes, and their counts
+        tally = vec8d()
+        i = lane
+        while i < nx:
+            h1 = node_hash(i, 1)
+            h2 = node_hash(i, 2)
+            v = 0
+            if in_contact[i] == 1:
+                tally[0] = tally[0] + h1
+                tally[1] = tally[1] + h2
+                if stress[i] > tol_stress:
+                    v = TENSILE
+                    tally[4] = tally[4] + h1
+                    tally[5] = tally[5] + h2
+                    tally[7] = tally[7] + wp.float64(1.0)
+            elif gap[i] > tol_gap:
+                v = PENETRATING
+                tally[2] = tally[2] + h1
+                tally[3] = tally[3] + h2
+                tally[6] = tally[6] + wp.float64(1.0)
+            verdict[i] = v
+            i = i + threads
+        sums = wp.tile_sum(wp.tile(tally, preserve_type=True))
+        tot = wp.tile_extract(sums, 0)
+        # decide (every thread alike): the set after the move, and whether it was met before in this step
+        action = NONE
+        h1 = tot[0]
+        h2 = tot[1]
+        if final == 0:
+            if tot[6] > wp.float64(0.0):
+                action = JOIN
+                h1 = tot[0] + tot[2]
+                h2 = tot[1] + tot[3]
+            elif tot[7] > wp.float64(0.0):
+                action = LEAVE
+                h1 = tot[0] - tot[4]
+                h2 = tot[1] - tot[5]
+        if action != NONE:
+            met = int(0)
+            if tot[0] == h1 and tot[1] == h2:
+                met = 1
+            for k in range(trial):
+                if seen[k, 0] == h1 and seen[k, 1] == h2:
+                    met = 1
+            if met == 1:
+                outcome = CHATTER
+                if action == JOIN:
+                    final = 1  # the union is the joined set: solve it once more, then stop
+                else:
+                    action = NONE  # the union is the current set
+        block_barrier(zero)  # all threads have read seen[] before it is written
+        if lane == 0:
+            seen[trial, 0] = tot[0]
+            seen[trial, 1] = tot[1]
+        if action == LEAVE:
+            released = released + int(tot[7])
+        trial = trial + 1
+        if failed == 1:
+            searching = 0
+            action = NONE
+        elif action == NONE:
+            searching = 0
+        elif trial >= seen.shape[0]:
+            searching = 0
+            action = NONE
+            unresolved = 1
+        i = lane
+        while i < nx:
+            if action == JOIN and verdict[i] == PENETRATING:
+                in_contact[i] = 1
+            elif action == LEAVE and verdict[i] == TENSILE:
+                in_contact[i] = 0
+            i = i + threads
+    if lane == 0:
+        cnt[TRIAL] = trial
+        cnt[FINAL] = final
+        cnt[OUTCOME] = outcome
+        cnt[RELEASED] = released
+        red[RED_FORCE] = force
+        red[RED_STRESS] = smax
+        ctl[SWEEPS] = sweeps
+        ctl[STEP_SWEEPS] = ctl[STEP_SWEEPS] + total
         if ctl[ERROR] == 0:
-            ctl[ERROR] = CONTACT_NOT_RESOLVED
-            ctl[ERROR_STEP] = ctl[STEP] + 1
-
-
-@wp.kernel
-def apply_contact_set(in_contact: wp.array(dtype=wp.int32), verdict: wp.array(dtype=wp.int32),
-                      cnt: wp.array(dtype=wp.int32)):
-    i = wp.tid()
-    action = cnt[ACTION]
-    if action == JOIN and verdict[i] == PENETRATING:
-        in_contact[i] = 1
-    elif action == LEAVE and verdict[i] == TENSILE:
-        in_contact[i] = 0
+            if failed == 1:
+                ctl[ERROR] = BOUNDARY_NOT_CONVERGED
+                ctl[ERROR_STEP] = ctl[STEP] + 1
+            elif unresolved == 1:
+                ctl[ERROR] = CONTACT_NOT_RESOLVED
+                ctl[ERROR_STEP] = ctl[STEP] + 1
 
 
 @wp.kernel

@@ -1,8 +1,9 @@
-"""Device-side control of a time step: loop conditions, counters and the per-step log.
+"""Device-side control of a time step: counters, error codes and the per-step log.
 
 With these the whole step (interior, surface sweeps to tolerance, contact-edge search, force, indenter ODE) is a
 fixed sequence of launches with no host read inside, so it can be captured once as a graph (CUDA, or Warp's CPU
-graphs) and replayed; the iterative parts are ``wp.capture_while`` loops on int32 conditions written here.
+graphs) and replayed; the iterative parts (the sweeps, the contact-edge iteration) loop inside one-block kernels,
+and a step runs only while ``running`` (a ``wp.capture_if`` condition) is set.
 
 ``ctl`` (int32) slots, and the error codes a step can stop with (the host turns them into exceptions):
 """

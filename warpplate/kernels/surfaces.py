@@ -112,8 +112,14 @@ def relax_face_node(
     return change, wp.max(wp.abs(u[j, i]), wp.abs(w[j, i]))
 
 
-@wp.kernel
-def solve_faces(
+@wp.func
+def block_barrier(x: Any):
+    # all threads of the block wait here (a block reduction), and see each other's earlier writes
+    return wp.tile_extract(wp.tile_max(wp.tile(x)), 0)
+
+
+@wp.func
+def sweep_to_tolerance(
     u: wp.array2d(dtype=Any),
     w: wp.array2d(dtype=Any),
     top_mode: wp.array(dtype=wp.int32),
@@ -129,15 +135,13 @@ def solve_faces(
     tolerance: Any,
     max_sweeps: int,
     every: int,
-    ctl: wp.array(dtype=wp.int32),
+    lane: int,
+    threads: int,
 ):
-    # The whole surface solve in one block (launched with dim = block_dim; one thread on the CPU), after
-    # face_body_force: red-black sweeps of the first `cols` nodes of the free faces, `every` at a time, until the
-    # largest change of the last sweep is <= tolerance x the largest face displacement; or an error after
-    # max_sweeps (or a change that is not finite). A block reduction closes each colour, so the next colour
-    # sees all of its updates (a barrier). Sweeps are counted in ctl.
-    lane = wp.tid()
-    threads = wp.block_dim()
+    # red-black sweeps of the first `cols` nodes of the free faces by the `threads` threads of one block, `every`
+    # at a time, until the largest change of the last sweep is <= tolerance x the largest face displacement;
+    # fails after max_sweeps (or a change that is not finite). A block reduction closes each colour, so the next
+    # colour sees all of its updates. Returns (sweeps, failed); every thread of the block must call it.
     nx = u.shape[1]
     zero = h.dtype(0.0)
     sweeps = int(0)
@@ -160,15 +164,42 @@ def solve_faces(
                             change = wp.max(change, d)
                             size = wp.max(size, a)
                     node = node + threads
-                barrier = wp.tile_max(wp.tile(change))
-        change_max = wp.tile_extract(wp.tile_max(wp.tile(change)), 0)
-        scale = wp.tile_extract(wp.tile_max(wp.tile(size)), 0)
+                block_barrier(change)
+        change_max = block_barrier(change)
+        scale = block_barrier(size)
         sweeps = sweeps + every
         if change_max <= tolerance * scale:
             going = 0
         elif sweeps >= max_sweeps or not wp.isfinite(change_max):
             going = 0
             failed = 1
+    return sweeps, failed
+
+
+@wp.kernel
+def solve_faces(
+    u: wp.array2d(dtype=Any),
+    w: wp.array2d(dtype=Any),
+    top_mode: wp.array(dtype=wp.int32),
+    top_value: wp.array(dtype=Any),
+    band: wp.array3d(dtype=Any),
+    body: wp.array3d(dtype=Any),
+    h: Any,
+    axisymmetric: int,
+    mirror: int,
+    omega: Any,
+    faces: int,
+    cols: int,
+    tolerance: Any,
+    max_sweeps: int,
+    every: int,
+    ctl: wp.array(dtype=wp.int32),
+):
+    # the whole surface solve in one block (launched with dim = block_dim; one thread on the CPU), after
+    # face_body_force; its sweeps and a failure counted in ctl
+    lane = wp.tid()
+    sweeps, failed = sweep_to_tolerance(u, w, top_mode, top_value, band, body, h, axisymmetric, mirror, omega,
+                                        faces, cols, tolerance, max_sweeps, every, lane, wp.block_dim())
     if lane == 0:
         ctl[SWEEPS] = sweeps
         ctl[STEP_SWEEPS] = ctl[STEP_SWEEPS] + sweeps
