@@ -226,8 +226,11 @@ class WarpUpdate:
 
     def launch(self, j0: int = 2, j1: int | None = None) -> None:
         j1 = self.shape[0] - 2 if j1 is None else j1
-        inputs = advance_inputs(self.kernel, first_row=j0, **self.values)
-        self.wp.launch(self.kernel, dim=(j1 - j0, self.shape[1] - 4), inputs=inputs, device=self.device)
+        from warpplate.kernels.elastodynamics import INTERIOR_ROWS
+
+        inputs = advance_inputs(self.kernel, first_row=j0, last_row=j1, **self.values)
+        runs = -(-(j1 - j0) // INTERIOR_ROWS)
+        self.wp.launch(self.kernel, dim=(runs, self.shape[1] - 4), inputs=inputs, device=self.device)
 
     def launch_split(self, threads: int) -> None:
         if self._pool is None or self._pool._max_workers != threads:

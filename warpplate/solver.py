@@ -470,7 +470,8 @@ class Solver:
     def _launch_rows(self, args, j0: int, j1: int, width: int) -> None:
         wp = self._wp
         with wp.ScopedDevice(self.device):
-            wp.launch(self._k_elasto.advance_interior, dim=(j1 - j0, width), inputs=args + [j0])
+            runs = -(-(j1 - j0) // self._k_elasto.INTERIOR_ROWS)
+            wp.launch(self._k_elasto.advance_interior, dim=(runs, width), inputs=args + [j0, j1])
 
     def surface_solve(self, u, w) -> None:
         """Red-black Gauss-Seidel sweeps of the surface conditions on (u, w) until the largest change is at most

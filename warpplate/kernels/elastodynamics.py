@@ -28,6 +28,9 @@ import warp as wp
 wp.set_module_options({"enable_backward": False})  # no adjoints: compile the forward kernels only
 
 
+INTERIOR_ROWS = wp.constant(16)  # rows one thread of advance_interior marches down
+
+
 @wp.func
 def row_weight(j: int, ny: int, bottom_free: int, h: Any):
     # trapezoid weight in depth: half on a free face
@@ -242,10 +245,14 @@ def nodal_force(u: wp.array2d(dtype=Any), w: wp.array2d(dtype=Any), j: int, i: i
 
 
 @wp.func
-def interior_acceleration(u: wp.array2d(dtype=Any), w: wp.array2d(dtype=Any), j: int, i: int, k2: Any, h: Any,
-                          axisymmetric: int):
-    # F / m at a node whose neighbours within two nodes are all interior (2 <= j <= ny-3, 2 <= i <= nx-3):
-    # the same force as nodal_force, written out without branches and with three reciprocals (q = g / i):
+def interior_acceleration(ua: Any, ub: Any, uc_: Any, wa: Any, wb: Any, wc_: Any,
+                          um: Any, uc: Any, up: Any, wm: Any, wc: Any, wq: Any,
+                          da: Any, db: Any, dc: Any, ea: Any, eb: Any, ec: Any,
+                          i: int, k2: Any, h: Any, axisymmetric: int):
+    # F / m at an interior node (2 <= j <= ny-3, 2 <= i <= nx-3) from its 3 x 3 neighbourhood: u, w of the row
+    # above (ua ub uc_ / wa wb wc_ = columns i-1, i, i+1), of its own row (um uc up / wm wc wq) and of the row
+    # below (da db dc / ea eb ec); the same force as nodal_force, without branches and with three reciprocals
+    # (q = g / i):
     #   Gr f = ((1 + q/2) f[i+1] - q f[i] - (1 - q/2) f[i-1]) / 2h,   D* X = ((1 + q/2) X+ + q X0 - (1 - q/2) X-) / 2h
     #   a_u = edges + lam D*(Gz w + g u/r) + mu dz(Gr w) - g/r (u/r + lam (Gr u + Gz w))
     #   a_w = edges + lam dz(Gr u + g u/r) + mu D*(Gz u)
@@ -254,7 +261,6 @@ def interior_acceleration(u: wp.array2d(dtype=Any), w: wp.array2d(dtype=Any), j:
     lam = one - h.dtype(2.0) * k2
     ih = one / h
     ih2 = ih * ih
-    i2h = half * ih
     q = h.dtype(0.0)  # g / i: 1 / r in units of 1 / h, zero in plane strain
     qm = q
     qp = q
@@ -265,16 +271,10 @@ def interior_acceleration(u: wp.array2d(dtype=Any), w: wp.array2d(dtype=Any), j:
         qp = one / (ri + one)
     ep = one + half * q
     em = one - half * q
-    uc = u[j, i]
-    wc = w[j, i]
-    um = u[j, i - 1]
-    up = u[j, i + 1]
-    wm = w[j, i - 1]
-    wq = w[j, i + 1]
-    uu = u[j - 1, i]
-    ud = u[j + 1, i]
-    wu = w[j - 1, i]
-    wd = w[j + 1, i]
+    uu = ub
+    ud = db
+    wu = wb
+    wd = eb
     # compact edge terms (r+ / r and r- / r weights axisymmetric)
     au = ih2 * (ep * (up - uc) + em * (um - uc) + k2 * (ud - h.dtype(2.0) * uc + uu))
     aw = ih2 * (k2 * (ep * (wq - wc) + em * (wm - wc)) + wd - h.dtype(2.0) * wc + wu)
@@ -283,17 +283,17 @@ def interior_acceleration(u: wp.array2d(dtype=Any), w: wp.array2d(dtype=Any), j:
     hoop_c = q * uc
     hoop_p = qp * up
     # node gradients (times 2h)
-    gzw_m = w[j + 1, i - 1] - w[j - 1, i - 1]
+    gzw_m = ea - wa
     gzw_c = wd - wu
-    gzw_p = w[j + 1, i + 1] - w[j - 1, i + 1]
-    gzu_m = u[j + 1, i - 1] - u[j - 1, i - 1]
+    gzw_p = ec - wc_
+    gzu_m = da - ua
     gzu_c = ud - uu
-    gzu_p = u[j + 1, i + 1] - u[j - 1, i + 1]
+    gzu_p = dc - uc_
     gru_c = ep * up - q * uc - em * um
-    gru_up = ep * u[j - 1, i + 1] - q * uu - em * u[j - 1, i - 1]
-    gru_dn = ep * u[j + 1, i + 1] - q * ud - em * u[j + 1, i - 1]
-    grw_up = ep * w[j - 1, i + 1] - q * wu - em * w[j - 1, i - 1]
-    grw_dn = ep * w[j + 1, i + 1] - q * wd - em * w[j + 1, i - 1]
+    gru_up = ep * uc_ - q * uu - em * ua
+    gru_dn = ep * dc - q * ud - em * da
+    grw_up = ep * wc_ - q * wu - em * wa
+    grw_dn = ep * ec - q * wd - em * ea
     # lam D*(Gz w + g u/r): the hoop terms are 2 x (u/r) in the 2h units of the gradients
     div_m = half * gzw_m + hoop_m
     div_c = half * gzw_c + hoop_c
@@ -307,23 +307,22 @@ def interior_acceleration(u: wp.array2d(dtype=Any), w: wp.array2d(dtype=Any), j:
 
 
 @wp.func
-def leapfrog(u: wp.array2d(dtype=Any), w: wp.array2d(dtype=Any), u_prev: wp.array2d(dtype=Any),
-             w_prev: wp.array2d(dtype=Any), j: int, i: int, au: Any, aw: Any, dt2: Any, layer_i: int, layer_j: int,
-             layer_cells: Any, layer_gamma: Any):
-    # u^{n+1} = 2 u^n - u^{n-1} + dt^2 a, written over u^{n-1}. Absorbing layer beyond column layer_i / row
-    # layer_j: u_tt + gamma u_t = a with gamma dt / 2 = layer_gamma (d / layer_cells)^2 (d in cells; corners
-    # add), centred in time:  u^{n+1} = (2 u^n - (1 - g) u^{n-1} + dt^2 a) / (1 + g),   g = gamma dt / 2
+def leapfrog(u_prev: wp.array2d(dtype=Any), w_prev: wp.array2d(dtype=Any), j: int, i: int, un: Any, wn: Any,
+             au: Any, aw: Any, dt2: Any, layer_i: int, layer_j: int, layer_cells: Any, layer_gamma: Any):
+    # u^{n+1} = 2 u^n - u^{n-1} + dt^2 a (un, wn: level n), written over u^{n-1}. Absorbing layer beyond column
+    # layer_i / row layer_j: u_tt + gamma u_t = a with gamma dt / 2 = layer_gamma (d / layer_cells)^2 (d in cells;
+    # corners add), centred in time:  u^{n+1} = (2 u^n - (1 - g) u^{n-1} + dt^2 a) / (1 + g),   g = gamma dt / 2
     two = au.dtype(2.0)
     if i >= layer_i or j >= layer_j:
         one = au.dtype(1.0)
         di = wp.max(au.dtype(i - layer_i), au.dtype(0.0)) / layer_cells
         dj = wp.max(au.dtype(j - layer_j), au.dtype(0.0)) / layer_cells
         g = layer_gamma * (di * di + dj * dj)
-        u_prev[j, i] = (two * u[j, i] - (one - g) * u_prev[j, i] + dt2 * au) / (one + g)
-        w_prev[j, i] = (two * w[j, i] - (one - g) * w_prev[j, i] + dt2 * aw) / (one + g)
+        u_prev[j, i] = (two * un - (one - g) * u_prev[j, i] + dt2 * au) / (one + g)
+        w_prev[j, i] = (two * wn - (one - g) * w_prev[j, i] + dt2 * aw) / (one + g)
         return
-    u_prev[j, i] = two * u[j, i] - u_prev[j, i] + dt2 * au
-    w_prev[j, i] = two * w[j, i] - w_prev[j, i] + dt2 * aw
+    u_prev[j, i] = two * un - u_prev[j, i] + dt2 * au
+    w_prev[j, i] = two * wn - w_prev[j, i] + dt2 * aw
 
 
 @wp.kernel
@@ -341,15 +340,51 @@ def advance_interior(
     layer_cells: Any,
     layer_gamma: Any,
     first_row: int,
+    last_row: int,
 ):
-    # the interior nodes (2 <= j <= ny-3, 2 <= i <= nx-3), level n-1 -> n+1 in place (u, w: level n; u_prev,
-    # w_prev: level n-1 in, n+1 out), launched over (rows, columns - 2) from row first_row >= 2, column 2: each
-    # node reads level n around it and only its own level n-1, so blocks of rows are independent
+    # the interior nodes (2 <= j <= ny-3, 2 <= i <= nx-3) of rows [first_row, last_row), level n-1 -> n+1 in place
+    # (u, w: level n; u_prev, w_prev: level n-1 in, n+1 out), launched over (ceil((last_row - first_row) /
+    # INTERIOR_ROWS), columns - 2) from column 2: each thread marches down INTERIOR_ROWS rows of its column
+    # keeping the 3 x 3 neighbourhood of level n in registers (three new values of u and of w per node). Each
+    # node reads level n around it and only its own level n-1, so blocks of rows are independent.
     jb, ib = wp.tid()
-    j = first_row + jb
     i = 2 + ib
-    au, aw = interior_acceleration(u, w, j, i, k2, h, axisymmetric)
-    leapfrog(u, w, u_prev, w_prev, j, i, au, aw, dt2, layer_i, layer_j, layer_cells, layer_gamma)
+    j0 = first_row + jb * INTERIOR_ROWS
+    j1 = wp.min(j0 + INTERIOR_ROWS, last_row)
+    ua = u[j0 - 1, i - 1]
+    ub = u[j0 - 1, i]
+    uc_ = u[j0 - 1, i + 1]
+    wa = w[j0 - 1, i - 1]
+    wb = w[j0 - 1, i]
+    wc_ = w[j0 - 1, i + 1]
+    um = u[j0, i - 1]
+    uc = u[j0, i]
+    up = u[j0, i + 1]
+    wm = w[j0, i - 1]
+    wc = w[j0, i]
+    wq = w[j0, i + 1]
+    for j in range(j0, j1):
+        da = u[j + 1, i - 1]
+        db = u[j + 1, i]
+        dc = u[j + 1, i + 1]
+        ea = w[j + 1, i - 1]
+        eb = w[j + 1, i]
+        ec = w[j + 1, i + 1]
+        au, aw = interior_acceleration(ua, ub, uc_, wa, wb, wc_, um, uc, up, wm, wc, wq, da, db, dc, ea, eb, ec,
+                                       i, k2, h, axisymmetric)
+        leapfrog(u_prev, w_prev, j, i, uc, wc, au, aw, dt2, layer_i, layer_j, layer_cells, layer_gamma)
+        ua = um
+        ub = uc
+        uc_ = up
+        wa = wm
+        wb = wc
+        wc_ = wq
+        um = da
+        uc = db
+        up = dc
+        wm = ea
+        wc = eb
+        wq = ec
 
 
 @wp.func
@@ -409,4 +444,5 @@ def advance_edges(
         return
     fu, fw = nodal_force(u, w, j, i, k2, h, axisymmetric, mirror, bottom_free)
     m = m * lateral_weight(i, h, axisymmetric)
-    leapfrog(u, w, u_prev, w_prev, j, i, fu / m, fw / m, dt2, layer_i, layer_j, layer_cells, layer_gamma)
+    leapfrog(u_prev, w_prev, j, i, u[j, i], w[j, i], fu / m, fw / m, dt2, layer_i, layer_j, layer_cells,
+             layer_gamma)
