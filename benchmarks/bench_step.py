@@ -8,10 +8,11 @@ thickness, nx chosen so that nx * ny is about the requested size), fills the dis
 (uniform in [-1/2, 1/2), zero on the Dirichlet nodes and for u on the axis/mirror, starting at rest:
 u^{n-1} = u^n), and times
 
-(a) the interior kernel alone: ``wp.launch(advance_displacement, ...)`` repeated on the same arrays;
-(b) the whole ``Solver.step()``: interior launch + load launch + red-black Gauss-Seidel face sweeps to the
-    solver's tolerance (one host read of the convergence scalar every ``Solver.CHECK_EVERY`` sweeps). The
-    mean number of sweeps per step is reported with it.
+(a) the interior update alone: ``Solver.advance_interior()`` (the edge-node and the interior kernel, eager
+    launches from Python: below ~1e6 points on CUDA this is the host's launch cost, not the kernels');
+(b) the whole ``Solver.step()``, captured as a graph where the device can: the interior update, the load (or
+    the contact-edge iteration), the face solve to the solver's tolerance (one-block kernels), the log row.
+    The mean number of sweeps per step is reported with it.
 
 Timing: after a warm-up (kernel compilation and module loading excluded) each measurement is a block of
 calls long enough to take at least ``--min-block`` seconds (0.2 s; at least 3 calls), the device synchronised
@@ -160,7 +161,7 @@ def _tiny(a: wp.array(dtype=wp.float32)):
 
 def launch_overhead(wp, device, repeats: int, min_block: float) -> tuple[float, float]:
     """(seconds per wp.launch of a one-thread kernel, seconds per host read of a 2-value array), the two
-    fixed costs a Gauss-Seidel sweep pays (3 launches per sweep counting the zero_, one read per 2 sweeps)."""
+    fixed costs of a step driven from the host (the eager column)."""
     sync = lambda: wp.synchronize_device(device)  # noqa: E731
     a = wp.zeros(2, dtype=wp.float32, device=device)
     wp.launch(_tiny, dim=1, inputs=[a], device=device)
@@ -437,8 +438,8 @@ def main(argv=None) -> int:
           "Gauss-Seidel")
     print("sweeps per step; int/step = interior time / step time (the rest is the face solve and launch/host "
           "overhead);")
-    print("us/sweep = (step - interior) / GS/step: the cost of one face sweep (3 launches + half a host read + the "
-          "load launch share).")
+    print("us/sweep = (step - interior) / GS/step: what the rest of the step costs per face sweep (the sweeps, the "
+          "contact search or load, the step's other kernels; n/a where the eager interior costs more than the step).")
     if device.is_cpu and rows:
         print_process_time_table(rows)
     for n in notes:

@@ -1,0 +1,118 @@
+#!/usr/bin/env python
+"""Registers per thread of warpplate's CUDA kernels, compiled for a given architecture on any machine.
+
+Warp's NVRTC compiles CUDA without a GPU or a driver, so this runs a few tiny scenes on the CPU (which
+instantiates the generic kernels for float32 and float64), compiles every kernel module ahead of time for
+``--arch`` (default 90: H100 / H200) and reads the register count of each kernel from the cubin (the
+EIATTR_REGCOUNT attribute of its .nv.info section). Registers bound the occupancy: an SM has 65536, so a kernel
+of R registers keeps at most 65536 / (32 R) warps of 64 resident (R <= 32: all; 64: half; 128: a quarter),
+and with few warps a latency-bound kernel cannot hide its memory and arithmetic latency.
+
+    python benchmarks/kernel_registers.py            # sm_90
+    python benchmarks/kernel_registers.py --arch 80  # A100
+"""
+
+from __future__ import annotations
+
+import argparse
+import os
+import struct
+import sys
+
+EIATTR_REGCOUNT = 0x2F
+EIFMT_SVAL = 0x04
+
+
+def cubin_registers(path: str) -> dict[str, int]:
+    """{kernel symbol: registers} from an ELF cubin."""
+    b = open(path, "rb").read()
+    shoff = struct.unpack_from("<Q", b, 0x28)[0]
+    shentsize, shnum, shstrndx = struct.unpack_from("<HHH", b, 0x3A)
+    secs = [struct.unpack_from("<IIQQQQIIQQ", b, shoff + k * shentsize) for k in range(shnum)]
+    names_at = secs[shstrndx][4]
+
+    def cstr(base, off):
+        end = b.index(b"\0", base + off)
+        return b[base + off:end].decode()
+
+    symtab = next(s for s in secs if s[1] == 2)  # SHT_SYMTAB
+    strtab = secs[symtab[6]][4]
+    symbols = [cstr(strtab, struct.unpack_from("<I", b, symtab[4] + 24 * k)[0]) for k in range(symtab[5] // 24)]
+    regs = {}
+    for s in secs:
+        if not cstr(names_at, s[0]).startswith(".nv.info"):
+            continue
+        p, end = s[4], s[4] + s[5]
+        while p < end:
+            fmt, attr = b[p], b[p + 1]
+            if fmt == EIFMT_SVAL:
+                size = struct.unpack_from("<H", b, p + 2)[0]
+                if attr == EIATTR_REGCOUNT:
+                    index, count = struct.unpack_from("<II", b, p + 4)
+                    regs[symbols[index]] = count
+                p += 4 + size
+            elif fmt in (0x02, 0x03):  # EIFMT_HVAL, EIFMT_BVAL with a 2-byte value
+                p += 4
+            else:
+                p += 2
+    return regs
+
+
+def instantiate() -> None:
+    """Run tiny scenes on the CPU in float32 and float64 so that every generic kernel has its overloads."""
+    from warpplate.scenes import lamb_problem, paper_case
+    from warpplate.solver import Solver
+
+    for precision in ("float32", "float64"):
+        for case, bottom in (("sphere", "free"), ("wedge", "clamped")):
+            s = Solver(paper_case(case, bottom, cells_per_h=10, t_end=0.3, precision=precision, device="cpu"))
+            s.log_energy = True
+            for _ in range(3):
+                s.step()
+            s.stress()
+            s.face_profiles()
+        s = Solver(lamb_problem(cells_per_h=10, precision=precision, device="cpu"))
+        for _ in range(3):
+            s.step()
+
+
+def main(argv=None) -> int:
+    ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
+    ap.add_argument("--arch", type=int, default=90, help="CUDA compute capability x 10 (default 90)")
+    args = ap.parse_args(argv)
+    sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), os.pardir))
+    import warp as wp
+
+    wp.config.quiet = True
+    instantiate()
+    from warpplate.kernels import contact, control, diagnostics, elastodynamics, surfaces
+
+    print(f"warp {wp.__version__}, sm_{args.arch}; registers per thread (occupancy bound: 65536 / (32 R) warps "
+          "of 64 per SM)")
+    print(f"{'module':<15} {'kernel':<22} {'float32':>8} {'float64':>8}")
+    for module in (elastodynamics, surfaces, contact, control, diagnostics):
+        paths = wp.compile_aot_module(module, arch=args.arch, use_ptx=False)
+        regs = {}
+        for path in paths:
+            regs.update(cubin_registers(str(path)))
+        kernels = {}
+        for symbol, count in regs.items():
+            name = symbol.split("_cuda_kernel")[0].rsplit("_", 1)[0]
+            kernels.setdefault(name, {})[symbol] = count
+        short = module.__name__.rsplit(".", 1)[1]
+        for name, overloads in sorted(kernels.items()):
+            k = getattr(module, name)
+            by_type = {}
+            for key, ovl in k.overloads.items():
+                types = {str(getattr(a.type, "dtype", a.type)) for a in ovl.adj.args}
+                mangled = next((s for s in overloads if ovl.get_mangled_name() in s), None)
+                if mangled is not None:  # the field precision: float32 if any argument is float32
+                    by_type["float32" if any("float32" in t for t in types) else "float64"] = overloads[mangled]
+            if not k.overloads:  # a kernel without generic arguments
+                by_type = {"float32": next(iter(overloads.values())), "float64": next(iter(overloads.values()))}
+            print(f"{short:<15} {name:<22} {by_type.get('float32', '-'):>8} {by_type.get('float64', '-'):>8}")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
