@@ -23,7 +23,8 @@ def main(argv=None) -> int:
     ap.add_argument("--t-end", type=float, default=30.0)
     ap.add_argument("--layers", nargs="+", default=["5:2", "5:4", "7:4", "5:8", "9:8"],
                     help="extent:width pairs (H)")
-    ap.add_argument("--reflection", type=float, default=1e-3)
+    ap.add_argument("--reflections", type=float, nargs="+", default=[1e-3, 1e-1, 3e-1],
+                    help="AbsorbingLayer.reflection values (each layer with each)")
     args = ap.parse_args(argv)
     sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), os.pardir))
     from warpplate.problem import AbsorbingLayer
@@ -37,6 +38,7 @@ def main(argv=None) -> int:
         return r, time.process_time() - t0, s.grid
 
     base = paper_case("sphere", "halfspace", cells_per_h=args.cells, t_end=args.t_end, device="cpu")
+    run(base)  # warm-up
     ref, t_ref, g_ref = run(base)
     fine, _, _ = run(paper_case("sphere", "halfspace", cells_per_h=2 * args.cells, t_end=args.t_end, device="cpu"))
     scale = np.abs(ref.force).max()
@@ -48,14 +50,17 @@ def main(argv=None) -> int:
     head = f"{'extent':>6} {'width':>5} {'grid':>9} {'cost':>6} | {'max dF/|F|':>10} {'/ discr.':>8} | {'separation':>10} {'rebound':>8}"
     print(head)
     print("-" * len(head))
-    for item in args.layers:
-        ext, wid = (float(v) for v in item.split(":"))
-        p = dataclasses.replace(base, absorbing=AbsorbingLayer(extent=ext, width=wid, reflection=args.reflection))
-        r, t, g = run(p)
-        n = min(len(r.time), len(ref.time))
-        d = np.abs(r.force[:n] - ref.force[:n]).max() / scale
-        print(f"{ext:>6.1f} {wid:>5.1f} {g.nx:>4}x{g.ny:<4} {t / t_ref:>6.3f} | {d:>10.2e} {d / disc:>8.1f} | "
-              f"{r.time[-1]:>10.3f} {r.rebound_velocity:>8.4f}", flush=True)
+    for reflection in args.reflections:
+        print(f"reflection {reflection:g}")
+        for item in args.layers:
+            ext, wid = (float(v) for v in item.split(":"))
+            p = dataclasses.replace(base, absorbing=AbsorbingLayer(extent=ext, width=wid, reflection=reflection))
+            run(p)  # warm-up: compile the layer's kernels, capture its graphs
+            r, t, g = run(p)
+            n = min(len(r.time), len(ref.time))
+            d = np.abs(r.force[:n] - ref.force[:n]).max() / scale
+            print(f"{ext:>6.1f} {wid:>5.1f} {g.nx:>4}x{g.ny:<4} {t / t_ref:>6.3f} | {d:>10.2e} {d / disc:>8.1f} | "
+                  f"{r.time[-1]:>10.3f} {r.rebound_velocity:>8.4f}", flush=True)
     print("cost: process time / the causality-sized run's; dF over the common steps")
     return 0
 

@@ -19,17 +19,20 @@ def test_absorbing_layer_validation(kwargs, name):
         AbsorbingLayer(**kwargs)
 
 
-def test_absorbing_layer_is_causal_and_bounded():
+def test_absorbing_layer_is_causal_and_within_the_discretisation_error():
     """The paper's sphere on a half-space, 10 cells/H, through separation (c1 t/H = 28): layer from
-    x, depth = 7 H (width 4 H), 2.4x fewer points than the causality-sized domain. Until t = 2 (7 - observe)
-    (a wave from the observed region reaches the layer and returns) the force equals the causality-sized run's to
-    1e-12; over the whole impact it differs by 2.0% of the peak (benchmarks/absorbing_layer.py: 3.4x the
-    discretisation error at this resolution; the slow impact's quasi-static near field reaches the layer's fixed
-    edge); asserted < 3%, and the rebound within 3%."""
+    x, depth = 7 H (width 4 H, the default reflection 0.3, ending on the 1/R far-field condition), 2.4x fewer
+    points than the causality-sized domain. Until t = 2 (7 - observe) (a wave from the observed region reaches
+    the layer and returns) the force equals the causality-sized run's to 1e-12; over the whole impact it differs
+    by less than the discretisation error (the causality-sized run against the same at 20 cells/H;
+    benchmarks/absorbing_layer.py: 3.6e-3 against 5.9e-3), and the rebound within 1%."""
     base = paper_case("sphere", "halfspace", cells_per_h=10, t_end=30.0, device="cpu")
-    layered = dataclasses.replace(base, absorbing=AbsorbingLayer(extent=7.0, width=4.0))
+    layered = dataclasses.replace(base, absorbing=AbsorbingLayer(extent=7.0))
     ref, _ = run_contact(base, stop_at_separation=True)
+    fine, _ = run_contact(paper_case("sphere", "halfspace", cells_per_h=20, t_end=30.0, device="cpu"),
+                          stop_at_separation=True)
     s = Solver(layered)
+    assert s.far_field
     run, _ = run_contact(layered, solver=s, stop_at_separation=True)
     big = Solver(base).grid.points
     print(f"points {s.grid.points} vs {big}")
@@ -39,7 +42,17 @@ def test_absorbing_layer_is_causal_and_bounded():
     scale = np.abs(ref.force).max()
     d_early = np.abs(run.force[:n][early] - ref.force[:n][early]).max() / scale
     d_all = np.abs(run.force[:n] - ref.force[:n]).max() / scale
-    print(f"early {d_early:.1e}, all {d_all:.2e}, rebound {run.rebound_velocity:.4f} vs {ref.rebound_velocity:.4f}")
+    disc = np.abs(ref.force - np.interp(ref.time, fine.time, fine.force)).max() / scale
+    print(f"early {d_early:.1e}, all {d_all:.2e}, discretisation {disc:.2e}, rebound {run.rebound_velocity:.4f} vs "
+          f"{ref.rebound_velocity:.4f}")
     assert early.sum() > 20 and d_early < 1e-12
-    assert d_all < 0.03
-    assert run.rebound_velocity == pytest.approx(ref.rebound_velocity, rel=0.03)
+    assert d_all < disc
+    assert run.rebound_velocity == pytest.approx(ref.rebound_velocity, rel=0.01)
+
+
+def test_fixed_edges_where_no_far_field_condition_applies():
+    """Plane strain (a line load's static field grows like log r) and plates keep the fixed outer edge."""
+    for case, bottom in (("wedge", "halfspace"), ("sphere", "clamped")):
+        p = dataclasses.replace(paper_case(case, bottom, cells_per_h=8, t_end=2.0, device="cpu"),
+                                absorbing=AbsorbingLayer(extent=5.0))
+        assert not Solver(p).far_field

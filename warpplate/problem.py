@@ -158,13 +158,18 @@ class AbsorbingLayer:
     """A damping layer that ends the domain instead of causality sizing: the exact region is
     ``x <= extent`` (and, for a half-space, depth ``<= extent``), beyond it a layer of ``width`` where the
     equations carry a damping ``gamma(d) u_t`` growing as ``gamma_max (d / width)^2`` (d: distance into the
-    layer; corners add), ending on a fixed edge. ``gamma_max = 3 ln(1 / reflection) / (2 width)`` (c1 = 1):
-    a normally incident P wave crossing the layer and back is damped by ``reflection``, shear waves more.
-    For long runs, where a causality-sized domain would grow like (c1 t_end)^2. Lengths in H."""
+    layer; corners add). ``gamma_max = 3 ln(1 / reflection) / (2 width)`` (c1 = 1): a normally incident P wave
+    crossing the layer and back is damped by ``reflection``, shear waves more. The layer ends on the far-field
+    condition of the quasi-static field on an axisymmetric half-space (u, w decaying like 1/R, as Boussinesq's
+    field: ``far_field_right``), on a fixed edge otherwise (plane strain, where a line load's static field
+    grows like log r, and plates). The defaults (width 4 H, reflection 0.3: weak damping, whose own gradient
+    reflects less of the long waves of a slow impact) were the best measured by ``benchmarks/absorbing_layer.py``
+    (docs/performance.md). For long runs, where a causality-sized domain would grow like (c1 t_end)^2.
+    Lengths in H."""
 
     extent: float = 3.0
-    width: float = 2.0
-    reflection: float = 1.0e-3
+    width: float = 4.0
+    reflection: float = 0.3
 
     def __post_init__(self):
         _require(_finite(self.extent) and 0 < self.extent <= 1e4, "absorbing.extent", "0 < x/H <= 1e4", self.extent)

@@ -236,6 +236,7 @@ class Solver:
             self.dt_limit = self.dt = _time_step
             self._dt2 = dt_(1.0)
             self._layer = self._absorbing_layer(damped=False)  # the undamped operator
+            self.far_field = False
             self.n_steps = 0
             self.contact = None
             return
@@ -253,6 +254,10 @@ class Solver:
             self.dt = problem.t_end / self.n_steps
         self._dt2 = dt_(self.dt**2)
         self._layer = self._absorbing_layer()
+        # an axisymmetric half-space ended by an absorbing layer: its outer edges follow the 1/R decay of the
+        # quasi-static field (``far_field_right``) instead of staying fixed
+        self.far_field = (problem.absorbing is not None and problem.plate.bottom == "halfspace"
+                          and self.grid.axisymmetric)
         self.contact = None
         if problem.load is not None:
             self._load_factor = self.time_table(lambda t: -problem.load.amplitude * problem.load.ramp(t))
@@ -450,15 +455,17 @@ class Solver:
                               self._bottom_free, *self._layer, rows, cols])
         width = min(cols, g.nx - 2) - 2
         blocks = self._row_blocks
-        if width <= 0 or not blocks:
-            return
-        args = self._interior_args()
-        if len(blocks) == 1:
-            self._launch_rows(args, *blocks[0], width)
-            return
-        futures = [_cpu_pool().submit(self._launch_rows, args, j0, j1, width) for j0, j1 in blocks]
-        for f in futures:
-            f.result()
+        if width > 0 and blocks:
+            args = self._interior_args()
+            if len(blocks) == 1:
+                self._launch_rows(args, *blocks[0], width)
+            else:
+                futures = [_cpu_pool().submit(self._launch_rows, args, j0, j1, width) for j0, j1 in blocks]
+                for f in futures:
+                    f.result()
+        if self.far_field:
+            wp.launch(self._k_elasto.far_field_right, dim=g.ny - 1, inputs=[s.u_prev, s.w_prev])
+            wp.launch(self._k_elasto.far_field_bottom, dim=g.nx, inputs=[s.u_prev, s.w_prev])
 
     def _edge_nodes(self, rows: int, cols: int) -> int:
         """The number of nodes of the box outside the interior [2, ny-2) x [2, nx-2) (``edge_node``'s order)."""

@@ -446,3 +446,35 @@ def advance_edges(
     m = m * lateral_weight(i, h, axisymmetric)
     leapfrog(u_prev, w_prev, j, i, u[j, i], w[j, i], fu / m, fw / m, dt2, layer_i, layer_j, layer_cells,
              layer_gamma)
+
+
+@wp.kernel
+def far_field_right(u_new: wp.array2d(dtype=Any), w_new: wp.array2d(dtype=Any)):
+    # Outer edges of an axisymmetric half-space ended by an absorbing layer, instead of fixed ones: the static
+    # field of a surface load decays like Boussinesq's, u and w homogeneous of degree -1 in (r, z), so
+    # f(P) = lam f(lam P) exactly, with lam P on the first grid line inside (linear interpolation along it).
+    # Right edge r = (nx-1) h: lam = (nx-2)/(nx-1), lam P on column nx-2 (level n+1, after the interior update).
+    j = wp.tid()
+    nx = u_new.shape[1]
+    ny = u_new.shape[0]
+    lam = u_new.dtype(nx - 2) / u_new.dtype(nx - 1)
+    s = lam * u_new.dtype(j)  # row coordinate of lam P
+    j0 = wp.min(int(s), ny - 2)
+    t = s - u_new.dtype(j0)
+    u_new[j, nx - 1] = lam * ((u_new.dtype(1.0) - t) * u_new[j0, nx - 2] + t * u_new[j0 + 1, nx - 2])
+    w_new[j, nx - 1] = lam * ((u_new.dtype(1.0) - t) * w_new[j0, nx - 2] + t * w_new[j0 + 1, nx - 2])
+
+
+@wp.kernel
+def far_field_bottom(u_new: wp.array2d(dtype=Any), w_new: wp.array2d(dtype=Any)):
+    # the same on the bottom edge z = (ny-1) h, after far_field_right (the corner reads the right edge):
+    # lam = (ny-2)/(ny-1), lam P on row ny-2; u = 0 stays on the axis
+    i = wp.tid()
+    nx = u_new.shape[1]
+    ny = u_new.shape[0]
+    lam = u_new.dtype(ny - 2) / u_new.dtype(ny - 1)
+    s = lam * u_new.dtype(i)  # column coordinate of lam P
+    i0 = wp.min(int(s), nx - 2)
+    t = s - u_new.dtype(i0)
+    u_new[ny - 1, i] = lam * ((u_new.dtype(1.0) - t) * u_new[ny - 2, i0] + t * u_new[ny - 2, i0 + 1])
+    w_new[ny - 1, i] = lam * ((u_new.dtype(1.0) - t) * w_new[ny - 2, i0] + t * w_new[ny - 2, i0 + 1])
