@@ -161,7 +161,7 @@ class AbsorbingLayer:
     layer; corners add). ``gamma_max = 3 ln(1 / reflection) / (2 width)`` (c1 = 1): a normally incident P wave
     crossing the layer and back is damped by ``reflection``, shear waves more. The layer ends on the far-field
     condition of the quasi-static field on an axisymmetric half-space (u, w decaying like 1/R, as Boussinesq's
-    field: ``far_field_right``), on a fixed edge otherwise (plane strain, where a line load's static field
+    field: ``far_field_edge``), on a fixed edge otherwise (plane strain, where a line load's static field
     grows like log r, and plates). The defaults (width 4 H, reflection 0.3: weak damping, whose own gradient
     reflects less of the long waves of a slow impact) were the best measured by ``benchmarks/absorbing_layer.py``
     (docs/performance.md). For long runs, where a causality-sized domain would grow like (c1 t_end)^2.

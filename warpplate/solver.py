@@ -255,7 +255,7 @@ class Solver:
         self._dt2 = dt_(self.dt**2)
         self._layer = self._absorbing_layer()
         # an axisymmetric half-space ended by an absorbing layer: its outer edges follow the 1/R decay of the
-        # quasi-static field (``far_field_right``) instead of staying fixed
+        # quasi-static field (``far_field_edge``) instead of staying fixed
         self.far_field = (problem.absorbing is not None and problem.plate.bottom == "halfspace"
                           and self.grid.axisymmetric)
         self.contact = None
@@ -464,8 +464,8 @@ class Solver:
                 for f in futures:
                     f.result()
         if self.far_field:
-            wp.launch(self._k_elasto.far_field_right, dim=g.ny - 1, inputs=[s.u_prev, s.w_prev])
-            wp.launch(self._k_elasto.far_field_bottom, dim=g.nx, inputs=[s.u_prev, s.w_prev])
+            wp.launch(self._k_elasto.far_field_edge, dim=g.ny - 1, inputs=[s.u_prev, s.w_prev, 0])
+            wp.launch(self._k_elasto.far_field_edge, dim=g.nx, inputs=[s.u_prev, s.w_prev, 1])
 
     def _edge_nodes(self, rows: int, cols: int) -> int:
         """The number of nodes of the box outside the interior [2, ny-2) x [2, nx-2) (``edge_node``'s order)."""

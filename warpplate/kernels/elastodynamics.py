@@ -449,32 +449,30 @@ def advance_edges(
 
 
 @wp.kernel
-def far_field_right(u_new: wp.array2d(dtype=Any), w_new: wp.array2d(dtype=Any)):
+def far_field_edge(u_new: wp.array2d(dtype=Any), w_new: wp.array2d(dtype=Any), side: int):
     # Outer edges of an axisymmetric half-space ended by an absorbing layer, instead of fixed ones: the static
     # field of a surface load decays like Boussinesq's, u and w homogeneous of degree -1 in (r, z), so
-    # f(P) = lam f(lam P) exactly, with lam P on the first grid line inside (linear interpolation along it).
-    # Right edge r = (nx-1) h: lam = (nx-2)/(nx-1), lam P on column nx-2 (level n+1, after the interior update).
-    j = wp.tid()
-    nx = u_new.shape[1]
+    # f(P) = lam f(lam P) exactly, with lam P on the first grid line inside (linear interpolation along it),
+    # at level n+1 after the interior update. side 0: the right edge r = (nx-1) h (nodes j < ny-1), lam P on
+    # column nx-2; side 1 (after side 0: the corner reads the right edge): the bottom z = (ny-1) h, lam P on
+    # row ny-2 (u = 0 stays on the axis)
+    k = wp.tid()
     ny = u_new.shape[0]
-    lam = u_new.dtype(nx - 2) / u_new.dtype(nx - 1)
-    s = lam * u_new.dtype(j)  # row coordinate of lam P
-    j0 = wp.min(int(s), ny - 2)
-    t = s - u_new.dtype(j0)
-    u_new[j, nx - 1] = lam * ((u_new.dtype(1.0) - t) * u_new[j0, nx - 2] + t * u_new[j0 + 1, nx - 2])
-    w_new[j, nx - 1] = lam * ((u_new.dtype(1.0) - t) * w_new[j0, nx - 2] + t * w_new[j0 + 1, nx - 2])
-
-
-@wp.kernel
-def far_field_bottom(u_new: wp.array2d(dtype=Any), w_new: wp.array2d(dtype=Any)):
-    # the same on the bottom edge z = (ny-1) h, after far_field_right (the corner reads the right edge):
-    # lam = (ny-2)/(ny-1), lam P on row ny-2; u = 0 stays on the axis
-    i = wp.tid()
     nx = u_new.shape[1]
-    ny = u_new.shape[0]
-    lam = u_new.dtype(ny - 2) / u_new.dtype(ny - 1)
-    s = lam * u_new.dtype(i)  # column coordinate of lam P
-    i0 = wp.min(int(s), nx - 2)
-    t = s - u_new.dtype(i0)
-    u_new[ny - 1, i] = lam * ((u_new.dtype(1.0) - t) * u_new[ny - 2, i0] + t * u_new[ny - 2, i0 + 1])
-    w_new[ny - 1, i] = lam * ((u_new.dtype(1.0) - t) * w_new[ny - 2, i0] + t * w_new[ny - 2, i0 + 1])
+    n = nx  # the edge's own coordinate runs along the other axis
+    if side == 0:
+        n = ny
+    m = nx - 1
+    if side == 1:
+        m = ny - 1
+    lam = u_new.dtype(m - 1) / u_new.dtype(m)
+    s = lam * u_new.dtype(k)  # coordinate of lam P along the inner line
+    k0 = wp.min(int(s), n - 2)
+    t = s - u_new.dtype(k0)
+    one = u_new.dtype(1.0)
+    if side == 0:
+        u_new[k, m] = lam * ((one - t) * u_new[k0, m - 1] + t * u_new[k0 + 1, m - 1])
+        w_new[k, m] = lam * ((one - t) * w_new[k0, m - 1] + t * w_new[k0 + 1, m - 1])
+    else:
+        u_new[m, k] = lam * ((one - t) * u_new[m - 1, k0] + t * u_new[m - 1, k0 + 1])
+        w_new[m, k] = lam * ((one - t) * w_new[m - 1, k0] + t * w_new[m - 1, k0 + 1])
