@@ -1,5 +1,5 @@
 """benchmarks/bench_peers.py computes the same update as warpplate: the numpy interior update agrees with a direct
-launch of ``advance_displacement`` (always run), and the Devito plane-strain operator with numpy (skipped where
+launch of ``advance_interior`` (always run), and the Devito plane-strain operator with numpy (skipped where
 devito is not installed). Tiny grids, no timing."""
 
 
