@@ -68,7 +68,7 @@ OPTION_OF = {
     "boundary_tol": "--boundary-tol", "boundary_max_sweeps": "--boundary-max-sweeps", "device": "--device",
     "precision": "--precision", "record": "--record", "csv": "--csv", "profile_every": "--profile-every",
     "field_every": "--field-every", "exact_sphere": "--exact-sphere", "stop_at_separation": "--stop-at-separation",
-    "accuracy": "--accuracy",
+    "accuracy": "--accuracy", "absorbing": "--absorbing", "absorbing.extent": "--absorbing",
 }
 # scene-file keys and their types (the same names as the options, with underscores or dashes)
 SCENE_TYPES = {
@@ -76,7 +76,7 @@ SCENE_TYPES = {
     "radius": float, "tan_theta": float, "mass": float, "thickness": float, "observe": float, "cfl": float,
     "dt": float, "boundary_tol": float, "boundary_max_sweeps": int, "device": str, "precision": str,
     "record": str, "csv": str, "profile_every": int, "field_every": int, "exact_sphere": bool,
-    "stop_at_separation": bool, "accuracy": float,
+    "stop_at_separation": bool, "accuracy": float, "absorbing": float,
 }
 CHOICES = {"case": Case, "bottom": Bottom, "device": DeviceName, "precision": Precision}
 
@@ -195,8 +195,13 @@ def build_problem(params: dict):
     observe = params.get("observe")
     if observe is None:
         observe = default_observe(ind, drive, base.t_end)
+    absorbing = None
+    if params.get("absorbing") is not None:
+        from warpplate.problem import AbsorbingLayer
+
+        absorbing = AbsorbingLayer(extent=params["absorbing"])
     return dataclasses.replace(base, material=material, plate=plate, indenter=ind, drive=drive,
-                               numerics=numerics, observe=observe)
+                               numerics=numerics, observe=observe, absorbing=absorbing)
 
 
 def check_resolution(problem) -> None:
@@ -223,6 +228,7 @@ def scene_summary(problem, params: dict) -> dict:
         "thickness": problem.plate.thickness, "t_end": problem.t_end, "observe": problem.observe,
         "cells_per_h": num.cells_per_h, "cfl": num.cfl, "precision": num.precision,
         "boundary_tol": num.tolerance, "boundary_max_sweeps": num.boundary_max_sweeps,
+        "absorbing": problem.absorbing.extent if problem.absorbing is not None else None,
     }
 
 
@@ -312,6 +318,12 @@ def simulate(
                                              "pilot runs (10 and 20 cells/H) measure the first-order convergence "
                                              "and the run uses the cells/H that reach it; not with "
                                              "--cells-per-h."),
+    absorbing: Optional[float] = typer.Option(None, "--absorbing", show_default=False,
+                                              help="End the domain with an absorbing layer (width 4 H) from "
+                                              "x = EXTENT (and depth EXTENT on a half-space), >= --observe, "
+                                              "instead of sizing it by causality: for long runs (an impact "
+                                              "through separation); on an axisymmetric half-space it ends on "
+                                              "the far-field condition (docs/performance.md)."),
     quiet: bool = typer.Option(False, "--quiet", "-q", help="No progress bar."),
 ):
     """Run one of the paper's cases (default: the sphere impact on a clamped plate, 40 cells/H, to c1 t/H = 5),
@@ -326,7 +338,8 @@ def simulate(
         radius=radius, tan_theta=tan_theta, mass=mass, exact_sphere=exact_sphere, thickness=thickness,
         observe=observe, cfl=cfl, dt=dt, boundary_tol=boundary_tol, boundary_max_sweeps=boundary_max_sweeps,
         stop_at_separation=stop_at_separation, device=device, precision=precision, record=record, csv=csv,
-        profile_every=profile_every, field_every=field_every, accuracy=accuracy).items() if v is not None}
+        profile_every=profile_every, field_every=field_every, accuracy=accuracy,
+        absorbing=absorbing).items() if v is not None}
     given = {k: (v.value if isinstance(v, Enum) else v) for k, v in given.items()}
     try:
         params = read_scene_file(scene) if scene is not None else {}

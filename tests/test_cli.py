@@ -107,6 +107,7 @@ BAD = [
     (["--case", "wedge", "--cells-per-h", "8"], "--cells-per-h"),
     (["--case", "cone", "--radius", "3"], "--radius"),
     (["--profile-every", "0"], "--profile-every"),
+    (["--bottom", "halfspace", "--absorbing", "0.1"], "--absorbing"),
 ]
 
 
@@ -239,3 +240,21 @@ def test_accuracy_chooses_the_resolution(tmp_path):
         out = tmp_path / "b.csv"
         res = invoke("simulate", *bad, "--no-record", "--csv", out)
         assert res.exit_code == 2 and "--accuracy" in res.output and not out.exists()
+
+
+def test_absorbing_layer_from_the_command_line(tmp_path):
+    """--absorbing ends the half-space with the layer: a smaller grid than causality sizing, reported in the
+    domain line, and the impact's peak force within 1% of the causality-sized run's."""
+    import re
+
+    out = {}
+    for extra in ([], ["--absorbing", "7"]):
+        res = invoke("simulate", "--bottom", "halfspace", "--t-end", "30", "--cells-per-h", "10",
+                     "--stop-at-separation", "--no-record", "-q", *extra)
+        assert res.exit_code == 0, res.output
+        peak = float(re.search(r"peak force P = (-?[0-9.]+)", res.output).group(1))
+        nodes = re.search(r"(\d+) x (\d+) nodes", res.output)
+        out[bool(extra)] = (peak, int(nodes.group(1)) * int(nodes.group(2)), res.output)
+    assert "absorbing layer 4" in out[True][2]
+    assert out[True][1] * 2 < out[False][1]
+    assert out[True][0] == pytest.approx(out[False][0], rel=0.01)
