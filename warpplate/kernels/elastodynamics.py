@@ -307,6 +307,16 @@ def interior_acceleration(ua: Any, ub: Any, uc_: Any, wa: Any, wb: Any, wc_: Any
 
 
 @wp.func
+def flush_tiny(x: Any):
+    # below the smallest normal float32 (1.2e-38) a value is set to 0: the exponentially small front of the waves
+    # would otherwise be subnormal in float32, which the CPU computes ~100x slower (GPUs: no penalty); 1e-38 is
+    # some 35 orders of magnitude below any displacement the scheme resolves
+    if wp.abs(x) < x.dtype(1.1754944e-38):
+        return x.dtype(0.0)
+    return x
+
+
+@wp.func
 def leapfrog(u_prev: wp.array2d(dtype=Any), w_prev: wp.array2d(dtype=Any), j: int, i: int, un: Any, wn: Any,
              au: Any, aw: Any, dt2: Any, layer_i: int, layer_j: int, layer_cells: Any, layer_gamma: Any):
     # u^{n+1} = 2 u^n - u^{n-1} + dt^2 a (un, wn: level n), written over u^{n-1}. Absorbing layer beyond column
@@ -318,11 +328,11 @@ def leapfrog(u_prev: wp.array2d(dtype=Any), w_prev: wp.array2d(dtype=Any), j: in
         di = wp.max(au.dtype(i - layer_i), au.dtype(0.0)) / layer_cells
         dj = wp.max(au.dtype(j - layer_j), au.dtype(0.0)) / layer_cells
         g = layer_gamma * (di * di + dj * dj)
-        u_prev[j, i] = (two * un - (one - g) * u_prev[j, i] + dt2 * au) / (one + g)
-        w_prev[j, i] = (two * wn - (one - g) * w_prev[j, i] + dt2 * aw) / (one + g)
+        u_prev[j, i] = flush_tiny((two * un - (one - g) * u_prev[j, i] + dt2 * au) / (one + g))
+        w_prev[j, i] = flush_tiny((two * wn - (one - g) * w_prev[j, i] + dt2 * aw) / (one + g))
         return
-    u_prev[j, i] = two * un - u_prev[j, i] + dt2 * au
-    w_prev[j, i] = two * wn - w_prev[j, i] + dt2 * aw
+    u_prev[j, i] = flush_tiny(two * un - u_prev[j, i] + dt2 * au)
+    w_prev[j, i] = flush_tiny(two * wn - w_prev[j, i] + dt2 * aw)
 
 
 @wp.kernel
