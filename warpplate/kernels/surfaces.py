@@ -9,9 +9,11 @@ prescribed (contact), w_s is set and only the shear condition is solved for u_s.
 with K_ss the diagonal stiffness and omega the over-relaxation (omega = 1: plain Gauss-Seidel). F is linear and a
 face node's force depends on the face values within two nodes, so during a solve (the body fixed)
     F_s = body_s + sum_{|d| <= 2} dF_s/du_{s+d} u_{s+d} + dF_s/dw_{s+d} w_{s+d}
-with the band dF/du probed once (``Solver._face_band``) and body_s from one full force evaluation per solve. Nodes of one
-colour (i even / odd) do not interact, so a colour is one parallel pass, and the red-black ordering is consistently
-ordered, so Young's optimal omega = 2 / (1 + sqrt(1 - rho_J^2)) applies (rho_J: Jacobi spectral radius).
+with the band dF/du probed once (``Solver._face_band``) and body_s from one full force evaluation per solve.
+Nodes of one colour (i even / odd) do not interact, so a colour is one parallel pass, and the red-black ordering
+is consistently ordered, so Young's optimal omega = 2 / (1 + sqrt(1 - rho_J^2)) applies (rho_J: Jacobi spectral
+radius). All sweeps of a solve run in one block (``solve_faces``; ``sweep_to_tolerance`` is shared with the
+contact search), the colours separated by block reductions.
 """
 
 from typing import Any
@@ -60,7 +62,8 @@ def face_body_force(
     bottom_free: int,
     body: wp.array3d(dtype=Any),
 ):
-    # launched over (faces, columns): the part of F at the face nodes that the face values do not change during a surface solve:
+    # launched over (faces, columns): the part of F at the face nodes that the face values do not change during
+    # a surface solve:
     #   body = F(u) - sum_d dF/du[i+d] u[i+d] + dF/dw[i+d] w[i+d]   (F linear: the rest of the face solve is banded)
     side, i = wp.tid()
     ny = u.shape[0]
@@ -105,7 +108,8 @@ def relax_face_node(
     if i > 0:
         u[j, i] = u_old - omega * (body[side, i, 0] + band_force(u, w, band, side, j, i, 0)) / band[side, i, 2]
     if mode == TRACTION:
-        w[j, i] = w_old - omega * (body[side, i, 1] + band_force(u, w, band, side, j, i, 1) + load) / band[side, i, 17]
+        f = body[side, i, 1] + band_force(u, w, band, side, j, i, 1) + load
+        w[j, i] = w_old - omega * f / band[side, i, 17]
     change = wp.max(wp.abs(u[j, i] - u_old), wp.abs(w[j, i] - w_old))
     if not wp.isfinite(change):
         change = h.dtype(wp.inf)
