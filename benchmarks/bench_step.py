@@ -8,8 +8,9 @@ thickness, nx chosen so that nx * ny is about the requested size), fills the dis
 (uniform in [-1/2, 1/2), zero on the Dirichlet nodes and for u on the axis/mirror, starting at rest:
 u^{n-1} = u^n), and times
 
-(a) the interior update alone: ``Solver.advance_interior()`` (the edge-node and the interior kernel, eager
-    launches from Python: below ~1e6 points on CUDA this is the host's launch cost, not the kernels');
+(a) the interior update alone: ``Solver.advance_interior()`` (the edge-node and the interior kernel; on CUDA
+    captured as a graph and replayed, as inside the step, so that the figure is the kernels' and not the
+    host's launch cost);
 (b) the whole ``Solver.step()``, captured as a graph where the device can: the interior update, the load (or
     the contact-edge iteration), the face solve to the solver's tolerance (one-block kernels), the log row.
     The mean number of sweeps per step is reported with it.
@@ -290,6 +291,11 @@ def run_case(wp, size: int, precision: str, geometry: str, device, device_name: 
     # the interior update as the step does it: one launch (GPU), or one launch per row block from parallel
     # threads (CPU with several cores; Solver.advance_interior)
     launch = solver.advance_interior
+    if device.is_cuda:  # as inside the step's graph: captured, so the figure is the kernels', not the host's
+        with wp.ScopedDevice(device), wp.ScopedCapture(device=device) as cap:
+            solver.advance_interior()
+        graph = cap.graph
+        launch = lambda: wp.capture_launch(graph)  # noqa: E731
     launch()
     launch()
     sync()
@@ -431,7 +437,7 @@ def main(argv=None) -> int:
               f"{r['bound'] / 1e6:>11.1f} | "
               + (f"{fmt_t(r['eager_s']):>10} {r['eager_s'] / r['step_s']:>7.2f}" if "eager_s" in r else f"{'':>10} {'':>7}"))
     print()
-    print("interior: the interior update (Solver.advance_interior); step: Solver.step() (interior + load or contact-edge "
+    print("interior: the interior update (Solver.advance_interior; a graph replay on CUDA); step: Solver.step() (interior + load or contact-edge "
           "iteration + face sweeps to tolerance), captured as a graph where the device can;")
     print("eager step: the same launches not captured (host loop on the device conditions); graph x = eager / graph;")
     print("Mpt/s = nx*ny point updates per second; %bound = fraction of the copy-bandwidth bound; GS/step = mean "
