@@ -437,8 +437,9 @@ def main(argv=None) -> int:
               f"{r['bound'] / 1e6:>11.1f} | "
               + (f"{fmt_t(r['eager_s']):>10} {r['eager_s'] / r['step_s']:>7.2f}" if "eager_s" in r else f"{'':>10} {'':>7}"))
     print()
-    print("interior: the interior update (Solver.advance_interior; a graph replay on CUDA); step: Solver.step() (interior + load or contact-edge "
-          "iteration + face sweeps to tolerance), captured as a graph where the device can;")
+    print("interior: the interior update (Solver.advance_interior; a graph replay on CUDA); step: Solver.step() "
+          "(interior + load or contact-edge iteration + face sweeps to tolerance), captured as a graph where the "
+          "device can;")
     print("eager step: the same launches not captured (host loop on the device conditions); graph x = eager / graph;")
     print("Mpt/s = nx*ny point updates per second; %bound = fraction of the copy-bandwidth bound; GS/step = mean "
           "Gauss-Seidel")
