@@ -129,6 +129,22 @@ def test_solve_satisfies_the_surface_conditions(geometry, bottom, symmetric):
     assert np.abs(fw0[0][trac]).max() > 1e-3 * scale
 
 
+def solvers_with_face_threads(problem, counts=(1, 64)):
+    """Solvers of ``problem`` whose one-block kernels run with each of ``counts`` threads per block, the CPU
+    running several as cooperative fibers (``wp.config.enable_cpu_blocks``, on while each is used)."""
+    import warp as wp
+
+    old = wp.config.enable_cpu_blocks
+    try:
+        for threads in counts:
+            wp.config.enable_cpu_blocks = threads > 1
+            s = Solver(problem)
+            s._face_threads = threads
+            yield s
+    finally:
+        wp.config.enable_cpu_blocks = old
+
+
 @pytest.mark.parametrize("case,bottom", [("sphere", "free"), ("wedge", "clamped"), ("cone", "halfspace")])
 def test_one_block_kernels_agree_across_block_sizes(case, bottom):
     """The one-block kernels (solve_faces, search_contact) share the face nodes among the threads of a block and
@@ -136,22 +152,10 @@ def test_one_block_kernels_agree_across_block_sizes(case, bottom):
     (``wp.config.enable_cpu_blocks``): a missing barrier there lets a thread read what another has not written
     yet. The contact search with 64 threads gives the one-thread result: the same trials and sweeps at every
     step, the force to rounding (the reductions add in another order)."""
-    import warp as wp
-
     from warpplate.scenes import paper_case, run_contact
 
     problem = paper_case(case, bottom, cells_per_h=12, t_end=2.5, device="cpu")
-    runs = []
-    old = wp.config.enable_cpu_blocks
-    try:
-        for threads in (1, 64):
-            wp.config.enable_cpu_blocks = threads > 1
-            s = Solver(problem)
-            s._face_threads = threads
-            runs.append(run_contact(problem, solver=s)[0])
-    finally:
-        wp.config.enable_cpu_blocks = old
-    one, many = runs
+    one, many = (run_contact(problem, solver=s)[0] for s in solvers_with_face_threads(problem))
     assert len(one.force) == len(many.force) > 30
     np.testing.assert_array_equal(one.trials, many.trials)
     np.testing.assert_array_equal(one.sweeps, many.sweeps)
@@ -165,22 +169,13 @@ def test_one_block_kernels_agree_across_block_sizes(case, bottom):
 def test_one_block_face_solve_agrees_across_block_sizes(geometry, bottom):
     """The same for solve_faces under a pressure load (both faces swept on the free plate): 64 cooperative
     threads give the one-thread displacement to rounding and the same sweeps at every step."""
-    import warp as wp
-
     p = lamb_problem(geometry, cells_per_h=12, t_end=1.5, observe=1.0, device="cpu")
     p = dataclasses.replace(p, plate=dataclasses.replace(p.plate, bottom=bottom))
     out = []
-    old = wp.config.enable_cpu_blocks
-    try:
-        for threads in (1, 64):
-            wp.config.enable_cpu_blocks = threads > 1
-            s = Solver(p)
-            s._face_threads = threads
-            for _ in range(s.n_steps):
-                s.step()
-            out.append((s.displacement(), list(s.sweeps)))
-    finally:
-        wp.config.enable_cpu_blocks = old
+    for s in solvers_with_face_threads(p):
+        for _ in range(s.n_steps):
+            s.step()
+        out.append((s.displacement(), list(s.sweeps)))
     ((u1, w1), sw1), ((u2, w2), sw2) = out
     assert sw1 == sw2 and sum(sw1) > 100
     scale = np.abs(w1).max()

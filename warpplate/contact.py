@@ -136,12 +136,9 @@ class Contact:
                           int(self.drive.impact)])
         wp.launch(k.first_contact_set, dim=nx, inputs=[self._in_contact, self._shape, self._ind, self._cnt])
         s.face_body_force(u, w)
-        threads = s._face_threads
-        wp.launch(k.search_contact, dim=threads, block_dim=threads,
-                  inputs=[u, w, s.top_mode, s.top_value, s._band, s._body, self._in_contact, self._shape, self._ind,
-                          self._stress, self._gap, self._verdict, s._h, axi, mirror, s._omega, s.free_faces,
-                          s._box[1], s.dtype(s.tolerance), s.max_sweeps, s.CHECK_EVERY, self._cnt, self._red,
-                          self._seen, s._ctl])
+        wp.launch(k.search_contact, dim=s._face_threads, block_dim=s._face_threads,
+                  inputs=s.face_solve_args(u, w) + [self._in_contact, self._shape, self._ind, self._stress,
+                                                    self._gap, self._verdict, self._cnt, self._red, self._seen])
         wp.launch(k.summarize_contact, dim=nx, inputs=[self._in_contact, self._stress, self._gap, self._cnt, self._red])
         wp.launch(k.face_tension, dim=nx, inputs=[u, w, s._k2, s._h, axi, mirror, self._sxx, self._red])
         wp.launch(k.locate_face_tension, dim=nx, inputs=[self._sxx, self._red, self._cnt])

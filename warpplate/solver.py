@@ -484,14 +484,17 @@ class Solver:
         """Red-black Gauss-Seidel sweeps of the surface conditions on (u, w) until the largest change is at most
         ``tolerance`` times the largest surface displacement: the body's part of the face forces, then all sweeps
         in one launch of one block (``solve_faces``), its sweeps and a failure counted in the control array."""
-        wp = self._wp
-        axi, mirror = self._flags
         self.face_body_force(u, w)
-        threads = self._face_threads
-        wp.launch(self._k_surf.solve_faces, dim=threads, block_dim=threads,
-                  inputs=[u, w, self.top_mode, self.top_value, self._band, self._body, self._h, axi, mirror,
-                          self._omega, self.free_faces, self._box[1], self.dtype(self.tolerance), self.max_sweeps,
-                          self.CHECK_EVERY, self._ctl])
+        self._wp.launch(self._k_surf.solve_faces, dim=self._face_threads, block_dim=self._face_threads,
+                        inputs=self.face_solve_args(u, w))
+
+    def face_solve_args(self, u, w) -> list:
+        """The arguments of ``solve_faces``, which ``search_contact`` takes first too: the faces of (u, w), the
+        top condition, the band and body forces, the sweep parameters and the control array."""
+        axi, mirror = self._flags
+        return [u, w, self.top_mode, self.top_value, self._band, self._body, self._h, axi, mirror, self._omega,
+                self.free_faces, self._box[1], self.dtype(self.tolerance), self.max_sweeps, self.CHECK_EVERY,
+                self._ctl]
 
     def face_body_force(self, u, w) -> None:
         """The part of the face forces that the face values do not change (``surfaces.face_body_force``), for the

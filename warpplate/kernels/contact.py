@@ -139,12 +139,6 @@ def search_contact(
     top_value: wp.array(dtype=Any),
     band: wp.array3d(dtype=Any),
     body: wp.array3d(dtype=Any),
-    in_contact: wp.array(dtype=wp.int32),
-    shape: wp.array(dtype=Any),
-    ind: wp.array(dtype=wp.float64),
-    stress: wp.array(dtype=Any),
-    gap: wp.array(dtype=Any),
-    verdict: wp.array(dtype=wp.int32),
     h: Any,
     axisymmetric: int,
     mirror: int,
@@ -154,10 +148,16 @@ def search_contact(
     tolerance: Any,
     max_sweeps: int,
     every: int,
+    ctl: wp.array(dtype=wp.int32),
+    in_contact: wp.array(dtype=wp.int32),
+    shape: wp.array(dtype=Any),
+    ind: wp.array(dtype=wp.float64),
+    stress: wp.array(dtype=Any),
+    gap: wp.array(dtype=Any),
+    verdict: wp.array(dtype=wp.int32),
     cnt: wp.array(dtype=wp.int32),
     red: wp.array(dtype=Any),
     seen: wp.array2d(dtype=wp.float64),
-    ctl: wp.array(dtype=wp.int32),
 ):
     # The contact-edge iteration of one step in one block (dim = block_dim; one thread on the CPU), after
     # first_contact_set and face_body_force. Each trial: impose the set (w = f = p - shape in contact, zero
@@ -166,6 +166,7 @@ def search_contact(
     # classify (a) violated: sigma > 1e-9 max |sigma|; (b) violated: f - w > 1e-9 |p|, and decide: join the
     # penetrating nodes, else release the tensile ones, else accept; a new set met before in this step is a
     # cycle (two 20-bit hashes of the members, sums exact in float64). Thread `lane` owns nodes lane + k threads.
+    # The arguments up to ctl are solve_faces'.
     lane = wp.tid()
     threads = wp.block_dim()
     nx = u.shape[1]

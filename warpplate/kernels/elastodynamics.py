@@ -309,8 +309,8 @@ def interior_acceleration(ua: Any, ub: Any, uc_: Any, wa: Any, wb: Any, wc_: Any
 @wp.func
 def flush_tiny(x: Any):
     # below the smallest normal float32 (1.2e-38) a value is set to 0: the exponentially small front of the waves
-    # would otherwise be subnormal in float32, which the CPU computes ~100x slower (GPUs: no penalty); 1e-38 is
-    # some 35 orders of magnitude below any displacement the scheme resolves
+    # would otherwise be subnormal in float32, which the CPU computes far more slowly (docs/performance.md);
+    # 1e-38 is some 35 orders of magnitude below any displacement the scheme resolves
     if wp.abs(x) < x.dtype(1.1754944e-38):
         return x.dtype(0.0)
     return x
