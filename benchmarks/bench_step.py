@@ -244,8 +244,28 @@ def fill_random(solver, seed: int = 20240601) -> None:
     solver.from_rest = False  # the whole grid carries data
 
 
+def kernel_profile(wp, solver, steps: int = 20) -> dict[str, float]:
+    """Device time per step of each kernel of ``steps`` eager steps (CUDA events around every launch,
+    ``wp.timing_begin``): {kernel: seconds per step}. The graph replays the same kernels without the host's
+    launch gaps, so these are the kernels' own durations."""
+    graphs = solver.use_graphs
+    solver.use_graphs = False
+    solver.step()
+    wp.synchronize_device(solver.device)
+    wp.timing_begin(cuda_filter=wp.TIMING_KERNEL)
+    for _ in range(steps):
+        solver.step()
+    results = wp.timing_end()
+    solver.use_graphs = graphs
+    per = {}
+    for r in results:
+        name = r.name.removeprefix("forward kernel ").rsplit("_", 1)[0]
+        per[name] = per.get(name, 0.0) + r.elapsed * 1e-3 / steps
+    return per
+
+
 def run_case(wp, size: int, precision: str, geometry: str, device, device_name: str, repeats: int,
-             min_block: float, scene: str = "load", eager_up_to: float = 0.0) -> dict:
+             min_block: float, scene: str = "load", eager_up_to: float = 0.0, profile: bool = False) -> dict:
     from warpplate.solver import BoundaryNotConverged
 
     t0 = time.perf_counter()
@@ -283,6 +303,8 @@ def run_case(wp, size: int, precision: str, geometry: str, device, device_name: 
         sync()
         row["eager_s"] = time_per_call(other.step, sync, repeats, min_block)[0]
         del other
+    if profile:
+        row["profile"] = kernel_profile(wp, solver)
 
     # (a) the interior kernel alone, repeated on the same arrays (it maps level n-1 -> n+1 in place, so the
     # repeated launches alternate between two bounded states)
@@ -325,6 +347,9 @@ def parse_args(argv=None):
     p.add_argument("--min-block", type=float, default=0.2, help="minimum seconds per timed block (default 0.2)")
     p.add_argument("--copy-mib", type=int, default=None,
                    help="size of each copy array in MiB (>= 256; default 256 on cpu, 1024 on cuda)")
+    p.add_argument("--profile", action="store_true",
+                   help="also print each kernel's device time per step (CUDA only: CUDA events around the launches "
+                        "of 20 eager steps)")
     a = p.parse_args(argv)
     if a.repeats < 1:
         p.error("--repeats must be >= 1")
@@ -340,6 +365,11 @@ def main(argv=None) -> int:
 
     device = select_device(args.device)
     import warp as wp
+
+    if args.profile and not device.is_cuda:
+        print("error: --profile needs a CUDA device (it times kernels with CUDA events); got --device "
+              f"{args.device} = {device.alias}", file=sys.stderr)
+        return 2
 
     device_name = "cpu" if device.is_cpu else device.alias
     sizes = args.sizes or (CPU_DEFAULT_SIZES if device.is_cpu else CUDA_DEFAULT_SIZES)
@@ -406,7 +436,7 @@ def main(argv=None) -> int:
                 continue
             print(f"  [run ] {size:.0e} {precision} ...", end="", flush=True)
             row = run_case(wp, size, precision, args.geometry, device, device_name, args.repeats, args.min_block,
-                           args.scene, args.eager_up_to)
+                           args.scene, args.eager_up_to, args.profile)
             row["bound"] = bandwidth / (BYTES_PER_POINT_VALUES * item)
             row["bound_cpu"] = bandwidth_cpu / (BYTES_PER_POINT_VALUES * item)
             rows.append(row)
@@ -449,6 +479,8 @@ def main(argv=None) -> int:
           "contact search or load, the step's other kernels; n/a where the eager interior costs more than the step).")
     if device.is_cpu and rows:
         print_process_time_table(rows)
+    if args.profile:
+        print_profile_table(rows)
     for n in notes:
         print(f"note: {n}")
     return 0
@@ -477,6 +509,20 @@ def print_process_time_table(rows) -> None:
     if contended:
         print("warning: busy < 95% somewhere: other processes competed for the CPU during the run, so the wall-clock "
               "table above is inflated there; trust the process-time figures (or run again on an idle machine).")
+
+
+def print_profile_table(rows) -> None:
+    """Each kernel's device time per step (eager steps, CUDA events), and their sum against the captured step."""
+    print()
+    print("kernel device time per step (us; eager steps, CUDA events around each launch):")
+    for r in rows:
+        if "profile" not in r:
+            continue
+        per = r["profile"]
+        total = sum(per.values())
+        parts = ", ".join(f"{k} {v * 1e6:.1f}" for k, v in sorted(per.items(), key=lambda kv: -kv[1]))
+        print(f"  {r['points']:.0e} {r['precision']}: sum {total * 1e6:.1f} of the captured step's "
+              f"{r['step_s'] * 1e6:.1f} (the rest: graph node gaps): {parts}")
 
 
 def fmt_sweep(r) -> str:

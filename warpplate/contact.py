@@ -104,12 +104,10 @@ class Contact:
             self._x = wp.array(x.astype(np.float64), dtype=wp.float64)
             self._stress = wp.zeros(s.grid.nx, dtype=s.dtype)
             self._gap = wp.zeros(s.grid.nx, dtype=s.dtype)
-            self._sxx = wp.zeros(s.grid.nx, dtype=s.dtype)
             self._in_contact = wp.zeros(s.grid.nx, dtype=wp.int32)
             self._verdict = wp.zeros(s.grid.nx, dtype=wp.int32)
             self._ind = wp.array(ind, dtype=wp.float64)
             self._cnt = wp.zeros(k.CNT_SIZE, dtype=wp.int32)
-            self._red = wp.zeros(k.RED_SIZE, dtype=s.dtype)
             self._seen = wp.zeros((MAX_TRIALS, 2), dtype=wp.float64)
             self._table = (wp.zeros(1, dtype=wp.float64) if self.drive.impact
                            else s.time_table(self.drive.penetration))
@@ -123,28 +121,19 @@ class Contact:
     # -- one time level (launches only) ---------------------------------------------------------------------
     def search(self, u, w) -> None:
         """Find the contact at the new level (u, w hold the interior at level n+1) and advance the indenter: the
-        rigid body's prediction, the first trial set, the body's part of the face forces, then the whole
-        contact-edge iteration (with its surface solves) in one launch of one block, the summary and the log."""
+        body's part of the face forces, then one launch of one block (``kernels.contact.search_contact``): the
+        rigid body's prediction, the first trial set, the whole contact-edge iteration with its surface solves,
+        the summary and the log row."""
         s = self.solver
         wp = s._wp
         k = self._k
-        axi, mirror = s._flags
-        nx = s.grid.nx
         dt2_m = s.dt * s.dt / self.drive.mass if self.drive.impact else 0.0
-        wp.launch(k.predict_penetration, dim=1,
-                  inputs=[self._ind, self._table, s._ctl, self._cnt, self._red, wp.float64(dt2_m),
-                          int(self.drive.impact)])
-        wp.launch(k.first_contact_set, dim=nx, inputs=[self._in_contact, self._shape, self._ind, self._cnt])
         s.face_body_force(u, w)
         wp.launch(k.search_contact, dim=s._face_threads, block_dim=s._face_threads,
-                  inputs=s.face_solve_args(u, w) + [self._in_contact, self._shape, self._ind, self._stress,
-                                                    self._gap, self._verdict, self._cnt, self._red, self._seen])
-        wp.launch(k.summarize_contact, dim=nx, inputs=[self._in_contact, self._stress, self._gap, self._cnt, self._red])
-        wp.launch(k.face_tension, dim=nx, inputs=[u, w, s._k2, s._h, axi, mirror, self._sxx, self._red])
-        wp.launch(k.locate_face_tension, dim=nx, inputs=[self._sxx, self._red, self._cnt])
-        wp.launch(k.finish_contact, dim=1,
-                  inputs=[self._ind, self._cnt, self._red, self._x, wp.float64(s.problem.observe),
-                          wp.float64(self.mirror_factor), s._ctl, s._running, s._log])
+                  inputs=s.face_solve_args(u, w) + [
+                      s._k2, self._in_contact, self._shape, self._ind, self._table, wp.float64(dt2_m),
+                      int(self.drive.impact), self._stress, self._gap, self._verdict, self._cnt, self._seen, self._x,
+                      wp.float64(s.problem.observe), wp.float64(self.mirror_factor), s._running, s._log])
 
     # -- results --------------------------------------------------------------------------------------------
     def record(self, rows: np.ndarray) -> None:

@@ -408,7 +408,6 @@ class Solver:
         wp = self._wp
         s = self.state
         ctl = self._k_ctl
-        wp.launch(ctl.begin_step, dim=1, inputs=[self._ctl])
         if interior:
             self.advance_interior()
         if self._load_factor is not None:
@@ -514,6 +513,8 @@ class Solver:
         if ctl[c.ERROR] == c.BOUNDARY_NOT_CONVERGED:
             self._ctl.zero_()
             raise BoundaryNotConverged(self._boundary_message(int(ctl[c.STEP]) + 1))
+        ctl[c.STEP_SWEEPS] = 0  # not a step's sweeps
+        self._ctl.assign(ctl)
         return int(ctl[c.SWEEPS])
 
     def _boundary_message(self, step: int) -> str:

@@ -9,12 +9,12 @@ and its test is the paper's pair of conditions:
     (b) w_i >= f_i outside                            (no interpenetration)
 A failed test moves the set: penetrating nodes join (all at once), else tensile nodes leave; a set met before in
 this step (found by two 20-bit hashes of its members, sums exact in float64) means a cycle: the union of the last
-two sets is kept (``CHATTER``). One step: predict_penetration, first_contact_set, (the solver's face_body_force),
-then the whole iteration with its surface solves in one block (search_contact: the face forces are banded during
-it, so it touches only the face rows), then summarize_contact, face_tension, locate_face_tension and
-finish_contact.
+two sets is kept (``CHATTER``). One step is the solver's face_body_force, then one launch of one block
+(``search_contact``): the indenter's prediction, the first trial set, the whole iteration with its surface solves
+(the face forces are banded during it, so it touches only the face rows), the accepted set's summary, the face's
+largest sigma_xx, and the step's log row.
 
-``ind`` (float64): the indenter, ``cnt`` (int32): the search's counters, ``red`` (field dtype): reductions.
+``ind`` (float64): the indenter, ``cnt`` (int32): the contact's state between steps.
 """
 
 from typing import Any
@@ -35,32 +35,15 @@ wp.set_module_options({"enable_backward": False})  # no adjoints: compile the fo
 P = wp.constant(0)  # penetration at level n
 P_PREV = wp.constant(1)  # at level n - 1
 FORCE = wp.constant(2)  # total contact force at level n (negative in compression)
-P_NEW = wp.constant(3)  # at level n + 1
-WORK = wp.constant(4)  # work done on the plate, sum_n -F^n (p^{n+1} - p^{n-1}) / 2 (the scheme's identity)
-IND_SIZE = 5
+WORK = wp.constant(3)  # work done on the plate, sum_n -F^n (p^{n+1} - p^{n-1}) / 2 (the scheme's identity)
+IND_SIZE = 4
 
 # cnt slots
-TRIAL = wp.constant(0)
-FINAL = wp.constant(1)  # one last solve after a cycle, then stop
-OUTCOME = wp.constant(2)
-K = wp.constant(3)  # outermost contact node + 1
-ZONES = wp.constant(4)
-INNER = wp.constant(5)
-N_CONTACT = wp.constant(6)  # K of the accepted set at level n
-TOUCHED = wp.constant(7)
-SEPARATED = wp.constant(8)
-STOP_AT_SEPARATION = wp.constant(9)
-SXX_NODE = wp.constant(10)
-RELEASED = wp.constant(11)  # nodes released in tension this step
-CNT_SIZE = 12
-
-# red slots
-RED_FORCE = wp.constant(0)  # sum of the reactions F_w over the trial set
-RED_STRESS = wp.constant(1)  # largest |sigma| over the trial set
-RED_TENSION = wp.constant(2)  # largest sigma over the accepted set
-RED_OVERLAP = wp.constant(3)  # largest f - w outside it
-RED_SXX = wp.constant(4)  # largest sigma_xx on the face
-RED_SIZE = 5
+N_CONTACT = wp.constant(0)  # outermost contact node + 1 of the accepted set at level n
+TOUCHED = wp.constant(1)
+SEPARATED = wp.constant(2)
+STOP_AT_SEPARATION = wp.constant(3)
+CNT_SIZE = 4
 
 vec8d = wp.types.vector(length=8, dtype=wp.float64)  # a trial's tally: hashes (members, penetrating, tensile; two
 # each) and the penetrating and tensile counts
@@ -89,49 +72,6 @@ def node_hash(i: int, salt: int):
 
 
 @wp.kernel
-def predict_penetration(
-    ind: wp.array(dtype=wp.float64),
-    table: wp.array(dtype=wp.float64),
-    ctl: wp.array(dtype=wp.int32),
-    cnt: wp.array(dtype=wp.int32),
-    red: wp.array(dtype=Any),
-    dt2_over_mass: wp.float64,
-    impact: int,
-):
-    # p^{n+1}: the rigid body's leapfrog p^{n+1} = 2 p^n - p^{n-1} + dt^2 F^n / m, or the prescribed table
-    if impact == 1:
-        ind[P_NEW] = wp.float64(2.0) * ind[P] - ind[P_PREV] + dt2_over_mass * ind[FORCE]
-    else:
-        ind[P_NEW] = table[ctl[STEP] + 1]
-    cnt[K] = 0
-    cnt[ZONES] = 0
-    cnt[INNER] = 1 << 30
-    cnt[SXX_NODE] = 1 << 30
-    big = red.dtype(1.0e30)
-    red[RED_TENSION] = -big
-    red[RED_OVERLAP] = -big
-    red[RED_SXX] = -big
-
-
-@wp.kernel
-def first_contact_set(
-    in_contact: wp.array(dtype=wp.int32),
-    shape: wp.array(dtype=Any),
-    ind: wp.array(dtype=wp.float64),
-    cnt: wp.array(dtype=wp.int32),
-):
-    # with no contact at level n (first touch, or after separation): the paper's S0, the nodes of the undeformed
-    # face inside the indenter; otherwise the search starts from the set of level n
-    i = wp.tid()
-    if cnt[N_CONTACT] != 0:
-        return
-    p = ind[P_NEW]
-    in_contact[i] = 0
-    if i < in_contact.shape[0] - 1 and p > wp.float64(0.0) and wp.float64(shape[i]) <= p:
-        in_contact[i] = 1
-
-
-@wp.kernel
 def search_contact(
     u: wp.array2d(dtype=Any),
     w: wp.array2d(dtype=Any),
@@ -149,29 +89,52 @@ def search_contact(
     max_sweeps: int,
     every: int,
     ctl: wp.array(dtype=wp.int32),
+    k2: Any,
     in_contact: wp.array(dtype=wp.int32),
     shape: wp.array(dtype=Any),
     ind: wp.array(dtype=wp.float64),
+    table: wp.array(dtype=wp.float64),
+    dt2_over_mass: wp.float64,
+    impact: int,
     stress: wp.array(dtype=Any),
     gap: wp.array(dtype=Any),
     verdict: wp.array(dtype=wp.int32),
     cnt: wp.array(dtype=wp.int32),
-    red: wp.array(dtype=Any),
     seen: wp.array2d(dtype=wp.float64),
+    x: wp.array(dtype=wp.float64),
+    observe: wp.float64,
+    mirror_factor: wp.float64,
+    running: wp.array(dtype=wp.int32),
+    log: wp.array2d(dtype=wp.float64),
 ):
-    # The contact-edge iteration of one step in one block (dim = block_dim; one thread on the CPU), after
-    # first_contact_set and face_body_force. Each trial: impose the set (w = f = p - shape in contact, zero
-    # traction outside), sweep the faces to tolerance, test
+    # The contact part of one step in one block (dim = block_dim; one thread on the CPU), after face_body_force.
+    # The indenter's p^{n+1}: the rigid body's leapfrog p^{n+1} = 2 p^n - p^{n-1} + dt^2 F^n / m, or the
+    # prescribed table. The first trial set: level n's, or with no contact at level n (first touch, or after
+    # separation) the paper's S0, the nodes of the undeformed face inside the indenter. Each trial: impose the set
+    # (w = f = p - shape in contact, zero traction outside), sweep the faces to tolerance, test
     #   stress[i] = sigma_yy = F_w / A_i in contact (F_w banded: body + band . face), gap[i] = f_i - w_i outside,
     # classify (a) violated: sigma > 1e-9 max |sigma|; (b) violated: f - w > 1e-9 |p|, and decide: join the
     # penetrating nodes, else release the tensile ones, else accept; a new set met before in this step is a
-    # cycle (two 20-bit hashes of the members, sums exact in float64). Thread `lane` owns nodes lane + k threads.
-    # The arguments up to ctl are solve_faces'.
+    # cycle (two 20-bit hashes of the members, sums exact in float64). Then the accepted set's summary, the
+    # face's largest sigma_xx (sigma_rr) and where, and the step's log row; the indenter moves on. Thread `lane`
+    # owns nodes lane + k threads. The arguments up to ctl are solve_faces'.
     lane = wp.tid()
     threads = wp.block_dim()
     nx = u.shape[1]
     zero = h.dtype(0.0)
-    p_new = ind[P_NEW]
+    n = ctl[STEP] + 1
+    p_new = wp.float64(0.0)
+    if impact == 1:
+        p_new = wp.float64(2.0) * ind[P] - ind[P_PREV] + dt2_over_mass * ind[FORCE]
+    else:
+        p_new = table[n]
+    if cnt[N_CONTACT] == 0:
+        i = lane
+        while i < nx:
+            in_contact[i] = 0
+            if i < nx - 1 and p_new > wp.float64(0.0) and wp.float64(shape[i]) <= p_new:
+                in_contact[i] = 1
+            i = i + threads
     tol_gap = h.dtype(wp.float64(1.0e-9) * wp.max(wp.abs(p_new), wp.float64(1.0e-30)))
     trial = int(0)
     final = int(0)
@@ -293,114 +256,80 @@ def search_contact(
             elif action == LEAVE and verdict[i] == TENSILE:
                 in_contact[i] = 0
             i = i + threads
+    block_barrier(zero)  # the last move seen by all
+    # the accepted set: outermost and innermost node, separate zones, largest sigma in it, largest f - w outside;
+    # sigma_xx along the face and the first node of its largest value (the far edge node left out)
+    big = h.dtype(1.0e30)
+    outer = int(0)
+    inner = int(1 << 30)
+    zones = int(0)
+    tension = -big
+    overlap = -big
+    sxx = -big
+    sxx_at = int(1 << 30)
+    i = lane
+    while i < nx:
+        if in_contact[i] == 1:
+            outer = i + 1
+            inner = wp.min(inner, i)
+            tension = wp.max(tension, stress[i])
+            if i == 0 or in_contact[i - 1] == 0:
+                zones = zones + 1
+        else:
+            overlap = wp.max(overlap, gap[i])
+        if i < nx - 1:
+            a, b, c, d = stress_at(u, w, 0, i, k2, h, axisymmetric, mirror)
+            if a > sxx:
+                sxx = a
+                sxx_at = i
+        i = i + threads
+    outer = wp.tile_extract(wp.tile_max(wp.tile(outer)), 0)
+    inner = wp.tile_extract(wp.tile_min(wp.tile(inner)), 0)
+    zones = wp.tile_extract(wp.tile_sum(wp.tile(zones)), 0)
+    tension = block_barrier(tension)
+    overlap = block_barrier(overlap)
+    sxx_max = block_barrier(sxx)
+    if sxx != sxx_max:
+        sxx_at = 1 << 30
+    sxx_at = wp.tile_extract(wp.tile_min(wp.tile(sxx_at)), 0)
     if lane == 0:
-        cnt[TRIAL] = trial
-        cnt[FINAL] = final
-        cnt[OUTCOME] = outcome
-        cnt[RELEASED] = released
-        red[RED_FORCE] = force
-        red[RED_STRESS] = smax
-        ctl[SWEEPS] = sweeps
-        ctl[STEP_SWEEPS] = ctl[STEP_SWEEPS] + total
         if ctl[ERROR] == 0:
             if failed == 1:
                 ctl[ERROR] = BOUNDARY_NOT_CONVERGED
-                ctl[ERROR_STEP] = ctl[STEP] + 1
+                ctl[ERROR_STEP] = n
             elif unresolved == 1:
                 ctl[ERROR] = CONTACT_NOT_RESOLVED
-                ctl[ERROR_STEP] = ctl[STEP] + 1
-
-
-@wp.kernel
-def summarize_contact(
-    in_contact: wp.array(dtype=wp.int32),
-    stress: wp.array(dtype=Any),
-    gap: wp.array(dtype=Any),
-    cnt: wp.array(dtype=wp.int32),
-    red: wp.array(dtype=Any),
-):
-    # the accepted set: outermost and innermost node, separate zones, largest sigma in it, largest f - w outside
-    i = wp.tid()
-    if in_contact[i] == 1:
-        wp.atomic_max(cnt, K, i + 1)
-        wp.atomic_min(cnt, INNER, i)
-        wp.atomic_max(red, RED_TENSION, stress[i])
-        if i == 0 or in_contact[i - 1] == 0:
-            wp.atomic_add(cnt, ZONES, 1)
-    else:
-        wp.atomic_max(red, RED_OVERLAP, gap[i])
-
-
-@wp.kernel
-def face_tension(
-    u: wp.array2d(dtype=Any),
-    w: wp.array2d(dtype=Any),
-    k2: Any,
-    h: Any,
-    axisymmetric: int,
-    mirror: int,
-    sxx: wp.array(dtype=Any),
-    red: wp.array(dtype=Any),
-):
-    # sigma_xx (sigma_rr) along the face and its largest value (the far edge node left out): where a crack starts
-    i = wp.tid()
-    a, b, c, d = stress_at(u, w, 0, i, k2, h, axisymmetric, mirror)
-    sxx[i] = a
-    if i < sxx.shape[0] - 1:
-        wp.atomic_max(red, RED_SXX, a)
-
-
-@wp.kernel
-def locate_face_tension(sxx: wp.array(dtype=Any), red: wp.array(dtype=Any), cnt: wp.array(dtype=wp.int32)):
-    # the first node of the largest sigma_xx
-    i = wp.tid()
-    if i < sxx.shape[0] - 1 and sxx[i] == red[RED_SXX]:
-        wp.atomic_min(cnt, SXX_NODE, i)
-
-
-@wp.kernel
-def finish_contact(
-    ind: wp.array(dtype=wp.float64),
-    cnt: wp.array(dtype=wp.int32),
-    red: wp.array(dtype=Any),
-    x: wp.array(dtype=wp.float64),
-    observe: wp.float64,
-    mirror_factor: wp.float64,
-    ctl: wp.array(dtype=wp.int32),
-    running: wp.array(dtype=wp.int32),
-    log: wp.array2d(dtype=wp.float64),
-):
-    # one thread: accept the set, advance the indenter, log the step
-    n = ctl[STEP] + 1
-    row = (n - 1) % log.shape[0]
-    k = cnt[K]
-    force = wp.float64(red[RED_FORCE]) * mirror_factor
-    if k > 0 and x[k - 1] > observe and ctl[ERROR] == 0:
-        ctl[ERROR] = CONTACT_BEYOND_OBSERVE
-        ctl[ERROR_STEP] = n
-    if k == 0 and cnt[TOUCHED] == 1:
-        cnt[OUTCOME] = SEPARATION
-        cnt[SEPARATED] = 1
-        if cnt[STOP_AT_SEPARATION] == 1:
-            running[0] = 0
-    if k > 0:
-        cnt[TOUCHED] = 1
-    log[row, LOG_PENETRATION] = ind[P_NEW]
-    log[row, LOG_PREVIOUS] = ind[P]
-    log[row, LOG_FORCE] = force
-    log[row, LOG_NODES] = wp.float64(k)
-    log[row, LOG_TRIALS] = wp.float64(cnt[TRIAL])
-    log[row, LOG_OUTCOME] = wp.float64(cnt[OUTCOME])
-    log[row, LOG_TENSION] = wp.float64(red[RED_TENSION])
-    log[row, LOG_OVERLAP] = wp.float64(red[RED_OVERLAP])
-    log[row, LOG_ZONES] = wp.float64(cnt[ZONES])
-    log[row, LOG_INNER] = wp.float64(cnt[INNER])
-    log[row, LOG_SXX] = wp.float64(red[RED_SXX])
-    log[row, LOG_SXX_NODE] = wp.float64(cnt[SXX_NODE])
-    log[row, LOG_RELEASED] = wp.float64(cnt[RELEASED])
-    ind[WORK] = ind[WORK] - ind[FORCE] * (ind[P_NEW] - ind[P_PREV]) * wp.float64(0.5)
-    log[row, LOG_WORK] = ind[WORK]
-    ind[P_PREV] = ind[P]
-    ind[P] = ind[P_NEW]
-    ind[FORCE] = force
-    cnt[N_CONTACT] = k
+                ctl[ERROR_STEP] = n
+        ctl[SWEEPS] = sweeps
+        ctl[STEP_SWEEPS] = ctl[STEP_SWEEPS] + total
+        f_total = wp.float64(force) * mirror_factor
+        if outer > 0 and x[outer - 1] > observe and ctl[ERROR] == 0:
+            ctl[ERROR] = CONTACT_BEYOND_OBSERVE
+            ctl[ERROR_STEP] = n
+        if outer == 0 and cnt[TOUCHED] == 1:
+            outcome = SEPARATION
+            cnt[SEPARATED] = 1
+            if cnt[STOP_AT_SEPARATION] == 1:
+                running[0] = 0
+        if outer > 0:
+            cnt[TOUCHED] = 1
+        row = (n - 1) % log.shape[0]
+        log[row, LOG_PENETRATION] = p_new
+        log[row, LOG_PREVIOUS] = ind[P]
+        log[row, LOG_FORCE] = f_total
+        log[row, LOG_NODES] = wp.float64(outer)
+        log[row, LOG_TRIALS] = wp.float64(trial)
+        log[row, LOG_OUTCOME] = wp.float64(outcome)
+        log[row, LOG_TENSION] = wp.float64(tension)
+        log[row, LOG_OVERLAP] = wp.float64(overlap)
+        log[row, LOG_ZONES] = wp.float64(zones)
+        log[row, LOG_INNER] = wp.float64(inner)
+        log[row, LOG_SXX] = wp.float64(sxx_max)
+        log[row, LOG_SXX_NODE] = wp.float64(sxx_at)
+        log[row, LOG_RELEASED] = wp.float64(released)
+        ind[WORK] = ind[WORK] - ind[FORCE] * (p_new - ind[P_PREV]) * wp.float64(0.5)
+        log[row, LOG_WORK] = ind[WORK]
+        ind[P_PREV] = ind[P]
+        ind[P] = p_new
+        ind[FORCE] = f_total
+        cnt[N_CONTACT] = outer

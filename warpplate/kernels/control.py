@@ -48,19 +48,15 @@ LOG_COLUMNS = 18
 
 
 @wp.kernel
-def begin_step(ctl: wp.array(dtype=wp.int32)):
-    ctl[STEP_SWEEPS] = 0
-
-
-@wp.kernel
 def finish_step(ctl: wp.array(dtype=wp.int32), running: wp.array(dtype=wp.int32), log: wp.array2d(dtype=wp.float64),
                 energy: wp.array(dtype=wp.float64), logged: int):
-    # close the step: its row of the log (with the plate's energies if they were computed), the step counter;
-    # an error stops all further steps
+    # close the step: its row of the log (with the plate's energies if they were computed), the step counter
+    # (the step's sweep count starts again from zero); an error stops all further steps
     n = ctl[STEP] + 1
     row = (n - 1) % log.shape[0]
     log[row, LOG_STEP] = wp.float64(n)
     log[row, LOG_SWEEPS] = wp.float64(ctl[STEP_SWEEPS])
+    ctl[STEP_SWEEPS] = 0
     nan = wp.float64(wp.nan)
     log[row, LOG_KINETIC] = nan
     log[row, LOG_STRAIN] = nan

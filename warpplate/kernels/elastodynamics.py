@@ -317,22 +317,26 @@ def flush_tiny(x: Any):
 
 
 @wp.func
-def leapfrog(u_prev: wp.array2d(dtype=Any), w_prev: wp.array2d(dtype=Any), j: int, i: int, un: Any, wn: Any,
-             au: Any, aw: Any, dt2: Any, layer_i: int, layer_j: int, layer_cells: Any, layer_gamma: Any):
-    # u^{n+1} = 2 u^n - u^{n-1} + dt^2 a (un, wn: level n), written over u^{n-1}. Absorbing layer beyond column
-    # layer_i / row layer_j: u_tt + gamma u_t = a with gamma dt / 2 = layer_gamma (d / layer_cells)^2 (d in cells;
-    # corners add), centred in time:  u^{n+1} = (2 u^n - (1 - g) u^{n-1} + dt^2 a) / (1 + g),   g = gamma dt / 2
-    two = au.dtype(2.0)
-    if i >= layer_i or j >= layer_j:
-        one = au.dtype(1.0)
-        di = wp.max(au.dtype(i - layer_i), au.dtype(0.0)) / layer_cells
-        dj = wp.max(au.dtype(j - layer_j), au.dtype(0.0)) / layer_cells
-        g = layer_gamma * (di * di + dj * dj)
-        u_prev[j, i] = flush_tiny((two * un - (one - g) * u_prev[j, i] + dt2 * au) / (one + g))
-        w_prev[j, i] = flush_tiny((two * wn - (one - g) * w_prev[j, i] + dt2 * aw) / (one + g))
-        return
-    u_prev[j, i] = flush_tiny(two * un - u_prev[j, i] + dt2 * au)
-    w_prev[j, i] = flush_tiny(two * wn - w_prev[j, i] + dt2 * aw)
+def layer_damping(j: int, i: int, layer_i: int, layer_j: int, layer_cells: Any, layer_gamma: Any):
+    # g = gamma dt / 2 of the absorbing layer beyond column layer_i / row layer_j: gamma dt / 2 = layer_gamma
+    # (d / layer_cells)^2 (d in cells; corners add); zero outside the layer
+    zero = layer_gamma.dtype(0.0)
+    if i < layer_i and j < layer_j:
+        return zero
+    di = wp.max(layer_gamma.dtype(i - layer_i), zero) / layer_cells
+    dj = wp.max(layer_gamma.dtype(j - layer_j), zero) / layer_cells
+    return layer_gamma * (di * di + dj * dj)
+
+
+@wp.func
+def leapfrog(un: Any, u_old: Any, a: Any, dt2: Any, g: Any):
+    # u^{n+1} = 2 u^n - u^{n-1} + dt^2 a; in the absorbing layer u_tt + gamma u_t = a centred in time:
+    #   u^{n+1} = (2 u^n - (1 - g) u^{n-1} + dt^2 a) / (1 + g),   g = gamma dt / 2 (layer_damping)
+    two = a.dtype(2.0)
+    if g == a.dtype(0.0):
+        return flush_tiny(two * un - u_old + dt2 * a)
+    one = a.dtype(1.0)
+    return flush_tiny((two * un - (one - g) * u_old + dt2 * a) / (one + g))
 
 
 @wp.kernel
@@ -373,16 +377,20 @@ def advance_interior(
     wm = w[j0, i - 1]
     wc = w[j0, i]
     wq = w[j0, i + 1]
+    da = u[j0 + 1, i - 1]
+    db = u[j0 + 1, i]
+    dc = u[j0 + 1, i + 1]
+    ea = w[j0 + 1, i - 1]
+    eb = w[j0 + 1, i]
+    ec = w[j0 + 1, i + 1]
+    uo = u_prev[j0, i]
+    wo = w_prev[j0, i]
     for j in range(j0, j1):
-        da = u[j + 1, i - 1]
-        db = u[j + 1, i]
-        dc = u[j + 1, i + 1]
-        ea = w[j + 1, i - 1]
-        eb = w[j + 1, i]
-        ec = w[j + 1, i + 1]
         au, aw = interior_acceleration(ua, ub, uc_, wa, wb, wc_, um, uc, up, wm, wc, wq, da, db, dc, ea, eb, ec,
                                        i, k2, h, axisymmetric)
-        leapfrog(u_prev, w_prev, j, i, uc, wc, au, aw, dt2, layer_i, layer_j, layer_cells, layer_gamma)
+        g = layer_damping(j, i, layer_i, layer_j, layer_cells, layer_gamma)
+        u_new = leapfrog(uc, uo, au, dt2, g)
+        w_new = leapfrog(wc, wo, aw, dt2, g)
         ua = um
         ub = uc
         uc_ = up
@@ -395,6 +403,19 @@ def advance_interior(
         wm = ea
         wc = eb
         wq = ec
+        # the next node's values are loaded before this node's store (rows j + 2 <= ny - 1 and j + 1 exist), so
+        # that their latency overlaps the store and the other threads' work: the compiler cannot move a load
+        # above a store it cannot prove to be to another array
+        da = u[j + 2, i - 1]
+        db = u[j + 2, i]
+        dc = u[j + 2, i + 1]
+        ea = w[j + 2, i - 1]
+        eb = w[j + 2, i]
+        ec = w[j + 2, i + 1]
+        uo = u_prev[j + 1, i]
+        wo = w_prev[j + 1, i]
+        u_prev[j, i] = u_new
+        w_prev[j, i] = w_new
 
 
 @wp.func
@@ -454,8 +475,9 @@ def advance_edges(
         return
     fu, fw = nodal_force(u, w, j, i, k2, h, axisymmetric, mirror, bottom_free)
     m = m * lateral_weight(i, h, axisymmetric)
-    leapfrog(u_prev, w_prev, j, i, u[j, i], w[j, i], fu / m, fw / m, dt2, layer_i, layer_j, layer_cells,
-             layer_gamma)
+    g = layer_damping(j, i, layer_i, layer_j, layer_cells, layer_gamma)
+    u_prev[j, i] = leapfrog(u[j, i], u_prev[j, i], fu / m, dt2, g)
+    w_prev[j, i] = leapfrog(w[j, i], w_prev[j, i], fw / m, dt2, g)
 
 
 @wp.kernel
