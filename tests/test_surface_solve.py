@@ -2,7 +2,7 @@
 (``nodal_force``, the kernel that the banded solve replaces during the sweeps):
 
 * the banded form is the force: for any field, F at the face nodes = body + band . (face values), where body
-  is computed from another field with the same interior (F is linear and reaches two nodes along the face);
+  is computed from another field with the same interior (F is linear and reaches one node along the face);
 * after ``solve_surfaces`` the face nodes satisfy F_s + f_s = 0 (prescribed traction on the top, free bottom)
   and, where the top displacement is prescribed, w_s equals it and the shear condition holds;
 on plane strain and axisymmetric grids, clamped and free bottoms, half (mirror) and full-width grids.
@@ -83,11 +83,11 @@ def test_banded_force_is_the_force(geometry, bottom, symmetric):
     for side, j in enumerate(rows):
         for out, f in ((0, fu), (1, fw)):
             pred = body[side, :, out].copy()
-            for d in range(-2, 3):
+            for d in range(-1, 2):
                 t = np.arange(nx) + d
                 ok = (t >= 0) & (t < nx)
-                pred[ok] += band[side, ok, 10 * out + d + 2] * u1[j, t[ok]]
-                pred[ok] += band[side, ok, 10 * out + 5 + d + 2] * w1[j, t[ok]]
+                pred[ok] += band[side, ok, 6 * out + d + 1] * u1[j, t[ok]]
+                pred[ok] += band[side, ok, 6 * out + 3 + d + 1] * w1[j, t[ok]]
             m = swept[side] if out == 1 else swept[side] & (np.arange(nx) > 0 if s.grid.mirror else True)
             scale = np.abs(f[side][m]).max()
             assert scale > 1.0

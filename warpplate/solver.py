@@ -558,16 +558,20 @@ class Solver:
         return int(sum(self.sweeps))
 
     def _face_band(self):
-        """dF/d(u, w) of every face node on the face values within two nodes (``surfaces.band_force``'s layout
-        band[side, i, 10 out + 5 in + d + 2]), by probing F = -K u with unit displacements on every fifth face
-        node (the force stencil reaches two nodes, so probes five apart do not interact, and each face node
-        sees exactly one probe of each offset). The diagonal -dF_s/du_s must be positive."""
+        """dF/d(u, w) of every face node on the face values of itself and its two neighbours (``surfaces.BAND``'s
+        layout band[side, i, 6 out + 3 in + d + 1]), by probing F = -K u with unit displacements on every fifth
+        face node (probes five apart do not interact even if the force reached two nodes, and each face node
+        sees exactly one probe of each offset |d| <= 2). The red-black sweeps need the face nodes two apart to be
+        uncoupled (nodes of one colour are updated in parallel), so a coupling at |d| = 2 is an error, and the
+        diagonal -dF_s/du_s must be positive."""
         wp = self._wp
+        k = self._k_surf
         axi, mirror = self._flags
         nx, ny = self.grid.nx, self.grid.ny
         faces = self.free_faces
         rows = [0, ny - 1][:faces]
-        band = np.zeros((faces, nx, 20))
+        band = np.zeros((faces, nx, k.BAND))
+        reach = 0.0  # the largest |dF/du| at |d| = 2
         s = np.arange(nx)
         for comp in (0, 1):
             for off in range(5):
@@ -578,20 +582,27 @@ class Solver:
                 uu, ww = (probe, zero) if comp == 0 else (zero, probe)
                 fu = wp.zeros((faces, nx), dtype=self.dtype)
                 fw = wp.zeros((faces, nx), dtype=self.dtype)
-                wp.launch(self._k_surf.face_force, dim=(faces, nx),
+                wp.launch(k.face_force, dim=(faces, nx),
                           inputs=[uu, ww, self._k2, self._h, axi, mirror, self._bottom_free, fu, fw])
                 d = (off - s + 2) % 5 - 2  # the probe node t = s + d that node s sees
                 inside = (s + d >= 0) & (s + d < nx)
+                near = inside & (np.abs(d) <= 1)
                 for out, f in ((0, fu), (1, fw)):
-                    k = 10 * out + 5 * comp + d + 2
-                    band[:, s[inside], k[inside]] = f.numpy()[:, inside]
+                    f = f.numpy()
+                    band[:, s[near], (6 * out + 3 * comp + d + 1)[near]] = f[:, near]
+                    far = inside & (np.abs(d) == 2)
+                    if far.any():
+                        reach = max(reach, float(np.abs(f[:, far]).max()))
         swept = np.ones((faces, nx), dtype=bool)
         swept[:, -1] = False  # fixed nodes are never swept
         if not mirror:
             swept[:, 0] = False
         swept_u = swept.copy()
         swept_u[:, 0] = False  # u = 0 on the axis / mirror
-        if np.any(-band[:, :, 2][swept_u] <= 0) or np.any(-band[:, :, 17][swept] <= 0):
+        if reach > 0.0:
+            raise RuntimeError(f"the face forces couple face nodes two apart (|dF/du| = {reach:.3g}): the red-black "
+                               "sweeps would update coupled nodes in parallel")
+        if np.any(-band[:, :, k.U_U][swept_u] <= 0) or np.any(-band[:, :, k.W_W][swept] <= 0):
             raise RuntimeError("face stiffness is not positive: the discrete energy is not convex")
         return wp.array(band.astype(self.np_dtype), dtype=self.dtype)
 

@@ -172,7 +172,8 @@ def search_contact(
             if i == nx - 1 or (i == 0 and mirror == 0):
                 gap[i] = -h.dtype(1.0e30)
             elif in_contact[i] == 1:
-                fw = body[0, i, 1] + band_force(u, w, band, 0, 0, i, 1)
+                fu, fw = band_force(u, w, band, 0, 0, i, w[0, i])
+                fw = body[0, i, 1] + fw
                 sigma = fw / lateral_weight(i, h, axisymmetric)
                 stress[i] = sigma
                 f_sum = f_sum + fw

@@ -7,8 +7,9 @@ A_i the node's surface measure), zero shear, zero on a free bottom. Where the to
 prescribed (contact), w_s is set and only the shear condition is solved for u_s. The Gauss-Seidel update is
     u_s <- u_s + omega (F_s + f_s) / K_ss
 with K_ss the diagonal stiffness and omega the over-relaxation (omega = 1: plain Gauss-Seidel). F is linear and a
-face node's force depends on the face values within two nodes, so during a solve (the body fixed)
-    F_s = body_s + sum_{|d| <= 2} dF_s/du_{s+d} u_{s+d} + dF_s/dw_{s+d} w_{s+d}
+face node's force depends on the face values of its neighbours only (the one-sided depth difference and the
+central lateral one meet no face node two away: the set-up checks it), so during a solve (the body fixed)
+    F_s = body_s + sum_{|d| <= 1} dF_s/du_{s+d} u_{s+d} + dF_s/dw_{s+d} w_{s+d}
 with the band dF/du probed once (``Solver._face_band``) and body_s from one full force evaluation per solve.
 Nodes of one colour (i even / odd) do not interact, so a colour is one parallel pass, and the red-black ordering
 is consistently ordered, so Young's optimal omega = 2 / (1 + sqrt(1 - rho_J^2)) applies (rho_J: Jacobi spectral
@@ -36,18 +37,33 @@ def face_row(side: int, ny: int):
     return ny - 1
 
 
+BAND = 12  # band entries per face node: band[side, i, 6 out + 3 in + d + 1], out, in = 0 (u) / 1 (w), |d| <= 1
+U_U = wp.constant(1)  # dF_u/du_i
+W_U = wp.constant(7)  # dF_w/du_i
+W_W = wp.constant(10)  # dF_w/dw_i
+
+
 @wp.func
 def band_force(u: wp.array2d(dtype=Any), w: wp.array2d(dtype=Any), band: wp.array3d(dtype=Any), side: int, j: int,
-               i: int, out: int):
-    # the face values' part of component `out` (0: u, 1: w) of F at face node i (row j):
-    #   sum_d dF/du[i+d] u[i+d] + dF/dw[i+d] w[i+d],  d = -2 .. 2;  band[side, i, 10 out + 5 in + d + 2]
+               i: int, w_self: Any):
+    # the face values' part of F at face node i (row j), both components from one load of the three nodes:
+    #   sum_d dF/du[i+d] u[i+d] + dF/dw[i+d] w[i+d],  d = -1, 0, 1;  band[side, i, 6 out + 3 in + d + 1]
+    # with w_self for w[j, i] (a prescribed value not yet written)
     nx = u.shape[1]
-    f = u.dtype(0.0)
-    for d in range(-2, 3):
-        t = i + d
-        if t >= 0 and t < nx:
-            f = f + band[side, i, 10 * out + d + 2] * u[j, t] + band[side, i, 10 * out + 5 + d + 2] * w[j, t]
-    return f
+    uc = u[j, i]
+    fu = band[side, i, 1] * uc + band[side, i, 4] * w_self
+    fw = band[side, i, 7] * uc + band[side, i, 10] * w_self
+    if i > 0:
+        a = u[j, i - 1]
+        b = w[j, i - 1]
+        fu = fu + band[side, i, 0] * a + band[side, i, 3] * b
+        fw = fw + band[side, i, 6] * a + band[side, i, 9] * b
+    if i < nx - 1:
+        a = u[j, i + 1]
+        b = w[j, i + 1]
+        fu = fu + band[side, i, 2] * a + band[side, i, 5] * b
+        fw = fw + band[side, i, 8] * a + band[side, i, 11] * b
+    return fu, fw
 
 
 @wp.kernel
@@ -72,8 +88,9 @@ def face_body_force(
         return
     j = face_row(side, ny)
     fu, fw = nodal_force(u, w, j, i, k2, h, axisymmetric, mirror, bottom_free)
-    body[side, i, 0] = fu - band_force(u, w, band, side, j, i, 0)
-    body[side, i, 1] = fw - band_force(u, w, band, side, j, i, 1)
+    bu, bw = band_force(u, w, band, side, j, i, w[j, i])
+    body[side, i, 0] = fu - bu
+    body[side, i, 1] = fw - bw
 
 
 @wp.func
@@ -91,7 +108,8 @@ def relax_face_node(
     i: int,
 ):
     # one Gauss-Seidel update of face node i (side 0 = top, 1 = free bottom): u_s <- u_s + omega (F_s + f_s) / K_ss
-    # (K_ss = -dF_s/du_s); returns (the largest change, the largest displacement) of the node, the change
+    # (K_ss = -dF_s/du_s), u first, then w with F_w corrected for the new u_s; the face values are read once,
+    # before the node's stores. Returns (the largest change, the largest displacement) of the node, the change
     # infinite if it is not finite
     ny = u.shape[0]
     j = face_row(side, ny)
@@ -99,21 +117,27 @@ def relax_face_node(
     w_old = w[j, i]
     mode = TRACTION
     load = h.dtype(0.0)
+    w_self = w_old
     if side == 0:
         mode = top_mode[i]
         if mode == TRACTION:
             load = -top_value[i] * lateral_weight(i, h, axisymmetric)
         else:
-            w[j, i] = top_value[i]
+            w_self = top_value[i]
+    fu, fw = band_force(u, w, band, side, j, i, w_self)
+    u_new = u_old
     if i > 0:
-        u[j, i] = u_old - omega * (body[side, i, 0] + band_force(u, w, band, side, j, i, 0)) / band[side, i, 2]
+        u_new = u_old - omega * (body[side, i, 0] + fu) / band[side, i, U_U]
+    w_new = w_self
     if mode == TRACTION:
-        f = body[side, i, 1] + band_force(u, w, band, side, j, i, 1) + load
-        w[j, i] = w_old - omega * f / band[side, i, 17]
-    change = wp.max(wp.abs(u[j, i] - u_old), wp.abs(w[j, i] - w_old))
+        f = body[side, i, 1] + fw + band[side, i, W_U] * (u_new - u_old) + load
+        w_new = w_old - omega * f / band[side, i, W_W]
+    u[j, i] = u_new
+    w[j, i] = w_new
+    change = wp.max(wp.abs(u_new - u_old), wp.abs(w_new - w_old))
     if not wp.isfinite(change):
         change = h.dtype(wp.inf)
-    return change, wp.max(wp.abs(u[j, i]), wp.abs(w[j, i]))
+    return change, wp.max(wp.abs(u_new), wp.abs(w_new))
 
 
 @wp.func
