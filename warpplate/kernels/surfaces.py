@@ -108,9 +108,9 @@ def relax_face_node(
     i: int,
 ):
     # one Gauss-Seidel update of face node i (side 0 = top, 1 = free bottom): u_s <- u_s + omega (F_s + f_s) / K_ss
-    # (K_ss = -dF_s/du_s), u first, then w with F_w corrected for the new u_s; the face values are read once,
-    # before the node's stores. Returns (the largest change, the largest displacement) of the node, the change
-    # infinite if it is not finite
+    # (K_ss = -dF_s/du_s), u first, then w with F_w corrected for the new u_s. Loads only: returns the new
+    # (u_s, w_s), the largest change (infinite if not finite) and the largest displacement of the node; the
+    # caller stores them, so that the loads of the next node of the colour can be issued before
     ny = u.shape[0]
     j = face_row(side, ny)
     u_old = u[j, i]
@@ -132,12 +132,10 @@ def relax_face_node(
     if mode == TRACTION:
         f = body[side, i, 1] + fw + band[side, i, W_U] * (u_new - u_old) + load
         w_new = w_old - omega * f / band[side, i, W_W]
-    u[j, i] = u_new
-    w[j, i] = w_new
     change = wp.max(wp.abs(u_new - u_old), wp.abs(w_new - w_old))
     if not wp.isfinite(change):
         change = h.dtype(wp.inf)
-    return change, wp.max(wp.abs(u_new), wp.abs(w_new))
+    return u_new, w_new, change, wp.max(wp.abs(u_new), wp.abs(w_new))
 
 
 @wp.func
@@ -170,6 +168,7 @@ def sweep_to_tolerance(
     # at a time, until the largest change of the last sweep is <= tolerance x the largest face displacement;
     # fails after max_sweeps (or a change that is not finite). A block reduction closes each colour, so the next
     # colour sees all of its updates. Returns (sweeps, failed); every thread of the block must call it.
+    ny = u.shape[0]
     nx = u.shape[1]
     zero = h.dtype(0.0)
     sweeps = int(0)
@@ -181,17 +180,44 @@ def sweep_to_tolerance(
         for k in range(every):
             for color in range(2):
                 half = (cols - color + 1) / 2  # nodes i = 2 q + color < cols of one face
+                nodes = faces * half
                 node = lane
-                while node < faces * half:
+                while node < nodes:
+                    # two nodes of the colour at a time (they do not interact): both are relaxed before either
+                    # is stored, so that their loads are in flight together
                     side = node / half
                     i = 2 * (node - side * half) + color
-                    if i < nx - 1 and (i > 0 or mirror == 1):
-                        d, a = relax_face_node(u, w, top_mode, top_value, band, body, h, axisymmetric, omega,
-                                               side, i)
-                        if k == every - 1:
-                            change = wp.max(change, d)
-                            size = wp.max(size, a)
-                    node = node + threads
+                    next_node = node + threads
+                    side_b = next_node / half
+                    i_b = 2 * (next_node - side_b * half) + color
+                    go = i < nx - 1 and (i > 0 or mirror == 1)
+                    go_b = next_node < nodes and i_b < nx - 1 and (i_b > 0 or mirror == 1)
+                    ua = zero
+                    wa = zero
+                    da = zero
+                    sa = zero
+                    ub = zero
+                    wb = zero
+                    db = zero
+                    sb = zero
+                    if go:
+                        ua, wa, da, sa = relax_face_node(u, w, top_mode, top_value, band, body, h, axisymmetric,
+                                                         omega, side, i)
+                    if go_b:
+                        ub, wb, db, sb = relax_face_node(u, w, top_mode, top_value, band, body, h, axisymmetric,
+                                                         omega, side_b, i_b)
+                    if go:
+                        j = face_row(side, ny)
+                        u[j, i] = ua
+                        w[j, i] = wa
+                    if go_b:
+                        j = face_row(side_b, ny)
+                        u[j, i_b] = ub
+                        w[j, i_b] = wb
+                    if k == every - 1:
+                        change = wp.max(change, wp.max(da, db))
+                        size = wp.max(size, wp.max(sa, sb))
+                    node = node + 2 * threads
                 block_barrier(change)
         change_max = block_barrier(change)
         scale = block_barrier(size)
