@@ -166,8 +166,8 @@ def sweep_to_tolerance(
 ):
     # red-black sweeps of the first `cols` nodes of the free faces by the `threads` threads of one block, `every`
     # at a time, until the largest change of the last sweep is <= tolerance x the largest face displacement;
-    # fails after max_sweeps (or a change that is not finite). A block reduction closes each colour, so the next
-    # colour sees all of its updates. Returns (sweeps, failed); every thread of the block must call it.
+    # fails after max_sweeps (or a change that is not finite). A block reduction of the change closes each colour,
+    # so the next colour sees all of its updates (the last one's is the check's). Returns (sweeps, failed); every thread of the block must call it.
     ny = u.shape[0]
     nx = u.shape[1]
     zero = h.dtype(0.0)
@@ -177,6 +177,7 @@ def sweep_to_tolerance(
     while going == 1:
         change = zero
         size = zero
+        change_max = zero
         for k in range(every):
             for color in range(2):
                 half = (cols - color + 1) / 2  # nodes i = 2 q + color < cols of one face
@@ -218,8 +219,7 @@ def sweep_to_tolerance(
                         change = wp.max(change, wp.max(da, db))
                         size = wp.max(size, wp.max(sa, sb))
                     node = node + 2 * threads
-                block_barrier(change)
-        change_max = block_barrier(change)
+                change_max = block_barrier(change)  # after the last colour: the last sweep's largest change
         scale = block_barrier(size)
         sweeps = sweeps + every
         if change_max <= tolerance * scale:
