@@ -179,7 +179,7 @@ class Solver:
     does no step after an error. ``use_graphs = False`` runs the same launches eagerly.
     """
 
-    CHECK_EVERY = 2  # sweeps between convergence checks
+    CHECK_EVERY = 1  # sweeps between convergence checks
     use_graphs = True
     use_active_region = True  # from rest, update only where the waves can have reached (``active_region``)
     log_energy = False  # also log the plate's kinetic and strain energy at every step (two full-grid passes)

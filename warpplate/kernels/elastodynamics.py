@@ -362,6 +362,7 @@ def advance_interior(
     # keeping the 3 x 3 neighbourhood of level n in registers (three new values of u and of w per node). Each
     # node reads level n around it and only its own level n-1, so blocks of rows are independent.
     jb, ib = wp.tid()
+    ny = u.shape[0]
     i = 2 + ib
     j0 = first_row + jb * INTERIOR_ROWS
     j1 = wp.min(j0 + INTERIOR_ROWS, last_row)
@@ -385,6 +386,16 @@ def advance_interior(
     ec = w[j0 + 1, i + 1]
     uo = u_prev[j0, i]
     wo = w_prev[j0, i]
+    # one node ahead: row j0 + 2 (<= ny - 1) and level n-1 at row j0 + 1
+    jn = wp.min(j0 + 2, ny - 1)
+    na = u[jn, i - 1]
+    nb = u[jn, i]
+    nc = u[jn, i + 1]
+    ma = w[jn, i - 1]
+    mb = w[jn, i]
+    mc = w[jn, i + 1]
+    uo_n = u_prev[j0 + 1, i]
+    wo_n = w_prev[j0 + 1, i]
     for j in range(j0, j1):
         au, aw = interior_acceleration(ua, ub, uc_, wa, wb, wc_, um, uc, up, wm, wc, wq, da, db, dc, ea, eb, ec,
                                        i, k2, h, axisymmetric)
@@ -403,17 +414,27 @@ def advance_interior(
         wm = ea
         wc = eb
         wq = ec
-        # the next node's values are loaded before this node's store (rows j + 2 <= ny - 1 and j + 1 exist), so
-        # that their latency overlaps the store and the other threads' work: the compiler cannot move a load
-        # above a store it cannot prove to be to another array
-        da = u[j + 2, i - 1]
-        db = u[j + 2, i]
-        dc = u[j + 2, i + 1]
-        ea = w[j + 2, i - 1]
-        eb = w[j + 2, i]
-        ec = w[j + 2, i + 1]
-        uo = u_prev[j + 1, i]
-        wo = w_prev[j + 1, i]
+        da = na
+        db = nb
+        dc = nc
+        ea = ma
+        eb = mb
+        ec = mc
+        uo = uo_n
+        wo = wo_n
+        # the values two nodes ahead are loaded before this node's store, so that their latency overlaps this
+        # and the next node's work (the compiler cannot move a load above a store it cannot prove to be to
+        # another array); rows past the grid's last are clamped to it (loaded, never used)
+        jn = wp.min(j + 3, ny - 1)
+        na = u[jn, i - 1]
+        nb = u[jn, i]
+        nc = u[jn, i + 1]
+        ma = w[jn, i - 1]
+        mb = w[jn, i]
+        mc = w[jn, i + 1]
+        jp = wp.min(j + 2, ny - 1)
+        uo_n = u_prev[jp, i]
+        wo_n = w_prev[jp, i]
         u_prev[j, i] = u_new
         w_prev[j, i] = w_new
 
