@@ -339,6 +339,18 @@ def leapfrog(un: Any, u_old: Any, a: Any, dt2: Any, g: Any):
     return flush_tiny((two * un - (one - g) * u_old + dt2 * a) / (one + g))
 
 
+@wp.func
+def rows_ahead(h: wp.float32):
+    # how many nodes ahead advance_interior loads (a compile-time constant per precision, measured on an H100 at
+    # 1.6e7 points: float32 50% of the bandwidth bound with 2, 42% with 1; float64 64% with 1, 51% with 2)
+    return 2
+
+
+@wp.func
+def rows_ahead(h: wp.float64):
+    return 1
+
+
 @wp.kernel
 def advance_interior(
     u: wp.array2d(dtype=Any),
@@ -386,16 +398,26 @@ def advance_interior(
     ec = w[j0 + 1, i + 1]
     uo = u_prev[j0, i]
     wo = w_prev[j0, i]
-    # one node ahead: row j0 + 2 (<= ny - 1) and level n-1 at row j0 + 1
-    jn = wp.min(j0 + 2, ny - 1)
-    na = u[jn, i - 1]
-    nb = u[jn, i]
-    nc = u[jn, i + 1]
-    ma = w[jn, i - 1]
-    mb = w[jn, i]
-    mc = w[jn, i + 1]
-    uo_n = u_prev[j0 + 1, i]
-    wo_n = w_prev[j0 + 1, i]
+    ahead = rows_ahead(h)
+    zero = h.dtype(0.0)
+    na = zero
+    nb = zero
+    nc = zero
+    ma = zero
+    mb = zero
+    mc = zero
+    uo_n = zero
+    wo_n = zero
+    if ahead == 2:  # one more node ahead: row j0 + 2 (<= ny - 1) and level n-1 at row j0 + 1
+        jn = wp.min(j0 + 2, ny - 1)
+        na = u[jn, i - 1]
+        nb = u[jn, i]
+        nc = u[jn, i + 1]
+        ma = w[jn, i - 1]
+        mb = w[jn, i]
+        mc = w[jn, i + 1]
+        uo_n = u_prev[j0 + 1, i]
+        wo_n = w_prev[j0 + 1, i]
     for j in range(j0, j1):
         au, aw = interior_acceleration(ua, ub, uc_, wa, wb, wc_, um, uc, up, wm, wc, wq, da, db, dc, ea, eb, ec,
                                        i, k2, h, axisymmetric)
@@ -414,27 +436,37 @@ def advance_interior(
         wm = ea
         wc = eb
         wq = ec
-        da = na
-        db = nb
-        dc = nc
-        ea = ma
-        eb = mb
-        ec = mc
-        uo = uo_n
-        wo = wo_n
-        # the values two nodes ahead are loaded before this node's store, so that their latency overlaps this
-        # and the next node's work (the compiler cannot move a load above a store it cannot prove to be to
+        # the values `ahead` nodes ahead are loaded before this node's store, so that their latency overlaps the
+        # store and the next node's work (the compiler cannot move a load above a store it cannot prove to be to
         # another array); rows past the grid's last are clamped to it (loaded, never used)
-        jn = wp.min(j + 3, ny - 1)
-        na = u[jn, i - 1]
-        nb = u[jn, i]
-        nc = u[jn, i + 1]
-        ma = w[jn, i - 1]
-        mb = w[jn, i]
-        mc = w[jn, i + 1]
-        jp = wp.min(j + 2, ny - 1)
-        uo_n = u_prev[jp, i]
-        wo_n = w_prev[jp, i]
+        if ahead == 2:
+            da = na
+            db = nb
+            dc = nc
+            ea = ma
+            eb = mb
+            ec = mc
+            uo = uo_n
+            wo = wo_n
+            jn = wp.min(j + 3, ny - 1)
+            na = u[jn, i - 1]
+            nb = u[jn, i]
+            nc = u[jn, i + 1]
+            ma = w[jn, i - 1]
+            mb = w[jn, i]
+            mc = w[jn, i + 1]
+            jp = wp.min(j + 2, ny - 1)
+            uo_n = u_prev[jp, i]
+            wo_n = w_prev[jp, i]
+        else:
+            da = u[j + 2, i - 1]
+            db = u[j + 2, i]
+            dc = u[j + 2, i + 1]
+            ea = w[j + 2, i - 1]
+            eb = w[j + 2, i]
+            ec = w[j + 2, i + 1]
+            uo = u_prev[j + 1, i]
+            wo = w_prev[j + 1, i]
         u_prev[j, i] = u_new
         w_prev[j, i] = w_new
 
