@@ -340,6 +340,12 @@ def leapfrog(un: Any, u_old: Any, a: Any, dt2: Any, g: Any):
 
 
 @wp.func
+def row_values(u: wp.array2d(dtype=Any), w: wp.array2d(dtype=Any), j: int, i: int):
+    # u and w of row j at columns i - 1, i, i + 1
+    return u[j, i - 1], u[j, i], u[j, i + 1], w[j, i - 1], w[j, i], w[j, i + 1]
+
+
+@wp.func
 def rows_ahead(h: wp.float32):
     # how many nodes ahead advance_interior loads (a compile-time constant per precision, measured on an H100 at
     # 1.6e7 points: float32 50% of the bandwidth bound with 2, 42% with 1; float64 64% with 1, 51% with 2)
@@ -378,24 +384,9 @@ def advance_interior(
     i = 2 + ib
     j0 = first_row + jb * INTERIOR_ROWS
     j1 = wp.min(j0 + INTERIOR_ROWS, last_row)
-    ua = u[j0 - 1, i - 1]
-    ub = u[j0 - 1, i]
-    uc_ = u[j0 - 1, i + 1]
-    wa = w[j0 - 1, i - 1]
-    wb = w[j0 - 1, i]
-    wc_ = w[j0 - 1, i + 1]
-    um = u[j0, i - 1]
-    uc = u[j0, i]
-    up = u[j0, i + 1]
-    wm = w[j0, i - 1]
-    wc = w[j0, i]
-    wq = w[j0, i + 1]
-    da = u[j0 + 1, i - 1]
-    db = u[j0 + 1, i]
-    dc = u[j0 + 1, i + 1]
-    ea = w[j0 + 1, i - 1]
-    eb = w[j0 + 1, i]
-    ec = w[j0 + 1, i + 1]
+    ua, ub, uc_, wa, wb, wc_ = row_values(u, w, j0 - 1, i)
+    um, uc, up, wm, wc, wq = row_values(u, w, j0, i)
+    da, db, dc, ea, eb, ec = row_values(u, w, j0 + 1, i)
     uo = u_prev[j0, i]
     wo = w_prev[j0, i]
     ahead = rows_ahead(h)
@@ -409,13 +400,7 @@ def advance_interior(
     uo_n = zero
     wo_n = zero
     if ahead == 2:  # one more node ahead: row j0 + 2 (<= ny - 1) and level n-1 at row j0 + 1
-        jn = wp.min(j0 + 2, ny - 1)
-        na = u[jn, i - 1]
-        nb = u[jn, i]
-        nc = u[jn, i + 1]
-        ma = w[jn, i - 1]
-        mb = w[jn, i]
-        mc = w[jn, i + 1]
+        na, nb, nc, ma, mb, mc = row_values(u, w, wp.min(j0 + 2, ny - 1), i)
         uo_n = u_prev[j0 + 1, i]
         wo_n = w_prev[j0 + 1, i]
     for j in range(j0, j1):
@@ -448,23 +433,12 @@ def advance_interior(
             ec = mc
             uo = uo_n
             wo = wo_n
-            jn = wp.min(j + 3, ny - 1)
-            na = u[jn, i - 1]
-            nb = u[jn, i]
-            nc = u[jn, i + 1]
-            ma = w[jn, i - 1]
-            mb = w[jn, i]
-            mc = w[jn, i + 1]
+            na, nb, nc, ma, mb, mc = row_values(u, w, wp.min(j + 3, ny - 1), i)
             jp = wp.min(j + 2, ny - 1)
             uo_n = u_prev[jp, i]
             wo_n = w_prev[jp, i]
         else:
-            da = u[j + 2, i - 1]
-            db = u[j + 2, i]
-            dc = u[j + 2, i + 1]
-            ea = w[j + 2, i - 1]
-            eb = w[j + 2, i]
-            ec = w[j + 2, i + 1]
+            da, db, dc, ea, eb, ec = row_values(u, w, j + 2, i)
             uo = u_prev[j + 1, i]
             wo = w_prev[j + 1, i]
         u_prev[j, i] = u_new
