@@ -226,10 +226,11 @@ class WarpUpdate:
 
     def launch(self, j0: int = 2, j1: int | None = None) -> None:
         j1 = self.shape[0] - 2 if j1 is None else j1
-        from warpplate.kernels.elastodynamics import INTERIOR_ROWS
+        from warpplate.solver import INTERIOR_ROWS_CPU, INTERIOR_ROWS_CUDA
 
-        inputs = advance_inputs(self.kernel, first_row=j0, last_row=j1, **self.values)
-        runs = -(-(j1 - j0) // INTERIOR_ROWS)
+        rows = INTERIOR_ROWS_CPU if self.wp.get_device(self.device).is_cpu else INTERIOR_ROWS_CUDA
+        inputs = advance_inputs(self.kernel, first_row=j0, last_row=j1, rows=rows, **self.values)
+        runs = -(-(j1 - j0) // rows)
         self.wp.launch(self.kernel, dim=(runs, self.shape[1] - 4), inputs=inputs, device=self.device)
 
     def launch_split(self, threads: int) -> None:

@@ -23,6 +23,11 @@ ACTIVE_MIN_POINTS = 20000  # below this the captures of the region's sizes cost 
 LOG_ROWS = 256  # steps the device log holds between two host reads
 FACE_BLOCK = 256  # threads of the one block that solves the faces on CUDA (one thread on the CPU; a module is
 # compiled per block size, so it is fixed)
+# rows one thread of advance_interior marches down: on the CPU (one core runs the threads in turn) 8 keeps the
+# rows a column touches in the caches (at 1e7 points 99 ms against 145 ms with 16, float32, bench_step); on CUDA
+# 16 (measured only at 16)
+INTERIOR_ROWS_CPU = 8
+INTERIOR_ROWS_CUDA = 16
 _POOL = None
 
 
@@ -218,6 +223,7 @@ class Solver:
         self._box = self.grid.shape
         self._omega = dt_(self.omega)
         self._face_threads = 1 if self.device.is_cpu else FACE_BLOCK
+        self._interior_rows = INTERIOR_ROWS_CPU if self.device.is_cpu else INTERIOR_ROWS_CUDA
         with wp.ScopedDevice(self.device):
             z = lambda: wp.zeros(self.grid.shape, dtype=dt_)  # noqa: E731
             self.state = State(z(), z(), z(), z())
@@ -476,8 +482,9 @@ class Solver:
     def _launch_rows(self, args, j0: int, j1: int, width: int) -> None:
         wp = self._wp
         with wp.ScopedDevice(self.device):
-            runs = -(-(j1 - j0) // self._k_elasto.INTERIOR_ROWS)
-            wp.launch(self._k_elasto.advance_interior, dim=(runs, width), inputs=args + [j0, j1])
+            rows = self._interior_rows
+            runs = -(-(j1 - j0) // rows)
+            wp.launch(self._k_elasto.advance_interior, dim=(runs, width), inputs=args + [j0, j1, rows])
 
     def surface_solve(self, u, w) -> None:
         """Red-black Gauss-Seidel sweeps of the surface conditions on (u, w) until the largest change is at most

@@ -28,9 +28,6 @@ import warp as wp
 wp.set_module_options({"enable_backward": False})  # no adjoints: compile the forward kernels only
 
 
-INTERIOR_ROWS = wp.constant(16)  # rows one thread of advance_interior marches down
-
-
 @wp.func
 def row_weight(j: int, ny: int, bottom_free: int, h: Any):
     # trapezoid weight in depth: half on a free face
@@ -373,17 +370,18 @@ def advance_interior(
     layer_gamma: Any,
     first_row: int,
     last_row: int,
+    rows: int,
 ):
     # the interior nodes (2 <= j <= ny-3, 2 <= i <= nx-3) of rows [first_row, last_row), level n-1 -> n+1 in place
     # (u, w: level n; u_prev, w_prev: level n-1 in, n+1 out), launched over (ceil((last_row - first_row) /
-    # INTERIOR_ROWS), columns - 2) from column 2: each thread marches down INTERIOR_ROWS rows of its column
+    # rows), columns - 2) from column 2: each thread marches down `rows` rows of its column
     # keeping the 3 x 3 neighbourhood of level n in registers (three new values of u and of w per node). Each
     # node reads level n around it and only its own level n-1, so blocks of rows are independent.
     jb, ib = wp.tid()
     ny = u.shape[0]
     i = 2 + ib
-    j0 = first_row + jb * INTERIOR_ROWS
-    j1 = wp.min(j0 + INTERIOR_ROWS, last_row)
+    j0 = first_row + jb * rows
+    j1 = wp.min(j0 + rows, last_row)
     ua, ub, uc_, wa, wb, wc_ = row_values(u, w, j0 - 1, i)
     um, uc, up, wm, wc, wq = row_values(u, w, j0, i)
     da, db, dc, ea, eb, ec = row_values(u, w, j0 + 1, i)
