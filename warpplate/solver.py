@@ -24,8 +24,8 @@ LOG_ROWS = 256  # steps the device log holds between two host reads
 FACE_BLOCK = 256  # threads of the one block that solves the faces on CUDA (one thread on the CPU; a module is
 # compiled per block size, so it is fixed)
 # rows one thread of advance_interior marches down: on the CPU (one core runs the threads in turn) 8 keeps the
-# rows a column touches in the caches (at 1e7 points 99 ms against 145 ms with 16, float32, bench_step); on CUDA
-# 16 (measured only at 16)
+# rows a column touches in the caches (the interior at 1e7 points: 101 / 99 ms against 143 / 202 ms with 16,
+# float32 / float64, bench_step --scene contact); on CUDA 16 (measured only at 16)
 INTERIOR_ROWS_CPU = 8
 INTERIOR_ROWS_CUDA = 16
 _POOL = None
