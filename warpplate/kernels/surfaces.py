@@ -167,7 +167,8 @@ def sweep_to_tolerance(
     # red-black sweeps of the first `cols` nodes of the free faces by the `threads` threads of one block, `every`
     # at a time, until the largest change of the last sweep is <= tolerance x the largest face displacement;
     # fails after max_sweeps (or a change that is not finite). A block reduction of the change closes each colour,
-    # so the next colour sees all of its updates (the last one's is the check's). Returns (sweeps, failed); every thread of the block must call it.
+    # so the next colour sees all of its updates (the last one's is the check's). Returns (sweeps, failed); every
+    # thread of the block must call it.
     ny = u.shape[0]
     nx = u.shape[1]
     zero = h.dtype(0.0)
