@@ -594,10 +594,10 @@ class Solver:
                 d = (off - s + 2) % 5 - 2  # the probe node t = s + d that node s sees
                 inside = (s + d >= 0) & (s + d < nx)
                 near = inside & (np.abs(d) <= 1)
+                far = inside & (np.abs(d) == 2)
                 for out, f in ((0, fu), (1, fw)):
                     f = f.numpy()
                     band[:, s[near], (6 * out + 3 * comp + d + 1)[near]] = f[:, near]
-                    far = inside & (np.abs(d) == 2)
                     if far.any():
                         reach = max(reach, float(np.abs(f[:, far]).max()))
         swept = np.ones((faces, nx), dtype=bool)

@@ -146,7 +146,6 @@ def search_contact(
     failed = int(0)
     unresolved = int(0)
     force = zero
-    smax = zero
     searching = int(1)
     while searching == 1:
         i = lane
@@ -182,8 +181,7 @@ def search_contact(
                 gap[i] = h.dtype(p_new - wp.float64(shape[i])) - w[0, i]
             i = i + threads
         force = wp.tile_extract(wp.tile_sum(wp.tile(f_sum)), 0)
-        smax = block_barrier(s_max)
-        tol_stress = h.dtype(1.0e-9) * smax
+        tol_stress = h.dtype(1.0e-9) * block_barrier(s_max)
         # classify: hashes of the members, the penetrating and the tensile nodes, and their counts
         tally = vec8d()
         i = lane
