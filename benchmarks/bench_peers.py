@@ -226,9 +226,9 @@ class WarpUpdate:
 
     def launch(self, j0: int = 2, j1: int | None = None) -> None:
         j1 = self.shape[0] - 2 if j1 is None else j1
-        from warpplate.solver import INTERIOR_ROWS_CPU, INTERIOR_ROWS_CUDA
+        from warpplate.solver import interior_rows
 
-        rows = INTERIOR_ROWS_CPU if self.wp.get_device(self.device).is_cpu else INTERIOR_ROWS_CUDA
+        rows = interior_rows(self.wp.get_device(self.device).is_cpu, j1 - j0, self.shape[1] - 4)
         inputs = advance_inputs(self.kernel, first_row=j0, last_row=j1, rows=rows, **self.values)
         runs = -(-(j1 - j0) // rows)
         self.wp.launch(self.kernel, dim=(runs, self.shape[1] - 4), inputs=inputs, device=self.device)

@@ -3,6 +3,7 @@
 #   bash benchmarks/gpu_session.sh devices   CPU/GPU agreement, captured-vs-eager equality (tests/test_devices.py)
 #   bash benchmarks/gpu_session.sh contact   the full contact step, captured and eager (bench_step --scene contact)
 #   bash benchmarks/gpu_session.sh baseline  the same with the tree in .baseline (an older commit, side by side)
+#   bash benchmarks/gpu_session.sh rows      rows per interior thread by grid size (interior_rows.py)
 #   bash benchmarks/gpu_session.sh load      the pressure-load step (bench_step --scene load)
 #   bash benchmarks/gpu_session.sh accuracy  speed against error on the GPU (speed_vs_error: sphere float64 and
 #                                            float32 against an 80 cells/H reference, cone against the exact solution)
@@ -27,6 +28,9 @@ for part in "$@"; do
       (cd "$here/.baseline" && PYTHONPATH=${PYTHONPATH:-}:$PWD timeout 300 python3 benchmarks/bench_step.py --device cuda \
         --scene contact --repeats 3 --min-block 0.1 --eager-up-to 0 --sizes 1e4 2e5 1.6e7 --copy-mib 512 2>&1) \
         | grep -v "^Module\|^Warp" | tee "$out/bench_contact_baseline.log" | tail -30 ;;
+    rows)
+      timeout 300 python3 benchmarks/interior_rows.py --device cuda --sizes 1e4 1e5 2e5 1e6 4e6 1.6e7 2>&1 \
+        | grep -v "^Module\|^Warp" | tee "$out/interior_rows.log" | tail -16 ;;
     load)
       timeout 240 python3 benchmarks/bench_step.py --device cuda --scene load --repeats 3 --min-block 0.1 \
         --eager-up-to 1e5 --sizes 1e4 1e6 1e8 --copy-mib 512 2>&1 \

@@ -28,14 +28,7 @@ def make_solver(geometry, bottom, symmetric):
 
 
 def face_forces(s, u, w):
-    wp = s._wp
-    axi, mirror = s._flags
-    nx = s.grid.nx
-    fu = wp.zeros((s.free_faces, nx), dtype=s.dtype, device=s.device)
-    fw = wp.zeros((s.free_faces, nx), dtype=s.dtype, device=s.device)
-    wp.launch(s._k_surf.face_force, dim=(s.free_faces, nx), device=s.device,
-              inputs=[u, w, s._k2, s._h, axi, mirror, s._bottom_free, fu, fw])
-    return fu.numpy(), fw.numpy()
+    return s.face_force(u, w)
 
 
 def random_field(s, seed):
@@ -73,9 +66,8 @@ def test_banded_force_is_the_force(geometry, bottom, symmetric):
     u1[rows] = du[rows]  # new face values, same body
     w1[rows] = dw[rows]
     a0, b0, a1, b1 = (to_device(s, x) for x in (u0, w0, u1, w1))
-    axi, mirror = s._flags
     wp.launch(s._k_surf.face_body_force, dim=(s.free_faces, s.grid.nx), device=s.device,
-              inputs=[a0, b0, s._band, s._k2, s._h, axi, mirror, s._bottom_free, s._body])
+              inputs=[a0, b0, s._stencil, s._flags[1], s._body])
     body = s._body.numpy()
     band = s._band.numpy()
     fu, fw = face_forces(s, a1, b1)

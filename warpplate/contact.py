@@ -119,21 +119,21 @@ class Contact:
         self._cnt.assign(cnt)
 
     # -- one time level (launches only) ---------------------------------------------------------------------
-    def search(self, u, w) -> None:
+    def search(self, u, w, close: int) -> None:
         """Find the contact at the new level (u, w hold the interior at level n+1) and advance the indenter: the
         body's part of the face forces, then one launch of one block (``kernels.contact.search_contact``): the
         rigid body's prediction, the first trial set, the whole contact-edge iteration with its surface solves,
-        the summary and the log row."""
+        the summary and the log row (``close`` = 1: and the step's close)."""
         s = self.solver
         wp = s._wp
         k = self._k
         dt2_m = s.dt * s.dt / self.drive.mass if self.drive.impact else 0.0
         s.face_body_force(u, w)
         wp.launch(k.search_contact, dim=s._face_threads, block_dim=s._face_threads,
-                  inputs=s.face_solve_args(u, w) + [
+                  inputs=s.face_solve_args(u, w, close) + [
                       s._k2, self._in_contact, self._shape, self._ind, self._table, wp.float64(dt2_m),
                       int(self.drive.impact), self._stress, self._gap, self._verdict, self._cnt, self._seen, self._x,
-                      wp.float64(s.problem.observe), wp.float64(self.mirror_factor), s._running, s._log])
+                      wp.float64(s.problem.observe), wp.float64(self.mirror_factor)])
 
     # -- results --------------------------------------------------------------------------------------------
     def record(self, rows: np.ndarray) -> None:

@@ -23,12 +23,24 @@ ACTIVE_MIN_POINTS = 20000  # below this the captures of the region's sizes cost 
 LOG_ROWS = 256  # steps the device log holds between two host reads
 FACE_BLOCK = 256  # threads of the one block that solves the faces on CUDA (one thread on the CPU; a module is
 # compiled per block size, so it is fixed)
-# rows one thread of advance_interior marches down: on the CPU (one core runs the threads in turn) 8 keeps the
-# rows a column touches in the caches (the interior at 1e7 points: 101 / 99 ms against 143 / 202 ms with 16,
-# float32 / float64, bench_step --scene contact); on CUDA 16 (measured only at 16)
+# rows one thread of advance_interior marches down (``interior_rows``): on the CPU (one core runs the threads in
+# turn) 8 keeps the rows a column touches in the caches (the interior at 1e7 points: 101 / 99 ms against
+# 143 / 202 ms with 16, float32 / float64, bench_step --scene contact); on CUDA 16, halved while the launch
+# would have fewer than INTERIOR_THREADS_CUDA threads (benchmarks/interior_rows.py)
 INTERIOR_ROWS_CPU = 8
 INTERIOR_ROWS_CUDA = 16
+INTERIOR_THREADS_CUDA = 1 << 17
 _POOL = None
+
+
+def interior_rows(cpu: bool, rows: int, width: int) -> int:
+    """Rows one thread of ``advance_interior`` marches down, for an update of ``rows`` x ``width`` nodes."""
+    if cpu:
+        return INTERIOR_ROWS_CPU
+    r = INTERIOR_ROWS_CUDA
+    while r > 1 and width * -(-rows // r) < INTERIOR_THREADS_CUDA:
+        r //= 2
+    return r
 
 
 def _cpu_pool():
@@ -184,7 +196,6 @@ class Solver:
     does no step after an error. ``use_graphs = False`` runs the same launches eagerly.
     """
 
-    CHECK_EVERY = 1  # sweeps between convergence checks
     use_graphs = True
     use_active_region = True  # from rest, update only where the waves can have reached (``active_region``)
     log_energy = False  # also log the plate's kinetic and strain energy at every step (two full-grid passes)
@@ -223,7 +234,6 @@ class Solver:
         self._box = self.grid.shape
         self._omega = dt_(self.omega)
         self._face_threads = 1 if self.device.is_cpu else FACE_BLOCK
-        self._interior_rows = INTERIOR_ROWS_CPU if self.device.is_cpu else INTERIOR_ROWS_CUDA
         with wp.ScopedDevice(self.device):
             z = lambda: wp.zeros(self.grid.shape, dtype=dt_)  # noqa: E731
             self.state = State(z(), z(), z(), z())
@@ -236,7 +246,7 @@ class Solver:
             self._profile = self._load_factor = None
             if problem.load is not None:
                 self._profile = wp.array(problem.load.profile(self.grid.x).astype(self.np_dtype), dtype=dt_)
-            self._band = self._face_band()
+            self._stencil, self._band = self._edge_stencil()
             self._body = wp.zeros((self.free_faces, self.grid.nx, 2), dtype=dt_)
         if _time_step is not None:  # a probe for the stability limit
             self.dt_limit = self.dt = _time_step
@@ -419,14 +429,14 @@ class Solver:
         if self._load_factor is not None:
             wp.launch(ctl.load_at_step, dim=self.grid.nx,
                       inputs=[self.top_value, self._profile, self._load_factor, self._ctl])
+        close = int(not self.log_energy)  # the one-block kernel closes the step, unless the energies come after
         if self.contact is not None:
-            self.contact.search(s.u_prev, s.w_prev)
+            self.contact.search(s.u_prev, s.w_prev, close)
         else:
-            self.surface_solve(s.u_prev, s.w_prev)
+            self.surface_solve(s.u_prev, s.w_prev, close)
         if self.log_energy:  # the energy between the new level (in u_prev) and level n
             self._launch_energy(s.u_prev, s.w_prev, s.u, s.w)
-        wp.launch(ctl.finish_step, dim=1, inputs=[self._ctl, self._running, self._log, self._energy,
-                                                  int(self.log_energy)])
+            wp.launch(ctl.finish_step, dim=1, inputs=[self._ctl, self._running, self._log, self._energy, 1])
 
     def _interior_args(self) -> list:
         s = self.state
@@ -456,8 +466,8 @@ class Solver:
         edges = self._edge_nodes(rows, cols)
         if edges:
             wp.launch(self._k_elasto.advance_edges, dim=edges,
-                      inputs=[s.u, s.w, s.u_prev, s.w_prev, self._k2, self._h, self._dt2, axi, mirror,
-                              self._bottom_free, *self._layer, rows, cols])
+                      inputs=[s.u, s.w, s.u_prev, s.w_prev, self._stencil, self._dt2, mirror, self._bottom_free,
+                              *self._layer, rows, cols])
         width = min(cols, g.nx - 2) - 2
         blocks = self._row_blocks
         if width > 0 and blocks:
@@ -482,32 +492,37 @@ class Solver:
     def _launch_rows(self, args, j0: int, j1: int, width: int) -> None:
         wp = self._wp
         with wp.ScopedDevice(self.device):
-            rows = self._interior_rows
+            rows = self.interior_rows(j1 - j0, width)
             runs = -(-(j1 - j0) // rows)
             wp.launch(self._k_elasto.advance_interior, dim=(runs, width), inputs=args + [j0, j1, rows])
 
-    def surface_solve(self, u, w) -> None:
+    def interior_rows(self, rows: int, width: int) -> int:
+        """Rows one thread of ``advance_interior`` marches down in an update of rows x width nodes."""
+        return interior_rows(self.device.is_cpu, rows, width)
+
+    def surface_solve(self, u, w, close: int = 0) -> None:
         """Red-black Gauss-Seidel sweeps of the surface conditions on (u, w) until the largest change is at most
         ``tolerance`` times the largest surface displacement: the body's part of the face forces, then all sweeps
-        in one launch of one block (``solve_faces``), its sweeps and a failure counted in the control array."""
+        in one launch of one block (``solve_faces``), its sweeps and a failure counted in the control array
+        (``close`` = 1: the last of a step's launches, which closes the step)."""
         self.face_body_force(u, w)
         self._wp.launch(self._k_surf.solve_faces, dim=self._face_threads, block_dim=self._face_threads,
-                        inputs=self.face_solve_args(u, w))
+                        inputs=self.face_solve_args(u, w, close))
 
-    def face_solve_args(self, u, w) -> list:
+    def face_solve_args(self, u, w, close: int) -> list:
         """The arguments of ``solve_faces``, which ``search_contact`` takes first too: the faces of (u, w), the
-        top condition, the band and body forces, the sweep parameters and the control array."""
+        top condition, the band and body forces, the sweep parameters, the control array, and what closing the
+        step needs (``close`` = 1: the kernel closes it, ``kernels.control.close_step``)."""
         axi, mirror = self._flags
         return [u, w, self.top_mode, self.top_value, self._band, self._body, self._h, axi, mirror, self._omega,
-                self.free_faces, self._box[1], self.dtype(self.tolerance), self.max_sweeps, self.CHECK_EVERY,
-                self._ctl]
+                self.free_faces, self._box[1], self.dtype(self.tolerance), self.max_sweeps, self._ctl,
+                self._running, self._log, self._energy, int(close)]
 
     def face_body_force(self, u, w) -> None:
         """The part of the face forces that the face values do not change (``surfaces.face_body_force``), for the
         banded sweeps that follow on the same interior."""
-        axi, mirror = self._flags
         self._wp.launch(self._k_surf.face_body_force, dim=(self.free_faces, self._box[1]),
-                        inputs=[u, w, self._band, self._k2, self._h, axi, mirror, self._bottom_free, self._body])
+                        inputs=[u, w, self._stencil, self._flags[1], self._body])
 
     def solve_surfaces(self, u, w) -> int:
         """The surface solve on its own, run now (not part of a step): returns the sweeps used, raises
@@ -564,54 +579,98 @@ class Solver:
         self.sync()
         return int(sum(self.sweeps))
 
-    def _face_band(self):
-        """dF/d(u, w) of every face node on the face values of itself and its two neighbours (``surfaces.BAND``'s
-        layout band[side, i, 6 out + 3 in + d + 1]), by probing F = -K u with unit displacements on every fifth
-        face node (probes five apart do not interact even if the force reached two nodes, and each face node
-        sees exactly one probe of each offset |d| <= 2). The red-black sweeps need the face nodes two apart to be
-        uncoupled (nodes of one colour are updated in parallel), so a coupling at |d| = 2 is an error, and the
-        diagonal -dF_s/du_s must be positive."""
+    def edge_coordinates(self) -> tuple[np.ndarray, np.ndarray]:
+        """(j, i) of the edge nodes of the whole grid in ``elastodynamics.edge_node``'s order: rows 0, 1, the rows
+        from ny - 2, then columns 0, 1 and those from nx - 2 of the rows in between."""
+        ny, nx = self.grid.shape
+        j_bottom = max(2, ny - 2)
+        rows = np.r_[0:2, j_bottom:ny]
+        cols = np.r_[0:min(nx, 2), max(2, nx - 2):nx]
+        mid = np.arange(2, j_bottom)
+        j = np.r_[np.repeat(rows, nx), np.repeat(mid, cols.size)]
+        i = np.r_[np.tile(np.arange(nx), rows.size), np.tile(cols, mid.size)]
+        return j, i
+
+    def face_force(self, u, w) -> tuple[np.ndarray, np.ndarray]:
+        """F = -dE/du of the general force (``nodal_force``) at the face nodes of (u, w): two float64 arrays
+        (faces, nx), zero at the fixed nodes (the face conditions' residual, the reactions under a prescribed
+        displacement)."""
+        wp = self._wp
+        axi, mirror = self._flags
+        ny, nx = self.grid.shape
+        with wp.ScopedDevice(self.device):
+            out = wp.zeros((2, self._edge_nodes(ny, nx)), dtype=self.dtype)
+            wp.launch(self._k_elasto.edge_force, dim=out.shape[1],
+                      inputs=[u, w, self._k2, self._h, axi, mirror, self._bottom_free, out])
+        f = out.numpy().astype(np.float64)
+        starts = [0, 2 * nx + (ny - 1 - max(2, ny - 2)) * nx][: self.free_faces]  # rows 0 and ny - 1
+        return tuple(np.stack([f[c, a:a + nx] for a in starts]) for c in (0, 1))
+
+    def _edge_stencil(self):
+        """The general force at every edge node (``edge_coordinates``) as a 3 x 3 stencil of coefficients on the
+        neighbours' u and w, and the face band (``surfaces.BAND``'s layout band[side, i, 6 out + 3 in + d + 1]:
+        the face row of the face nodes' stencil), by probing F = -K v with unit displacements on a lattice five
+        apart in both directions near the edges (25 offsets x 2 components): the force reaches at most two
+        nodes (a node term's gradients at a neighbour), so each edge node sees exactly one probe of each offset
+        within two. The stencil is stencil[18 out + 9 in + 3 (dj + 1) + di + 1, edge node], divided by the
+        node's mass where it has one (the acceleration; the massless faces keep the force). A coupling at
+        distance two is an error: the stencil has none, and the red-black sweeps update the face nodes of a
+        colour in parallel; the face's diagonal -dF_s/du_s must be positive."""
         wp = self._wp
         k = self._k_surf
         axi, mirror = self._flags
-        nx, ny = self.grid.nx, self.grid.ny
-        faces = self.free_faces
-        rows = [0, ny - 1][:faces]
-        band = np.zeros((faces, nx, k.BAND))
-        reach = 0.0  # the largest |dF/du| at |d| = 2
-        s = np.arange(nx)
-        for comp in (0, 1):
-            for off in range(5):
-                field = np.zeros(self.grid.shape, dtype=self.np_dtype)
-                field[np.ix_(rows, np.arange(off, nx, 5))] = 1.0
-                zero = wp.zeros(self.grid.shape, dtype=self.dtype)
-                probe = wp.array(field, dtype=self.dtype)
+        ny, nx = self.grid.shape
+        j, i = self.edge_coordinates()
+        n = j.size
+        coef = np.zeros((2, 2, 5, 5, n))  # out, in, dj + 2, di + 2, node
+        strips = [np.s_[:4, :], np.s_[max(0, ny - 4):, :], np.s_[:, :4], np.s_[:, max(0, nx - 4):]]
+        rows, cols = np.arange(ny), np.arange(nx)
+        nodes = np.arange(n)
+        with wp.ScopedDevice(self.device):
+            zero = wp.zeros(self.grid.shape, dtype=self.dtype)
+            probe = wp.zeros(self.grid.shape, dtype=self.dtype)
+            out = wp.zeros((2, n), dtype=self.dtype)
+            for comp in (0, 1):
                 uu, ww = (probe, zero) if comp == 0 else (zero, probe)
-                fu = wp.zeros((faces, nx), dtype=self.dtype)
-                fw = wp.zeros((faces, nx), dtype=self.dtype)
-                wp.launch(k.face_force, dim=(faces, nx),
-                          inputs=[uu, ww, self._k2, self._h, axi, mirror, self._bottom_free, fu, fw])
-                d = (off - s + 2) % 5 - 2  # the probe node t = s + d that node s sees
-                inside = (s + d >= 0) & (s + d < nx)
-                near = inside & (np.abs(d) <= 1)
-                far = inside & (np.abs(d) == 2)
-                for out, f in ((0, fu), (1, fw)):
-                    f = f.numpy()
-                    band[:, s[near], (6 * out + 3 * comp + d + 1)[near]] = f[:, near]
-                    if far.any():
-                        reach = max(reach, float(np.abs(f[:, far]).max()))
+                for oj in range(5):
+                    for oi in range(5):
+                        lattice = np.outer(rows % 5 == oj, cols % 5 == oi).astype(self.np_dtype)
+                        for strip in strips:
+                            probe[strip].assign(lattice[strip])
+                        out.zero_()
+                        wp.launch(self._k_elasto.edge_force, dim=n,
+                                  inputs=[uu, ww, self._k2, self._h, axi, mirror, self._bottom_free, out])
+                        dj = (oj - j + 2) % 5  # + 2: the probe node (j + dj - 2, i + di - 2) that node sees
+                        di = (oi - i + 2) % 5
+                        coef[:, comp, dj, di, nodes] = out.numpy()
+                        for strip in strips:
+                            probe[strip].assign(np.zeros_like(lattice[strip]))
+        far = coef.copy()
+        far[:, :, 1:4, 1:4] = 0.0
+        if np.any(far != 0.0):
+            raise RuntimeError(f"the force couples nodes two apart (|dF/du| = {np.abs(far).max():.3g}): the edge "
+                               "stencil reaches one node, and the red-black face sweeps update a colour in parallel")
+        mass = self.node_mass()[j, i]
+        near = coef[:, :, 1:4, 1:4].reshape(36, n)
+        stencil = np.where(mass > 0.0, near / np.where(mass > 0.0, mass, 1.0), near)
+        faces = self.free_faces
+        band = np.zeros((faces, nx, k.BAND))
+        for side, row in enumerate([0, ny - 1][:faces]):
+            at = np.flatnonzero(j == row)[np.argsort(i[j == row])]
+            for out_ in (0, 1):
+                for comp in (0, 1):
+                    band[side, :, 6 * out_ + 3 * comp:6 * out_ + 3 * comp + 3] = coef[out_, comp, 2, 1:4][:, at].T
         swept = np.ones((faces, nx), dtype=bool)
         swept[:, -1] = False  # fixed nodes are never swept
         if not mirror:
             swept[:, 0] = False
         swept_u = swept.copy()
         swept_u[:, 0] = False  # u = 0 on the axis / mirror
-        if reach > 0.0:
-            raise RuntimeError(f"the face forces couple face nodes two apart (|dF/du| = {reach:.3g}): the red-black "
-                               "sweeps would update coupled nodes in parallel")
         if np.any(-band[:, :, k.U_U][swept_u] <= 0) or np.any(-band[:, :, k.W_W][swept] <= 0):
             raise RuntimeError("face stiffness is not positive: the discrete energy is not convex")
-        return wp.array(band.astype(self.np_dtype), dtype=self.dtype)
+        with wp.ScopedDevice(self.device):
+            return (wp.array(stencil.astype(self.np_dtype), dtype=self.dtype),
+                    wp.array(band.astype(self.np_dtype), dtype=self.dtype))
 
     def displacement(self) -> tuple[np.ndarray, np.ndarray]:
         """(u, w) at the current level as float64 numpy arrays of shape (ny, nx)."""
@@ -639,13 +698,9 @@ class Solver:
             out = wp.zeros((4, nx), dtype=self.dtype)
             wp.launch(self._k_diag.face_stress, dim=nx,
                       inputs=[self.state.u, self.state.w, self._k2, self._h, axi, mirror, out])
-            fu = wp.zeros((1, nx), dtype=self.dtype)
-            fw = wp.zeros((1, nx), dtype=self.dtype)
-            wp.launch(self._k_surf.face_force, dim=(1, nx),
-                      inputs=[self.state.u, self.state.w, self._k2, self._h, axi, mirror, self._bottom_free, fu, fw])
         o = out.numpy().astype(np.float64)
         area = self.lateral_measure()
-        normal = fw.numpy()[0].astype(np.float64) / area
+        normal = self.face_force(self.state.u, self.state.w)[1][0] / area
         normal[-1] = 0.0
         return {"sigma_yy": normal, "sigma_xx": o[0], "sigma_tt": o[1], "sigma_xy": o[2], "w": o[3]}
 

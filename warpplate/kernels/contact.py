@@ -24,7 +24,7 @@ import warp as wp
 from .control import (BOUNDARY_NOT_CONVERGED, CONTACT_BEYOND_OBSERVE, CONTACT_NOT_RESOLVED, ERROR, ERROR_STEP,
                       LOG_FORCE, LOG_INNER, LOG_NODES, LOG_OUTCOME, LOG_OVERLAP, LOG_PENETRATION, LOG_PREVIOUS,
                       LOG_RELEASED, LOG_SXX, LOG_SXX_NODE, LOG_TENSION, LOG_TRIALS, LOG_WORK, LOG_ZONES, STEP,
-                      STEP_SWEEPS, SWEEPS)
+                      STEP_SWEEPS, SWEEPS, close_step)
 from .diagnostics import stress_at
 from .elastodynamics import lateral_weight
 from .surfaces import DISPLACEMENT, TRACTION, band_force, block_barrier, sweep_to_tolerance
@@ -87,8 +87,11 @@ def search_contact(
     cols: int,
     tolerance: Any,
     max_sweeps: int,
-    every: int,
     ctl: wp.array(dtype=wp.int32),
+    running: wp.array(dtype=wp.int32),
+    log: wp.array2d(dtype=wp.float64),
+    energy: wp.array(dtype=wp.float64),
+    close: int,
     k2: Any,
     in_contact: wp.array(dtype=wp.int32),
     shape: wp.array(dtype=Any),
@@ -104,8 +107,6 @@ def search_contact(
     x: wp.array(dtype=wp.float64),
     observe: wp.float64,
     mirror_factor: wp.float64,
-    running: wp.array(dtype=wp.int32),
-    log: wp.array2d(dtype=wp.float64),
 ):
     # The contact part of one step in one block (dim = block_dim; one thread on the CPU), after face_body_force.
     # The indenter's p^{n+1}: the rigid body's leapfrog p^{n+1} = 2 p^n - p^{n-1} + dt^2 F^n / m, or the
@@ -117,7 +118,8 @@ def search_contact(
     # penetrating nodes, else release the tensile ones, else accept; a new set met before in this step is a
     # cycle (two 20-bit hashes of the members, sums exact in float64). Then the accepted set's summary, the
     # face's largest sigma_xx (sigma_rr) and where, and the step's log row; the indenter moves on. Thread `lane`
-    # owns nodes lane + k threads. The arguments up to ctl are solve_faces'.
+    # owns nodes lane + k threads. The arguments up to `close` are solve_faces' (close = 1: the kernel also closes
+    # the step, ``close_step``).
     lane = wp.tid()
     threads = wp.block_dim()
     nx = u.shape[1]
@@ -159,7 +161,7 @@ def search_contact(
             i = i + threads
         block_barrier(zero)
         sweeps, failed = sweep_to_tolerance(u, w, top_mode, top_value, band, body, h, axisymmetric, mirror, omega,
-                                            faces, cols, tolerance, max_sweeps, every, lane, threads)
+                                            faces, cols, tolerance, max_sweeps, lane, threads)
         total = total + sweeps
         # (a), (b): the reactions over the set, the gaps outside
         f_sum = zero
@@ -332,3 +334,5 @@ def search_contact(
         ind[P] = p_new
         ind[FORCE] = f_total
         cnt[N_CONTACT] = outer
+        if close == 1:
+            close_step(ctl, running, log, energy, 0)

@@ -47,11 +47,11 @@ LOG_RELEASED = wp.constant(17)  # contact nodes released in tension during this 
 LOG_COLUMNS = 18
 
 
-@wp.kernel
-def finish_step(ctl: wp.array(dtype=wp.int32), running: wp.array(dtype=wp.int32), log: wp.array2d(dtype=wp.float64),
-                energy: wp.array(dtype=wp.float64), logged: int):
-    # close the step: its row of the log (with the plate's energies if they were computed), the step counter
-    # (the step's sweep count starts again from zero); an error stops all further steps
+@wp.func
+def close_step(ctl: wp.array(dtype=wp.int32), running: wp.array(dtype=wp.int32), log: wp.array2d(dtype=wp.float64),
+               energy: wp.array(dtype=wp.float64), logged: int):
+    # close the step (one thread): its row of the log (with the plate's energies if they were computed), the step
+    # counter (the step's sweep count starts again from zero); an error stops all further steps
     n = ctl[STEP] + 1
     row = (n - 1) % log.shape[0]
     log[row, LOG_STEP] = wp.float64(n)
@@ -66,6 +66,13 @@ def finish_step(ctl: wp.array(dtype=wp.int32), running: wp.array(dtype=wp.int32)
     ctl[STEP] = n
     if ctl[ERROR] != 0:
         running[0] = 0
+
+
+@wp.kernel
+def finish_step(ctl: wp.array(dtype=wp.int32), running: wp.array(dtype=wp.int32), log: wp.array2d(dtype=wp.float64),
+                energy: wp.array(dtype=wp.float64), logged: int):
+    # the step's close after its energies (otherwise the step's one-block kernel closes it)
+    close_step(ctl, running, log, energy, logged)
 
 
 @wp.kernel

@@ -466,16 +466,53 @@ def edge_node(k: int, rows: int, cols: int, ny: int, nx: int):
     return 2 + k / per_row, i
 
 
+@wp.func
+def edge_index(j: int, i: int, ny: int, nx: int):
+    # the position of edge node (j, i) in edge_node's order over the whole grid (rows = ny, cols = nx): the row
+    # of the probed stencil (Solver._edge_stencil) that serves the node in every box
+    if j < 2:
+        return j * nx + i
+    j_bottom = wp.max(2, ny - 2)
+    top = 2 * nx
+    if j >= j_bottom:
+        return top + (j - j_bottom) * nx + i
+    left = wp.min(nx, 2)
+    i_right = wp.max(2, nx - 2)
+    c = i
+    if i >= i_right:
+        c = left + i - i_right
+    return top + (ny - j_bottom) * nx + (j - 2) * (left + wp.max(0, nx - i_right)) + c
+
+
+@wp.func
+def stencil_row(u: wp.array2d(dtype=Any), w: wp.array2d(dtype=Any), stencil: wp.array2d(dtype=Any), s: int, j: int,
+                i: int, dj: int):
+    # the part of the probed force (Solver._edge_stencil) at edge node s = (j, i) from row j + dj, columns i - 1 .. i + 1:
+    #   a_u = sum S[k, s] u + S[9 + k, s] w,   a_w = sum S[18 + k, s] u + S[27 + k, s] w,   k = 3 (dj + 1) + di + 1
+    # (indices clamped into the grid: the coefficients of nodes beyond it are zero); all loads independent
+    ny = u.shape[0]
+    nx = u.shape[1]
+    jj = wp.min(wp.max(j + dj, 0), ny - 1)
+    au = stencil.dtype(0.0)
+    aw = stencil.dtype(0.0)
+    for di in range(-1, 2):
+        ii = wp.min(wp.max(i + di, 0), nx - 1)
+        k = 3 * (dj + 1) + di + 1
+        a = u[jj, ii]
+        b = w[jj, ii]
+        au = au + stencil[k, s] * a + stencil[9 + k, s] * b
+        aw = aw + stencil[18 + k, s] * a + stencil[27 + k, s] * b
+    return au, aw
+
+
 @wp.kernel
 def advance_edges(
     u: wp.array2d(dtype=Any),
     w: wp.array2d(dtype=Any),
     u_prev: wp.array2d(dtype=Any),
     w_prev: wp.array2d(dtype=Any),
-    k2: Any,
-    h: Any,
+    stencil: wp.array2d(dtype=Any),
     dt2: Any,
-    axisymmetric: int,
     mirror: int,
     bottom_free: int,
     layer_i: int,
@@ -486,23 +523,49 @@ def advance_edges(
     cols: int,
 ):
     # the nodes of the box rows x cols that advance_interior does not update (launched over their number,
-    # ``edge_node``): the general force (faces, axis, edges); the faces get an extrapolated first guess
+    # ``edge_node``): a = F / m from the probed 3 x 3 stencil of the general force (faces, axis, edges); the
+    # massless faces get an extrapolated first guess
     ny = u.shape[0]
     nx = u.shape[1]
     j, i = edge_node(wp.tid(), rows, cols, ny, nx)
     if is_fixed(j, i, ny, nx, mirror, bottom_free):
         return
-    m = row_mass(j, ny, bottom_free, h)
-    if m == h.dtype(0.0):
+    if j == 0 or (j == ny - 1 and bottom_free == 1):
         # massless face: extrapolated first guess, solved by the surface sweeps
-        u_prev[j, i] = h.dtype(2.0) * u[j, i] - u_prev[j, i]
-        w_prev[j, i] = h.dtype(2.0) * w[j, i] - w_prev[j, i]
+        u_prev[j, i] = dt2.dtype(2.0) * u[j, i] - u_prev[j, i]
+        w_prev[j, i] = dt2.dtype(2.0) * w[j, i] - w_prev[j, i]
+        return
+    s = edge_index(j, i, ny, nx)
+    au, aw = stencil_row(u, w, stencil, s, j, i, -1)
+    bu, bw = stencil_row(u, w, stencil, s, j, i, 0)
+    cu, cw = stencil_row(u, w, stencil, s, j, i, 1)
+    g = layer_damping(j, i, layer_i, layer_j, layer_cells, layer_gamma)
+    u_prev[j, i] = leapfrog(u[j, i], u_prev[j, i], au + bu + cu, dt2, g)
+    w_prev[j, i] = leapfrog(w[j, i], w_prev[j, i], aw + bw + cw, dt2, g)
+
+
+@wp.kernel
+def edge_force(
+    u: wp.array2d(dtype=Any),
+    w: wp.array2d(dtype=Any),
+    k2: Any,
+    h: Any,
+    axisymmetric: int,
+    mirror: int,
+    bottom_free: int,
+    out: wp.array2d(dtype=Any),
+):
+    # F = -dE/du (nodal_force) at the edge nodes of the whole grid, out[0 (u) / 1 (w), edge_index]; fixed nodes
+    # untouched: what Solver._edge_stencil probes, and the face reactions
+    k = wp.tid()
+    ny = u.shape[0]
+    nx = u.shape[1]
+    j, i = edge_node(k, ny, nx, ny, nx)
+    if is_fixed(j, i, ny, nx, mirror, bottom_free):
         return
     fu, fw = nodal_force(u, w, j, i, k2, h, axisymmetric, mirror, bottom_free)
-    m = m * lateral_weight(i, h, axisymmetric)
-    g = layer_damping(j, i, layer_i, layer_j, layer_cells, layer_gamma)
-    u_prev[j, i] = leapfrog(u[j, i], u_prev[j, i], fu / m, dt2, g)
-    w_prev[j, i] = leapfrog(w[j, i], w_prev[j, i], fw / m, dt2, g)
+    out[0, k] = fu
+    out[1, k] = fw
 
 
 @wp.kernel

@@ -10,7 +10,8 @@ with K_ss the diagonal stiffness and omega the over-relaxation (omega = 1: plain
 face node's force depends on the face values of its neighbours only (the one-sided depth difference and the
 central lateral one meet no face node two away: the set-up checks it), so during a solve (the body fixed)
     F_s = body_s + sum_{|d| <= 1} dF_s/du_{s+d} u_{s+d} + dF_s/dw_{s+d} w_{s+d}
-with the band dF/du probed once (``Solver._face_band``) and body_s from one full force evaluation per solve.
+with the band dF/du the face row of the force's probed stencil (``Solver._edge_stencil``) and body_s its next row,
+evaluated once per solve.
 Nodes of one colour (i even / odd) do not interact, so a colour is one parallel pass, and the red-black ordering
 is consistently ordered, so Young's optimal omega = 2 / (1 + sqrt(1 - rho_J^2)) applies (rho_J: Jacobi spectral
 radius). All sweeps of a solve run in one block (``solve_faces``; ``sweep_to_tolerance`` is shared with the
@@ -21,8 +22,8 @@ from typing import Any
 
 import warp as wp
 
-from .control import BOUNDARY_NOT_CONVERGED, ERROR, ERROR_STEP, STEP, STEP_SWEEPS, SWEEPS
-from .elastodynamics import lateral_weight, nodal_force
+from .control import BOUNDARY_NOT_CONVERGED, ERROR, ERROR_STEP, STEP, STEP_SWEEPS, SWEEPS, close_step
+from .elastodynamics import edge_index, lateral_weight, stencil_row
 
 wp.set_module_options({"enable_backward": False})  # no adjoints: compile the forward kernels only
 
@@ -70,27 +71,22 @@ def band_force(u: wp.array2d(dtype=Any), w: wp.array2d(dtype=Any), band: wp.arra
 def face_body_force(
     u: wp.array2d(dtype=Any),
     w: wp.array2d(dtype=Any),
-    band: wp.array3d(dtype=Any),
-    k2: Any,
-    h: Any,
-    axisymmetric: int,
+    stencil: wp.array2d(dtype=Any),
     mirror: int,
-    bottom_free: int,
     body: wp.array3d(dtype=Any),
 ):
     # launched over (faces, columns): the part of F at the face nodes that the face values do not change during
-    # a surface solve:
-    #   body = F(u) - sum_d dF/du[i+d] u[i+d] + dF/dw[i+d] w[i+d]   (F linear: the rest of the face solve is banded)
+    # a surface solve, the probed stencil's row next to the face (the face's own row is the band):
+    #   body = sum_{|d| <= 1} dF/du[j', i+d] u[j', i+d] + dF/dw[j', i+d] w[j', i+d],   j' = 1 (top), ny - 2 (bottom)
     side, i = wp.tid()
     ny = u.shape[0]
     nx = u.shape[1]
     if i == nx - 1 or (i == 0 and mirror == 0):
         return
     j = face_row(side, ny)
-    fu, fw = nodal_force(u, w, j, i, k2, h, axisymmetric, mirror, bottom_free)
-    bu, bw = band_force(u, w, band, side, j, i, w[j, i])
-    body[side, i, 0] = fu - bu
-    body[side, i, 1] = fw - bw
+    fu, fw = stencil_row(u, w, stencil, edge_index(j, i, ny, nx), j, i, 1 - 2 * side)
+    body[side, i, 0] = fu
+    body[side, i, 1] = fw
 
 
 @wp.func
@@ -160,69 +156,76 @@ def sweep_to_tolerance(
     cols: int,
     tolerance: Any,
     max_sweeps: int,
-    every: int,
     lane: int,
     threads: int,
 ):
-    # red-black sweeps of the first `cols` nodes of the free faces by the `threads` threads of one block, `every`
-    # at a time, until the largest change of the last sweep is <= tolerance x the largest face displacement;
-    # fails after max_sweeps (or a change that is not finite). A block reduction of the change closes each colour,
-    # so the next colour sees all of its updates (the last one's is the check's). Returns (sweeps, failed); every
-    # thread of the block must call it.
+    # red-black sweeps of the first `cols` nodes of the free faces by the `threads` threads of one block until
+    # the largest change of a sweep is <= tolerance x the largest face displacement; fails after max_sweeps (or a
+    # change that is not finite). A block reduction closes each colour, so that the next colour sees all of its
+    # updates: colour 0's reduces the largest displacement (colour 0's new values, colour 1's of the sweep
+    # before: they differ from this sweep's by at most the change the check allows), colour 1's the sweep's
+    # largest change. Returns (sweeps, failed); every thread of the block must call it.
     ny = u.shape[0]
     nx = u.shape[1]
     zero = h.dtype(0.0)
     sweeps = int(0)
     going = int(1)
     failed = int(0)
+    size_odd = zero  # this thread's largest |value| of its colour-1 nodes after the last sweep
     while going == 1:
         change = zero
-        size = zero
+        size = size_odd
+        scale = zero
         change_max = zero
-        for k in range(every):
-            for color in range(2):
-                half = (cols - color + 1) / 2  # nodes i = 2 q + color < cols of one face
-                nodes = faces * half
-                node = lane
-                while node < nodes:
-                    # two nodes of the colour at a time (they do not interact): both are relaxed before either
-                    # is stored, so that their loads are in flight together
-                    side = node / half
-                    i = 2 * (node - side * half) + color
-                    next_node = node + threads
-                    side_b = next_node / half
-                    i_b = 2 * (next_node - side_b * half) + color
-                    go = i < nx - 1 and (i > 0 or mirror == 1)
-                    go_b = next_node < nodes and i_b < nx - 1 and (i_b > 0 or mirror == 1)
-                    ua = zero
-                    wa = zero
-                    da = zero
-                    sa = zero
-                    ub = zero
-                    wb = zero
-                    db = zero
-                    sb = zero
-                    if go:
-                        ua, wa, da, sa = relax_face_node(u, w, top_mode, top_value, band, body, h, axisymmetric,
-                                                         omega, side, i)
-                    if go_b:
-                        ub, wb, db, sb = relax_face_node(u, w, top_mode, top_value, band, body, h, axisymmetric,
-                                                         omega, side_b, i_b)
-                    if go:
-                        j = face_row(side, ny)
-                        u[j, i] = ua
-                        w[j, i] = wa
-                    if go_b:
-                        j = face_row(side_b, ny)
-                        u[j, i_b] = ub
-                        w[j, i_b] = wb
-                    if k == every - 1:
-                        change = wp.max(change, wp.max(da, db))
-                        size = wp.max(size, wp.max(sa, sb))
-                    node = node + 2 * threads
-                change_max = block_barrier(change)  # after the last colour: the last sweep's largest change
-        scale = block_barrier(size)
-        sweeps = sweeps + every
+        for color in range(2):
+            half = (cols - color + 1) / 2  # nodes i = 2 q + color < cols of one face
+            nodes = faces * half
+            node = lane
+            if color == 1:
+                size_odd = zero
+            while node < nodes:
+                # two nodes of the colour at a time (they do not interact): both are relaxed before either
+                # is stored, so that their loads are in flight together
+                side = node / half
+                i = 2 * (node - side * half) + color
+                next_node = node + threads
+                side_b = next_node / half
+                i_b = 2 * (next_node - side_b * half) + color
+                go = i < nx - 1 and (i > 0 or mirror == 1)
+                go_b = next_node < nodes and i_b < nx - 1 and (i_b > 0 or mirror == 1)
+                ua = zero
+                wa = zero
+                da = zero
+                sa = zero
+                ub = zero
+                wb = zero
+                db = zero
+                sb = zero
+                if go:
+                    ua, wa, da, sa = relax_face_node(u, w, top_mode, top_value, band, body, h, axisymmetric,
+                                                     omega, side, i)
+                if go_b:
+                    ub, wb, db, sb = relax_face_node(u, w, top_mode, top_value, band, body, h, axisymmetric,
+                                                     omega, side_b, i_b)
+                if go:
+                    j = face_row(side, ny)
+                    u[j, i] = ua
+                    w[j, i] = wa
+                if go_b:
+                    j = face_row(side_b, ny)
+                    u[j, i_b] = ub
+                    w[j, i_b] = wb
+                change = wp.max(change, wp.max(da, db))
+                if color == 0:
+                    size = wp.max(size, wp.max(sa, sb))
+                else:
+                    size_odd = wp.max(size_odd, wp.max(sa, sb))
+                node = node + 2 * threads
+            if color == 0:
+                scale = block_barrier(size)
+            else:
+                change_max = block_barrier(change)
+        sweeps = sweeps + 1
         if change_max <= tolerance * scale:
             going = 0
         elif sweeps >= max_sweeps or not wp.isfinite(change_max):
@@ -247,41 +250,22 @@ def solve_faces(
     cols: int,
     tolerance: Any,
     max_sweeps: int,
-    every: int,
     ctl: wp.array(dtype=wp.int32),
+    running: wp.array(dtype=wp.int32),
+    log: wp.array2d(dtype=wp.float64),
+    energy: wp.array(dtype=wp.float64),
+    close: int,
 ):
     # the whole surface solve in one block (launched with dim = block_dim; one thread on the CPU), after
-    # face_body_force; its sweeps and a failure counted in ctl
+    # face_body_force; its sweeps and a failure counted in ctl; close = 1: then the step's close (``close_step``)
     lane = wp.tid()
     sweeps, failed = sweep_to_tolerance(u, w, top_mode, top_value, band, body, h, axisymmetric, mirror, omega,
-                                        faces, cols, tolerance, max_sweeps, every, lane, wp.block_dim())
+                                        faces, cols, tolerance, max_sweeps, lane, wp.block_dim())
     if lane == 0:
         ctl[SWEEPS] = sweeps
         ctl[STEP_SWEEPS] = ctl[STEP_SWEEPS] + sweeps
         if failed == 1 and ctl[ERROR] == 0:
             ctl[ERROR] = BOUNDARY_NOT_CONVERGED
             ctl[ERROR_STEP] = ctl[STEP] + 1
-
-
-@wp.kernel
-def face_force(
-    u: wp.array2d(dtype=Any),
-    w: wp.array2d(dtype=Any),
-    k2: Any,
-    h: Any,
-    axisymmetric: int,
-    mirror: int,
-    bottom_free: int,
-    out_u: wp.array2d(dtype=Any),
-    out_w: wp.array2d(dtype=Any),
-):
-    # F = -dE/du at the face nodes (diagonal probing; reactions under a prescribed displacement)
-    side, i = wp.tid()
-    ny = u.shape[0]
-    nx = u.shape[1]
-    if i == nx - 1 or (i == 0 and mirror == 0):
-        return
-    j = face_row(side, ny)
-    fu, fw = nodal_force(u, w, j, i, k2, h, axisymmetric, mirror, bottom_free)
-    out_u[side, i] = fu
-    out_w[side, i] = fw
+        if close == 1:
+            close_step(ctl, running, log, energy, 0)

@@ -1,0 +1,89 @@
+#!/usr/bin/env python
+"""How many rows one thread of ``advance_interior`` should march down, by grid size: the measurement behind
+``Solver.interior_rows``.
+
+A thread that marches down R rows of its column keeps the 3 x 3 neighbourhood in registers and loads three new
+values of u and of w per node (instead of nine), but a grid of nx x ny points has only nx ny / R threads: on a
+small grid a large R leaves the GPU nearly empty and the time is one thread's chain of R dependent nodes. For
+each size (the square grids of ``bench_step.py``, random data) and precision this times the interior kernel
+alone with R = 1, 2, 4, 8, 16 (on CUDA ten launches captured as one graph and replayed; medians of
+``--repeats`` blocks) and prints the time per update, the threads launched, the best R and the R that
+``Solver.interior_rows`` picks.
+
+    python benchmarks/interior_rows.py --device cuda --sizes 1e4 1e5 2e5 1e6 4e6 1.6e7
+"""
+
+from __future__ import annotations
+
+import argparse
+import os
+import sys
+
+sys.path.insert(0, os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
+
+from benchmarks.bench_step import build_solver, fill_random, fmt_t, time_per_call  # noqa: E402
+
+CHOICES = (1, 2, 4, 8, 16)
+LAUNCHES = 10  # launches per timed call (one graph on CUDA)
+
+
+def time_rows(wp, solver, rows: int, repeats: int, min_block: float) -> float:
+    """Seconds per launch of the interior kernel over the whole interior with ``rows`` rows per thread."""
+    g = solver.grid
+    j0, j1, width = 2, g.ny - 2, g.nx - 4
+    args = solver._interior_args() + [j0, j1, rows]
+    dim = (-(-(j1 - j0) // rows), width)
+    kernel = solver._k_elasto.advance_interior
+
+    def launches():
+        for _ in range(LAUNCHES):
+            wp.launch(kernel, dim=dim, inputs=args)
+
+    with wp.ScopedDevice(solver.device):
+        launches()  # compile, warm up
+        fn = launches
+        if solver.device.is_cuda:
+            with wp.ScopedCapture() as cap:
+                launches()
+            fn = lambda: wp.capture_launch(cap.graph)  # noqa: E731
+        t, _, _ = time_per_call(fn, lambda: wp.synchronize_device(solver.device), repeats, min_block)
+    return t / LAUNCHES
+
+
+def main(argv=None) -> int:
+    p = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
+    p.add_argument("--device", choices=("cpu", "cuda"), default="cuda")
+    p.add_argument("--sizes", nargs="+", type=float, default=[1e4, 1e5, 2e5, 1e6, 4e6, 1.6e7])
+    p.add_argument("--precision", nargs="+", choices=("float32", "float64"), default=["float32", "float64"])
+    p.add_argument("--repeats", type=int, default=3)
+    p.add_argument("--min-block", type=float, default=0.1)
+    a = p.parse_args(argv)
+    import warp as wp
+
+    wp.config.quiet = True
+    wp.init()
+    if a.device == "cuda" and not wp.is_cuda_available():
+        print("error: --device cuda: no CUDA device (allowed: cpu, or a machine with a GPU)", file=sys.stderr)
+        return 2
+    dev = wp.get_device(a.device)
+    print(f"device: {dev.name} ({dev.alias}), warp {wp.config.version}")
+    head = "| points | nx x ny | precision | " + " | ".join(f"R = {r}" for r in CHOICES) + " | best | picked |"
+    print(head)
+    print("|" + " --- |" * (head.count("|") - 1))
+    for size in a.sizes:
+        for prec in a.precision:
+            s = build_solver(int(size), prec, "axisymmetric", a.device)
+            fill_random(s)
+            times = {r: time_rows(wp, s, r, a.repeats, a.min_block) for r in CHOICES}
+            best = min(times, key=times.get)
+            picked = s.interior_rows(s.grid.ny - 4, s.grid.nx - 4)
+            cells = " | ".join(f"{fmt_t(t)} ({-(-(s.grid.ny - 4) // r) * (s.grid.nx - 4)})"
+                               for r, t in times.items())
+            print(f"| {size:.0e} | {s.grid.nx} x {s.grid.ny} | {prec} | {cells} | {best} | {picked} "
+                  f"({times[picked] / times[best]:.2f}x best) |", flush=True)
+    print("(each cell: time per interior update (threads launched))")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
