@@ -33,7 +33,7 @@ for part in "$@"; do
         | grep -v "^Module\|^Warp" | tee "$out/interior_rows.log" | tail -16 ;;
     load)
       timeout 240 python3 benchmarks/bench_step.py --device cuda --scene load --repeats 3 --min-block 0.1 \
-        --eager-up-to 1e5 --sizes 1e4 1e6 1e8 --copy-mib 512 2>&1 \
+        --eager-up-to 1e5 --sizes 1e4 1e6 1e8 --copy-mib 512 --profile 2>&1 \
         | grep -v "^Module\|^Warp" | tee "$out/bench_load.log" | tail -25 ;;
     accuracy)
       for prec in float64 float32; do

@@ -71,6 +71,18 @@ def node_hash(i: int, salt: int):
     return wp.float64(x & wp.uint32(1048575)) + wp.float64(1.0)
 
 
+@wp.func
+def impose_set(in_contact: wp.array(dtype=wp.int32), shape: wp.array(dtype=Any), top_mode: wp.array(dtype=wp.int32),
+               top_value: wp.array(dtype=Any), p: wp.float64, i: int):
+    # the trial set's condition at node i: w = f = p - shape in contact, zero traction outside
+    if in_contact[i] == 1:
+        top_mode[i] = DISPLACEMENT
+        top_value[i] = shape.dtype(p - wp.float64(shape[i]))
+    else:
+        top_mode[i] = TRACTION
+        top_value[i] = shape.dtype(0.0)
+
+
 @wp.kernel
 def search_contact(
     u: wp.array2d(dtype=Any),
@@ -130,13 +142,15 @@ def search_contact(
         p_new = wp.float64(2.0) * ind[P] - ind[P_PREV] + dt2_over_mass * ind[FORCE]
     else:
         p_new = table[n]
-    if cnt[N_CONTACT] == 0:
-        i = lane
-        while i < nx:
+    first = cnt[N_CONTACT] == 0
+    i = lane
+    while i < nx:
+        if first:
             in_contact[i] = 0
             if i < nx - 1 and p_new > wp.float64(0.0) and wp.float64(shape[i]) <= p_new:
                 in_contact[i] = 1
-            i = i + threads
+        impose_set(in_contact, shape, top_mode, top_value, p_new, i)
+        i = i + threads
     tol_gap = h.dtype(wp.float64(1.0e-9) * wp.max(wp.abs(p_new), wp.float64(1.0e-30)))
     trial = int(0)
     final = int(0)
@@ -150,16 +164,7 @@ def search_contact(
     force = zero
     searching = int(1)
     while searching == 1:
-        i = lane
-        while i < nx:
-            if in_contact[i] == 1:
-                top_mode[i] = DISPLACEMENT
-                top_value[i] = h.dtype(p_new - wp.float64(shape[i]))
-            else:
-                top_mode[i] = TRACTION
-                top_value[i] = zero
-            i = i + threads
-        block_barrier(zero)
+        block_barrier(zero)  # the set imposed on all nodes before the sweeps
         sweeps, failed = sweep_to_tolerance(u, w, top_mode, top_value, band, body, h, axisymmetric, mirror, omega,
                                             faces, cols, tolerance, max_sweeps, lane, threads)
         total = total + sweeps
@@ -251,11 +256,13 @@ def search_contact(
             action = NONE
             unresolved = 1
         i = lane
-        while i < nx:
+        while i < nx:  # the move, and the new set imposed
             if action == JOIN and verdict[i] == PENETRATING:
                 in_contact[i] = 1
             elif action == LEAVE and verdict[i] == TENSILE:
                 in_contact[i] = 0
+            if action != NONE:
+                impose_set(in_contact, shape, top_mode, top_value, p_new, i)
             i = i + threads
     block_barrier(zero)  # the last move seen by all
     # the accepted set: outermost and innermost node, separate zones, largest sigma in it, largest f - w outside;
