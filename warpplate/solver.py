@@ -232,7 +232,6 @@ class Solver:
         self._row_blocks = self.row_blocks(self.grid.ny, self.grid.nx)
         self.from_rest = True  # the plate starts at rest: only the region the waves can have reached is updated
         self._box = self.grid.shape
-        self._omega = dt_(self.omega)
         self._face_threads = 1 if self.device.is_cpu else FACE_BLOCK
         with wp.ScopedDevice(self.device):
             z = lambda: wp.zeros(self.grid.shape, dtype=dt_)  # noqa: E731
@@ -514,7 +513,7 @@ class Solver:
         top condition, the band and body forces, the sweep parameters, the control array, and what closing the
         step needs (``close`` = 1: the kernel closes it, ``kernels.control.close_step``)."""
         axi, mirror = self._flags
-        return [u, w, self.top_mode, self.top_value, self._band, self._body, self._h, axi, mirror, self._omega,
+        return [u, w, self.top_mode, self.top_value, self._band, self._body, self._h, axi, mirror,
                 self.free_faces, self._box[1], self.dtype(self.tolerance), self.max_sweeps, self._ctl,
                 self._running, self._log, self._energy, int(close)]
 
@@ -668,6 +667,8 @@ class Solver:
         swept_u[:, 0] = False  # u = 0 on the axis / mirror
         if np.any(-band[:, :, k.U_U][swept_u] <= 0) or np.any(-band[:, :, k.W_W][swept] <= 0):
             raise RuntimeError("face stiffness is not positive: the discrete energy is not convex")
+        band[:, :, k.RELAX_U][swept_u] = self.omega / band[:, :, k.U_U][swept_u]
+        band[:, :, k.RELAX_W][swept] = self.omega / band[:, :, k.W_W][swept]
         with wp.ScopedDevice(self.device):
             return (wp.array(stencil.astype(self.np_dtype), dtype=self.dtype),
                     wp.array(band.astype(self.np_dtype), dtype=self.dtype))

@@ -94,7 +94,6 @@ def search_contact(
     h: Any,
     axisymmetric: int,
     mirror: int,
-    omega: Any,
     faces: int,
     cols: int,
     tolerance: Any,
@@ -165,7 +164,7 @@ def search_contact(
     searching = int(1)
     while searching == 1:
         block_barrier(zero)  # the set imposed on all nodes before the sweeps
-        sweeps, failed = sweep_to_tolerance(u, w, top_mode, top_value, band, body, h, axisymmetric, mirror, omega,
+        sweeps, failed = sweep_to_tolerance(u, w, top_mode, top_value, band, body, h, axisymmetric, mirror,
                                             faces, cols, tolerance, max_sweeps, lane, threads)
         total = total + sweeps
         # (a), (b): the reactions over the set, the gaps outside

@@ -38,10 +38,13 @@ def face_row(side: int, ny: int):
     return ny - 1
 
 
-BAND = 12  # band entries per face node: band[side, i, 6 out + 3 in + d + 1], out, in = 0 (u) / 1 (w), |d| <= 1
+BAND = 14  # band entries per face node: band[side, i, 6 out + 3 in + d + 1], out, in = 0 (u) / 1 (w), |d| <= 1,
+# then the two relaxation factors
 U_U = wp.constant(1)  # dF_u/du_i
 W_U = wp.constant(7)  # dF_w/du_i
 W_W = wp.constant(10)  # dF_w/dw_i
+RELAX_U = wp.constant(12)  # omega / (dF_u/du_i) (zero where u_i is not swept)
+RELAX_W = wp.constant(13)  # omega / (dF_w/dw_i)
 
 
 @wp.func
@@ -99,12 +102,11 @@ def relax_face_node(
     body: wp.array3d(dtype=Any),
     h: Any,
     axisymmetric: int,
-    omega: Any,
     side: int,
     i: int,
 ):
     # one Gauss-Seidel update of face node i (side 0 = top, 1 = free bottom): u_s <- u_s + omega (F_s + f_s) / K_ss
-    # (K_ss = -dF_s/du_s), u first, then w with F_w corrected for the new u_s. Loads only: returns the new
+    # (K_ss = -dF_s/du_s; omega / K_ss set up in the band, RELAX_U and RELAX_W), u first, then w with F_w corrected for the new u_s. Loads only: returns the new
     # (u_s, w_s), the largest change (infinite if not finite) and the largest displacement of the node; the
     # caller stores them, so that the loads of the next node of the colour can be issued before
     ny = u.shape[0]
@@ -123,11 +125,11 @@ def relax_face_node(
     fu, fw = band_force(u, w, band, side, j, i, w_self)
     u_new = u_old
     if i > 0:
-        u_new = u_old - omega * (body[side, i, 0] + fu) / band[side, i, U_U]
+        u_new = u_old - (body[side, i, 0] + fu) * band[side, i, RELAX_U]
     w_new = w_self
     if mode == TRACTION:
         f = body[side, i, 1] + fw + band[side, i, W_U] * (u_new - u_old) + load
-        w_new = w_old - omega * f / band[side, i, W_W]
+        w_new = w_old - f * band[side, i, RELAX_W]
     change = wp.max(wp.abs(u_new - u_old), wp.abs(w_new - w_old))
     if not wp.isfinite(change):
         change = h.dtype(wp.inf)
@@ -151,7 +153,6 @@ def sweep_to_tolerance(
     h: Any,
     axisymmetric: int,
     mirror: int,
-    omega: Any,
     faces: int,
     cols: int,
     tolerance: Any,
@@ -203,10 +204,10 @@ def sweep_to_tolerance(
                 sb = zero
                 if go:
                     ua, wa, da, sa = relax_face_node(u, w, top_mode, top_value, band, body, h, axisymmetric,
-                                                     omega, side, i)
+                                                     side, i)
                 if go_b:
                     ub, wb, db, sb = relax_face_node(u, w, top_mode, top_value, band, body, h, axisymmetric,
-                                                     omega, side_b, i_b)
+                                                     side_b, i_b)
                 if go:
                     j = face_row(side, ny)
                     u[j, i] = ua
@@ -245,7 +246,6 @@ def solve_faces(
     h: Any,
     axisymmetric: int,
     mirror: int,
-    omega: Any,
     faces: int,
     cols: int,
     tolerance: Any,
@@ -259,7 +259,7 @@ def solve_faces(
     # the whole surface solve in one block (launched with dim = block_dim; one thread on the CPU), after
     # face_body_force; its sweeps and a failure counted in ctl; close = 1: then the step's close (``close_step``)
     lane = wp.tid()
-    sweeps, failed = sweep_to_tolerance(u, w, top_mode, top_value, band, body, h, axisymmetric, mirror, omega,
+    sweeps, failed = sweep_to_tolerance(u, w, top_mode, top_value, band, body, h, axisymmetric, mirror,
                                         faces, cols, tolerance, max_sweeps, lane, wp.block_dim())
     if lane == 0:
         ctl[SWEEPS] = sweeps
