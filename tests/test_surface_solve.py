@@ -172,3 +172,24 @@ def test_one_block_face_solve_agrees_across_block_sizes(geometry, bottom):
     assert sw1 == sw2 and sum(sw1) > 100
     scale = np.abs(w1).max()
     assert scale > 0 and max(np.abs(u1 - u2).max(), np.abs(w1 - w2).max()) <= 1e-13 * scale
+
+
+@pytest.mark.parametrize("case,bottom", [("sphere", "free"), ("wedge", "clamped")])
+def test_face_body_in_block_equals_its_own_launch(case, bottom, monkeypatch):
+    """Narrow faces get their body force inside the solve's block, wide ones from a launch of face_body_force
+    before it: the same formula, so a contact run (both faces swept with a free bottom) is the same bit for bit
+    either way."""
+    import warpplate.solver as solver_module
+    from warpplate.scenes import paper_case, run_contact
+
+    problem = paper_case(case, bottom, cells_per_h=8, t_end=2.0, device="cpu")
+    runs = []
+    for limit in (solver_module.FACE_BODY_IN_BLOCK, 0):
+        monkeypatch.setattr(solver_module, "FACE_BODY_IN_BLOCK", limit)
+        s = Solver(problem)
+        assert s._body_here() == (limit > 0)
+        runs.append(run_contact(problem, solver=s)[0])
+    assert np.abs(runs[0].force).max() > 0
+    np.testing.assert_array_equal(runs[0].force, runs[1].force)
+    np.testing.assert_array_equal(runs[0].sweeps, runs[1].sweeps)
+    np.testing.assert_array_equal(runs[0].contact_radius, runs[1].contact_radius)

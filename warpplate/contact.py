@@ -121,9 +121,10 @@ class Contact:
     # -- one time level (launches only) ---------------------------------------------------------------------
     def search(self, u, w, close: int) -> None:
         """Find the contact at the new level (u, w hold the interior at level n+1) and advance the indenter: the
-        body's part of the face forces, then one launch of one block (``kernels.contact.search_contact``): the
-        rigid body's prediction, the first trial set, the whole contact-edge iteration with its surface solves,
-        the summary and the log row (``close`` = 1: and the step's close)."""
+        body's part of the face forces (``Solver.face_body_force``), then one launch of one block
+        (``kernels.contact.search_contact``): the rigid body's prediction, the first trial set, the whole
+        contact-edge iteration with its surface solves, the summary and the log row (``close`` = 1: and the
+        step's close)."""
         s = self.solver
         wp = s._wp
         k = self._k

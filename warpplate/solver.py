@@ -21,6 +21,8 @@ ACTIVE_MARGIN_CELLS = 24  # cells beyond c1 t that the active region keeps (the 
 ACTIVE_CHUNKS = 8  # the active region grows in steps of 1/8 of the grid (one captured graph per size)
 ACTIVE_MIN_POINTS = 20000  # below this the captures of the region's sizes cost more than the region saves
 LOG_ROWS = 256  # steps the device log holds between two host reads
+FACE_BODY_IN_BLOCK = 1024  # up to this many face nodes the one-block solve computes their body force itself (a
+# few nodes per thread, one kernel fewer); wider faces get a launch of face_body_force over them first
 FACE_BLOCK = 256  # threads of the one block that solves the faces on CUDA (one thread on the CPU; a module is
 # compiled per block size, so it is fixed)
 # rows one thread of advance_interior marches down (``interior_rows``): on the CPU (one core runs the threads in
@@ -510,18 +512,25 @@ class Solver:
 
     def face_solve_args(self, u, w, close: int) -> list:
         """The arguments of ``solve_faces``, which ``search_contact`` takes first too: the faces of (u, w), the
-        top condition, the band and body forces, the sweep parameters, the control array, and what closing the
-        step needs (``close`` = 1: the kernel closes it, ``kernels.control.close_step``)."""
+        top condition, the band and body forces, the sweep parameters, the control array, what closing the
+        step needs (``close`` = 1: the kernel closes it, ``kernels.control.close_step``), and the stencil with
+        whether the kernel computes the face body itself (``face_body_force``)."""
         axi, mirror = self._flags
         return [u, w, self.top_mode, self.top_value, self._band, self._body, self._h, axi, mirror,
                 self.free_faces, self._box[1], self.dtype(self.tolerance), self.max_sweeps, self._ctl,
-                self._running, self._log, self._energy, int(close)]
+                self._running, self._log, self._energy, int(close), self._stencil, int(self._body_here())]
+
+    def _body_here(self) -> bool:
+        """Whether the one-block solve computes the face body force itself (up to FACE_BODY_IN_BLOCK face nodes)."""
+        return self.free_faces * self._box[1] <= FACE_BODY_IN_BLOCK
 
     def face_body_force(self, u, w) -> None:
-        """The part of the face forces that the face values do not change (``surfaces.face_body_force``), for the
-        banded sweeps that follow on the same interior."""
-        self._wp.launch(self._k_surf.face_body_force, dim=(self.free_faces, self._box[1]),
-                        inputs=[u, w, self._stencil, self._flags[1], self._body])
+        """The part of the face forces that the face values do not change (``surfaces.face_body``), for the
+        banded sweeps that follow on the same interior: one launch over wide faces; narrow ones (``_body_here``)
+        get it inside the solve's block, and nothing is launched here."""
+        if not self._body_here():
+            self._wp.launch(self._k_surf.face_body_force, dim=(self.free_faces, self._box[1]),
+                            inputs=[u, w, self._stencil, self._flags[1], self._body])
 
     def solve_surfaces(self, u, w) -> int:
         """The surface solve on its own, run now (not part of a step): returns the sweeps used, raises

@@ -27,7 +27,7 @@ from .control import (BOUNDARY_NOT_CONVERGED, CONTACT_BEYOND_OBSERVE, CONTACT_NO
                       STEP_SWEEPS, SWEEPS, close_step)
 from .diagnostics import stress_at
 from .elastodynamics import lateral_weight
-from .surfaces import DISPLACEMENT, TRACTION, band_force, block_barrier, sweep_to_tolerance
+from .surfaces import DISPLACEMENT, TRACTION, band_force, block_barrier, face_body_in_block, sweep_to_tolerance
 
 wp.set_module_options({"enable_backward": False})  # no adjoints: compile the forward kernels only
 
@@ -103,6 +103,8 @@ def search_contact(
     log: wp.array2d(dtype=wp.float64),
     energy: wp.array(dtype=wp.float64),
     close: int,
+    stencil: wp.array2d(dtype=Any),
+    body_here: int,
     k2: Any,
     in_contact: wp.array(dtype=wp.int32),
     shape: wp.array(dtype=Any),
@@ -119,7 +121,8 @@ def search_contact(
     observe: wp.float64,
     mirror_factor: wp.float64,
 ):
-    # The contact part of one step in one block (dim = block_dim; one thread on the CPU), after face_body_force.
+    # The contact part of one step in one block (dim = block_dim; one thread on the CPU), after face_body_force
+    # (body_here = 1: the face body computed here first, ``face_body_in_block``).
     # The indenter's p^{n+1}: the rigid body's leapfrog p^{n+1} = 2 p^n - p^{n-1} + dt^2 F^n / m, or the
     # prescribed table. The first trial set: level n's, or with no contact at level n (first touch, or after
     # separation) the paper's S0, the nodes of the undeformed face inside the indenter. Each trial: impose the set
@@ -129,12 +132,14 @@ def search_contact(
     # penetrating nodes, else release the tensile ones, else accept; a new set met before in this step is a
     # cycle (two 20-bit hashes of the members, sums exact in float64). Then the accepted set's summary, the
     # face's largest sigma_xx (sigma_rr) and where, and the step's log row; the indenter moves on. Thread `lane`
-    # owns nodes lane + k threads. The arguments up to `close` are solve_faces' (close = 1: the kernel also closes
+    # owns nodes lane + k threads. The arguments up to `body_here` are solve_faces' (close = 1: the kernel also closes
     # the step, ``close_step``).
     lane = wp.tid()
     threads = wp.block_dim()
     nx = u.shape[1]
     zero = h.dtype(0.0)
+    if body_here == 1:
+        face_body_in_block(u, w, stencil, mirror, body, faces, cols, lane, threads)
     n = ctl[STEP] + 1
     p_new = wp.float64(0.0)
     if impact == 1:

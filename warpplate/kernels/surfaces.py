@@ -70,6 +70,21 @@ def band_force(u: wp.array2d(dtype=Any), w: wp.array2d(dtype=Any), band: wp.arra
     return fu, fw
 
 
+@wp.func
+def face_body(u: wp.array2d(dtype=Any), w: wp.array2d(dtype=Any), stencil: wp.array2d(dtype=Any), mirror: int,
+              body: wp.array3d(dtype=Any), side: int, i: int):
+    # the part of F at face node i that the face values do not change during a surface solve: the probed
+    # stencil's row next to the face (the face's own row is the band):
+    #   body = sum_{|d| <= 1} dF/du[j', i+d] u[j', i+d] + dF/dw[j', i+d] w[j', i+d],   j' = 1 (top), ny - 2 (bottom)
+    ny = u.shape[0]
+    nx = u.shape[1]
+    if i < nx - 1 and (i > 0 or mirror == 1):
+        j = face_row(side, ny)
+        fu, fw = stencil_row(u, w, stencil, edge_index(j, i, ny, nx), j, i, 1 - 2 * side)
+        body[side, i, 0] = fu
+        body[side, i, 1] = fw
+
+
 @wp.kernel
 def face_body_force(
     u: wp.array2d(dtype=Any),
@@ -78,18 +93,9 @@ def face_body_force(
     mirror: int,
     body: wp.array3d(dtype=Any),
 ):
-    # launched over (faces, columns): the part of F at the face nodes that the face values do not change during
-    # a surface solve, the probed stencil's row next to the face (the face's own row is the band):
-    #   body = sum_{|d| <= 1} dF/du[j', i+d] u[j', i+d] + dF/dw[j', i+d] w[j', i+d],   j' = 1 (top), ny - 2 (bottom)
+    # face_body over (faces, columns), before a solve of wide faces (narrow ones: inside the solve's block)
     side, i = wp.tid()
-    ny = u.shape[0]
-    nx = u.shape[1]
-    if i == nx - 1 or (i == 0 and mirror == 0):
-        return
-    j = face_row(side, ny)
-    fu, fw = stencil_row(u, w, stencil, edge_index(j, i, ny, nx), j, i, 1 - 2 * side)
-    body[side, i, 0] = fu
-    body[side, i, 1] = fw
+    face_body(u, w, stencil, mirror, body, side, i)
 
 
 @wp.func
@@ -140,6 +146,17 @@ def relax_face_node(
 def block_barrier(x: Any):
     # all threads of the block wait here (a block reduction), and see each other's earlier writes
     return wp.tile_extract(wp.tile_max(wp.tile(x)), 0)
+
+
+@wp.func
+def face_body_in_block(u: wp.array2d(dtype=Any), w: wp.array2d(dtype=Any), stencil: wp.array2d(dtype=Any),
+                       mirror: int, body: wp.array3d(dtype=Any), faces: int, cols: int, lane: int, threads: int):
+    # face_body of the first `cols` nodes of the faces by the threads of one block, seen by all of them after
+    node = lane
+    while node < faces * cols:
+        face_body(u, w, stencil, mirror, body, node / cols, node % cols)
+        node = node + threads
+    block_barrier(stencil.dtype(0.0))
 
 
 @wp.func
@@ -255,10 +272,15 @@ def solve_faces(
     log: wp.array2d(dtype=wp.float64),
     energy: wp.array(dtype=wp.float64),
     close: int,
+    stencil: wp.array2d(dtype=Any),
+    body_here: int,
 ):
     # the whole surface solve in one block (launched with dim = block_dim; one thread on the CPU), after
-    # face_body_force; its sweeps and a failure counted in ctl; close = 1: then the step's close (``close_step``)
+    # face_body_force (body_here = 1: the body computed here first); its sweeps and a failure counted in ctl;
+    # close = 1: then the step's close (``close_step``)
     lane = wp.tid()
+    if body_here == 1:
+        face_body_in_block(u, w, stencil, mirror, body, faces, cols, lane, wp.block_dim())
     sweeps, failed = sweep_to_tolerance(u, w, top_mode, top_value, band, body, h, axisymmetric, mirror,
                                         faces, cols, tolerance, max_sweeps, lane, wp.block_dim())
     if lane == 0:
