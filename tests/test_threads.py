@@ -44,3 +44,31 @@ def test_a_failed_graph_capture_falls_back_to_eager_launches(monkeypatch):
             s.step()
     assert not s.use_graphs
     assert [c.force for c in s.contact.history] == [c.force for c in ref.contact.history]
+
+
+def test_rows_per_thread_do_not_change_the_result(monkeypatch):
+    """A thread of advance_interior marches down R rows of its column, loading ahead of its stores (CUDA picks
+    R = 1 ... 16 by grid size, the CPU 8): every R gives the same step bit for bit, including R that do not
+    divide the rows and R = 1 (no reuse of the neighbourhood)."""
+    runs = []
+    for rows in (1, 3, 8, 16):
+        monkeypatch.setattr(solver_module, "INTERIOR_ROWS_CPU", rows)
+        runs.append(_run(monkeypatch, 1, 0))
+    for blocks, (u, w), f in runs[1:]:
+        assert np.array_equal(u, runs[0][1][0]) and np.array_equal(w, runs[0][1][1]) and f == runs[0][2]
+    assert np.abs(runs[0][1][1]).max() > 0
+
+
+def test_interior_rows_fill_the_device():
+    """On CUDA the rows per thread are halved from 16 while the launch would have fewer than
+    INTERIOR_THREADS_CUDA threads; the CPU keeps its 8."""
+    from warpplate.solver import INTERIOR_ROWS_CPU, INTERIOR_THREADS_CUDA, interior_rows
+
+    assert interior_rows(True, 46, 96) == interior_rows(True, 4000, 4000) == INTERIOR_ROWS_CPU
+    assert interior_rows(False, 46, 196) == 1  # 1e4 points: every thread one node
+    assert interior_rows(False, 3996, 3996) == 16  # 1.6e7 points
+    for rows, width in ((46, 196), (220, 890), (496, 1996), (996, 3996), (3996, 3996), (20, 20)):
+        r = interior_rows(False, rows, width)
+        threads = width * -(-rows // r)
+        assert r in (1, 2, 4, 8, 16) and (threads >= INTERIOR_THREADS_CUDA or r == 1)
+        assert r == 16 or width * -(-rows // (2 * r)) < INTERIOR_THREADS_CUDA  # the largest R that fills it

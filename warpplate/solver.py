@@ -27,11 +27,13 @@ FACE_BLOCK = 256  # threads of the one block that solves the faces on CUDA (one 
 # compiled per block size, so it is fixed)
 # rows one thread of advance_interior marches down (``interior_rows``): on the CPU (one core runs the threads in
 # turn) 8 keeps the rows a column touches in the caches (the interior at 1e7 points: 101 / 99 ms against
-# 143 / 202 ms with 16, float32 / float64, bench_step --scene contact); on CUDA 16, halved while the launch
-# would have fewer than INTERIOR_THREADS_CUDA threads (benchmarks/interior_rows.py)
+# 143 / 202 ms with 16, float32 / float64, bench_step --scene contact); on CUDA 16 (the one value measured on a
+# GPU so far), halved while the launch would have fewer than INTERIOR_THREADS_CUDA threads, about one wave
+# of the H100 at the kernel's registers (132 SMs x 672 threads in float32): with 16 rows a grid of 1e4 points
+# has ~600 threads, each a chain of 16 dependent nodes (not yet measured on a GPU: benchmarks/interior_rows.py)
 INTERIOR_ROWS_CPU = 8
 INTERIOR_ROWS_CUDA = 16
-INTERIOR_THREADS_CUDA = 1 << 17
+INTERIOR_THREADS_CUDA = 1 << 16
 _POOL = None
 
 
