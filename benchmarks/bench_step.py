@@ -65,8 +65,8 @@ import warp as wp
 BYTES_PER_POINT_VALUES = 6  # read u^n, w^n, u^{n-1}, w^{n-1}; write u^{n+1}, w^{n+1} (in place)
 CPU_DEFAULT_SIZES = [1e4, 1e5, 1e6, 1e7]
 CUDA_DEFAULT_SIZES = [1e4, 1e5, 1e6, 1e7, 1e8]
-# peak footprint estimate, in full-grid arrays of the working precision: 4 state arrays + the transient
-# arrays of Solver._face_stiffness (a numpy field and two warp arrays, old and new alive together) + the fill
+# peak footprint estimate, in full-grid arrays of the working precision: 4 state arrays + the two transient
+# arrays of Solver._edge_stencil's probes + the random fill (host) and the copies of set-up
 HOST_ARRAYS_CPU = 10
 DEVICE_ARRAYS_CUDA = 9
 HOST_ARRAYS_CUDA = 3

@@ -633,8 +633,9 @@ class Solver:
         j, i = self.edge_coordinates()
         n = j.size
         coef = np.zeros((2, 2, 5, 5, n))  # out, in, dj + 2, di + 2, node
-        strips = [np.s_[:4, :], np.s_[max(0, ny - 4):, :], np.s_[:, :4], np.s_[:, max(0, nx - 4):]]
         rows, cols = np.arange(ny), np.arange(nx)
+        strips = [(rows[:4], cols), (rows[max(0, ny - 4):], cols), (rows, cols[:4]), (rows, cols[max(0, nx - 4):])]
+        view = lambda a, r, c: a[int(r[0]):int(r[-1]) + 1, int(c[0]):int(c[-1]) + 1]  # noqa: E731
         nodes = np.arange(n)
         with wp.ScopedDevice(self.device):
             zero = wp.zeros(self.grid.shape, dtype=self.dtype)
@@ -644,17 +645,17 @@ class Solver:
                 uu, ww = (probe, zero) if comp == 0 else (zero, probe)
                 for oj in range(5):
                     for oi in range(5):
-                        lattice = np.outer(rows % 5 == oj, cols % 5 == oi).astype(self.np_dtype)
-                        for strip in strips:
-                            probe[strip].assign(lattice[strip])
+                        for r, c in strips:  # the lattice within two of the edge nodes, strip by strip
+                            view(probe, r, c).assign(
+                                np.outer(r % 5 == oj, c % 5 == oi).astype(self.np_dtype))
                         out.zero_()
                         wp.launch(self._k_elasto.edge_force, dim=n,
                                   inputs=[uu, ww, self._k2, self._h, axi, mirror, self._bottom_free, out])
                         dj = (oj - j + 2) % 5  # + 2: the probe node (j + dj - 2, i + di - 2) that node sees
                         di = (oi - i + 2) % 5
                         coef[:, comp, dj, di, nodes] = out.numpy()
-                        for strip in strips:
-                            probe[strip].assign(np.zeros_like(lattice[strip]))
+                        for r, c in strips:
+                            view(probe, r, c).zero_()
         far = coef.copy()
         far[:, :, 1:4, 1:4] = 0.0
         if np.any(far != 0.0):
