@@ -1,6 +1,6 @@
 #!/usr/bin/env python
 """How many rows one thread of ``advance_interior`` should march down, by grid size: the measurement behind
-``Solver.interior_rows``.
+``solver.interior_rows``.
 
 A thread that marches down R rows of its column keeps the 3 x 3 neighbourhood in registers and loads three new
 values of u and of w per node (instead of nine), but a grid of nx x ny points has only nx ny / R threads: on a
@@ -8,7 +8,7 @@ small grid a large R leaves the GPU nearly empty and the time is one thread's ch
 each size (the square grids of ``bench_step.py``, random data) and precision this times the interior kernel
 alone with R = 1, 2, 4, 8, 16 (on CUDA ten launches captured as one graph and replayed; medians of
 ``--repeats`` blocks) and prints the time per update, the threads launched, the best R and the R that
-``Solver.interior_rows`` picks.
+``solver.interior_rows`` picks.
 
     python benchmarks/interior_rows.py --device cuda --sizes 1e4 1e5 2e5 1e6 4e6 1.6e7
 """
@@ -60,6 +60,8 @@ def main(argv=None) -> int:
     a = p.parse_args(argv)
     import warp as wp
 
+    from warpplate.solver import interior_rows
+
     wp.config.quiet = True
     wp.init()
     if a.device == "cuda" and not wp.is_cuda_available():
@@ -76,7 +78,7 @@ def main(argv=None) -> int:
             fill_random(s)
             times = {r: time_rows(wp, s, r, a.repeats, a.min_block) for r in CHOICES}
             best = min(times, key=times.get)
-            picked = s.interior_rows(s.grid.ny - 4, s.grid.nx - 4)
+            picked = interior_rows(s.device.is_cpu, s.grid.ny - 4, s.grid.nx - 4)
             cells = " | ".join(f"{fmt_t(t)} ({-(-(s.grid.ny - 4) // r) * (s.grid.nx - 4)})"
                                for r, t in times.items())
             print(f"| {size:.0e} | {s.grid.nx} x {s.grid.ny} | {prec} | {cells} | {best} | {picked} "

@@ -27,10 +27,6 @@ def make_solver(geometry, bottom, symmetric):
     return Solver(p)
 
 
-def face_forces(s, u, w):
-    return s.face_force(u, w)
-
-
 def random_field(s, seed):
     rng = np.random.default_rng(seed)
     u = rng.standard_normal(s.grid.shape)
@@ -70,7 +66,7 @@ def test_banded_force_is_the_force(geometry, bottom, symmetric):
               inputs=[a0, b0, s._stencil, s._flags[1], s._body])
     body = s._body.numpy()
     band = s._band.numpy()
-    fu, fw = face_forces(s, a1, b1)
+    fu, fw = s.face_force(a1, b1)
     nx = s.grid.nx
     for side, j in enumerate(rows):
         for out, f in ((0, fu), (1, fw)):
@@ -102,7 +98,7 @@ def test_solve_satisfies_the_surface_conditions(geometry, bottom, symmetric):
     a, b = to_device(s, u), to_device(s, w)
     sweeps = s.solve_surfaces(a, b)
     assert sweeps > 2
-    fu, fw = face_forces(s, a, b)
+    fu, fw = s.face_force(a, b)
     wn = b.numpy()
     area = s.lateral_measure()
     scale = max(np.abs(fu).max(), np.abs(fw).max(), np.abs(sigma * area).max())
@@ -117,7 +113,7 @@ def test_solve_satisfies_the_surface_conditions(geometry, bottom, symmetric):
         bot_u = swept[1] & ((np.arange(nx) > 0) if s.grid.mirror else True)
         assert max(np.abs(fu[1][bot_u]).max(), np.abs(fw[1][swept[1]]).max()) <= 1e-9 * scale
     # the random body forces are far from satisfying the conditions before the solve (the check can fail)
-    fu0, fw0 = face_forces(s, to_device(s, u), to_device(s, w))
+    fu0, fw0 = s.face_force(to_device(s, u), to_device(s, w))
     assert np.abs(fw0[0][trac]).max() > 1e-3 * scale
 
 

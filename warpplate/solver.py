@@ -495,13 +495,9 @@ class Solver:
     def _launch_rows(self, args, j0: int, j1: int, width: int) -> None:
         wp = self._wp
         with wp.ScopedDevice(self.device):
-            rows = self.interior_rows(j1 - j0, width)
+            rows = interior_rows(self.device.is_cpu, j1 - j0, width)
             runs = -(-(j1 - j0) // rows)
             wp.launch(self._k_elasto.advance_interior, dim=(runs, width), inputs=args + [j0, j1, rows])
-
-    def interior_rows(self, rows: int, width: int) -> int:
-        """Rows one thread of ``advance_interior`` marches down in an update of rows x width nodes."""
-        return interior_rows(self.device.is_cpu, rows, width)
 
     def surface_solve(self, u, w, close: int = 0) -> None:
         """Red-black Gauss-Seidel sweeps of the surface conditions on (u, w) until the largest change is at most
@@ -613,8 +609,13 @@ class Solver:
             wp.launch(self._k_elasto.edge_force, dim=out.shape[1],
                       inputs=[u, w, self._k2, self._h, axi, mirror, self._bottom_free, out])
         f = out.numpy().astype(np.float64)
-        starts = [0, 2 * nx + (ny - 1 - max(2, ny - 2)) * nx][: self.free_faces]  # rows 0 and ny - 1
-        return tuple(np.stack([f[c, a:a + nx] for a in starts]) for c in (0, 1))
+        return tuple(np.stack([f[c, at] for at in self._face_nodes()]) for c in (0, 1))
+
+    def _face_nodes(self) -> list[np.ndarray]:
+        """The positions of the free faces' nodes (row 0, and row ny - 1 if free) in the edge order, by column."""
+        j, i = self.edge_coordinates()
+        rows = [0, self.grid.ny - 1][: self.free_faces]
+        return [np.flatnonzero(j == row)[np.argsort(i[j == row])] for row in rows]
 
     def _edge_stencil(self):
         """The general force at every edge node (``edge_coordinates``) as a 3 x 3 stencil of coefficients on the
@@ -666,8 +667,7 @@ class Solver:
         stencil = np.where(mass > 0.0, near / np.where(mass > 0.0, mass, 1.0), near)
         faces = self.free_faces
         band = np.zeros((faces, nx, k.BAND))
-        for side, row in enumerate([0, ny - 1][:faces]):
-            at = np.flatnonzero(j == row)[np.argsort(i[j == row])]
+        for side, at in enumerate(self._face_nodes()):
             for out_ in (0, 1):
                 for comp in (0, 1):
                     band[side, :, 6 * out_ + 3 * comp:6 * out_ + 3 * comp + 3] = coef[out_, comp, 2, 1:4][:, at].T
