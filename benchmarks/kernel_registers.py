@@ -10,14 +10,22 @@ and with few warps a latency-bound kernel cannot hide its memory and arithmetic 
 
     python benchmarks/kernel_registers.py            # sm_90
     python benchmarks/kernel_registers.py --arch 80  # A100
+    python benchmarks/kernel_registers.py --spills   # and the bytes spilled, from ``ptxas -v`` (on the PATH)
+
+``--spills`` assembles the same kernels' PTX with the CUDA toolkit's ``ptxas -v`` and prints the spill stores
+of every kernel that spills (a ptxas older than Warp's NVRTC gets the PTX with its ``.version`` lowered to
+the newest one it accepts).
 """
 
 from __future__ import annotations
 
 import argparse
 import os
+import re
 import struct
+import subprocess
 import sys
+import tempfile
 
 EIATTR_REGCOUNT = 0x2F
 EIFMT_SVAL = 0x04
@@ -58,8 +66,34 @@ def cubin_registers(path: str) -> dict[str, int]:
     return regs
 
 
+def ptxas_spills(path: str, arch: int) -> dict[str, int]:
+    """{kernel symbol: bytes of spill stores} of a PTX file, from ``ptxas -v``."""
+    text = open(path, "rb").read().replace(b"\0", b"").decode()
+    versions = [None, "9.0"] + [f"8.{k}" for k in range(8, -1, -1)]  # as written, then lower until accepted
+    for version in versions:
+        src = text if version is None else re.sub(r"\.version \d+\.\d+", f".version {version}", text, count=1)
+        with tempfile.NamedTemporaryFile("w", suffix=".ptx", delete=False) as f:
+            f.write(src)
+        r = subprocess.run(["ptxas", f"-arch=sm_{arch}", "-v", f.name, "-o", os.devnull], capture_output=True,
+                           text=True)
+        os.unlink(f.name)
+        if r.returncode == 0:
+            spills, name = {}, None
+            for line in r.stderr.splitlines():
+                m = re.search(r"Compiling entry function '(\w+)'", line)
+                if m:
+                    name = m.group(1)
+                m = re.search(r"(\d+) bytes spill stores", line)
+                if m and name is not None:
+                    spills[name] = int(m.group(1))
+            return spills
+    raise RuntimeError(f"ptxas could not assemble {path}: {r.stderr.strip()[:300]}")
+
+
 def instantiate() -> None:
     """Run tiny scenes on the CPU in float32 and float64 so that every generic kernel has its overloads."""
+    import warp as wp
+
     from warpplate.scenes import lamb_problem, paper_case
     from warpplate.solver import Solver
 
@@ -71,6 +105,9 @@ def instantiate() -> None:
                 s.step()
             s.stress()
             s.face_profiles()
+            # these faces are narrow (their body force inside the solve's block): the wide faces' kernel too
+            wp.launch(s._k_surf.face_body_force, dim=(s.free_faces, s.grid.nx), device=s.device,
+                      inputs=[s.state.u, s.state.w, s._stencil, s._flags[1], s._body])
         s = Solver(lamb_problem(cells_per_h=10, precision=precision, device="cpu"))
         for _ in range(3):
             s.step()
@@ -79,7 +116,11 @@ def instantiate() -> None:
 def main(argv=None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     ap.add_argument("--arch", type=int, default=90, help="CUDA compute capability x 10 (default 90)")
+    ap.add_argument("--spills", action="store_true", help="also the spill stores from ptxas -v (needs ptxas)")
     args = ap.parse_args(argv)
+    if args.spills and subprocess.run(["which", "ptxas"], capture_output=True).returncode != 0:
+        print("error: --spills needs the CUDA toolkit's ptxas on the PATH", file=sys.stderr)
+        return 2
     sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), os.pardir))
     import warp as wp
 
@@ -92,9 +133,12 @@ def main(argv=None) -> int:
     print(f"{'module':<15} {'kernel':<22} {'float32':>8} {'float64':>8}")
     for module in (elastodynamics, surfaces, contact, control, diagnostics):
         paths = wp.compile_aot_module(module, arch=args.arch, use_ptx=False)
-        regs = {}
+        regs, spills = {}, {}
         for path in paths:
             regs.update(cubin_registers(str(path)))
+        if args.spills:
+            for path in wp.compile_aot_module(module, arch=args.arch, use_ptx=True):
+                spills.update(ptxas_spills(str(path), args.arch))
         kernels = {}
         for symbol, count in regs.items():
             name = symbol.split("_cuda_kernel")[0].rsplit("_", 1)[0]
@@ -107,10 +151,17 @@ def main(argv=None) -> int:
                 types = {str(getattr(a.type, "dtype", a.type)) for a in ovl.adj.args}
                 mangled = next((s for s in overloads if ovl.get_mangled_name() in s), None)
                 if mangled is not None:  # the field precision: float32 if any argument is float32
-                    by_type["float32" if any("float32" in t for t in types) else "float64"] = overloads[mangled]
+                    by_type["float32" if any("float32" in t for t in types) else "float64"] = mangled
             if not k.overloads:  # a kernel without generic arguments
-                by_type = {"float32": next(iter(overloads.values())), "float64": next(iter(overloads.values()))}
-            print(f"{short:<15} {name:<22} {by_type.get('float32', '-'):>8} {by_type.get('float64', '-'):>8}")
+                by_type = {"float32": next(iter(overloads)), "float64": next(iter(overloads))}
+            cells = []
+            for prec in ("float32", "float64"):
+                symbol = by_type.get(prec)
+                cell = "-" if symbol is None else str(overloads[symbol])
+                if symbol is not None and spills.get(symbol, 0) > 0:
+                    cell += f" ({spills[symbol]} B spilled)"
+                cells.append(cell)
+            print(f"{short:<15} {name:<22} {cells[0]:>8} {cells[1]:>8}")
     return 0
 
 
