@@ -51,6 +51,7 @@ Examples::
 from __future__ import annotations
 
 import argparse
+import itertools
 import dataclasses
 import math
 import os
@@ -174,7 +175,7 @@ def launch_overhead(wp, device, repeats: int, min_block: float) -> tuple[float, 
 
 
 # -- one benchmark case -------------------------------------------------------------------------------------
-def build_solver(size: int, precision: str, geometry: str, device_name: str):
+def build_solver(size: int, precision: str, geometry: str, device_name: str, face_solve: str = "direct"):
     from warpplate.grid import Grid
     from warpplate.problem import Numerics, Plate, PressureLoad, Problem
     from warpplate.solver import Solver
@@ -186,7 +187,7 @@ def build_solver(size: int, precision: str, geometry: str, device_name: str):
         plate=Plate(bottom="free"),
         load=PressureLoad(),
         t_end=steps * 0.5 / (ny - 1),
-        numerics=Numerics(cells_per_h=ny - 1, precision=precision, device=device_name),
+        numerics=Numerics(cells_per_h=ny - 1, precision=precision, device=device_name, face_solve=face_solve),
         symmetric=True,
     )
     grid0 = Grid.for_problem(problem)
@@ -195,7 +196,8 @@ def build_solver(size: int, precision: str, geometry: str, device_name: str):
     return Solver(problem, grid)
 
 
-def build_contact_solver(size: int, precision: str, geometry: str, device_name: str, graphs: bool = True):
+def build_contact_solver(size: int, precision: str, geometry: str, device_name: str, graphs: bool = True,
+                         face_solve: str = "direct"):
     """The full contact step: a flat-ended punch (radius H/2) pressed at V = 0.01 c1 into a clamped plate from
     rest, so that every timed step runs the contact-edge iteration on a contact of constant size; nx = 4 ny."""
     from warpplate.grid import Grid
@@ -208,7 +210,7 @@ def build_contact_solver(size: int, precision: str, geometry: str, device_name: 
     problem = Problem(
         geometry=geometry, plate=Plate(bottom="clamped"), indenter=Indenter(shape="flat", radius=0.5),
         drive=Drive(velocity=0.01), t_end=steps * 0.5 * h, observe=1.0,
-        numerics=Numerics(cells_per_h=ny - 1, precision=precision, device=device_name),
+        numerics=Numerics(cells_per_h=ny - 1, precision=precision, device=device_name, face_solve=face_solve),
     )
     grid0 = Grid.for_problem(problem)
     nx = max(8, int(round(size / grid0.ny)))
@@ -265,20 +267,21 @@ def kernel_profile(wp, solver, steps: int = 20) -> dict[str, float]:
 
 
 def run_case(wp, size: int, precision: str, geometry: str, device, device_name: str, repeats: int,
-             min_block: float, scene: str = "load", eager_up_to: float = 0.0, profile: bool = False) -> dict:
+             min_block: float, scene: str = "load", eager_up_to: float = 0.0, profile: bool = False,
+             face_solve: str = "direct") -> dict:
     from warpplate.solver import BoundaryNotConverged
 
     t0 = time.perf_counter()
     if scene == "contact":
-        solver = build_contact_solver(size, precision, geometry, device_name)
+        solver = build_contact_solver(size, precision, geometry, device_name, face_solve=face_solve)
     else:
-        solver = build_solver(size, precision, geometry, device_name)
+        solver = build_solver(size, precision, geometry, device_name, face_solve)
         fill_random(solver)
     setup = time.perf_counter() - t0
     g = solver.grid
     sync = lambda: wp.synchronize_device(device)  # noqa: E731
     row = {"size": size, "nx": g.nx, "ny": g.ny, "points": g.points, "precision": precision, "setup_s": setup,
-           "error": None}
+           "error": None, "face_solve": face_solve}
 
     # (b) the whole step (timed first, on the freshly filled state; warm-up steps excluded)
     try:
@@ -293,8 +296,8 @@ def run_case(wp, size: int, precision: str, geometry: str, device, device_name: 
         row["error"] = f"Gauss-Seidel did not converge: {exc}"
         return row
     if size <= eager_up_to:  # the same step with the same launches, not captured (a host loop on the conditions)
-        other = (build_contact_solver(size, precision, geometry, device_name, graphs=False) if scene == "contact"
-                 else build_solver(size, precision, geometry, device_name))
+        other = (build_contact_solver(size, precision, geometry, device_name, graphs=False, face_solve=face_solve)
+                 if scene == "contact" else build_solver(size, precision, geometry, device_name, face_solve))
         if scene != "contact":
             other.use_graphs = False
             fill_random(other)
@@ -339,6 +342,8 @@ def parse_args(argv=None):
     p.add_argument("--precision", nargs="+", choices=("float32", "float64"), default=["float32", "float64"])
     p.add_argument("--repeats", type=int, default=5, help="timed blocks per measurement (median reported)")
     p.add_argument("--geometry", choices=("plane", "axisymmetric"), default="axisymmetric")
+    p.add_argument("--face-solve", nargs="+", choices=("direct", "sweeps"), default=["direct"],
+                   help="the surface solve(s) to time, side by side (default direct)")
     p.add_argument("--scene", choices=("load", "contact"), default="load",
                    help="load: pressure on a free plate (both faces swept); contact: the full contact step (a flat "
                         "punch pressed into a clamped plate)")
@@ -417,38 +422,37 @@ def main(argv=None) -> int:
     print()
 
     rows, notes = [], []
-    for size in sizes:
-        for precision in args.precision:
-            item = 4 if precision == "float32" else 8
-            host_avail = mem_available_bytes()
-            if device.is_cpu:
-                need_host, need_dev = HOST_ARRAYS_CPU * size * item, 0
-            else:
-                need_host, need_dev = HOST_ARRAYS_CUDA * size * item, DEVICE_ARRAYS_CUDA * size * item
-            why = None
-            if host_avail is not None and need_host > 0.5 * host_avail:
-                why = f"needs ~{gib(need_host)} host memory, more than half of the {gib(host_avail)} available"
-            elif device.is_cuda and need_dev > 0.5 * device.free_memory:
-                why = f"needs ~{gib(need_dev)} device memory, more than half of the {gib(device.free_memory)} free"
-            if why:
-                notes.append(f"skipped {size:.0e} {precision}: {why}")
-                print(f"  [skip] {size:.0e} {precision}: {why}", flush=True)
-                continue
-            print(f"  [run ] {size:.0e} {precision} ...", end="", flush=True)
-            row = run_case(wp, size, precision, args.geometry, device, device_name, args.repeats, args.min_block,
-                           args.scene, args.eager_up_to, args.profile)
-            row["bound"] = bandwidth / (BYTES_PER_POINT_VALUES * item)
-            row["bound_cpu"] = bandwidth_cpu / (BYTES_PER_POINT_VALUES * item)
-            rows.append(row)
-            if row["error"]:
-                notes.append(f"{size:.0e} {precision}: {row['error']}")
-                print(f" {row['error']}", flush=True)
-            else:
-                print(f" set-up {row['setup_s']:.1f} s, interior {row['interior_calls']} and step "
-                      f"{row['step_calls']} calls per block", flush=True)
+    for size, precision, face_solve in itertools.product(sizes, args.precision, args.face_solve):
+        item = 4 if precision == "float32" else 8
+        host_avail = mem_available_bytes()
+        if device.is_cpu:
+            need_host, need_dev = HOST_ARRAYS_CPU * size * item, 0
+        else:
+            need_host, need_dev = HOST_ARRAYS_CUDA * size * item, DEVICE_ARRAYS_CUDA * size * item
+        why = None
+        if host_avail is not None and need_host > 0.5 * host_avail:
+            why = f"needs ~{gib(need_host)} host memory, more than half of the {gib(host_avail)} available"
+        elif device.is_cuda and need_dev > 0.5 * device.free_memory:
+            why = f"needs ~{gib(need_dev)} device memory, more than half of the {gib(device.free_memory)} free"
+        if why:
+            notes.append(f"skipped {size:.0e} {precision}: {why}")
+            print(f"  [skip] {size:.0e} {precision}: {why}", flush=True)
+            continue
+        print(f"  [run ] {size:.0e} {precision} {face_solve} ...", end="", flush=True)
+        row = run_case(wp, size, precision, args.geometry, device, device_name, args.repeats, args.min_block,
+                       args.scene, args.eager_up_to, args.profile, face_solve)
+        row["bound"] = bandwidth / (BYTES_PER_POINT_VALUES * item)
+        row["bound_cpu"] = bandwidth_cpu / (BYTES_PER_POINT_VALUES * item)
+        rows.append(row)
+        if row["error"]:
+            notes.append(f"{size:.0e} {precision}: {row['error']}")
+            print(f" {row['error']}", flush=True)
+        else:
+            print(f" set-up {row['setup_s']:.1f} s, interior {row['interior_calls']} and step "
+                  f"{row['step_calls']} calls per block", flush=True)
 
     print()
-    head = (f"{'points':>9} {'nx x ny':>13} {'prec':>7} | {'interior':>10} {'Mpt/s':>9} {'%bound':>7} | "
+    head = (f"{'points':>9} {'nx x ny':>13} {'prec':>7} {'solve':>6} | {'interior':>10} {'Mpt/s':>9} {'%bound':>7} | "
             f"{'step':>10} {'Mpt/s':>9} {'%bound':>7} {'GS/step':>7} {'int/step':>8} {'us/sweep':>8} | {'bound Mpt/s':>11}"
             f" | {'eager step':>10} {'graph x':>7}")
     print(head)
@@ -456,11 +460,11 @@ def main(argv=None) -> int:
     for r in rows:
         grid = f"{r['nx']}x{r['ny']}"
         if r["error"] and "step_s" not in r:
-            print(f"{r['points']:>9.2e} {grid:>13} {r['precision']:>7} | {r['error']}")
+            print(f"{r['points']:>9.2e} {grid:>13} {r['precision']:>7} {r['face_solve']:>6} | {r['error']}")
             continue
         pi = r["points"] / r["interior_s"]
         ps = r["points"] / r["step_s"]
-        print(f"{r['points']:>9.2e} {grid:>13} {r['precision']:>7} | {fmt_t(r['interior_s']):>10} {pi / 1e6:>9.1f} "
+        print(f"{r['points']:>9.2e} {grid:>13} {r['precision']:>7} {r['face_solve']:>6} | {fmt_t(r['interior_s']):>10} {pi / 1e6:>9.1f} "
               f"{100 * pi / r['bound']:>6.1f}% | {fmt_t(r['step_s']):>10} {ps / 1e6:>9.1f} "
               f"{100 * ps / r['bound']:>6.1f}% {r['sweeps']:>7.1f} {100 * r['interior_s'] / r['step_s']:>7.1f}% "
               f"{fmt_sweep(r):>8} | "
@@ -492,7 +496,7 @@ def print_process_time_table(rows) -> None:
     print()
     print("CPU device, from process CPU time (immune to other load on the machine; bound from the process-time copy "
           "bandwidth):")
-    head = (f"{'points':>9} {'prec':>7} | {'interior':>10} {'Mpt/s':>9} {'%bound':>7} {'busy':>6} | {'step':>10} "
+    head = (f"{'points':>9} {'prec':>7} {'solve':>6} | {'interior':>10} {'Mpt/s':>9} {'%bound':>7} {'busy':>6} | {'step':>10} "
             f"{'Mpt/s':>9} {'%bound':>7} {'busy':>6} {'int/step':>8}")
     print(head)
     print("-" * len(head))
@@ -503,7 +507,8 @@ def print_process_time_table(rows) -> None:
         pi, ps = r["points"] / r["interior_cpu_s"], r["points"] / r["step_cpu_s"]
         bi, bs = r["interior_cpu_s"] / r["interior_s"], r["step_cpu_s"] / r["step_s"]
         contended |= min(bi, bs) < 0.95
-        print(f"{r['points']:>9.2e} {r['precision']:>7} | {fmt_t(r['interior_cpu_s']):>10} {pi / 1e6:>9.1f} "
+        print(f"{r['points']:>9.2e} {r['precision']:>7} {r['face_solve']:>6} | {fmt_t(r['interior_cpu_s']):>10} "
+              f"{pi / 1e6:>9.1f} "
               f"{100 * pi / r['bound_cpu']:>6.1f}% {100 * bi:>5.0f}% | {fmt_t(r['step_cpu_s']):>10} {ps / 1e6:>9.1f} "
               f"{100 * ps / r['bound_cpu']:>6.1f}% {100 * bs:>5.0f}% {100 * r['interior_cpu_s'] / r['step_cpu_s']:>7.1f}%")
     if contended:
@@ -521,7 +526,7 @@ def print_profile_table(rows) -> None:
         per = r["profile"]
         total = sum(per.values())
         parts = ", ".join(f"{k} {v * 1e6:.1f}" for k, v in sorted(per.items(), key=lambda kv: -kv[1]))
-        print(f"  {r['points']:.0e} {r['precision']}: sum {total * 1e6:.1f} of the captured step's "
+        print(f"  {r['points']:.0e} {r['precision']} {r['face_solve']}: sum {total * 1e6:.1f} of the captured step's "
               f"{r['step_s'] * 1e6:.1f} (the rest: graph node gaps): {parts}")
 
 

@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # One GPU session's checks and measurements, each logged to $OUT (or ./gpu-logs); run the parts in order:
 #   bash benchmarks/gpu_session.sh devices   CPU/GPU agreement, captured-vs-eager equality (tests/test_devices.py)
-#   bash benchmarks/gpu_session.sh contact   the full contact step, captured and eager (bench_step --scene contact)
+#   bash benchmarks/gpu_session.sh contact   the full contact step, captured and eager (bench_step --scene contact),
+#                                            the direct face solve and the sweeps side by side
 #   bash benchmarks/gpu_session.sh baseline  the same with the tree in .baseline (an older commit, side by side)
 #   bash benchmarks/gpu_session.sh rows      rows per interior thread by grid size (interior_rows.py)
 #   bash benchmarks/gpu_session.sh load      the pressure-load step (bench_step --scene load)
@@ -22,7 +23,7 @@ for part in "$@"; do
         | grep -v "^Module\|^Warp" | tee "$out/devices.log" | tail -30 ;;
     contact)
       timeout 560 python3 benchmarks/bench_step.py --device cuda --scene contact --repeats 3 --min-block 0.1 \
-        --eager-up-to 2e5 --sizes 1e4 1e5 2e5 1e6 1.6e7 1e8 --copy-mib 512 --profile 2>&1 \
+        --eager-up-to 2e5 --sizes 1e4 1e5 2e5 1e6 1.6e7 1e8 --copy-mib 512 --profile --face-solve direct sweeps 2>&1 \
         | grep -v "^Module\|^Warp" | tee "$out/bench_contact.log" | tail -40 ;;
     baseline)
       (cd "$here/.baseline" && PYTHONPATH=${PYTHONPATH:-}:$PWD timeout 300 python3 benchmarks/bench_step.py --device cuda \
@@ -33,7 +34,7 @@ for part in "$@"; do
         | grep -v "^Module\|^Warp" | tee "$out/interior_rows.log" | tail -16 ;;
     load)
       timeout 240 python3 benchmarks/bench_step.py --device cuda --scene load --repeats 3 --min-block 0.1 \
-        --eager-up-to 1e5 --sizes 1e4 1e6 1e8 --copy-mib 512 --profile 2>&1 \
+        --eager-up-to 1e5 --sizes 1e4 1e6 1e8 --copy-mib 512 --profile --face-solve direct sweeps 2>&1 \
         | grep -v "^Module\|^Warp" | tee "$out/bench_load.log" | tail -25 ;;
     accuracy)
       for prec in float64 float32; do

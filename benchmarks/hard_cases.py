@@ -35,12 +35,16 @@ DEVICE = "cpu"
 # ---------------------------------------------------------------------------------------------------------------
 # helpers
 # ---------------------------------------------------------------------------------------------------------------
-def plate(geometry, bottom, nu=0.25, cells=12, t_end=60.0, nx=25, cfl=0.9, dt=None, max_sweeps=500,
-          precision="float64"):
-    """A plate solver (top traction-free) on a short lateral extent (nx nodes; far edge fixed)."""
+def plate(geometry, bottom, nu=0.25, cells=12, t_end=60.0, nx=25, cfl=0.9, dt=None, max_sweeps=None,
+          precision="float64", face_solve="direct"):
+    """A plate solver (top traction-free) on a short lateral extent (nx nodes; far edge fixed); ``max_sweeps``
+    given: the faces swept (face_solve = "sweeps") with that limit."""
+    if max_sweeps is not None:
+        face_solve = "sweeps"
     p = Problem(material=Material(poisson=nu), plate=Plate(bottom=bottom), geometry=geometry, t_end=t_end,
                 observe=1.0, numerics=Numerics(cells_per_h=cells, cfl=cfl, dt=dt, device=DEVICE,
-                                               boundary_max_sweeps=max_sweeps, precision=precision))
+                                               boundary_max_sweeps=max_sweeps, precision=precision,
+                                               face_solve=face_solve))
     g = Grid.for_problem(p)
     return Solver(p, dataclasses.replace(g, nx=nx) if nx else g)
 
@@ -126,7 +130,8 @@ def case_lamb(args):
             for cells in args.cells:
                 t0 = time.perf_counter()
                 p = lamb_problem(geometry, poisson=nu, cells_per_h=cells, device=DEVICE)
-                p = dataclasses.replace(p, numerics=dataclasses.replace(p.numerics, boundary_max_sweeps=100000))
+                p = dataclasses.replace(p, numerics=dataclasses.replace(p.numerics, face_solve="sweeps",
+                                                                          boundary_max_sweeps=100000))
                 cmp, summ = run_lamb(p)
                 # the shortest shear wavelength the load makes: c2 x rise time (0.5 H/c1)
                 lam_s = math.sqrt(k2) * 0.5

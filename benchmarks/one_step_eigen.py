@@ -81,9 +81,10 @@ def single_threaded_blas() -> None:
 
 
 def plate_problem(geometry, bottom, nu, cells, dt=None, tol=TOL):
+    """The plate of the operator: faces swept to ``tol`` (None: solved directly, exact)."""
+    sweeps = dict(face_solve="sweeps", boundary_tol=tol, boundary_max_sweeps=100000) if tol is not None else {}
     return Problem(material=Material(poisson=nu), plate=Plate(bottom=bottom), geometry=geometry, t_end=1.0,
-                   observe=0.5, numerics=Numerics(cells_per_h=cells, cfl=1.0, dt=dt, device=DEVICE,
-                                                  boundary_tol=tol, boundary_max_sweeps=100000))
+                   observe=0.5, numerics=Numerics(cells_per_h=cells, cfl=1.0, dt=dt, device=DEVICE, **sweeps))
 
 
 @dataclasses.dataclass

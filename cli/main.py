@@ -50,6 +50,11 @@ class Precision(str, Enum):
     float64 = "float64"
 
 
+class FaceSolve(str, Enum):
+    direct = "direct"
+    sweeps = "sweeps"
+
+
 class DeviceName(str, Enum):
     auto = "auto"
     cpu = "cpu"
@@ -66,6 +71,7 @@ OPTION_OF = {
     "velocity": "--velocity", "poisson": "--poisson", "radius": "--radius", "tan_theta": "--tan-theta",
     "mass": "--mass", "thickness": "--thickness", "observe": "--observe", "cfl": "--cfl", "dt": "--dt",
     "boundary_tol": "--boundary-tol", "boundary_max_sweeps": "--boundary-max-sweeps", "device": "--device",
+    "face_solve": "--face-solve",
     "precision": "--precision", "record": "--record", "csv": "--csv", "profile_every": "--profile-every",
     "field_every": "--field-every", "exact_sphere": "--exact-sphere", "stop_at_separation": "--stop-at-separation",
     "accuracy": "--accuracy", "absorbing": "--absorbing", "absorbing.extent": "--absorbing",
@@ -74,11 +80,12 @@ OPTION_OF = {
 SCENE_TYPES = {
     "case": str, "bottom": str, "t_end": float, "cells_per_h": int, "velocity": float, "poisson": float,
     "radius": float, "tan_theta": float, "mass": float, "thickness": float, "observe": float, "cfl": float,
-    "dt": float, "boundary_tol": float, "boundary_max_sweeps": int, "device": str, "precision": str,
+    "dt": float, "boundary_tol": float, "boundary_max_sweeps": int, "face_solve": str, "device": str,
+    "precision": str,
     "record": str, "csv": str, "profile_every": int, "field_every": int, "exact_sphere": bool,
     "stop_at_separation": bool, "accuracy": float, "absorbing": float,
 }
-CHOICES = {"case": Case, "bottom": Bottom, "device": DeviceName, "precision": Precision}
+CHOICES = {"case": Case, "bottom": Bottom, "device": DeviceName, "precision": Precision, "face_solve": FaceSolve}
 
 
 class BadInput(Exception):
@@ -190,8 +197,8 @@ def build_problem(params: dict):
     plate = Plate(bottom=base.plate.bottom, thickness=params.get("thickness", base.plate.thickness))
     numerics = Numerics(cells_per_h=cells, cfl=params.get("cfl", base.numerics.cfl), dt=params.get("dt"),
                         precision=base.numerics.precision, device=base.numerics.device,
-                        boundary_tol=params.get("boundary_tol"),
-                        boundary_max_sweeps=params.get("boundary_max_sweeps", base.numerics.boundary_max_sweeps))
+                        face_solve=params.get("face_solve", base.numerics.face_solve),
+                        boundary_tol=params.get("boundary_tol"), boundary_max_sweeps=params.get("boundary_max_sweeps"))
     observe = params.get("observe")
     if observe is None:
         observe = default_observe(ind, drive, base.t_end)
@@ -227,7 +234,9 @@ def scene_summary(problem, params: dict) -> dict:
         "velocity": dr.velocity, "mass": dr.mass, "poisson": problem.material.poisson, "k2": problem.material.k2,
         "thickness": problem.plate.thickness, "t_end": problem.t_end, "observe": problem.observe,
         "cells_per_h": num.cells_per_h, "cfl": num.cfl, "precision": num.precision,
-        "boundary_tol": num.tolerance, "boundary_max_sweeps": num.boundary_max_sweeps,
+        "face_solve": num.face_solve,
+        "boundary_tol": num.tolerance if num.face_solve == "sweeps" else None,
+        "boundary_max_sweeps": num.max_sweeps if num.face_solve == "sweeps" else None,
         "absorbing": problem.absorbing.extent if problem.absorbing is not None else None,
     }
 
@@ -281,11 +290,16 @@ def simulate(
     dt: Optional[float] = typer.Option(None, "--dt", show_default=False,
                                        help="Explicit time step c1 dt/H, > 0 and at most the stability limit "
                                        "(default: from --cfl)."),
+    face_solve: Optional[FaceSolve] = typer.Option(None, "--face-solve", case_sensitive=False, show_default=False,
+                                                   help="How the surface conditions are solved each step: direct "
+                                                   "(block-tridiagonal cyclic reduction, exact; default) or "
+                                                   "sweeps (the paper's red-black Gauss-Seidel to a tolerance)."),
     boundary_tol: Optional[float] = typer.Option(None, "--boundary-tol", show_default=False,
-                                                 help="Relative tolerance of the surface Gauss-Seidel solve, "
-                                                 "0 < tol < 1e-2 (default 1e-12 float64, 1e-6 float32)."),
+                                                 help="With --face-solve sweeps: relative tolerance of the "
+                                                 "sweeps, 0 < tol < 1e-2 (default 1e-12 float64, 1e-6 float32)."),
     boundary_max_sweeps: Optional[int] = typer.Option(None, "--boundary-max-sweeps", show_default=False,
-                                                      help="Most surface sweeps per solve, >= 1 (default 500)."),
+                                                      help="With --face-solve sweeps: most sweeps per solve, >= 1 "
+                                                      "(default 500)."),
     stop_at_separation: Optional[bool] = typer.Option(None, "--stop-at-separation/--run-to-end",
                                                       show_default=False,
                                                       help="End an impact when the indenter leaves the face "
@@ -336,7 +350,8 @@ def simulate(
     given = {k: v for k, v in dict(
         case=case, bottom=bottom, t_end=t_end, cells_per_h=cells_per_h, velocity=velocity, poisson=poisson,
         radius=radius, tan_theta=tan_theta, mass=mass, exact_sphere=exact_sphere, thickness=thickness,
-        observe=observe, cfl=cfl, dt=dt, boundary_tol=boundary_tol, boundary_max_sweeps=boundary_max_sweeps,
+        observe=observe, cfl=cfl, dt=dt, face_solve=face_solve, boundary_tol=boundary_tol,
+        boundary_max_sweeps=boundary_max_sweeps,
         stop_at_separation=stop_at_separation, device=device, precision=precision, record=record, csv=csv,
         profile_every=profile_every, field_every=field_every, accuracy=accuracy,
         absorbing=absorbing).items() if v is not None}

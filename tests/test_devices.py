@@ -23,7 +23,7 @@ def _cuda_available() -> bool:
 pytestmark = pytest.mark.gpu
 
 
-def _scene(device: str, precision: str, geometry: str, bottom: str) -> Problem:
+def _scene(device: str, precision: str, geometry: str, bottom: str, face_solve: str = "direct") -> Problem:
     return Problem(
         material=Material(poisson=0.3),
         plate=Plate(bottom=bottom),
@@ -31,7 +31,7 @@ def _scene(device: str, precision: str, geometry: str, bottom: str) -> Problem:
         t_end=2.5,
         observe=1.5,
         load=PressureLoad(half_width=0.5, rise_time=0.5, amplitude=1e-3),
-        numerics=Numerics(cells_per_h=24, device=device, precision=precision),
+        numerics=Numerics(cells_per_h=24, device=device, precision=precision, face_solve=face_solve),
     )
 
 
@@ -48,14 +48,16 @@ def _run(problem: Problem):
 @pytest.mark.skipif(not _cuda_available(), reason="no CUDA device here (CI has none; run on a GPU machine)")
 @pytest.mark.parametrize("precision,tol", [("float64", 1e-12), ("float32", 1e-5)])
 @pytest.mark.parametrize("geometry,bottom", [("axisymmetric", "free"), ("plane", "clamped")])
-def test_cpu_and_gpu_agree(precision, tol, geometry, bottom):
-    ref = _run(_scene("cpu", precision, geometry, bottom))
-    gpu = _run(_scene("cuda", precision, geometry, bottom))
+@pytest.mark.parametrize("face_solve", ["direct", "sweeps"])
+def test_cpu_and_gpu_agree(precision, tol, geometry, bottom, face_solve):
+    """(The direct face solve reduces all the way on the CPU's one thread, in parallel on the GPU's block.)"""
+    ref = _run(_scene("cpu", precision, geometry, bottom, face_solve))
+    gpu = _run(_scene("cuda", precision, geometry, bottom, face_solve))
     scale = np.abs(ref[1]).max()
     assert scale > 0
     du = np.abs(gpu[0] - ref[0]).max() / scale
     dw = np.abs(gpu[1] - ref[1]).max() / scale
-    print(f"{geometry} {bottom} {precision}: max |GPU - CPU| / max |w|: u {du:.2e}, w {dw:.2e}; "
+    print(f"{geometry} {bottom} {precision} {face_solve}: max |GPU - CPU| / max |w|: u {du:.2e}, w {dw:.2e}; "
           f"energy {abs(gpu[2] - ref[2]) / abs(ref[2]):.2e}; sweeps CPU {sum(ref[3])} GPU {sum(gpu[3])}")
     assert du < tol and dw < tol
     assert abs(gpu[2] - ref[2]) <= tol * abs(ref[2])
@@ -63,16 +65,23 @@ def test_cpu_and_gpu_agree(precision, tol, geometry, bottom):
 
 @pytest.mark.skipif(not _cuda_available(), reason="no CUDA device here (CI has none; run on a GPU machine)")
 @pytest.mark.parametrize("case,bottom", [("sphere", "clamped"), ("wedge", "free")])
-def test_cpu_and_gpu_agree_on_contact(case, bottom):
+@pytest.mark.parametrize("face_solve", ["direct", "sweeps"])
+def test_cpu_and_gpu_agree_on_contact(case, bottom, face_solve):
     """The contact-edge iteration takes the same decisions on both devices (same contact sets step by step)
     and the force history agrees to 1e-11 relative in float64."""
+    import dataclasses
+
     from warpplate.scenes import paper_case, run_contact
 
-    runs = {d: run_contact(paper_case(case, bottom, cells_per_h=16, t_end=3.0, device=d))[0] for d in ("cpu", "cuda")}
+    def problem(d):
+        p = paper_case(case, bottom, cells_per_h=16, t_end=3.0, device=d)
+        return dataclasses.replace(p, numerics=dataclasses.replace(p.numerics, face_solve=face_solve))
+
+    runs = {d: run_contact(problem(d))[0] for d in ("cpu", "cuda")}
     cpu, gpu = runs["cpu"], runs["cuda"]
     np.testing.assert_array_equal(cpu.contact_radius, gpu.contact_radius)
     df = np.abs(gpu.force - cpu.force).max() / np.abs(cpu.force).max()
-    print(f"{case} {bottom}: force max |GPU - CPU| / max |F| = {df:.2e}; trials CPU {cpu.trials.sum()} GPU {gpu.trials.sum()}")
+    print(f"{case} {bottom} {face_solve}: force max |GPU - CPU| / max |F| = {df:.2e}; trials CPU {cpu.trials.sum()} GPU {gpu.trials.sum()}")
     assert df < 1e-11
 
 

@@ -21,7 +21,7 @@ def test_nearly_incompressible_plate_conserves_energy():
     incompressible): energy drift 8.3e-12, face sweeps 70.7 mean / 74 max per step (19-20 at nu = 1/4, 34-38 at
     nu = 0.45, 217-228 at nu = 0.499). Here: drift < 1e-10; sweeps max within 60 .. 90 (a wrong relaxation
     factor, e.g. omega = 1, needs several times more; a much smaller count would mean the solve stopped early)."""
-    s = hc.plate("plane", "free", nu=0.49, cells=12, t_end=10.0, nx=25)
+    s = hc.plate("plane", "free", nu=0.49, cells=12, t_end=10.0, nx=25, max_sweeps=500)
     assert s.omega == pytest.approx(face_relaxation(Material(poisson=0.49).k2)) and 1.6 < s.omega < 1.7
     s.set_initial(*hc.gaussian_pulse(s.grid))
     r = hc.free_run(s)
@@ -30,11 +30,23 @@ def test_nearly_incompressible_plate_conserves_energy():
     assert 60 <= r["sweeps_max"] <= 90
 
 
+@pytest.mark.parametrize("nu", [0.49, 0.499])
+def test_nearly_incompressible_plate_direct_face_solve(nu):
+    """The same plate with the faces solved directly (the default): no sweeps, and the energy conserved to
+    rounding, since the solve is exact (measured over 135 steps: drift 1.3e-15 at nu = 0.49, 2.0e-15 at 0.499;
+    the sweeps leave 8.3e-12 at 0.49, their 1e-12 tolerance). Drift < 1e-13."""
+    s = hc.plate("plane", "free", nu=nu, cells=12, t_end=10.0, nx=25)
+    s.set_initial(*hc.gaussian_pulse(s.grid))
+    r = hc.free_run(s)
+    print(f"nu {nu}: drift {r['drift']:.2e}")
+    assert r["sweeps_max"] == 0 and r["drift"] < 1e-13 and r["steps"] > 100
+
+
 def test_nu_0499_needs_more_than_200_sweeps_but_fits_the_default():
     """nu = 0.499 ((c2/c1)^2 = 0.002): the face solve needs 217-228 sweeps per step (measured over 805 steps,
     free and clamped, plane strain, 12 cells/H): within the default boundary_max_sweeps = 500, and a limit of 150
     raises BoundaryNotConverged (never a silent stop). 10 steps each."""
-    s = hc.plate("plane", "free", nu=0.499, cells=12, t_end=1.0, nx=25)
+    s = hc.plate("plane", "free", nu=0.499, cells=12, t_end=1.0, nx=25, face_solve="sweeps")
     s.set_initial(*hc.gaussian_pulse(s.grid))
     worst = 0
     for _ in range(10):

@@ -66,6 +66,7 @@ def test_causality_of_the_reference_and_the_solver(lamb_runs):
 def test_run_summary_reports_work(lamb_runs):
     _, runs = lamb_runs
     cmp, summary = runs[20]
-    assert summary.steps > 0 and summary.sweeps_mean >= 2 and summary.sweeps_max >= summary.sweeps_mean
+    assert summary.steps > 0 and summary.face_solve == "direct" and summary.sweeps_max == 0  # solved directly
+    assert any("solved directly" in line for line in summary.lines())
     assert math.isclose(summary.time, 2.0, rel_tol=1e-12)
     assert summary.dt <= summary.dt_limit

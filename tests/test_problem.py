@@ -179,10 +179,14 @@ def test_pressure_load_refuses(kw, name, rng):
     (dict(boundary_tol=0.0), "boundary_tol", "0 < tol < 1e-2"),
     (dict(boundary_tol=0.1), "boundary_tol", "0 < tol < 1e-2"),
     (dict(boundary_max_sweeps=0), "boundary_max_sweeps", "an integer >= 1"),
+    (dict(face_solve="thomas"), "face_solve", "direct | sweeps"),
+    (dict(boundary_tol=1e-8), "boundary_tol", "only with face_solve = 'sweeps'"),
+    (dict(boundary_max_sweeps=50, face_solve="direct"), "boundary_max_sweeps", "only with face_solve = 'sweeps'"),
 ])
 def test_numerics_refuses(kw, name, rng):
     """cells_per_h an integer >= 4 (the scheme needs a few cells per thickness), 0 < cfl <= 1, dt > 0, a known
-    precision and device, a sane Gauss-Seidel tolerance and sweep budget."""
+    precision and device, a known face solve, a sane Gauss-Seidel tolerance and sweep budget (for the sweeps
+    only: the direct solve has neither)."""
     _refused(name, rng, Numerics, **kw)
 
 

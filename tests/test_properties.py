@@ -54,8 +54,10 @@ OUT_OF_RANGE = {
     "cfl": (lambda v: Numerics(cfl=v), st.floats(max_value=0.0) | st.floats(min_value=1.0, exclude_min=True)
             | not_finite),
     "dt": (lambda v: Numerics(dt=v), st.floats(max_value=0.0) | not_finite),
-    "boundary_tol": (lambda v: Numerics(boundary_tol=v), st.floats(max_value=0.0) | st.floats(min_value=1e-2)),
-    "boundary_max_sweeps": (lambda v: Numerics(boundary_max_sweeps=v), st.integers(max_value=0)),
+    "boundary_tol": (lambda v: Numerics(face_solve="sweeps", boundary_tol=v),
+                     st.floats(max_value=0.0) | st.floats(min_value=1e-2)),
+    "boundary_max_sweeps": (lambda v: Numerics(face_solve="sweeps", boundary_max_sweeps=v), st.integers(max_value=0)),
+    "face_solve": (lambda v: Numerics(face_solve=v), st.text().filter(lambda s: s not in ("direct", "sweeps"))),
     "mass": (lambda v: Drive(mass=v), st.floats(max_value=0.0) | not_finite),
     "velocity": (lambda v: Drive(velocity=v), st.floats(max_value=0.0) | st.floats(min_value=1.0) | not_finite),
     "tan_theta": (lambda v: Indenter("cone", tan_theta=v), st.floats(max_value=0.0) | st.floats(min_value=10.0,
@@ -109,9 +111,11 @@ def valid_problems(draw):
         st.builds(Material, poisson=st.floats(-0.999, 0.499)),
         st.builds(Material.from_young, st.floats(1e3, 1e13), st.floats(-0.99, 0.499), st.floats(1e-2, 1e5))))
     plate = Plate(bottom=draw(st.sampled_from(BOTTOMS)), thickness=draw(st.floats(1e-6, 1e3)))
-    numerics = Numerics(cells_per_h=draw(st.integers(4, 100000)), cfl=draw(st.floats(1e-6, 1.0)),
-                        boundary_tol=draw(st.none() | st.floats(1e-15, 9e-3)),
-                        boundary_max_sweeps=draw(st.integers(1, 10**6)), device="cpu")
+    sweeps = draw(st.none() | st.fixed_dictionaries(dict(
+        face_solve=st.just("sweeps"), boundary_tol=st.none() | st.floats(1e-15, 9e-3),
+        boundary_max_sweeps=st.none() | st.integers(1, 10**6))))
+    numerics = Numerics(cells_per_h=draw(st.integers(4, 100000)), cfl=draw(st.floats(1e-6, 1.0)), device="cpu",
+                        **(sweeps or {}))
     t_end, observe = draw(st.floats(1e-6, 1e4)), draw(st.floats(1e-3, 1e4))
     common = dict(material=material, plate=plate, geometry=geometry, t_end=t_end, observe=observe,
                   numerics=numerics)

@@ -21,9 +21,10 @@ CASES = [(g, b, sym) for g in ("plane", "axisymmetric") for b in ("clamped", "fr
          if sym or g == "plane"]
 
 
-def make_solver(geometry, bottom, symmetric):
-    p = lamb_problem(geometry, cells_per_h=8, t_end=0.5, observe=1.0, device="cpu")
-    p = dataclasses.replace(p, plate=dataclasses.replace(p.plate, bottom=bottom), symmetric=symmetric)
+def make_solver(geometry, bottom, symmetric, face_solve="direct", cells=8):
+    p = lamb_problem(geometry, cells_per_h=cells, t_end=0.5, observe=1.0, device="cpu")
+    p = dataclasses.replace(p, plate=dataclasses.replace(p.plate, bottom=bottom), symmetric=symmetric,
+                            numerics=dataclasses.replace(p.numerics, face_solve=face_solve))
     return Solver(p)
 
 
@@ -82,10 +83,12 @@ def test_banded_force_is_the_force(geometry, bottom, symmetric):
             assert np.abs(pred[m] - f[side][m]).max() <= 1e-12 * scale
 
 
-@pytest.mark.parametrize("geometry,bottom,symmetric", CASES)
-def test_solve_satisfies_the_surface_conditions(geometry, bottom, symmetric):
-    s = make_solver(geometry, bottom, symmetric)
-    rows, swept = moving_faces(s)
+def solve_random_faces(s, threads=None):
+    """The surface solve of s on a random field, with a random compressive stress on the top and a prescribed
+    displacement 0.3 over its first quarter (``threads``: the one-block kernel's threads, cooperative on the
+    CPU); returns the field before and after, the top condition and the sweeps."""
+    import warp as wp
+
     nx = s.grid.nx
     u, w = random_field(s, 3)
     rng = np.random.default_rng(4)
@@ -96,25 +99,67 @@ def test_solve_satisfies_the_surface_conditions(geometry, bottom, symmetric):
     s.top_mode.assign(mode)
     s.top_value.assign(value.astype(s.np_dtype))
     a, b = to_device(s, u), to_device(s, w)
-    sweeps = s.solve_surfaces(a, b)
-    assert sweeps > 2
+    old = wp.config.enable_cpu_blocks
+    try:
+        if threads is not None:
+            wp.config.enable_cpu_blocks = threads > 1
+            s._face_threads = threads
+        sweeps = s.solve_surfaces(a, b)
+    finally:
+        wp.config.enable_cpu_blocks = old
+    return (u, w), (a, b), (mode, value), sweeps
+
+
+def assert_surface_conditions(s, before, after, top, tol):
+    """F_s + f_s = 0 at the moving face nodes after the solve, by the general force (not the band), to ``tol``
+    of the forces' scale; the prescribed w exactly; and the random field's faces far from it before."""
+    (u, w), (a, b), (mode, value) = before, after, top
+    rows, swept = moving_faces(s)
+    nx = s.grid.nx
     fu, fw = s.face_force(a, b)
     wn = b.numpy()
     area = s.lateral_measure()
-    scale = max(np.abs(fu).max(), np.abs(fw).max(), np.abs(sigma * area).max())
+    scale = max(np.abs(fu).max(), np.abs(fw).max(), np.abs(value * area).max())
     # the interior forces of the random field are O(1 / h^2); the solve must cancel them at the faces
     top_u = swept[0] & ((np.arange(nx) > 0) if s.grid.mirror else True)
-    assert np.abs(fu[0][top_u]).max() <= 1e-9 * scale
+    assert np.abs(fu[0][top_u]).max() <= tol * scale
     trac = swept[0] & (mode == 0)
-    assert np.abs(fw[0][trac] + (-value * area)[trac]).max() <= 1e-9 * scale
+    assert np.abs(fw[0][trac] + (-value * area)[trac]).max() <= tol * scale
     pressed = swept[0] & (mode == int(DISPLACEMENT))
     assert pressed.sum() >= 2 and np.all(wn[0][pressed] == s.np_dtype(0.3))
     if s.free_faces == 2:
         bot_u = swept[1] & ((np.arange(nx) > 0) if s.grid.mirror else True)
-        assert max(np.abs(fu[1][bot_u]).max(), np.abs(fw[1][swept[1]]).max()) <= 1e-9 * scale
+        assert max(np.abs(fu[1][bot_u]).max(), np.abs(fw[1][swept[1]]).max()) <= tol * scale
+    # the fixed nodes untouched
+    fixed = ~swept
+    for side, j in enumerate(rows):
+        assert np.all(a.numpy()[j][fixed[side]] == u[j][fixed[side]])
+        assert np.all(wn[j][fixed[side]] == w[j][fixed[side]])
     # the random body forces are far from satisfying the conditions before the solve (the check can fail)
     fu0, fw0 = s.face_force(to_device(s, u), to_device(s, w))
     assert np.abs(fw0[0][trac]).max() > 1e-3 * scale
+
+
+@pytest.mark.parametrize("geometry,bottom,symmetric", CASES)
+def test_sweeps_satisfy_the_surface_conditions(geometry, bottom, symmetric):
+    s = make_solver(geometry, bottom, symmetric, face_solve="sweeps")
+    before, after, top, sweeps = solve_random_faces(s)
+    assert sweeps > 2
+    assert_surface_conditions(s, before, after, top, 1e-9)
+
+
+@pytest.mark.parametrize("threads", [1, 4, 64])
+@pytest.mark.parametrize("geometry,bottom,symmetric", CASES)
+def test_direct_solve_satisfies_the_surface_conditions(geometry, bottom, symmetric, threads):
+    """The block-tridiagonal cyclic reduction solves the face conditions to rounding (1e-13 of the forces'
+    scale; the sweeps stop at their 1e-12 tolerance), on any block: one thread reduces all the way (cyclic
+    reduction), 4 threads reduce until 4 equations remain and then all of them at once (parallel cyclic
+    reduction), 64 threads the latter from the start on faces of 22 moving nodes and after one level of cyclic
+    reduction on two faces of 44 (16 cells/H)."""
+    s = make_solver(geometry, bottom, symmetric, cells=16)
+    before, after, top, sweeps = solve_random_faces(s, threads)
+    assert sweeps == 0
+    assert_surface_conditions(s, before, after, top, 1e-13)
 
 
 def solvers_with_face_threads(problem, counts=(1, 64)):
@@ -154,18 +199,21 @@ def test_one_block_kernels_agree_across_block_sizes(case, bottom):
 
 
 @pytest.mark.parametrize("geometry,bottom", [("axisymmetric", "free"), ("plane", "clamped")])
-def test_one_block_face_solve_agrees_across_block_sizes(geometry, bottom):
-    """The same for solve_faces under a pressure load (both faces swept on the free plate): 64 cooperative
-    threads give the one-thread displacement to rounding and the same sweeps at every step."""
+@pytest.mark.parametrize("face_solve", ["sweeps", "direct"])
+def test_one_block_face_solve_agrees_across_block_sizes(geometry, bottom, face_solve):
+    """The same for solve_faces under a pressure load (both faces solved on the free plate): 64 cooperative
+    threads give the one-thread displacement to rounding and the same sweeps at every step (the direct solve:
+    none)."""
     p = lamb_problem(geometry, cells_per_h=12, t_end=1.5, observe=1.0, device="cpu")
-    p = dataclasses.replace(p, plate=dataclasses.replace(p.plate, bottom=bottom))
+    p = dataclasses.replace(p, plate=dataclasses.replace(p.plate, bottom=bottom),
+                            numerics=dataclasses.replace(p.numerics, face_solve=face_solve))
     out = []
     for s in solvers_with_face_threads(p):
         for _ in range(s.n_steps):
             s.step()
         out.append((s.displacement(), list(s.sweeps)))
     ((u1, w1), sw1), ((u2, w2), sw2) = out
-    assert sw1 == sw2 and sum(sw1) > 100
+    assert sw1 == sw2 and (sum(sw1) > 100 if face_solve == "sweeps" else sum(sw1) == 0)
     scale = np.abs(w1).max()
     assert scale > 0 and max(np.abs(u1 - u2).max(), np.abs(w1 - w2).max()) <= 1e-13 * scale
 
@@ -189,3 +237,25 @@ def test_face_body_in_block_equals_its_own_launch(case, bottom, monkeypatch):
     np.testing.assert_array_equal(runs[0].force, runs[1].force)
     np.testing.assert_array_equal(runs[0].sweeps, runs[1].sweeps)
     np.testing.assert_array_equal(runs[0].contact_radius, runs[1].contact_radius)
+
+
+@pytest.mark.parametrize("case,bottom", [("sphere", "free"), ("wedge", "clamped"), ("cone", "halfspace")])
+def test_direct_solve_and_sweeps_give_the_same_contact(case, bottom):
+    """The two face solves are two solvers of the same equations: a contact run with each has the same contact
+    history (trials, radius, releases) at every step and the same force to the sweeps' tolerance (1e-12 of the
+    face displacement; measured 2.4e-13, 5.5e-13, 6.4e-13 of max |F|)."""
+    from warpplate.scenes import paper_case, run_contact
+
+    problem = paper_case(case, bottom, cells_per_h=12, t_end=2.5, device="cpu")
+    runs = {}
+    for face_solve in ("sweeps", "direct"):
+        p = dataclasses.replace(problem, numerics=dataclasses.replace(problem.numerics, face_solve=face_solve))
+        runs[face_solve] = run_contact(p)[0]
+    sw, di = runs["sweeps"], runs["direct"]
+    assert len(sw.force) == len(di.force) > 30 and sw.sweeps.sum() > 0 and di.sweeps.sum() == 0
+    np.testing.assert_array_equal(sw.trials, di.trials)
+    np.testing.assert_array_equal(sw.contact_radius, di.contact_radius)
+    np.testing.assert_array_equal(sw.released, di.released)
+    scale = np.abs(sw.force).max()
+    print(f"{case}: max |dF| / max |F| = {np.abs(sw.force - di.force).max() / scale:.2e}")
+    assert scale > 0 and np.abs(sw.force - di.force).max() <= 1e-10 * scale

@@ -310,13 +310,18 @@ class Drive:
         return float(self.law(t)) if self.law is not None else self.velocity * t
 
 
+FACE_SOLVES = ("direct", "sweeps")
+
+
 @dataclass(frozen=True)
 class Numerics:
     """Resolution and solver controls.
 
     ``cells_per_h``: grid cells per H (>= 4). ``cfl``: time step as a fraction of the stability limit
-    (0 < cfl <= 1); or give ``dt`` explicitly (refused above the limit). ``boundary_tol``: relative tolerance of
-    the red-black Gauss-Seidel surface solve; ``boundary_max_sweeps``: a solve that needs more is an error.
+    (0 < cfl <= 1); or give ``dt`` explicitly (refused above the limit). ``face_solve``: how the surface
+    conditions are solved at each time level: ``direct`` (block-tridiagonal cyclic reduction, exact to rounding)
+    or ``sweeps`` (the paper's red-black Gauss-Seidel to a tolerance). ``boundary_tol``: relative tolerance of
+    the sweeps; ``boundary_max_sweeps``: a solve that needs more is an error (both for the sweeps only).
     """
 
     cells_per_h: int = 40
@@ -325,7 +330,8 @@ class Numerics:
     precision: str = "float64"
     device: str = "auto"
     boundary_tol: float | None = None  # default: 1e-12 (float64) or 1e-6 (float32)
-    boundary_max_sweeps: int = 500
+    boundary_max_sweeps: int | None = None  # default 500
+    face_solve: str = "direct"
 
     def __post_init__(self):
         _require(
@@ -343,8 +349,14 @@ class Numerics:
         if self.boundary_tol is not None:
             _require(_finite(self.boundary_tol) and 0 < self.boundary_tol < 1e-2, "boundary_tol",
                      "0 < tol < 1e-2", self.boundary_tol)
-        _require(isinstance(self.boundary_max_sweeps, int) and self.boundary_max_sweeps >= 1,
-                 "boundary_max_sweeps", "an integer >= 1", self.boundary_max_sweeps)
+        if self.boundary_max_sweeps is not None:
+            _require(isinstance(self.boundary_max_sweeps, int) and self.boundary_max_sweeps >= 1,
+                     "boundary_max_sweeps", "an integer >= 1", self.boundary_max_sweeps)
+        _require(self.face_solve in FACE_SOLVES, "face_solve", " | ".join(FACE_SOLVES), self.face_solve)
+        if self.face_solve == "direct":
+            for name in ("boundary_tol", "boundary_max_sweeps"):  # the direct solve has no tolerance or sweeps
+                _require(getattr(self, name) is None, name, "only with face_solve = 'sweeps' (the direct solve "
+                         "is exact)", getattr(self, name))
 
     @property
     def h(self) -> float:
@@ -355,6 +367,10 @@ class Numerics:
         if self.boundary_tol is not None:
             return self.boundary_tol
         return 1e-12 if self.precision == "float64" else 1e-6
+
+    @property
+    def max_sweeps(self) -> int:
+        return self.boundary_max_sweeps if self.boundary_max_sweeps is not None else 500
 
 
 @dataclass(frozen=True)

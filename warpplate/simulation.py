@@ -94,8 +94,9 @@ class RunSummary:
     steps: int
     time: float
     wall_seconds: float
-    sweeps_mean: float
+    sweeps_mean: float  # the sweeps' (face_solve = "sweeps"; the direct solve has none)
     sweeps_max: int
+    face_solve: str
     device: str
     grid: str
     dt: float
@@ -105,7 +106,8 @@ class RunSummary:
         rate = self.steps / self.wall_seconds if self.wall_seconds > 0 else math.inf
         return [
             f"steps {self.steps} to c1 t/H = {self.time:.4g} (dt = {self.dt:.4g}, stability limit {self.dt_limit:.4g})",
-            f"surface Gauss-Seidel sweeps per step: mean {self.sweeps_mean:.1f}, max {self.sweeps_max}",
+            (f"surface Gauss-Seidel sweeps per step: mean {self.sweeps_mean:.1f}, max {self.sweeps_max}"
+             if self.face_solve == "sweeps" else "surface conditions solved directly (block cyclic reduction)"),
             f"wall {self.wall_seconds:.2f} s, {rate:.0f} steps/s on {self.device}",
             f"domain: {self.grid}",
         ]
@@ -184,5 +186,5 @@ class Simulation:
         return RunSummary(
             steps=s.state.step, time=s.state.time, wall_seconds=wall,
             sweeps_mean=float(np.mean(sweeps)) if sweeps else 0.0, sweeps_max=int(max(sweeps, default=0)),
-            device=str(s.device), grid=s.grid.reason, dt=s.dt, dt_limit=s.dt_limit,
+            face_solve=s.problem.numerics.face_solve, device=str(s.device), grid=s.grid.reason, dt=s.dt, dt_limit=s.dt_limit,
         )

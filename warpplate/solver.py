@@ -220,7 +220,7 @@ class Solver:
         k2 = problem.material.k2
         h = self.grid.h
         self.tolerance = num.tolerance
-        self.max_sweeps = num.boundary_max_sweeps
+        self.max_sweeps = num.max_sweeps
         self.free_faces = 2 if problem.plate.bottom == "free" else 1
         self.sweeps: list[int] = []  # surface sweeps of every step done (all contact trials)
         self.stopped = False  # the device does no more steps (after an error, or a requested stop)
@@ -251,6 +251,10 @@ class Solver:
                 self._profile = wp.array(problem.load.profile(self.grid.x).astype(self.np_dtype), dtype=dt_)
             self._stencil, self._band = self._edge_stencil()
             self._body = wp.zeros((self.free_faces, self.grid.nx, 2), dtype=dt_)
+            self.direct = num.face_solve == "direct"
+            # the direct solve's equations, two buffers per face (``surfaces.solve_face_system``)
+            self._system = wp.zeros((2 * self.free_faces, self.grid.nx if self.direct else 1,
+                                     self._k_surf.EQUATION), dtype=dt_)
         if _time_step is not None:  # a probe for the stability limit
             self.dt_limit = self.dt = _time_step
             self._dt2 = dt_(1.0)
@@ -516,7 +520,8 @@ class Solver:
         axi, mirror = self._flags
         return [u, w, self.top_mode, self.top_value, self._band, self._body, self._h, axi, mirror,
                 self.free_faces, self._box[1], self.dtype(self.tolerance), self.max_sweeps, self._ctl,
-                self._running, self._log, self._energy, int(close), self._stencil, int(self._body_here())]
+                self._running, self._log, self._energy, int(close), self._stencil, int(self._body_here()),
+                self._system, int(self.direct)]
 
     def _body_here(self) -> bool:
         """Whether the one-block solve computes the face body force itself (up to FACE_BODY_IN_BLOCK face nodes)."""

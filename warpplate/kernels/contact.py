@@ -27,7 +27,8 @@ from .control import (BOUNDARY_NOT_CONVERGED, CONTACT_BEYOND_OBSERVE, CONTACT_NO
                       STEP_SWEEPS, SWEEPS, close_step)
 from .diagnostics import stress_at
 from .elastodynamics import lateral_weight
-from .surfaces import DISPLACEMENT, TRACTION, band_force, block_barrier, face_body_in_block, sweep_to_tolerance
+from .surfaces import (DISPLACEMENT, TRACTION, band_force, block_barrier, face_body_in_block,
+                       solve_face_conditions)
 
 wp.set_module_options({"enable_backward": False})  # no adjoints: compile the forward kernels only
 
@@ -105,6 +106,8 @@ def search_contact(
     close: int,
     stencil: wp.array2d(dtype=Any),
     body_here: int,
+    system: wp.array3d(dtype=Any),
+    direct: int,
     k2: Any,
     in_contact: wp.array(dtype=wp.int32),
     shape: wp.array(dtype=Any),
@@ -132,7 +135,7 @@ def search_contact(
     # penetrating nodes, else release the tensile ones, else accept; a new set met before in this step is a
     # cycle (two 20-bit hashes of the members, sums exact in float64). Then the accepted set's summary, the
     # face's largest sigma_xx (sigma_rr) and where, and the step's log row; the indenter moves on. Thread `lane`
-    # owns nodes lane + k threads. The arguments up to `body_here` are solve_faces' (close = 1: the kernel also closes
+    # owns nodes lane + k threads. The arguments up to `direct` are solve_faces' (close = 1: the kernel also closes
     # the step, ``close_step``).
     lane = wp.tid()
     threads = wp.block_dim()
@@ -169,8 +172,8 @@ def search_contact(
     searching = int(1)
     while searching == 1:
         block_barrier(zero)  # the set imposed on all nodes before the sweeps
-        sweeps, failed = sweep_to_tolerance(u, w, top_mode, top_value, band, body, h, axisymmetric, mirror,
-                                            faces, cols, tolerance, max_sweeps, lane, threads)
+        sweeps, failed = solve_face_conditions(u, w, top_mode, top_value, band, body, h, axisymmetric, mirror,
+                                               faces, cols, tolerance, max_sweeps, system, direct, lane, threads)
         total = total + sweeps
         # (a), (b): the reactions over the set, the gaps outside
         f_sum = zero

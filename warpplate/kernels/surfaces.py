@@ -1,4 +1,5 @@
-"""Free faces: the discretised surface conditions dE/du_s = applied force, solved by red-black Gauss-Seidel.
+"""Free faces: the discretised surface conditions dE/du_s = applied force, solved directly or by red-black
+Gauss-Seidel.
 
 A face node is massless (see ``elastodynamics``), so at every time level its displacement satisfies
     F_s(u) + f_s = 0,      F = -dE/du (one-sided difference into the body, central along the face),
@@ -16,6 +17,25 @@ Nodes of one colour (i even / odd) do not interact, so a colour is one parallel 
 is consistently ordered, so Young's optimal omega = 2 / (1 + sqrt(1 - rho_J^2)) applies (rho_J: Jacobi spectral
 radius). All sweeps of a solve run in one block (``solve_faces``; ``sweep_to_tolerance`` is shared with the
 contact search), the colours separated by block reductions.
+
+The direct solve (``solve_face_system``, the default; the sweeps are the paper's method and the independent
+check of it): the same conditions are, for each face, a block-tridiagonal system in x_i = (u_i, w_i):
+    A_i x_{i-1} + B_i x_i + C_i x_{i+1} = d_i,      i = 0 .. m - 1,
+    A, B, C = the band's 2 x 2 blocks d = -1, 0, 1,  d_i = -(body_i + f_i)
+(m = the face nodes the solve moves: the active box, less the fixed far edge). A prescribed component (the
+axis' or mirror's u = 0, a contact node's w = f, the fixed first node of a full-width grid) has the identity for
+its row and its column moved to the right-hand side, so the system is the face's stiffness on the free
+components (symmetric positive definite: the energy's Hessian) plus the identity, and block elimination needs no
+pivoting. A reduction of equation k with its neighbours k -+ s (``reduce_equation``) eliminates x_{k-s} and
+x_{k+s}:
+    alpha = -A_k B_{k-s}^-1,  gamma = -C_k B_{k+s}^-1
+    A_k <- alpha A_{k-s},  C_k <- gamma C_{k+s},  B_k <- B_k + alpha C_{k-s} + gamma A_{k+s},  d_k likewise
+which couples k to k -+ 2s. Cyclic reduction (CR) reduces the equations at multiples of 2s (in place: their
+neighbours, odd multiples of s, are not changed at that level) until few enough remain for the block's threads;
+parallel cyclic reduction (PCR) then reduces all of them at each stride (ping-pong between two buffers) until
+each stands alone, B_k x_k = d_k; back-substitution solves the eliminated ones level by level,
+x_k = B_k^-1 (d_k - A_k x_{k-s} - C_k x_{k+s}). Work ~ 2 m reductions, 2 log2(m / threads) + log2(threads)
+levels, each closed by a barrier. ``system[buffer * faces + side, i, :]`` holds A, B, C (row-major 2 x 2) and d.
 """
 
 from typing import Any
@@ -252,6 +272,300 @@ def sweep_to_tolerance(
     return sweeps, failed
 
 
+EQUATION = wp.constant(14)  # entries of one equation in ``system``: A (0-3), B (4-7), C (8-11), d (12, 13)
+
+
+@wp.func_native("WP_TILE_SYNC();")
+def block_sync():
+    # all threads of the block wait here and see each other's earlier writes (__syncthreads; the CPU's blocks
+    # of cooperative threads alike)
+    ...
+
+
+@wp.func
+def product22(a0: Any, a1: Any, a2: Any, a3: Any, b0: Any, b1: Any, b2: Any, b3: Any):
+    # [a0 a1; a2 a3] [b0 b1; b2 b3]
+    return a0 * b0 + a1 * b2, a0 * b1 + a1 * b3, a2 * b0 + a3 * b2, a2 * b1 + a3 * b3
+
+
+@wp.func
+def solve22(b0: Any, b1: Any, b2: Any, b3: Any, d0: Any, d1: Any):
+    # [b0 b1; b2 b3]^-1 (d0, d1)
+    det = b0 * b3 - b1 * b2
+    return (b3 * d0 - b1 * d1) / det, (b0 * d1 - b2 * d0) / det
+
+
+@wp.func
+def eliminator(a0: Any, a1: Any, a2: Any, a3: Any, b0: Any, b1: Any, b2: Any, b3: Any):
+    # -[a] [b]^-1: the multiplier that eliminates the unknown whose equation has diagonal block b
+    r = type(b0)(-1.0) / (b0 * b3 - b1 * b2)
+    return product22(a0, a1, a2, a3, b3 * r, -b1 * r, -b2 * r, b0 * r)
+
+
+@wp.func
+def reduce_equation(system: wp.array3d(dtype=Any), src: int, dst: int, k: int, s: int, m: int):
+    # equation k of row src with its neighbours k -+ s eliminated, into row dst (rows: buffer * faces + side);
+    # each neighbour's part loaded and folded in before the next (fewer live registers)
+    b0 = system[src, k, 4]
+    b1 = system[src, k, 5]
+    b2 = system[src, k, 6]
+    b3 = system[src, k, 7]
+    d0 = system[src, k, 12]
+    d1 = system[src, k, 13]
+    zero = type(b0)(0.0)
+    n0 = zero
+    n1 = zero
+    n2 = zero
+    n3 = zero
+    if k >= s:  # alpha = -A_k B_l^-1;  A_k <- alpha A_l,  B_k += alpha C_l,  d_k += alpha d_l
+        l = k - s
+        e0, e1, e2, e3 = eliminator(system[src, k, 0], system[src, k, 1], system[src, k, 2], system[src, k, 3],
+                                    system[src, l, 4], system[src, l, 5], system[src, l, 6], system[src, l, 7])
+        n0, n1, n2, n3 = product22(e0, e1, e2, e3, system[src, l, 0], system[src, l, 1], system[src, l, 2],
+                                   system[src, l, 3])
+        q0, q1, q2, q3 = product22(e0, e1, e2, e3, system[src, l, 8], system[src, l, 9], system[src, l, 10],
+                                   system[src, l, 11])
+        b0 = b0 + q0
+        b1 = b1 + q1
+        b2 = b2 + q2
+        b3 = b3 + q3
+        dl0 = system[src, l, 12]
+        dl1 = system[src, l, 13]
+        d0 = d0 + e0 * dl0 + e1 * dl1
+        d1 = d1 + e2 * dl0 + e3 * dl1
+    m0 = zero
+    m1 = zero
+    m2 = zero
+    m3 = zero
+    if k + s < m:  # gamma = -C_k B_r^-1;  C_k <- gamma C_r,  B_k += gamma A_r,  d_k += gamma d_r
+        r = k + s
+        g0, g1, g2, g3 = eliminator(system[src, k, 8], system[src, k, 9], system[src, k, 10], system[src, k, 11],
+                                    system[src, r, 4], system[src, r, 5], system[src, r, 6], system[src, r, 7])
+        m0, m1, m2, m3 = product22(g0, g1, g2, g3, system[src, r, 8], system[src, r, 9], system[src, r, 10],
+                                   system[src, r, 11])
+        q0, q1, q2, q3 = product22(g0, g1, g2, g3, system[src, r, 0], system[src, r, 1], system[src, r, 2],
+                                   system[src, r, 3])
+        b0 = b0 + q0
+        b1 = b1 + q1
+        b2 = b2 + q2
+        b3 = b3 + q3
+        dr0 = system[src, r, 12]
+        dr1 = system[src, r, 13]
+        d0 = d0 + g0 * dr0 + g1 * dr1
+        d1 = d1 + g2 * dr0 + g3 * dr1
+    system[dst, k, 0] = n0
+    system[dst, k, 1] = n1
+    system[dst, k, 2] = n2
+    system[dst, k, 3] = n3
+    system[dst, k, 4] = b0
+    system[dst, k, 5] = b1
+    system[dst, k, 6] = b2
+    system[dst, k, 7] = b3
+    system[dst, k, 8] = m0
+    system[dst, k, 9] = m1
+    system[dst, k, 10] = m2
+    system[dst, k, 11] = m3
+    system[dst, k, 12] = d0
+    system[dst, k, 13] = d1
+
+
+@wp.func
+def prescribed(top_mode: wp.array(dtype=wp.int32), mirror: int, side: int, i: int, m: int):
+    # whether u_i, w_i of the face are prescribed during the solve: the axis' / mirror's u, the fixed first
+    # node of a full-width grid, a contact node's w, and every node from m on (outside the solve)
+    fixed_u = i == 0 or i >= m
+    fixed_w = (i == 0 and mirror == 0) or i >= m
+    if side == 0 and not fixed_w:
+        if top_mode[i] == DISPLACEMENT:
+            fixed_w = True
+    return fixed_u, fixed_w
+
+
+@wp.func
+def known_value(u: wp.array2d(dtype=Any), w: wp.array2d(dtype=Any), top_mode: wp.array(dtype=wp.int32),
+                top_value: wp.array(dtype=Any), mirror: int, j: int, side: int, i: int, comp: int, m: int):
+    # the value of a prescribed component: a contact node's w = f, else the field's (the fixed nodes')
+    if comp == 0:
+        return u[j, i]
+    if side == 0 and i < m and (i > 0 or mirror == 1):
+        if top_mode[i] == DISPLACEMENT:
+            return top_value[i]
+    return w[j, i]
+
+
+@wp.func
+def set_equation(u: wp.array2d(dtype=Any), w: wp.array2d(dtype=Any), top_mode: wp.array(dtype=wp.int32),
+                 top_value: wp.array(dtype=Any), band: wp.array3d(dtype=Any), body: wp.array3d(dtype=Any),
+                 h: Any, axisymmetric: int, mirror: int, system: wp.array3d(dtype=Any), j: int, side: int, i: int,
+                 m: int):
+    # face node i's two equations into system[side, i] (buffer 0): the band's blocks on the free components,
+    #   d_out = -(body_out + f_out) - sum over prescribed neighbour components of band . value
+    # and the identity with the prescribed value for a prescribed row
+    zero = h.dtype(0.0)
+    for e in range(EQUATION):
+        system[side, i, e] = zero
+    for out in range(2):
+        fixed_u, fixed_w = prescribed(top_mode, mirror, side, i, m)
+        own_fixed = fixed_u
+        if out == 1:
+            own_fixed = fixed_w
+        if own_fixed:
+            system[side, i, 4 + 3 * out] = h.dtype(1.0)  # B[out, out] = 1
+            system[side, i, 12 + out] = known_value(u, w, top_mode, top_value, mirror, j, side, i, out, m)
+        else:
+            rhs = -body[side, i, out]
+            if out == 1 and side == 0:
+                if top_mode[i] != DISPLACEMENT:
+                    rhs = rhs + top_value[i] * lateral_weight(i, h, axisymmetric)  # f_w = -sigma A_i
+            for d in range(3):
+                t = i + d - 1
+                if t >= 0:
+                    tu, tw = prescribed(top_mode, mirror, side, t, m)
+                    for comp in range(2):
+                        coef = band[side, i, 6 * out + 3 * comp + d]
+                        fixed = tu
+                        if comp == 1:
+                            fixed = tw
+                        if fixed:
+                            rhs = rhs - coef * known_value(u, w, top_mode, top_value, mirror, j, side, t, comp, m)
+                        else:
+                            system[side, i, 4 * d + 2 * out + comp] = coef
+            system[side, i, 12 + out] = rhs
+
+
+@wp.func
+def solve_face_system(
+    u: wp.array2d(dtype=Any),
+    w: wp.array2d(dtype=Any),
+    top_mode: wp.array(dtype=wp.int32),
+    top_value: wp.array(dtype=Any),
+    band: wp.array3d(dtype=Any),
+    body: wp.array3d(dtype=Any),
+    h: Any,
+    axisymmetric: int,
+    mirror: int,
+    faces: int,
+    cols: int,
+    system: wp.array3d(dtype=Any),
+    lane: int,
+    threads: int,
+):
+    # the faces' conditions on their first `cols` nodes solved exactly by the `threads` threads of one block
+    # (every thread must call it); the solution written into the face rows of (u, w). Returns 1 if a value
+    # came out not finite, else 0.
+    ny = u.shape[0]
+    nx = u.shape[1]
+    m = wp.min(cols, nx - 1)
+    node = lane
+    while node < faces * m:
+        side = node / m
+        i = node - side * m
+        set_equation(u, w, top_mode, top_value, band, body, h, axisymmetric, mirror, system,
+                     side * (ny - 1), side, i, m)
+        node = node + threads
+    block_sync()
+    # CR: reduce the multiples of 2s while more equations remain than threads (and more than one a face)
+    s = int(1)
+    while faces * ((m + s - 1) / s) > threads and s < m:
+        half = (m + 2 * s - 1) / (2 * s)  # multiples of 2s below m
+        node = lane
+        while node < faces * half:
+            side = node / half
+            reduce_equation(system, side, side, 2 * s * (node - side * half), s, m)
+            node = node + threads
+        block_sync()
+        s = 2 * s
+    base = s
+    # PCR on the multiples of base: all of them at each stride, buffer 0 <-> 1
+    left = (m + base - 1) / base
+    src = int(0)
+    t = base
+    while t < m:
+        node = lane
+        while node < faces * left:
+            side = node / left
+            k = base * (node - side * left)
+            reduce_equation(system, src * faces + side, (1 - src) * faces + side, k, t, m)
+            node = node + threads
+        block_sync()
+        src = 1 - src
+        t = 2 * t
+    bad = int(0)
+    node = lane
+    while node < faces * left:
+        side = node / left
+        k = base * (node - side * left)
+        r = src * faces + side
+        x0, x1 = solve22(system[r, k, 4], system[r, k, 5], system[r, k, 6], system[r, k, 7], system[r, k, 12],
+                         system[r, k, 13])
+        j = side * (ny - 1)
+        u[j, k] = x0
+        w[j, k] = x1
+        if not (wp.isfinite(x0) and wp.isfinite(x1)):
+            bad = 1
+        node = node + threads
+    block_sync()
+    # back-substitution: the odd multiples of s, from the coarsest CR level down
+    while s > 1:
+        s = s / 2
+        half = (m - s + 2 * s - 1) / (2 * s)  # k = s, 3s, 5s, ... below m
+        node = lane
+        while node < faces * half:
+            side = node / half
+            k = s + 2 * s * (node - side * half)
+            j = side * (ny - 1)
+            d0 = system[side, k, 12]
+            d1 = system[side, k, 13]
+            ul = u[j, k - s]
+            wl = w[j, k - s]
+            d0 = d0 - system[side, k, 0] * ul - system[side, k, 1] * wl
+            d1 = d1 - system[side, k, 2] * ul - system[side, k, 3] * wl
+            if k + s < m:
+                ur = u[j, k + s]
+                wr = w[j, k + s]
+                d0 = d0 - system[side, k, 8] * ur - system[side, k, 9] * wr
+                d1 = d1 - system[side, k, 10] * ur - system[side, k, 11] * wr
+            x0, x1 = solve22(system[side, k, 4], system[side, k, 5], system[side, k, 6], system[side, k, 7], d0,
+                             d1)
+            u[j, k] = x0
+            w[j, k] = x1
+            if not (wp.isfinite(x0) and wp.isfinite(x1)):
+                bad = 1
+            node = node + threads
+        block_sync()
+    return bad
+
+
+@wp.func
+def solve_face_conditions(
+    u: wp.array2d(dtype=Any),
+    w: wp.array2d(dtype=Any),
+    top_mode: wp.array(dtype=wp.int32),
+    top_value: wp.array(dtype=Any),
+    band: wp.array3d(dtype=Any),
+    body: wp.array3d(dtype=Any),
+    h: Any,
+    axisymmetric: int,
+    mirror: int,
+    faces: int,
+    cols: int,
+    tolerance: Any,
+    max_sweeps: int,
+    system: wp.array3d(dtype=Any),
+    direct: int,
+    lane: int,
+    threads: int,
+):
+    # the surface solve of a step by one block: direct = 1 the block-tridiagonal reduction, else the sweeps to
+    # tolerance. Returns (sweeps, failed): no sweeps for the direct solve, failed if a value is not finite
+    if direct == 1:
+        bad = solve_face_system(u, w, top_mode, top_value, band, body, h, axisymmetric, mirror, faces, cols,
+                                system, lane, threads)
+        return int(0), wp.tile_extract(wp.tile_max(wp.tile(bad)), 0)
+    return sweep_to_tolerance(u, w, top_mode, top_value, band, body, h, axisymmetric, mirror, faces, cols,
+                              tolerance, max_sweeps, lane, threads)
+
+
 @wp.kernel
 def solve_faces(
     u: wp.array2d(dtype=Any),
@@ -274,6 +588,8 @@ def solve_faces(
     close: int,
     stencil: wp.array2d(dtype=Any),
     body_here: int,
+    system: wp.array3d(dtype=Any),
+    direct: int,
 ):
     # the whole surface solve in one block (launched with dim = block_dim; one thread on the CPU), after
     # face_body_force (body_here = 1: the body computed here first); its sweeps and a failure counted in ctl;
@@ -281,8 +597,8 @@ def solve_faces(
     lane = wp.tid()
     if body_here == 1:
         face_body_in_block(u, w, stencil, mirror, body, faces, cols, lane, wp.block_dim())
-    sweeps, failed = sweep_to_tolerance(u, w, top_mode, top_value, band, body, h, axisymmetric, mirror,
-                                        faces, cols, tolerance, max_sweeps, lane, wp.block_dim())
+    sweeps, failed = solve_face_conditions(u, w, top_mode, top_value, band, body, h, axisymmetric, mirror, faces,
+                                           cols, tolerance, max_sweeps, system, direct, lane, wp.block_dim())
     if lane == 0:
         ctl[SWEEPS] = sweeps
         ctl[STEP_SWEEPS] = ctl[STEP_SWEEPS] + sweeps
