@@ -58,7 +58,8 @@ def _cpu_pool():
 
 
 class BoundaryNotConverged(RuntimeError):
-    """The red-black Gauss-Seidel surface solve did not reach its tolerance within the allowed sweeps."""
+    """The surface solve failed: the sweeps did not reach their tolerance within the allowed sweeps, or a solve
+    gave a value that is not finite."""
 
 
 def stable_time_step(h: float, k2: float) -> float:
@@ -551,6 +552,9 @@ class Solver:
         return int(ctl[c.SWEEPS])
 
     def _boundary_message(self, step: int) -> str:
+        if self.direct:
+            return (f"the direct surface solve gave a value that is not finite at step {step} (the field it was "
+                    "given was not finite: the scheme blew up)")
         return (f"surface Gauss-Seidel did not converge at step {step}: the change stayed above "
                 f"{self.tolerance:.1e} x the largest face displacement (or was not finite) after "
                 f"{self.max_sweeps} sweeps (boundary_max_sweeps = {self.max_sweeps})")
