@@ -23,7 +23,7 @@ for part in "$@"; do
         | grep -v "^Module\|^Warp" | tee "$out/devices.log" | tail -30 ;;
     contact)
       timeout 560 python3 benchmarks/bench_step.py --device cuda --scene contact --repeats 3 --min-block 0.1 \
-        --eager-up-to 2e5 --sizes 1e4 1e5 2e5 1e6 1.6e7 1e8 --copy-mib 512 --profile --face-solve direct sweeps 2>&1 \
+        --eager-up-to 2e5 --sizes 1e4 1e5 2e5 1e6 1.6e7 --copy-mib 512 --profile --face-solve direct sweeps 2>&1 \
         | grep -v "^Module\|^Warp" | tee "$out/bench_contact.log" | tail -40 ;;
     baseline)
       (cd "$here/.baseline" && PYTHONPATH=${PYTHONPATH:-}:$PWD timeout 300 python3 benchmarks/bench_step.py --device cuda \
