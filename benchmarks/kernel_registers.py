@@ -20,6 +20,8 @@ the newest one it accepts).
 from __future__ import annotations
 
 import argparse
+import dataclasses
+import itertools
 import os
 import re
 import struct
@@ -97,9 +99,10 @@ def instantiate() -> None:
     from warpplate.scenes import lamb_problem, paper_case
     from warpplate.solver import Solver
 
-    for precision in ("float32", "float64"):
+    for precision, face_solve in itertools.product(("float32", "float64"), ("direct", "sweeps")):
         for case, bottom in (("sphere", "free"), ("wedge", "clamped")):
-            s = Solver(paper_case(case, bottom, cells_per_h=10, t_end=0.3, precision=precision, device="cpu"))
+            p = paper_case(case, bottom, cells_per_h=10, t_end=0.3, precision=precision, device="cpu")
+            s = Solver(dataclasses.replace(p, numerics=dataclasses.replace(p.numerics, face_solve=face_solve)))
             s.log_energy = True
             for _ in range(3):
                 s.step()
@@ -108,7 +111,8 @@ def instantiate() -> None:
             # these faces are narrow (their body force inside the solve's block): the wide faces' kernel too
             wp.launch(s._k_surf.face_body_force, dim=(s.free_faces, s.grid.nx), device=s.device,
                       inputs=[s.state.u, s.state.w, s._stencil, s._flags[1], s._body])
-        s = Solver(lamb_problem(cells_per_h=10, precision=precision, device="cpu"))
+        p = lamb_problem(cells_per_h=10, precision=precision, device="cpu")
+        s = Solver(dataclasses.replace(p, numerics=dataclasses.replace(p.numerics, face_solve=face_solve)))
         for _ in range(3):
             s.step()
 
@@ -130,8 +134,17 @@ def main(argv=None) -> int:
 
     print(f"warp {wp.__version__}, sm_{args.arch}; registers per thread (occupancy bound: 65536 / (32 R) warps "
           "of 64 per SM)")
-    print(f"{'module':<15} {'kernel':<22} {'float32':>8} {'float64':>8}")
-    for module in (elastodynamics, surfaces, contact, control, diagnostics):
+    print(f"{'module':<15} {'kernel':<24} {'float32':>8} {'float64':>8}")
+    units = [(m.__name__.rsplit(".", 1)[1], m, lambda name, m=m: getattr(m, name), "")
+             for m in (elastodynamics, surfaces, contact, control, diagnostics)]
+    for short, factory in (("surfaces", surfaces.solve_faces_kernel), ("contact", contact.search_contact_kernel)):
+        for direct in (True, False):  # the one-block kernels, built for each face solve in a module of their own
+            k = factory(direct)
+            units.append((short, k.module, lambda name, k=k: k, " (direct)" if direct else " (sweeps)"))
+    for short, module, kernel_named, suffix in units:
+        if not getattr(module, "kernels", None) and not any(
+                isinstance(v, wp.Kernel) for v in vars(module).values()):
+            continue  # (a module whose kernels are all built by factories)
         paths = wp.compile_aot_module(module, arch=args.arch, use_ptx=False)
         regs, spills = {}, {}
         for path in paths:
@@ -143,9 +156,9 @@ def main(argv=None) -> int:
         for symbol, count in regs.items():
             name = symbol.split("_cuda_kernel")[0].rsplit("_", 1)[0]
             kernels.setdefault(name, {})[symbol] = count
-        short = module.__name__.rsplit(".", 1)[1]
         for name, overloads in sorted(kernels.items()):
-            k = getattr(module, name)
+            k = kernel_named(name)
+            label = name.rsplit("_locals_", 1)[-1].strip("_") + suffix
             by_type = {}
             for key, ovl in k.overloads.items():
                 types = {str(getattr(a.type, "dtype", a.type)) for a in ovl.adj.args}
@@ -161,7 +174,7 @@ def main(argv=None) -> int:
                 if symbol is not None and spills.get(symbol, 0) > 0:
                     cell += f" ({spills[symbol]} B spilled)"
                 cells.append(cell)
-            print(f"{short:<15} {name:<22} {cells[0]:>8} {cells[1]:>8}")
+            print(f"{short:<15} {label:<24} {cells[0]:>8} {cells[1]:>8}")
     return 0
 
 

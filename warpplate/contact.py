@@ -130,7 +130,7 @@ class Contact:
         k = self._k
         dt2_m = s.dt * s.dt / self.drive.mass if self.drive.impact else 0.0
         s.face_body_force(u, w)
-        wp.launch(k.search_contact, dim=s._face_threads, block_dim=s._face_threads,
+        wp.launch(k.search_contact_kernel(s.direct), dim=s._face_threads, block_dim=s._face_threads,
                   inputs=s.face_solve_args(u, w, close) + [
                       s._k2, self._in_contact, self._shape, self._ind, self._table, wp.float64(dt2_m),
                       int(self.drive.impact), self._stress, self._gap, self._verdict, self._cnt, self._seen, self._x,

@@ -510,8 +510,8 @@ class Solver:
         in one launch of one block (``solve_faces``), its sweeps and a failure counted in the control array
         (``close`` = 1: the last of a step's launches, which closes the step)."""
         self.face_body_force(u, w)
-        self._wp.launch(self._k_surf.solve_faces, dim=self._face_threads, block_dim=self._face_threads,
-                        inputs=self.face_solve_args(u, w, close))
+        self._wp.launch(self._k_surf.solve_faces_kernel(self.direct), dim=self._face_threads,
+                        block_dim=self._face_threads, inputs=self.face_solve_args(u, w, close))
 
     def face_solve_args(self, u, w, close: int) -> list:
         """The arguments of ``solve_faces``, which ``search_contact`` takes first too: the faces of (u, w), the
@@ -522,7 +522,7 @@ class Solver:
         return [u, w, self.top_mode, self.top_value, self._band, self._body, self._h, axi, mirror,
                 self.free_faces, self._box[1], self.dtype(self.tolerance), self.max_sweeps, self._ctl,
                 self._running, self._log, self._energy, int(close), self._stencil, int(self._body_here()),
-                self._system, int(self.direct)]
+                self._system]
 
     def _body_here(self) -> bool:
         """Whether the one-block solve computes the face body force itself (up to FACE_BODY_IN_BLOCK face nodes)."""

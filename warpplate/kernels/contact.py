@@ -17,6 +17,7 @@ largest sigma_xx, and the step's log row.
 ``ind`` (float64): the indenter, ``cnt`` (int32): the contact's state between steps.
 """
 
+import functools
 from typing import Any
 
 import warp as wp
@@ -27,8 +28,7 @@ from .control import (BOUNDARY_NOT_CONVERGED, CONTACT_BEYOND_OBSERVE, CONTACT_NO
                       STEP_SWEEPS, SWEEPS, close_step)
 from .diagnostics import stress_at
 from .elastodynamics import lateral_weight
-from .surfaces import (DISPLACEMENT, TRACTION, band_force, block_barrier, face_body_in_block,
-                       solve_face_conditions)
+from .surfaces import DISPLACEMENT, TRACTION, band_force, block_barrier, face_body_in_block, face_solve
 
 wp.set_module_options({"enable_backward": False})  # no adjoints: compile the forward kernels only
 
@@ -84,269 +84,275 @@ def impose_set(in_contact: wp.array(dtype=wp.int32), shape: wp.array(dtype=Any),
         top_value[i] = shape.dtype(0.0)
 
 
-@wp.kernel
-def search_contact(
-    u: wp.array2d(dtype=Any),
-    w: wp.array2d(dtype=Any),
-    top_mode: wp.array(dtype=wp.int32),
-    top_value: wp.array(dtype=Any),
-    band: wp.array3d(dtype=Any),
-    body: wp.array3d(dtype=Any),
-    h: Any,
-    axisymmetric: int,
-    mirror: int,
-    faces: int,
-    cols: int,
-    tolerance: Any,
-    max_sweeps: int,
-    ctl: wp.array(dtype=wp.int32),
-    running: wp.array(dtype=wp.int32),
-    log: wp.array2d(dtype=wp.float64),
-    energy: wp.array(dtype=wp.float64),
-    close: int,
-    stencil: wp.array2d(dtype=Any),
-    body_here: int,
-    system: wp.array3d(dtype=Any),
-    direct: int,
-    k2: Any,
-    in_contact: wp.array(dtype=wp.int32),
-    shape: wp.array(dtype=Any),
-    ind: wp.array(dtype=wp.float64),
-    table: wp.array(dtype=wp.float64),
-    dt2_over_mass: wp.float64,
-    impact: int,
-    stress: wp.array(dtype=Any),
-    gap: wp.array(dtype=Any),
-    verdict: wp.array(dtype=wp.int32),
-    cnt: wp.array(dtype=wp.int32),
-    seen: wp.array2d(dtype=wp.float64),
-    x: wp.array(dtype=wp.float64),
-    observe: wp.float64,
-    mirror_factor: wp.float64,
-):
-    # The contact part of one step in one block (dim = block_dim; one thread on the CPU), after face_body_force
-    # (body_here = 1: the face body computed here first, ``face_body_in_block``).
-    # The indenter's p^{n+1}: the rigid body's leapfrog p^{n+1} = 2 p^n - p^{n-1} + dt^2 F^n / m, or the
-    # prescribed table. The first trial set: level n's, or with no contact at level n (first touch, or after
-    # separation) the paper's S0, the nodes of the undeformed face inside the indenter. Each trial: impose the set
-    # (w = f = p - shape in contact, zero traction outside), sweep the faces to tolerance, test
-    #   stress[i] = sigma_yy = F_w / A_i in contact (F_w banded: body + band . face), gap[i] = f_i - w_i outside,
-    # classify (a) violated: sigma > 1e-9 max |sigma|; (b) violated: f - w > 1e-9 |p|, and decide: join the
-    # penetrating nodes, else release the tensile ones, else accept; a new set met before in this step is a
-    # cycle (two 20-bit hashes of the members, sums exact in float64). Then the accepted set's summary, the
-    # face's largest sigma_xx (sigma_rr) and where, and the step's log row; the indenter moves on. Thread `lane`
-    # owns nodes lane + k threads. The arguments up to `direct` are solve_faces' (close = 1: the kernel also closes
-    # the step, ``close_step``).
-    lane = wp.tid()
-    threads = wp.block_dim()
-    nx = u.shape[1]
-    zero = h.dtype(0.0)
-    if body_here == 1:
-        face_body_in_block(u, w, stencil, mirror, body, faces, cols, lane, threads)
-    n = ctl[STEP] + 1
-    p_new = wp.float64(0.0)
-    if impact == 1:
-        p_new = wp.float64(2.0) * ind[P] - ind[P_PREV] + dt2_over_mass * ind[FORCE]
-    else:
-        p_new = table[n]
-    first = cnt[N_CONTACT] == 0
-    i = lane
-    while i < nx:
-        if first:
-            in_contact[i] = 0
-            if i < nx - 1 and p_new > wp.float64(0.0) and wp.float64(shape[i]) <= p_new:
-                in_contact[i] = 1
-        impose_set(in_contact, shape, top_mode, top_value, p_new, i)
-        i = i + threads
-    tol_gap = h.dtype(wp.float64(1.0e-9) * wp.max(wp.abs(p_new), wp.float64(1.0e-30)))
-    trial = int(0)
-    final = int(0)
-    outcome = CONVERGED
-    released = int(0)
-    action = NONE
-    total = int(0)
-    sweeps = int(0)
-    failed = int(0)
-    unresolved = int(0)
-    force = zero
-    searching = int(1)
-    while searching == 1:
-        block_barrier(zero)  # the set imposed on all nodes before the sweeps
-        sweeps, failed = solve_face_conditions(u, w, top_mode, top_value, band, body, h, axisymmetric, mirror,
-                                               faces, cols, tolerance, max_sweeps, system, direct, lane, threads)
-        total = total + sweeps
-        # (a), (b): the reactions over the set, the gaps outside
-        f_sum = zero
-        s_max = zero
-        i = lane
-        while i < nx:
-            stress[i] = zero
-            gap[i] = zero
-            if i == nx - 1 or (i == 0 and mirror == 0):
-                gap[i] = -h.dtype(1.0e30)
-            elif in_contact[i] == 1:
-                fu, fw = band_force(u, w, band, 0, 0, i, w[0, i])
-                fw = body[0, i, 1] + fw
-                sigma = fw / lateral_weight(i, h, axisymmetric)
-                stress[i] = sigma
-                f_sum = f_sum + fw
-                s_max = wp.max(s_max, wp.abs(sigma))
-            else:
-                gap[i] = h.dtype(p_new - wp.float64(shape[i])) - w[0, i]
-            i = i + threads
-        force = wp.tile_extract(wp.tile_sum(wp.tile(f_sum)), 0)
-        tol_stress = h.dtype(1.0e-9) * block_barrier(s_max)
-        # classify: hashes of the members, the penetrating and the tensile nodes, and their counts
-        tally = vec8d()
-        i = lane
-        while i < nx:
-            h1 = node_hash(i, 1)
-            h2 = node_hash(i, 2)
-            v = 0
-            if in_contact[i] == 1:
-                tally[0] = tally[0] + h1
-                tally[1] = tally[1] + h2
-                if stress[i] > tol_stress:
-                    v = TENSILE
-                    tally[4] = tally[4] + h1
-                    tally[5] = tally[5] + h2
-                    tally[7] = tally[7] + wp.float64(1.0)
-            elif gap[i] > tol_gap:
-                v = PENETRATING
-                tally[2] = tally[2] + h1
-                tally[3] = tally[3] + h2
-                tally[6] = tally[6] + wp.float64(1.0)
-            verdict[i] = v
-            i = i + threads
-        sums = wp.tile_sum(wp.tile(tally, preserve_type=True))
-        tot = wp.tile_extract(sums, 0)
-        # decide (every thread alike): the set after the move, and whether it was met before in this step
-        action = NONE
-        h1 = tot[0]
-        h2 = tot[1]
-        if final == 0:
-            if tot[6] > wp.float64(0.0):
-                action = JOIN
-                h1 = tot[0] + tot[2]
-                h2 = tot[1] + tot[3]
-            elif tot[7] > wp.float64(0.0):
-                action = LEAVE
-                h1 = tot[0] - tot[4]
-                h2 = tot[1] - tot[5]
-        if action != NONE:
-            met = int(0)
-            if tot[0] == h1 and tot[1] == h2:
-                met = 1
-            for k in range(trial):
-                if seen[k, 0] == h1 and seen[k, 1] == h2:
-                    met = 1
-            if met == 1:
-                outcome = CHATTER
-                if action == JOIN:
-                    final = 1  # the union is the joined set: solve it once more, then stop
-                else:
-                    action = NONE  # the union is the current set
-        block_barrier(zero)  # all threads have read seen[] before it is written
-        if lane == 0:
-            seen[trial, 0] = tot[0]
-            seen[trial, 1] = tot[1]
-        if action == LEAVE:
-            released = released + int(tot[7])
-        trial = trial + 1
-        if failed == 1:
-            searching = 0
-            action = NONE
-        elif action == NONE:
-            searching = 0
-        elif trial >= seen.shape[0]:
-            searching = 0
-            action = NONE
-            unresolved = 1
-        i = lane
-        while i < nx:  # the move, and the new set imposed
-            if action == JOIN and verdict[i] == PENETRATING:
-                in_contact[i] = 1
-            elif action == LEAVE and verdict[i] == TENSILE:
-                in_contact[i] = 0
-            if action != NONE:
-                impose_set(in_contact, shape, top_mode, top_value, p_new, i)
-            i = i + threads
-    block_barrier(zero)  # the last move seen by all
-    # the accepted set: outermost and innermost node, separate zones, largest sigma in it, largest f - w outside;
-    # sigma_xx along the face and the first node of its largest value (the far edge node left out)
-    big = h.dtype(1.0e30)
-    outer = int(0)
-    inner = int(1 << 30)
-    zones = int(0)
-    tension = -big
-    overlap = -big
-    sxx = -big
-    sxx_at = int(1 << 30)
-    i = lane
-    while i < nx:
-        if in_contact[i] == 1:
-            outer = i + 1
-            inner = wp.min(inner, i)
-            tension = wp.max(tension, stress[i])
-            if i == 0 or in_contact[i - 1] == 0:
-                zones = zones + 1
+@functools.cache
+def search_contact_kernel(direct: bool):
+    """``search_contact`` built for one face solve (direct or the sweeps)."""
+
+    @wp.kernel(module="unique")
+    def search_contact(
+        u: wp.array2d(dtype=Any),
+        w: wp.array2d(dtype=Any),
+        top_mode: wp.array(dtype=wp.int32),
+        top_value: wp.array(dtype=Any),
+        band: wp.array3d(dtype=Any),
+        body: wp.array3d(dtype=Any),
+        h: Any,
+        axisymmetric: int,
+        mirror: int,
+        faces: int,
+        cols: int,
+        tolerance: Any,
+        max_sweeps: int,
+        ctl: wp.array(dtype=wp.int32),
+        running: wp.array(dtype=wp.int32),
+        log: wp.array2d(dtype=wp.float64),
+        energy: wp.array(dtype=wp.float64),
+        close: int,
+        stencil: wp.array2d(dtype=Any),
+        body_here: int,
+        system: wp.array3d(dtype=Any),
+        k2: Any,
+        in_contact: wp.array(dtype=wp.int32),
+        shape: wp.array(dtype=Any),
+        ind: wp.array(dtype=wp.float64),
+        table: wp.array(dtype=wp.float64),
+        dt2_over_mass: wp.float64,
+        impact: int,
+        stress: wp.array(dtype=Any),
+        gap: wp.array(dtype=Any),
+        verdict: wp.array(dtype=wp.int32),
+        cnt: wp.array(dtype=wp.int32),
+        seen: wp.array2d(dtype=wp.float64),
+        x: wp.array(dtype=wp.float64),
+        observe: wp.float64,
+        mirror_factor: wp.float64,
+    ):
+        # The contact part of one step in one block (dim = block_dim; one thread on the CPU), after face_body_force
+        # (body_here = 1: the face body computed here first, ``face_body_in_block``).
+        # The indenter's p^{n+1}: the rigid body's leapfrog p^{n+1} = 2 p^n - p^{n-1} + dt^2 F^n / m, or the
+        # prescribed table. The first trial set: level n's, or with no contact at level n (first touch, or after
+        # separation) the paper's S0, the nodes of the undeformed face inside the indenter. Each trial: impose the set
+        # (w = f = p - shape in contact, zero traction outside), sweep the faces to tolerance, test
+        #   stress[i] = sigma_yy = F_w / A_i in contact (F_w banded: body + band . face), gap[i] = f_i - w_i outside,
+        # classify (a) violated: sigma > 1e-9 max |sigma|; (b) violated: f - w > 1e-9 |p|, and decide: join the
+        # penetrating nodes, else release the tensile ones, else accept; a new set met before in this step is a
+        # cycle (two 20-bit hashes of the members, sums exact in float64). Then the accepted set's summary, the
+        # face's largest sigma_xx (sigma_rr) and where, and the step's log row; the indenter moves on. Thread `lane`
+        # owns nodes lane + k threads. The arguments up to `system` are solve_faces' (close = 1: the kernel also closes
+        # the step, ``close_step``).
+        lane = wp.tid()
+        threads = wp.block_dim()
+        nx = u.shape[1]
+        zero = h.dtype(0.0)
+        if body_here == 1:
+            face_body_in_block(u, w, stencil, mirror, body, faces, cols, lane, threads)
+        n = ctl[STEP] + 1
+        p_new = wp.float64(0.0)
+        if impact == 1:
+            p_new = wp.float64(2.0) * ind[P] - ind[P_PREV] + dt2_over_mass * ind[FORCE]
         else:
-            overlap = wp.max(overlap, gap[i])
-        if i < nx - 1:
-            a, b, c, d = stress_at(u, w, 0, i, k2, h, axisymmetric, mirror)
-            if a > sxx:
-                sxx = a
-                sxx_at = i
-        i = i + threads
-    outer = wp.tile_extract(wp.tile_max(wp.tile(outer)), 0)
-    inner = wp.tile_extract(wp.tile_min(wp.tile(inner)), 0)
-    zones = wp.tile_extract(wp.tile_sum(wp.tile(zones)), 0)
-    tension = block_barrier(tension)
-    overlap = block_barrier(overlap)
-    sxx_max = block_barrier(sxx)
-    if sxx != sxx_max:
-        sxx_at = 1 << 30
-    sxx_at = wp.tile_extract(wp.tile_min(wp.tile(sxx_at)), 0)
-    if lane == 0:
-        if ctl[ERROR] == 0:
+            p_new = table[n]
+        first = cnt[N_CONTACT] == 0
+        i = lane
+        while i < nx:
+            if first:
+                in_contact[i] = 0
+                if i < nx - 1 and p_new > wp.float64(0.0) and wp.float64(shape[i]) <= p_new:
+                    in_contact[i] = 1
+            impose_set(in_contact, shape, top_mode, top_value, p_new, i)
+            i = i + threads
+        tol_gap = h.dtype(wp.float64(1.0e-9) * wp.max(wp.abs(p_new), wp.float64(1.0e-30)))
+        trial = int(0)
+        final = int(0)
+        outcome = CONVERGED
+        released = int(0)
+        action = NONE
+        total = int(0)
+        sweeps = int(0)
+        failed = int(0)
+        unresolved = int(0)
+        force = zero
+        searching = int(1)
+        while searching == 1:
+            block_barrier(zero)  # the set imposed on all nodes before the sweeps
+            sweeps, failed = wp.static(face_solve(direct))(u, w, top_mode, top_value, band, body, h, axisymmetric,
+                                                           mirror, faces, cols, tolerance, max_sweeps, system, lane,
+                                                           threads)
+            total = total + sweeps
+            # (a), (b): the reactions over the set, the gaps outside
+            f_sum = zero
+            s_max = zero
+            i = lane
+            while i < nx:
+                stress[i] = zero
+                gap[i] = zero
+                if i == nx - 1 or (i == 0 and mirror == 0):
+                    gap[i] = -h.dtype(1.0e30)
+                elif in_contact[i] == 1:
+                    fu, fw = band_force(u, w, band, 0, 0, i, w[0, i])
+                    fw = body[0, i, 1] + fw
+                    sigma = fw / lateral_weight(i, h, axisymmetric)
+                    stress[i] = sigma
+                    f_sum = f_sum + fw
+                    s_max = wp.max(s_max, wp.abs(sigma))
+                else:
+                    gap[i] = h.dtype(p_new - wp.float64(shape[i])) - w[0, i]
+                i = i + threads
+            force = wp.tile_extract(wp.tile_sum(wp.tile(f_sum)), 0)
+            tol_stress = h.dtype(1.0e-9) * block_barrier(s_max)
+            # classify: hashes of the members, the penetrating and the tensile nodes, and their counts
+            tally = vec8d()
+            i = lane
+            while i < nx:
+                h1 = node_hash(i, 1)
+                h2 = node_hash(i, 2)
+                v = 0
+                if in_contact[i] == 1:
+                    tally[0] = tally[0] + h1
+                    tally[1] = tally[1] + h2
+                    if stress[i] > tol_stress:
+                        v = TENSILE
+                        tally[4] = tally[4] + h1
+                        tally[5] = tally[5] + h2
+                        tally[7] = tally[7] + wp.float64(1.0)
+                elif gap[i] > tol_gap:
+                    v = PENETRATING
+                    tally[2] = tally[2] + h1
+                    tally[3] = tally[3] + h2
+                    tally[6] = tally[6] + wp.float64(1.0)
+                verdict[i] = v
+                i = i + threads
+            sums = wp.tile_sum(wp.tile(tally, preserve_type=True))
+            tot = wp.tile_extract(sums, 0)
+            # decide (every thread alike): the set after the move, and whether it was met before in this step
+            action = NONE
+            h1 = tot[0]
+            h2 = tot[1]
+            if final == 0:
+                if tot[6] > wp.float64(0.0):
+                    action = JOIN
+                    h1 = tot[0] + tot[2]
+                    h2 = tot[1] + tot[3]
+                elif tot[7] > wp.float64(0.0):
+                    action = LEAVE
+                    h1 = tot[0] - tot[4]
+                    h2 = tot[1] - tot[5]
+            if action != NONE:
+                met = int(0)
+                if tot[0] == h1 and tot[1] == h2:
+                    met = 1
+                for k in range(trial):
+                    if seen[k, 0] == h1 and seen[k, 1] == h2:
+                        met = 1
+                if met == 1:
+                    outcome = CHATTER
+                    if action == JOIN:
+                        final = 1  # the union is the joined set: solve it once more, then stop
+                    else:
+                        action = NONE  # the union is the current set
+            block_barrier(zero)  # all threads have read seen[] before it is written
+            if lane == 0:
+                seen[trial, 0] = tot[0]
+                seen[trial, 1] = tot[1]
+            if action == LEAVE:
+                released = released + int(tot[7])
+            trial = trial + 1
             if failed == 1:
-                ctl[ERROR] = BOUNDARY_NOT_CONVERGED
+                searching = 0
+                action = NONE
+            elif action == NONE:
+                searching = 0
+            elif trial >= seen.shape[0]:
+                searching = 0
+                action = NONE
+                unresolved = 1
+            i = lane
+            while i < nx:  # the move, and the new set imposed
+                if action == JOIN and verdict[i] == PENETRATING:
+                    in_contact[i] = 1
+                elif action == LEAVE and verdict[i] == TENSILE:
+                    in_contact[i] = 0
+                if action != NONE:
+                    impose_set(in_contact, shape, top_mode, top_value, p_new, i)
+                i = i + threads
+        block_barrier(zero)  # the last move seen by all
+        # the accepted set: outermost and innermost node, separate zones, largest sigma in it, largest f - w outside;
+        # sigma_xx along the face and the first node of its largest value (the far edge node left out)
+        big = h.dtype(1.0e30)
+        outer = int(0)
+        inner = int(1 << 30)
+        zones = int(0)
+        tension = -big
+        overlap = -big
+        sxx = -big
+        sxx_at = int(1 << 30)
+        i = lane
+        while i < nx:
+            if in_contact[i] == 1:
+                outer = i + 1
+                inner = wp.min(inner, i)
+                tension = wp.max(tension, stress[i])
+                if i == 0 or in_contact[i - 1] == 0:
+                    zones = zones + 1
+            else:
+                overlap = wp.max(overlap, gap[i])
+            if i < nx - 1:
+                a, b, c, d = stress_at(u, w, 0, i, k2, h, axisymmetric, mirror)
+                if a > sxx:
+                    sxx = a
+                    sxx_at = i
+            i = i + threads
+        outer = wp.tile_extract(wp.tile_max(wp.tile(outer)), 0)
+        inner = wp.tile_extract(wp.tile_min(wp.tile(inner)), 0)
+        zones = wp.tile_extract(wp.tile_sum(wp.tile(zones)), 0)
+        tension = block_barrier(tension)
+        overlap = block_barrier(overlap)
+        sxx_max = block_barrier(sxx)
+        if sxx != sxx_max:
+            sxx_at = 1 << 30
+        sxx_at = wp.tile_extract(wp.tile_min(wp.tile(sxx_at)), 0)
+        if lane == 0:
+            if ctl[ERROR] == 0:
+                if failed == 1:
+                    ctl[ERROR] = BOUNDARY_NOT_CONVERGED
+                    ctl[ERROR_STEP] = n
+                elif unresolved == 1:
+                    ctl[ERROR] = CONTACT_NOT_RESOLVED
+                    ctl[ERROR_STEP] = n
+            ctl[SWEEPS] = sweeps
+            ctl[STEP_SWEEPS] = ctl[STEP_SWEEPS] + total
+            f_total = wp.float64(force) * mirror_factor
+            if outer > 0 and x[outer - 1] > observe and ctl[ERROR] == 0:
+                ctl[ERROR] = CONTACT_BEYOND_OBSERVE
                 ctl[ERROR_STEP] = n
-            elif unresolved == 1:
-                ctl[ERROR] = CONTACT_NOT_RESOLVED
-                ctl[ERROR_STEP] = n
-        ctl[SWEEPS] = sweeps
-        ctl[STEP_SWEEPS] = ctl[STEP_SWEEPS] + total
-        f_total = wp.float64(force) * mirror_factor
-        if outer > 0 and x[outer - 1] > observe and ctl[ERROR] == 0:
-            ctl[ERROR] = CONTACT_BEYOND_OBSERVE
-            ctl[ERROR_STEP] = n
-        if outer == 0 and cnt[TOUCHED] == 1:
-            outcome = SEPARATION
-            cnt[SEPARATED] = 1
-            if cnt[STOP_AT_SEPARATION] == 1:
-                running[0] = 0
-        if outer > 0:
-            cnt[TOUCHED] = 1
-        row = (n - 1) % log.shape[0]
-        log[row, LOG_PENETRATION] = p_new
-        log[row, LOG_PREVIOUS] = ind[P]
-        log[row, LOG_FORCE] = f_total
-        log[row, LOG_NODES] = wp.float64(outer)
-        log[row, LOG_TRIALS] = wp.float64(trial)
-        log[row, LOG_OUTCOME] = wp.float64(outcome)
-        log[row, LOG_TENSION] = wp.float64(tension)
-        log[row, LOG_OVERLAP] = wp.float64(overlap)
-        log[row, LOG_ZONES] = wp.float64(zones)
-        log[row, LOG_INNER] = wp.float64(inner)
-        log[row, LOG_SXX] = wp.float64(sxx_max)
-        log[row, LOG_SXX_NODE] = wp.float64(sxx_at)
-        log[row, LOG_RELEASED] = wp.float64(released)
-        ind[WORK] = ind[WORK] - ind[FORCE] * (p_new - ind[P_PREV]) * wp.float64(0.5)
-        log[row, LOG_WORK] = ind[WORK]
-        ind[P_PREV] = ind[P]
-        ind[P] = p_new
-        ind[FORCE] = f_total
-        cnt[N_CONTACT] = outer
-        if close == 1:
-            close_step(ctl, running, log, energy, 0)
+            if outer == 0 and cnt[TOUCHED] == 1:
+                outcome = SEPARATION
+                cnt[SEPARATED] = 1
+                if cnt[STOP_AT_SEPARATION] == 1:
+                    running[0] = 0
+            if outer > 0:
+                cnt[TOUCHED] = 1
+            row = (n - 1) % log.shape[0]
+            log[row, LOG_PENETRATION] = p_new
+            log[row, LOG_PREVIOUS] = ind[P]
+            log[row, LOG_FORCE] = f_total
+            log[row, LOG_NODES] = wp.float64(outer)
+            log[row, LOG_TRIALS] = wp.float64(trial)
+            log[row, LOG_OUTCOME] = wp.float64(outcome)
+            log[row, LOG_TENSION] = wp.float64(tension)
+            log[row, LOG_OVERLAP] = wp.float64(overlap)
+            log[row, LOG_ZONES] = wp.float64(zones)
+            log[row, LOG_INNER] = wp.float64(inner)
+            log[row, LOG_SXX] = wp.float64(sxx_max)
+            log[row, LOG_SXX_NODE] = wp.float64(sxx_at)
+            log[row, LOG_RELEASED] = wp.float64(released)
+            ind[WORK] = ind[WORK] - ind[FORCE] * (p_new - ind[P_PREV]) * wp.float64(0.5)
+            log[row, LOG_WORK] = ind[WORK]
+            ind[P_PREV] = ind[P]
+            ind[P] = p_new
+            ind[FORCE] = f_total
+            cnt[N_CONTACT] = outer
+            if close == 1:
+                close_step(ctl, running, log, energy, 0)
+
+    return search_contact

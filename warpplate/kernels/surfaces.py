@@ -38,6 +38,7 @@ x_k = B_k^-1 (d_k - A_k x_{k-s} - C_k x_{k+s}). Work ~ 2 m reductions, 2 log2(m 
 levels, each closed by a barrier. ``system[buffer * faces + side, i, :]`` holds A, B, C (row-major 2 x 2) and d.
 """
 
+import functools
 from typing import Any
 
 import warp as wp
@@ -537,7 +538,7 @@ def solve_face_system(
 
 
 @wp.func
-def solve_face_conditions(
+def face_solve_direct(
     u: wp.array2d(dtype=Any),
     w: wp.array2d(dtype=Any),
     top_mode: wp.array(dtype=wp.int32),
@@ -552,58 +553,90 @@ def solve_face_conditions(
     tolerance: Any,
     max_sweeps: int,
     system: wp.array3d(dtype=Any),
-    direct: int,
     lane: int,
     threads: int,
 ):
-    # the surface solve of a step by one block: direct = 1 the block-tridiagonal reduction, else the sweeps to
-    # tolerance. Returns (sweeps, failed): no sweeps for the direct solve, failed if a value is not finite
-    if direct == 1:
-        bad = solve_face_system(u, w, top_mode, top_value, band, body, h, axisymmetric, mirror, faces, cols,
-                                system, lane, threads)
-        return int(0), wp.tile_extract(wp.tile_max(wp.tile(bad)), 0)
+    # the surface solve of a step by one block, directly (``solve_face_system``): returns (sweeps = 0, failed:
+    # a value not finite); ``face_solve_sweeps``' signature (tolerance and max_sweeps unused)
+    bad = solve_face_system(u, w, top_mode, top_value, band, body, h, axisymmetric, mirror, faces, cols, system,
+                            lane, threads)
+    return int(0), wp.tile_extract(wp.tile_max(wp.tile(bad)), 0)
+
+
+@wp.func
+def face_solve_sweeps(
+    u: wp.array2d(dtype=Any),
+    w: wp.array2d(dtype=Any),
+    top_mode: wp.array(dtype=wp.int32),
+    top_value: wp.array(dtype=Any),
+    band: wp.array3d(dtype=Any),
+    body: wp.array3d(dtype=Any),
+    h: Any,
+    axisymmetric: int,
+    mirror: int,
+    faces: int,
+    cols: int,
+    tolerance: Any,
+    max_sweeps: int,
+    system: wp.array3d(dtype=Any),
+    lane: int,
+    threads: int,
+):
+    # the surface solve of a step by one block, by sweeps to tolerance (``sweep_to_tolerance``): returns (sweeps,
+    # failed); ``face_solve_direct``'s signature (system unused)
     return sweep_to_tolerance(u, w, top_mode, top_value, band, body, h, axisymmetric, mirror, faces, cols,
                               tolerance, max_sweeps, lane, threads)
 
 
-@wp.kernel
-def solve_faces(
-    u: wp.array2d(dtype=Any),
-    w: wp.array2d(dtype=Any),
-    top_mode: wp.array(dtype=wp.int32),
-    top_value: wp.array(dtype=Any),
-    band: wp.array3d(dtype=Any),
-    body: wp.array3d(dtype=Any),
-    h: Any,
-    axisymmetric: int,
-    mirror: int,
-    faces: int,
-    cols: int,
-    tolerance: Any,
-    max_sweeps: int,
-    ctl: wp.array(dtype=wp.int32),
-    running: wp.array(dtype=wp.int32),
-    log: wp.array2d(dtype=wp.float64),
-    energy: wp.array(dtype=wp.float64),
-    close: int,
-    stencil: wp.array2d(dtype=Any),
-    body_here: int,
-    system: wp.array3d(dtype=Any),
-    direct: int,
-):
-    # the whole surface solve in one block (launched with dim = block_dim; one thread on the CPU), after
-    # face_body_force (body_here = 1: the body computed here first); its sweeps and a failure counted in ctl;
-    # close = 1: then the step's close (``close_step``)
-    lane = wp.tid()
-    if body_here == 1:
-        face_body_in_block(u, w, stencil, mirror, body, faces, cols, lane, wp.block_dim())
-    sweeps, failed = solve_face_conditions(u, w, top_mode, top_value, band, body, h, axisymmetric, mirror, faces,
-                                           cols, tolerance, max_sweeps, system, direct, lane, wp.block_dim())
-    if lane == 0:
-        ctl[SWEEPS] = sweeps
-        ctl[STEP_SWEEPS] = ctl[STEP_SWEEPS] + sweeps
-        if failed == 1 and ctl[ERROR] == 0:
-            ctl[ERROR] = BOUNDARY_NOT_CONVERGED
-            ctl[ERROR_STEP] = ctl[STEP] + 1
-        if close == 1:
-            close_step(ctl, running, log, energy, 0)
+def face_solve(direct: bool):
+    """The one-block face solve of a kernel built for it (``wp.static``: the other is not compiled in, so that
+    it costs no registers)."""
+    return face_solve_direct if direct else face_solve_sweeps
+
+
+@functools.cache
+def solve_faces_kernel(direct: bool):
+    """``solve_faces`` built for one face solve (direct or the sweeps)."""
+
+    @wp.kernel(module="unique")
+    def solve_faces(
+        u: wp.array2d(dtype=Any),
+        w: wp.array2d(dtype=Any),
+        top_mode: wp.array(dtype=wp.int32),
+        top_value: wp.array(dtype=Any),
+        band: wp.array3d(dtype=Any),
+        body: wp.array3d(dtype=Any),
+        h: Any,
+        axisymmetric: int,
+        mirror: int,
+        faces: int,
+        cols: int,
+        tolerance: Any,
+        max_sweeps: int,
+        ctl: wp.array(dtype=wp.int32),
+        running: wp.array(dtype=wp.int32),
+        log: wp.array2d(dtype=wp.float64),
+        energy: wp.array(dtype=wp.float64),
+        close: int,
+        stencil: wp.array2d(dtype=Any),
+        body_here: int,
+        system: wp.array3d(dtype=Any),
+    ):
+        # the whole surface solve in one block (launched with dim = block_dim; one thread on the CPU), after
+        # face_body_force (body_here = 1: the body computed here first); its sweeps and a failure counted in ctl;
+        # close = 1: then the step's close (``close_step``)
+        lane = wp.tid()
+        if body_here == 1:
+            face_body_in_block(u, w, stencil, mirror, body, faces, cols, lane, wp.block_dim())
+        sweeps, failed = wp.static(face_solve(direct))(u, w, top_mode, top_value, band, body, h, axisymmetric, mirror,
+                                                       faces, cols, tolerance, max_sweeps, system, lane, wp.block_dim())
+        if lane == 0:
+            ctl[SWEEPS] = sweeps
+            ctl[STEP_SWEEPS] = ctl[STEP_SWEEPS] + sweeps
+            if failed == 1 and ctl[ERROR] == 0:
+                ctl[ERROR] = BOUNDARY_NOT_CONVERGED
+                ctl[ERROR_STEP] = ctl[STEP] + 1
+            if close == 1:
+                close_step(ctl, running, log, energy, 0)
+
+    return solve_faces
