@@ -480,8 +480,10 @@ def _run_and_report(problem, params, rec_path, csv_path, quiet, choice=None):
 
 
 def summary_lines(result) -> list[str]:
-    """The end-of-run summary: peak force, contact radius, tension, rebound, work done, domain."""
+    """The end-of-run summary: peak force, contact radius, tension, rebound, work done, face solve, domain."""
     import numpy as np
+
+    from warpplate.simulation import face_solve_line
 
     h = result.history
     lines = []
@@ -518,6 +520,8 @@ def summary_lines(result) -> list[str]:
     rate = result.steps / result.wall_seconds if result.wall_seconds > 0 else float("inf")
     lines.append(f"steps {result.steps} of {s.n_steps} (dt = {s.dt:.4g}, stability limit {s.dt_limit:.4g}); "
                  f"wall {result.wall_seconds:.2f} s, {rate:.0f} steps/s on {s.device}")
+    sweeps = s.sweeps or [0]
+    lines.append(face_solve_line(s.problem.numerics.face_solve, float(np.mean(sweeps)), int(max(sweeps))))
     lines.append(f"domain: {s.grid.reason}")
     return lines
 

@@ -108,6 +108,10 @@ BAD = [
     (["--case", "cone", "--radius", "3"], "--radius"),
     (["--profile-every", "0"], "--profile-every"),
     (["--bottom", "halfspace", "--absorbing", "0.1"], "--absorbing"),
+    (["--face-solve", "thomas"], "--face-solve"),
+    (["--boundary-tol", "1e-8"], "--boundary-tol"),  # the sweeps' tolerance, without the sweeps
+    (["--boundary-max-sweeps", "50"], "--boundary-max-sweeps"),
+    (["--face-solve", "sweeps", "--boundary-tol", "0.5"], "--boundary-tol"),
 ]
 
 
@@ -222,7 +226,8 @@ def test_simulate_help_names_every_option():
     res = runner.invoke(app, ["simulate", "--help"], terminal_width=200)
     text = re.sub(r"\x1b\[[0-9;]*m", "", res.output)
     for opt in ("--case", "--bottom", "--t-end", "--cells-per-h", "--velocity", "--poisson", "--radius",
-                "--tan-theta", "--mass", "--device", "--precision", "--record", "--csv", "--scene"):
+                "--tan-theta", "--mass", "--device", "--precision", "--record", "--csv", "--scene", "--face-solve",
+                "--boundary-tol"):
         assert opt in text, opt
 
 
@@ -258,3 +263,17 @@ def test_absorbing_layer_from_the_command_line(tmp_path):
     assert "absorbing layer 4" in out[True][2]
     assert out[True][1] * 2 < out[False][1]
     assert out[True][0] == pytest.approx(out[False][0], rel=0.01)
+
+
+def test_face_solve_from_the_command_line(tmp_path):
+    """--face-solve sweeps (with its tolerance) and the default direct solve give the same peak force to the
+    digits printed; the summary says which solve ran."""
+    import re
+
+    out = {}
+    for extra in ([], ["--face-solve", "sweeps", "--boundary-tol", "1e-11"]):
+        res = invoke("simulate", *SMALL, "--no-record", "-q", *extra)
+        assert res.exit_code == 0, res.output
+        out[bool(extra)] = (re.search(r"peak force P = (-?[0-9.]+)", res.output).group(1), res.output)
+    assert out[False][0] == out[True][0]
+    assert "solved directly" in out[False][1] and "Gauss-Seidel sweeps per step" in out[True][1]

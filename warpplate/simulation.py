@@ -89,6 +89,13 @@ class FaceMonitor:
                 self.kept.setdefault(name, []).append(a)
 
 
+def face_solve_line(face_solve: str, sweeps_mean: float, sweeps_max: int) -> str:
+    """How the surface conditions were solved, for a run's summary."""
+    if face_solve == "sweeps":
+        return f"surface Gauss-Seidel sweeps per step: mean {sweeps_mean:.1f}, max {sweeps_max}"
+    return "surface conditions solved directly (block cyclic reduction)"
+
+
 @dataclass(frozen=True)
 class RunSummary:
     steps: int
@@ -106,8 +113,7 @@ class RunSummary:
         rate = self.steps / self.wall_seconds if self.wall_seconds > 0 else math.inf
         return [
             f"steps {self.steps} to c1 t/H = {self.time:.4g} (dt = {self.dt:.4g}, stability limit {self.dt_limit:.4g})",
-            (f"surface Gauss-Seidel sweeps per step: mean {self.sweeps_mean:.1f}, max {self.sweeps_max}"
-             if self.face_solve == "sweeps" else "surface conditions solved directly (block cyclic reduction)"),
+            face_solve_line(self.face_solve, self.sweeps_mean, self.sweeps_max),
             f"wall {self.wall_seconds:.2f} s, {rate:.0f} steps/s on {self.device}",
             f"domain: {self.grid}",
         ]
