@@ -33,7 +33,7 @@ def test_nearly_incompressible_plate_conserves_energy():
 @pytest.mark.parametrize("nu", [0.49, 0.499])
 def test_nearly_incompressible_plate_direct_face_solve(nu):
     """The same plate with the faces solved directly (the default): no sweeps, and the energy conserved to
-    rounding, since the solve is exact (measured over 135 steps: drift 1.3e-15 at nu = 0.49, 2.0e-15 at 0.499;
+    rounding, since the solve is exact (measured over 135 steps: drift 1.3e-15 at nu = 0.49, 1.1e-15 at 0.499;
     the sweeps leave 8.3e-12 at 0.49, their 1e-12 tolerance). Drift < 1e-13."""
     s = hc.plate("plane", "free", nu=nu, cells=12, t_end=10.0, nx=25)
     s.set_initial(*hc.gaussian_pulse(s.grid))
