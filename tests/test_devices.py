@@ -134,3 +134,27 @@ def test_cpu_and_gpu_agree_on_random_scenes():
         assert sc == sg
 
     check()
+
+
+@pytest.mark.skipif(not _cuda_available(), reason="no CUDA device here (CI has none; run on a GPU machine)")
+@pytest.mark.parametrize("precision,tol", [("float64", 1e-10), ("float32", 1e-4)])
+@pytest.mark.parametrize("case,bottom", [("sphere", "free"), ("cone", "halfspace")])
+def test_direct_solve_and_sweeps_agree_on_gpu(case, bottom, precision, tol):
+    """On the GPU the direct face solve runs as parallel cyclic reduction in a block of 256 threads (barriers by
+    __syncthreads): a contact run with it and one with the sweeps take the same contact sets at every step and
+    give the same force to the sweeps' tolerance (float64 1e-12, float32 1e-6 of the face displacement)."""
+    import dataclasses
+
+    from warpplate.scenes import paper_case, run_contact
+
+    runs = {}
+    for face_solve in ("direct", "sweeps"):
+        p = paper_case(case, bottom, cells_per_h=16, t_end=3.0, device="cuda", precision=precision)
+        runs[face_solve] = run_contact(dataclasses.replace(
+            p, numerics=dataclasses.replace(p.numerics, face_solve=face_solve)))[0]
+    di, sw = runs["direct"], runs["sweeps"]
+    df = np.abs(di.force - sw.force).max() / np.abs(sw.force).max()
+    print(f"{case} {bottom} {precision}: max |F_direct - F_sweeps| / max |F| = {df:.2e}; trials "
+          f"{di.trials.sum()} / {sw.trials.sum()}")
+    np.testing.assert_array_equal(di.contact_radius, sw.contact_radius)
+    assert di.sweeps.sum() == 0 and sw.sweeps.sum() > 0 and df < tol
