@@ -13,7 +13,8 @@ and with few warps a latency-bound kernel cannot hide its memory and arithmetic 
     python benchmarks/kernel_registers.py --spills   # and the bytes spilled, from ``ptxas -v`` (on the PATH)
 
 ``--spills`` assembles the same kernels' PTX with the CUDA toolkit's ``ptxas -v`` and prints the spill stores
-of every kernel that spills (a ptxas older than Warp's NVRTC gets the PTX with its ``.version`` lowered to
+of every kernel that spills, and for the one-block kernels the barriers their PTX has and its non-coherent loads
+(ld.global.nc: none may read what the block writes) (a ptxas older than Warp's NVRTC gets the PTX with its ``.version`` lowered to
 the newest one it accepts).
 """
 
@@ -149,9 +150,13 @@ def main(argv=None) -> int:
         regs, spills = {}, {}
         for path in paths:
             regs.update(cubin_registers(str(path)))
+        barriers = nc_loads = 0
         if args.spills:
             for path in wp.compile_aot_module(module, arch=args.arch, use_ptx=True):
                 spills.update(ptxas_spills(str(path), args.arch))
+                ptx = open(path, "rb").read().decode(errors="ignore")
+                barriers += len(re.findall(r"\b(?:bar|barrier)\.sync", ptx))
+                nc_loads += len(re.findall(r"ld\.global\.nc", ptx))
         kernels = {}
         for symbol, count in regs.items():
             name = symbol.split("_cuda_kernel")[0].rsplit("_", 1)[0]
@@ -175,6 +180,9 @@ def main(argv=None) -> int:
                     cell += f" ({spills[symbol]} B spilled)"
                 cells.append(cell)
             print(f"{short:<15} {label:<24} {cells[0]:>8} {cells[1]:>8}")
+        if args.spills and suffix:  # a one-block kernel: its barriers, and no stale (non-coherent) loads
+            print(f"{'':<15} {'':<24} PTX of both precisions: {barriers} barriers (bar.sync), {nc_loads} "
+                  "non-coherent global loads (ld.global.nc)")
     return 0
 
 
