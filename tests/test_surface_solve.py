@@ -259,3 +259,29 @@ def test_direct_solve_and_sweeps_give_the_same_contact(case, bottom):
     scale = np.abs(sw.force).max()
     print(f"{case}: max |dF| / max |F| = {np.abs(sw.force - di.force).max() / scale:.2e}")
     assert scale > 0 and np.abs(sw.force - di.force).max() <= 1e-10 * scale
+
+
+@pytest.mark.parametrize("geometry,bottom,symmetric", CASES)
+def test_face_system_is_symmetric_positive_definite(geometry, bottom, symmetric):
+    """The direct solve eliminates without pivoting because the face system on the moving components is the
+    energy's Hessian: -band, assembled over a face's moving (u, w), is symmetric (measured <= 8e-18 relative)
+    and positive definite (smallest eigenvalue 0.16 .. 0.36 at 8 cells/H)."""
+    s = make_solver(geometry, bottom, symmetric)
+    band = s._band.numpy()
+    nx = s.grid.nx
+    _, swept = moving_faces(s)
+    for side in range(s.free_faces):
+        k = np.zeros((2 * nx, 2 * nx))
+        for i in range(nx):
+            for out in (0, 1):
+                for comp in (0, 1):
+                    for d in (-1, 0, 1):
+                        if 0 <= i + d < nx:
+                            k[2 * i + out, 2 * (i + d) + comp] = -band[side, i, 6 * out + 3 * comp + d + 1]
+        moving = np.repeat(swept[side], 2)
+        moving[0] = False  # u of node 0: prescribed (the axis / mirror) or fixed (a full-width grid's edge)
+        k = k[np.ix_(moving, moving)]
+        asym = np.abs(k - k.T).max() / np.abs(k).max()
+        low = np.linalg.eigvalsh(0.5 * (k + k.T)).min()
+        print(f"{geometry} {bottom} side {side}: asymmetry {asym:.1e}, smallest eigenvalue {low:.3f}")
+        assert asym <= 1e-14 and low > 0.1
