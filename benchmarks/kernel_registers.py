@@ -137,15 +137,12 @@ def main(argv=None) -> int:
           "of 64 per SM)")
     print(f"{'module':<15} {'kernel':<24} {'float32':>8} {'float64':>8}")
     units = [(m.__name__.rsplit(".", 1)[1], m, lambda name, m=m: getattr(m, name), "")
-             for m in (elastodynamics, surfaces, contact, control, diagnostics)]
+             for m in (elastodynamics, surfaces, control, diagnostics)]  # (contact's kernel: from its factory)
     for short, factory in (("surfaces", surfaces.solve_faces_kernel), ("contact", contact.search_contact_kernel)):
         for direct in (True, False):  # the one-block kernels, built for each face solve in a module of their own
             k = factory(direct)
             units.append((short, k.module, lambda name, k=k: k, " (direct)" if direct else " (sweeps)"))
     for short, module, kernel_named, suffix in units:
-        if not getattr(module, "kernels", None) and not any(
-                isinstance(v, wp.Kernel) for v in vars(module).values()):
-            continue  # (a module whose kernels are all built by factories)
         paths = wp.compile_aot_module(module, arch=args.arch, use_ptx=False)
         regs, spills = {}, {}
         for path in paths:

@@ -304,68 +304,63 @@ def eliminator(a0: Any, a1: Any, a2: Any, a3: Any, b0: Any, b1: Any, b2: Any, b3
 
 
 @wp.func
+def block_at(system: wp.array3d(dtype=Any), row: int, k: int, at: int):
+    # the 2 x 2 block of equation k stored from entry `at` (0: A, 4: B, 8: C), row-major
+    return system[row, k, at], system[row, k, at + 1], system[row, k, at + 2], system[row, k, at + 3]
+
+
+@wp.func
+def fold_neighbour(system: wp.array3d(dtype=Any), src: int, k: int, n: int, toward: int, b0: Any, b1: Any,
+                   b2: Any, b3: Any, d0: Any, d1: Any):
+    # equation k's coupling to its neighbour n (k's block at `toward`: 0 = A for n below k, 8 = C for n above)
+    # eliminated with n's equation:
+    #   e = -[k, toward] B_n^-1;  new coupling e [n, toward] (to n's own neighbour beyond);
+    #   B_k += e [n, 8 - toward] (n's coupling back toward k);  d_k += e d_n
+    a0, a1, a2, a3 = block_at(system, src, k, toward)
+    n0, n1, n2, n3 = block_at(system, src, n, 4)
+    e0, e1, e2, e3 = eliminator(a0, a1, a2, a3, n0, n1, n2, n3)
+    f0, f1, f2, f3 = block_at(system, src, n, toward)
+    c0, c1, c2, c3 = product22(e0, e1, e2, e3, f0, f1, f2, f3)
+    g0, g1, g2, g3 = block_at(system, src, n, 8 - toward)
+    q0, q1, q2, q3 = product22(e0, e1, e2, e3, g0, g1, g2, g3)
+    dn0 = system[src, n, 12]
+    dn1 = system[src, n, 13]
+    return (c0, c1, c2, c3, b0 + q0, b1 + q1, b2 + q2, b3 + q3, d0 + e0 * dn0 + e1 * dn1,
+            d1 + e2 * dn0 + e3 * dn1)
+
+
+@wp.func
 def reduce_equation(system: wp.array3d(dtype=Any), src: int, dst: int, k: int, s: int, m: int):
-    # equation k of row src with its neighbours k -+ s eliminated, into row dst (rows: buffer * faces + side);
-    # each neighbour's part loaded and folded in before the next (fewer live registers)
-    b0 = system[src, k, 4]
-    b1 = system[src, k, 5]
-    b2 = system[src, k, 6]
-    b3 = system[src, k, 7]
+    # equation k of row src with its neighbours k -+ s eliminated (``fold_neighbour``, one after the other: fewer
+    # live registers), into row dst (rows: buffer * faces + side)
+    b0, b1, b2, b3 = block_at(system, src, k, 4)
     d0 = system[src, k, 12]
     d1 = system[src, k, 13]
     zero = type(b0)(0.0)
-    n0 = zero
-    n1 = zero
-    n2 = zero
-    n3 = zero
-    if k >= s:  # alpha = -A_k B_l^-1;  A_k <- alpha A_l,  B_k += alpha C_l,  d_k += alpha d_l
-        l = k - s
-        e0, e1, e2, e3 = eliminator(system[src, k, 0], system[src, k, 1], system[src, k, 2], system[src, k, 3],
-                                    system[src, l, 4], system[src, l, 5], system[src, l, 6], system[src, l, 7])
-        n0, n1, n2, n3 = product22(e0, e1, e2, e3, system[src, l, 0], system[src, l, 1], system[src, l, 2],
-                                   system[src, l, 3])
-        q0, q1, q2, q3 = product22(e0, e1, e2, e3, system[src, l, 8], system[src, l, 9], system[src, l, 10],
-                                   system[src, l, 11])
-        b0 = b0 + q0
-        b1 = b1 + q1
-        b2 = b2 + q2
-        b3 = b3 + q3
-        dl0 = system[src, l, 12]
-        dl1 = system[src, l, 13]
-        d0 = d0 + e0 * dl0 + e1 * dl1
-        d1 = d1 + e2 * dl0 + e3 * dl1
-    m0 = zero
-    m1 = zero
-    m2 = zero
-    m3 = zero
-    if k + s < m:  # gamma = -C_k B_r^-1;  C_k <- gamma C_r,  B_k += gamma A_r,  d_k += gamma d_r
-        r = k + s
-        g0, g1, g2, g3 = eliminator(system[src, k, 8], system[src, k, 9], system[src, k, 10], system[src, k, 11],
-                                    system[src, r, 4], system[src, r, 5], system[src, r, 6], system[src, r, 7])
-        m0, m1, m2, m3 = product22(g0, g1, g2, g3, system[src, r, 8], system[src, r, 9], system[src, r, 10],
-                                   system[src, r, 11])
-        q0, q1, q2, q3 = product22(g0, g1, g2, g3, system[src, r, 0], system[src, r, 1], system[src, r, 2],
-                                   system[src, r, 3])
-        b0 = b0 + q0
-        b1 = b1 + q1
-        b2 = b2 + q2
-        b3 = b3 + q3
-        dr0 = system[src, r, 12]
-        dr1 = system[src, r, 13]
-        d0 = d0 + g0 * dr0 + g1 * dr1
-        d1 = d1 + g2 * dr0 + g3 * dr1
-    system[dst, k, 0] = n0
-    system[dst, k, 1] = n1
-    system[dst, k, 2] = n2
-    system[dst, k, 3] = n3
+    a0 = zero
+    a1 = zero
+    a2 = zero
+    a3 = zero
+    if k >= s:
+        a0, a1, a2, a3, b0, b1, b2, b3, d0, d1 = fold_neighbour(system, src, k, k - s, 0, b0, b1, b2, b3, d0, d1)
+    c0 = zero
+    c1 = zero
+    c2 = zero
+    c3 = zero
+    if k + s < m:
+        c0, c1, c2, c3, b0, b1, b2, b3, d0, d1 = fold_neighbour(system, src, k, k + s, 8, b0, b1, b2, b3, d0, d1)
+    system[dst, k, 0] = a0
+    system[dst, k, 1] = a1
+    system[dst, k, 2] = a2
+    system[dst, k, 3] = a3
     system[dst, k, 4] = b0
     system[dst, k, 5] = b1
     system[dst, k, 6] = b2
     system[dst, k, 7] = b3
-    system[dst, k, 8] = m0
-    system[dst, k, 9] = m1
-    system[dst, k, 10] = m2
-    system[dst, k, 11] = m3
+    system[dst, k, 8] = c0
+    system[dst, k, 9] = c1
+    system[dst, k, 10] = c2
+    system[dst, k, 11] = c3
     system[dst, k, 12] = d0
     system[dst, k, 13] = d1
 
@@ -405,8 +400,8 @@ def set_equation(u: wp.array2d(dtype=Any), w: wp.array2d(dtype=Any), top_mode: w
     zero = h.dtype(0.0)
     for e in range(EQUATION):
         system[side, i, e] = zero
+    fixed_u, fixed_w = prescribed(top_mode, mirror, side, i, m)
     for out in range(2):
-        fixed_u, fixed_w = prescribed(top_mode, mirror, side, i, m)
         own_fixed = fixed_u
         if out == 1:
             own_fixed = fixed_w
@@ -497,8 +492,8 @@ def solve_face_system(
         side = node / left
         k = base * (node - side * left)
         r = src * faces + side
-        x0, x1 = solve22(system[r, k, 4], system[r, k, 5], system[r, k, 6], system[r, k, 7], system[r, k, 12],
-                         system[r, k, 13])
+        b0, b1, b2, b3 = block_at(system, r, k, 4)
+        x0, x1 = solve22(b0, b1, b2, b3, system[r, k, 12], system[r, k, 13])
         j = side * (ny - 1)
         u[j, k] = x0
         w[j, k] = x1
@@ -526,8 +521,8 @@ def solve_face_system(
                 wr = w[j, k + s]
                 d0 = d0 - system[side, k, 8] * ur - system[side, k, 9] * wr
                 d1 = d1 - system[side, k, 10] * ur - system[side, k, 11] * wr
-            x0, x1 = solve22(system[side, k, 4], system[side, k, 5], system[side, k, 6], system[side, k, 7], d0,
-                             d1)
+            b0, b1, b2, b3 = block_at(system, side, k, 4)
+            x0, x1 = solve22(b0, b1, b2, b3, d0, d1)
             u[j, k] = x0
             w[j, k] = x1
             if not (wp.isfinite(x0) and wp.isfinite(x1)):
