@@ -250,15 +250,15 @@ def kernel_profile(wp, solver, steps: int = 20) -> dict[str, float]:
     """Device time per step of each kernel of ``steps`` eager steps (CUDA events around every launch,
     ``wp.timing_begin``): {kernel: seconds per step}. The graph replays the same kernels without the host's
     launch gaps, so these are the kernels' own durations."""
-    graphs = solver.use_graphs
-    solver.use_graphs = False
+    graphs, overlap = solver.use_graphs, solver.overlap
+    solver.use_graphs = solver.overlap = False  # one stream: each kernel's own duration
     solver.step()
     wp.synchronize_device(solver.device)
     wp.timing_begin(cuda_filter=wp.TIMING_KERNEL)
     for _ in range(steps):
         solver.step()
     results = wp.timing_end()
-    solver.use_graphs = graphs
+    solver.use_graphs, solver.overlap = graphs, overlap
     per = {}
     for r in results:
         name = r.name.removeprefix("forward kernel ").rsplit("_", 1)[0]
@@ -268,7 +268,7 @@ def kernel_profile(wp, solver, steps: int = 20) -> dict[str, float]:
 
 def run_case(wp, size: int, precision: str, geometry: str, device, device_name: str, repeats: int,
              min_block: float, scene: str = "load", eager_up_to: float = 0.0, profile: bool = False,
-             face_solve: str = "direct") -> dict:
+             face_solve: str = "direct", overlap: bool = True) -> dict:
     from warpplate.solver import BoundaryNotConverged
 
     t0 = time.perf_counter()
@@ -277,6 +277,7 @@ def run_case(wp, size: int, precision: str, geometry: str, device, device_name: 
     else:
         solver = build_solver(size, precision, geometry, device_name, face_solve)
         fill_random(solver)
+    solver.overlap = overlap
     setup = time.perf_counter() - t0
     g = solver.grid
     sync = lambda: wp.synchronize_device(device)  # noqa: E731
@@ -292,12 +293,14 @@ def run_case(wp, size: int, precision: str, geometry: str, device, device_name: 
         t_step, c_step, calls = time_per_call(solver.step, sync, repeats, min_block)
         row["step_s"], row["step_cpu_s"], row["step_calls"] = t_step, c_step, calls
         row["sweeps"] = (solver.total_sweeps - sweeps0) / (solver.state.step - steps0)
+        row["streams"] = 2 if solver.overlapped() else 1
     except BoundaryNotConverged as exc:
         row["error"] = f"Gauss-Seidel did not converge: {exc}"
         return row
     if size <= eager_up_to:  # the same step with the same launches, not captured (a host loop on the conditions)
         other = (build_contact_solver(size, precision, geometry, device_name, graphs=False, face_solve=face_solve)
                  if scene == "contact" else build_solver(size, precision, geometry, device_name, face_solve))
+        other.overlap = overlap
         if scene != "contact":
             other.use_graphs = False
             fill_random(other)
@@ -344,6 +347,10 @@ def parse_args(argv=None):
     p.add_argument("--geometry", choices=("plane", "axisymmetric"), default="axisymmetric")
     p.add_argument("--face-solve", nargs="+", choices=("direct", "sweeps"), default=["direct"],
                    help="the surface solve(s) to time, side by side (default direct)")
+    p.add_argument("--overlap", nargs="+", choices=("on", "off"), default=["on"],
+                   help="on: the interior below row 2 on a second CUDA stream beside the face solve "
+                        "(Solver.overlap, the default); off: one stream; both: side by side (column 'str', the "
+                        "streams the step used; always 1 on the CPU)")
     p.add_argument("--scene", choices=("load", "contact"), default="load",
                    help="load: pressure on a free plate (both faces swept); contact: the full contact step (a flat "
                         "punch pressed into a clamped plate)")
@@ -422,7 +429,8 @@ def main(argv=None) -> int:
     print()
 
     rows, notes = [], []
-    for size, precision, face_solve in itertools.product(sizes, args.precision, args.face_solve):
+    for size, precision, face_solve, overlap in itertools.product(sizes, args.precision, args.face_solve,
+                                                                  args.overlap):
         item = 4 if precision == "float32" else 8
         host_avail = mem_available_bytes()
         if device.is_cpu:
@@ -438,9 +446,9 @@ def main(argv=None) -> int:
             notes.append(f"skipped {size:.0e} {precision}: {why}")
             print(f"  [skip] {size:.0e} {precision}: {why}", flush=True)
             continue
-        print(f"  [run ] {size:.0e} {precision} {face_solve} ...", end="", flush=True)
+        print(f"  [run ] {size:.0e} {precision} {face_solve} overlap {overlap} ...", end="", flush=True)
         row = run_case(wp, size, precision, args.geometry, device, device_name, args.repeats, args.min_block,
-                       args.scene, args.eager_up_to, args.profile, face_solve)
+                       args.scene, args.eager_up_to, args.profile, face_solve, overlap == "on")
         row["bound"] = bandwidth / (BYTES_PER_POINT_VALUES * item)
         row["bound_cpu"] = bandwidth_cpu / (BYTES_PER_POINT_VALUES * item)
         rows.append(row)
@@ -452,7 +460,7 @@ def main(argv=None) -> int:
                   f"{row['step_calls']} calls per block", flush=True)
 
     print()
-    head = (f"{'points':>9} {'nx x ny':>13} {'prec':>7} {'solve':>6} | {'interior':>10} {'Mpt/s':>9} {'%bound':>7} | "
+    head = (f"{'points':>9} {'nx x ny':>13} {'prec':>7} {'solve':>6} {'str':>3} | {'interior':>10} {'Mpt/s':>9} {'%bound':>7} | "
             f"{'step':>10} {'Mpt/s':>9} {'%bound':>7} {'GS/step':>7} {'int/step':>8} {'us/sweep':>8} | {'bound Mpt/s':>11}"
             f" | {'eager step':>10} {'graph x':>7}")
     print(head)
@@ -464,7 +472,8 @@ def main(argv=None) -> int:
             continue
         pi = r["points"] / r["interior_s"]
         ps = r["points"] / r["step_s"]
-        print(f"{r['points']:>9.2e} {grid:>13} {r['precision']:>7} {r['face_solve']:>6} | {fmt_t(r['interior_s']):>10} {pi / 1e6:>9.1f} "
+        print(f"{r['points']:>9.2e} {grid:>13} {r['precision']:>7} {r['face_solve']:>6} {r['streams']:>3} | "
+              f"{fmt_t(r['interior_s']):>10} {pi / 1e6:>9.1f} "
               f"{100 * pi / r['bound']:>6.1f}% | {fmt_t(r['step_s']):>10} {ps / 1e6:>9.1f} "
               f"{100 * ps / r['bound']:>6.1f}% {r['sweeps']:>7.1f} {100 * r['interior_s'] / r['step_s']:>7.1f}% "
               f"{fmt_sweep(r):>8} | "
@@ -474,6 +483,7 @@ def main(argv=None) -> int:
     print("interior: the interior update (Solver.advance_interior; a graph replay on CUDA); step: Solver.step() "
           "(interior + load or contact-edge iteration + face sweeps to tolerance), captured as a graph where the "
           "device can;")
+    print("str: the CUDA streams of the step (2: the interior below row 2 beside the face solve, Solver.overlapped);")
     print("eager step: the same launches not captured (host loop on the device conditions); graph x = eager / graph;")
     print("Mpt/s = nx*ny point updates per second; %bound = fraction of the copy-bandwidth bound; GS/step = mean "
           "Gauss-Seidel")

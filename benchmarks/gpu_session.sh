@@ -2,10 +2,11 @@
 # One GPU session's checks and measurements, each logged to $OUT (or ./gpu-logs); run the parts in order:
 #   bash benchmarks/gpu_session.sh devices   CPU/GPU agreement, captured-vs-eager equality (tests/test_devices.py)
 #   bash benchmarks/gpu_session.sh contact   the full contact step, captured and eager (bench_step --scene contact),
-#                                            the direct face solve and the sweeps side by side
+#                                            the direct face solve and the sweeps, one and two streams, side by side
 #   bash benchmarks/gpu_session.sh face-solve the short session: the direct face solve against the sweeps on the
-#                                            GPU and captured against eager (those tests of tests/test_devices.py),
-#                                            then the contact step with both solves at 1e4, 2e5 and 1.6e7 points
+#                                            GPU, captured against eager, two streams against one (those tests of
+#                                            tests/test_devices.py), then the contact step with both solves, on
+#                                            one and two streams, at 1e4, 2e5 and 1.6e7 points
 #   bash benchmarks/gpu_session.sh baseline  the same with the tree in .baseline (an older commit, side by side)
 #   bash benchmarks/gpu_session.sh rows      rows per interior thread by grid size (interior_rows.py)
 #   bash benchmarks/gpu_session.sh load      the pressure-load step (bench_step --scene load)
@@ -26,15 +27,16 @@ for part in "$@"; do
         | grep -v "^Module\|^Warp" | tee "$out/devices.log" | tail -30 ;;
     contact)
       timeout 560 python3 benchmarks/bench_step.py --device cuda --scene contact --repeats 3 --min-block 0.1 \
-        --eager-up-to 2e5 --sizes 1e4 1e5 2e5 1e6 1.6e7 --copy-mib 512 --profile --face-solve direct sweeps 2>&1 \
+        --eager-up-to 2e5 --sizes 1e4 1e5 2e5 1e6 1.6e7 --copy-mib 512 --profile --face-solve direct sweeps \
+        --overlap on off 2>&1 \
         | grep -v "^Module\|^Warp" | tee "$out/bench_contact.log" | tail -40 ;;
     face-solve)
-      timeout 150 python3 -m pytest -q -s -p no:cacheprovider tests/test_devices.py \
-        -k "direct_solve_and_sweeps or captured" 2>&1 | grep -v "^Module\|^Warp" | tee "$out/devices-face-solve.log" \
+      timeout 200 python3 -m pytest -q -s -p no:cacheprovider tests/test_devices.py \
+        -k "direct_solve_and_sweeps or captured or overlapped" 2>&1 | grep -v "^Module\|^Warp" | tee "$out/devices-face-solve.log" \
         | tail -12
-      timeout 200 python3 benchmarks/bench_step.py --device cuda --scene contact --repeats 3 --min-block 0.1 \
-        --eager-up-to 0 --sizes 1e4 2e5 1.6e7 --copy-mib 512 --profile --face-solve direct sweeps 2>&1 \
-        | grep -v "^Module\|^Warp" | tee "$out/bench-contact-face-solve.log" | tail -34 ;;
+      timeout 300 python3 benchmarks/bench_step.py --device cuda --scene contact --repeats 3 --min-block 0.1 \
+        --eager-up-to 0 --sizes 1e4 2e5 1.6e7 --copy-mib 512 --profile --face-solve direct sweeps --overlap on off 2>&1 \
+        | grep -v "^Module\|^Warp" | tee "$out/bench-contact-face-solve.log" | tail -50 ;;
     baseline)
       (cd "$here/.baseline" && PYTHONPATH=${PYTHONPATH:-}:$PWD timeout 300 python3 benchmarks/bench_step.py --device cuda \
         --scene contact --repeats 3 --min-block 0.1 --eager-up-to 0 --sizes 1e4 2e5 1.6e7 --copy-mib 512 2>&1) \

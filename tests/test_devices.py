@@ -106,6 +106,32 @@ def test_captured_step_equals_eager_step_on_gpu(precision):
 
 
 @pytest.mark.skipif(not _cuda_available(), reason="no CUDA device here (CI has none; run on a GPU machine)")
+@pytest.mark.parametrize("precision", ["float64", "float32"])
+@pytest.mark.parametrize("graphs", [True, False])
+def test_overlapped_step_equals_one_stream_step_on_gpu(precision, graphs):
+    """The interior below row 2 on a second stream beside the face solve (``Solver.overlapped``) and the same
+    launches on one stream give the same contact history and the same field bit for bit, captured and eager:
+    the two branches touch disjoint nodes (a race would change the result from run to run)."""
+    from warpplate.scenes import paper_case, run_contact
+    from warpplate.solver import Solver
+
+    problem = paper_case("sphere", "free", cells_per_h=16, t_end=3.0, device="cuda", precision=precision)
+    runs, fields = [], []
+    for overlap in (True, False):
+        s = Solver(problem)
+        s.use_graphs, s.overlap = graphs, overlap
+        runs.append(run_contact(problem, solver=s)[0])
+        assert s.overlapped() == overlap and s.use_graphs == graphs and s.overlap == overlap  # no fallback
+        if graphs:
+            assert any(g for k, g in s._graphs.items() if k[-1] == overlap)
+        fields.append(s.displacement())
+    for name in ("force", "sweeps", "trials", "contact_radius"):
+        np.testing.assert_array_equal(getattr(runs[0], name), getattr(runs[1], name))
+    np.testing.assert_array_equal(fields[0][0], fields[1][0])
+    np.testing.assert_array_equal(fields[0][1], fields[1][1])
+
+
+@pytest.mark.skipif(not _cuda_available(), reason="no CUDA device here (CI has none; run on a GPU machine)")
 def test_cpu_and_gpu_agree_on_random_scenes():
     """Property-based: random material, geometry, bottom and load; CPU and GPU (float64) agree to 1e-12 of max |w|
     after 40 steps, with the same sweeps."""

@@ -204,6 +204,7 @@ class Solver:
     use_graphs = True
     use_active_region = True  # from rest, update only where the waves can have reached (``active_region``)
     log_energy = False  # also log the plate's kinetic and strain energy at every step (two full-grid passes)
+    overlap = True  # CUDA: the interior below row 2 runs on a second stream beside the face solve (``overlapped``)
 
     def __init__(self, problem: Problem, grid: Grid | None = None, *, _time_step: float | None = None):
         import warp as wp
@@ -389,17 +390,22 @@ class Solver:
             if threaded:
                 self.advance_interior()
             graphs = None
-            if self.use_graphs:
-                key = (box, threaded, self._dt2, self.log_energy)  # (captured again if dt was changed since)
+            while self.use_graphs and graphs is None:
+                side = self.overlapped(not threaded)
+                key = (box, threaded, self._dt2, self.log_energy, side)  # (captured again if dt was changed)
                 if key not in self._graphs:
                     try:
                         self._graphs[key] = self._capture(box, interior=not threaded)
                     except Exception as err:  # a speed-up only: the eager launches give the same result
                         import warnings
 
-                        warnings.warn(f"warpplate: capturing the step as a graph failed on {self.device} "
-                                      f"({type(err).__name__}: {err}); running the same launches eagerly",
+                        then = ("capturing it on one stream" if side else "running the same launches eagerly")
+                        warnings.warn(f"warpplate: capturing the step{' on two streams' if side else ''} as a "
+                                      f"graph failed on {self.device} ({type(err).__name__}: {err}); {then}",
                                       RuntimeWarning, stacklevel=2)
+                        if side:
+                            self.overlap = False
+                            continue
                         self.use_graphs = False
                         self._graphs[key] = []
                 graphs = self._graphs[key]
@@ -418,22 +424,35 @@ class Solver:
         if self.device.is_cuda and not wp.is_conditional_graph_supported():
             return []
         graphs = []
-        for parity in (0, 1):
-            with wp.ScopedCapture(device=self.device) as cap:
-                wp.capture_if(self._running, self._step_body, box=box, interior=interior)
-            graphs.append(cap.graph)
-            self.state.swap(self.dt)
-        self.state.swap(self.dt, -2)
+        try:
+            for parity in (0, 1):
+                with wp.ScopedCapture(device=self.device) as cap:
+                    wp.capture_if(self._running, self._step_body, box=box, interior=interior)
+                graphs.append(cap.graph)
+                self.state.swap(self.dt)
+        finally:
+            self.state.swap(self.dt, -len(graphs))
         if self.state.step % 2:  # graphs[k] serves the step that starts from an even / odd level count
             graphs.reverse()
         return graphs
+
+    def overlapped(self, interior: bool = True) -> bool:
+        """Whether the step runs the interior below row 2 on a second stream, beside the face solve (CUDA). The
+        face solve and the contact search read the new level only in the rows 0 and 1 (the faces' stencil) and
+        2 (the face stress' one-sided depth derivative, ``diagnostics.d_depth``), and the bottom face's two
+        rows; those come from the edge kernel and a launch of row 2 on the step's stream, so the two branches
+        touch disjoint nodes and the result is bitwise the same. Not with the far-field edges, which read the
+        face row's first guess after the interior."""
+        return (self.overlap and interior and self.device.is_cuda and not self.far_field
+                and len(self._row_blocks) == 1 and self._row_blocks[0][1] - self._row_blocks[0][0] > 1)
 
     def _step_body(self, box, interior: bool = True) -> None:
         wp = self._wp
         s = self.state
         ctl = self._k_ctl
+        side = self.overlapped(interior)
         if interior:
-            self.advance_interior()
+            self.advance_interior(side)
         if self._load_factor is not None:
             wp.launch(ctl.load_at_step, dim=self.grid.nx,
                       inputs=[self.top_value, self._profile, self._load_factor, self._ctl])
@@ -442,6 +461,8 @@ class Solver:
             self.contact.search(s.u_prev, s.w_prev, close)
         else:
             self.surface_solve(s.u_prev, s.w_prev, close)
+        if side:  # join the interior's stream
+            wp.wait_stream(self._side_stream())
         if self.log_energy:  # the energy between the new level (in u_prev) and level n
             self._launch_energy(s.u_prev, s.w_prev, s.u, s.w)
             wp.launch(ctl.finish_step, dim=1, inputs=[self._ctl, self._running, self._log, self._energy, 1])
@@ -461,12 +482,14 @@ class Solver:
         j0 = g.ny - 1 - int(round(cells)) if self.problem.plate.bottom == "halfspace" else 1 << 30
         return [i0, j0, self.dtype(cells), self.dtype(0.5 * layer.gamma_max * self.dt)]
 
-    def advance_interior(self) -> None:
+    def advance_interior(self, side: bool = False) -> None:
         """The update of every moving node of the box ``_box``, level n-1 -> n+1 in place: the nodes within two
         of a face or an edge with the general force (one launch over them), the interior with the branch-free
         one (``advance_interior``). On the CPU, where a Warp launch runs on one core, the interior rows are split
         into one block per core and the blocks are launched from parallel threads (Warp releases the GIL during
-        a CPU launch); all nodes are independent, so the result is bitwise the same."""
+        a CPU launch); all nodes are independent, so the result is bitwise the same. ``side`` (CUDA, inside a
+        step: ``overlapped``): row 2 on the current stream, the rows below it on the second stream, which
+        waits for the edges and which the step joins after the face solve."""
         wp = self._wp
         s, g = self.state, self.grid
         rows, cols = self._box
@@ -480,7 +503,13 @@ class Solver:
         blocks = self._row_blocks
         if width > 0 and blocks:
             args = self._interior_args()
-            if len(blocks) == 1:
+            if side:
+                j0, j1 = blocks[0]
+                self._launch_rows(args, j0, j0 + 1, width)
+                stream = self._side_stream()
+                stream.wait_stream(self.device.stream)  # fork after the edges
+                self._launch_rows(args, j0 + 1, j1, width, stream)
+            elif len(blocks) == 1:
                 self._launch_rows(args, *blocks[0], width)
             else:
                 futures = [_cpu_pool().submit(self._launch_rows, args, j0, j1, width) for j0, j1 in blocks]
@@ -497,12 +526,19 @@ class Solver:
         per_row = min(cols, 2) + max(0, cols - max(2, nx - 2))
         return (min(rows, 2) + max(0, rows - max(2, ny - 2))) * cols + middle * per_row
 
-    def _launch_rows(self, args, j0: int, j1: int, width: int) -> None:
+    def _launch_rows(self, args, j0: int, j1: int, width: int, stream=None) -> None:
         wp = self._wp
         with wp.ScopedDevice(self.device):
             rows = interior_rows(self.device.is_cpu, j1 - j0, width)
             runs = -(-(j1 - j0) // rows)
-            wp.launch(self._k_elasto.advance_interior, dim=(runs, width), inputs=args + [j0, j1, rows])
+            wp.launch(self._k_elasto.advance_interior, dim=(runs, width), inputs=args + [j0, j1, rows],
+                      stream=stream)
+
+    def _side_stream(self):
+        """The second CUDA stream of ``overlapped`` steps (made at its first use)."""
+        if getattr(self, "_side", None) is None:
+            self._side = self._wp.Stream(self.device)
+        return self._side
 
     def surface_solve(self, u, w, close: int = 0) -> None:
         """Red-black Gauss-Seidel sweeps of the surface conditions on (u, w) until the largest change is at most
