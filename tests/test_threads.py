@@ -72,3 +72,79 @@ def test_interior_rows_fill_the_device():
         threads = width * -(-rows // r)
         assert r in (1, 2, 4, 8, 16) and (threads >= INTERIOR_THREADS_CUDA or r == 1)
         assert r == 16 or width * -(-rows // (2 * r)) < INTERIOR_THREADS_CUDA  # the largest R that fills it
+
+
+
+class _OrderedStream:
+    """Stands in on the CPU for the second CUDA stream of ``Solver.overlapped``: its launches run at once
+    (before the edges, row 2 and the face solve) or are queued until the step joins it (after them)."""
+
+    def __init__(self, deferred: bool):
+        self.deferred, self.queue = deferred, []
+
+
+def _run_two_streams(monkeypatch, problem, deferred: bool | None, row_two_aside: bool = False):
+    """A run whose interior below row 2 (``row_two_aside``: from row 2) is launched as on the second stream
+    (``deferred`` None: one stream)."""
+    launch_rows = Solver._launch_rows
+
+    def rows_on(self, args, j0, j1, width, stream=None):
+        if isinstance(stream, _OrderedStream):
+            job = (args, j0 - int(row_two_aside), j1, width)
+            if stream.deferred:
+                stream.queue.append(job)
+            else:
+                launch_rows(self, *job)
+        elif not (row_two_aside and self.overlapped() and j1 == j0 + 1):  # (row 2 launched aside above)
+            launch_rows(self, args, j0, j1, width, stream)
+
+    def join(self):
+        while self._side.queue:
+            launch_rows(self, *self._side.queue.pop(0))
+
+    monkeypatch.setattr(Solver, "_launch_rows", rows_on)
+    monkeypatch.setattr(Solver, "_fork_side", lambda self: self._side)
+    monkeypatch.setattr(Solver, "_join_side", join)
+    s = Solver(problem)
+    s.use_graphs = False
+    if deferred is not None:
+        s._two_streams, s._side = True, _OrderedStream(deferred)
+    sides = 0
+    for _ in range(s.n_steps):
+        s.step()
+        sides += s.overlapped()
+    monkeypatch.undo()
+    return sides, s.n_steps, s.displacement(), s.contact.history if s.contact else None
+
+
+def test_two_stream_step_does_not_depend_on_the_order_of_its_branches(monkeypatch):
+    """On CUDA the interior below row 2 runs on a second stream beside the edges, row 2 and the face solve
+    (``Solver.overlapped``), so nothing either branch writes may be read by the other. Run here in either
+    order, the interior first (it must not read what the edges write) or after the whole search (the search
+    must not read the interior below row 2: the face stress reads row 2, which stays on the step's stream),
+    the step is bitwise that of one stream, for a contact run (free bottom: both faces) and a pressure load."""
+    from warpplate.scenes import lamb_problem
+
+    cases = [paper_case("sphere", "free", cells_per_h=16, t_end=1.5, device="cpu"),
+             lamb_problem(cells_per_h=12, t_end=1.0, device="cpu")]
+    for problem in cases:
+        ref = _run_two_streams(monkeypatch, problem, None)
+        assert ref[0] == 0 and np.abs(ref[2][1]).max() > 0
+        for deferred in (False, True):
+            sides, steps, (u, w), history = _run_two_streams(monkeypatch, problem, deferred)
+            assert sides >= steps - 2  # the two-stream path ran (all but the first steps of the active region)
+            assert np.array_equal(u, ref[2][0]) and np.array_equal(w, ref[2][1])
+            if history is not None:
+                assert [(c.force, c.contact_radius, c.trials, c.max_sigma_xx) for c in history] == \
+                       [(c.force, c.contact_radius, c.trials, c.max_sigma_xx) for c in ref[3]]
+
+
+def test_the_branch_order_check_sees_the_search_reading_row_two(monkeypatch):
+    """The check above can fail: with row 2 on the second stream too, the deferred order changes the contact
+    history (the face stress' one-sided depth derivative reads row 2 of the new level)."""
+    problem = paper_case("sphere", "free", cells_per_h=16, t_end=1.5, device="cpu")
+    ref = _run_two_streams(monkeypatch, problem, None)
+    moved = _run_two_streams(monkeypatch, problem, True, row_two_aside=True)
+    assert moved[0] >= moved[1] - 2
+    assert [c.max_sigma_xx for c in moved[3]] != [c.max_sigma_xx for c in ref[3]]
+    assert [c.force for c in moved[3]] == [c.force for c in ref[3]]  # (only the stress reads row 2)

@@ -239,6 +239,7 @@ class Solver:
         self.from_rest = True  # the plate starts at rest: only the region the waves can have reached is updated
         self._box = self.grid.shape
         self._face_threads = 1 if self.device.is_cpu else FACE_BLOCK
+        self._two_streams, self._side = self.device.is_cuda, None  # (``overlapped``)
         with wp.ScopedDevice(self.device):
             z = lambda: wp.zeros(self.grid.shape, dtype=dt_)  # noqa: E731
             self.state = State(z(), z(), z(), z())
@@ -441,9 +442,10 @@ class Solver:
         face solve and the contact search read the new level only in the rows 0 and 1 (the faces' stencil) and
         2 (the face stress' one-sided depth derivative, ``diagnostics.d_depth``), and the bottom face's two
         rows; those come from the edge kernel and a launch of row 2 on the step's stream, so the two branches
-        touch disjoint nodes and the result is bitwise the same. Not with the far-field edges, which read the
-        face row's first guess after the interior."""
-        return (self.overlap and interior and self.device.is_cuda and not self.far_field
+        touch disjoint nodes and the result is bitwise the same (``advance_interior``). Not with the far-field
+        edges, which read the face row's first guess after the interior."""
+        return (self.overlap and interior and self._two_streams and not self.far_field
+                and min(self._box[1], self.grid.nx - 2) > 2
                 and len(self._row_blocks) == 1 and self._row_blocks[0][1] - self._row_blocks[0][0] > 1)
 
     def _step_body(self, box, interior: bool = True) -> None:
@@ -461,8 +463,8 @@ class Solver:
             self.contact.search(s.u_prev, s.w_prev, close)
         else:
             self.surface_solve(s.u_prev, s.w_prev, close)
-        if side:  # join the interior's stream
-            wp.wait_stream(self._side_stream())
+        if side:
+            self._join_side()
         if self.log_energy:  # the energy between the new level (in u_prev) and level n
             self._launch_energy(s.u_prev, s.w_prev, s.u, s.w)
             wp.launch(ctl.finish_step, dim=1, inputs=[self._ctl, self._running, self._log, self._energy, 1])
@@ -488,28 +490,27 @@ class Solver:
         one (``advance_interior``). On the CPU, where a Warp launch runs on one core, the interior rows are split
         into one block per core and the blocks are launched from parallel threads (Warp releases the GIL during
         a CPU launch); all nodes are independent, so the result is bitwise the same. ``side`` (CUDA, inside a
-        step: ``overlapped``): row 2 on the current stream, the rows below it on the second stream, which
-        waits for the edges and which the step joins after the face solve."""
+        step: ``overlapped``): the rows below row 2 on the second stream, forked at the start (the interior
+        reads only level n and its own nodes of level n-1, none of which the edges write), then the edges and
+        row 2 on the current stream; the step joins the second stream after the face solve."""
         wp = self._wp
         s, g = self.state, self.grid
         rows, cols = self._box
         axi, mirror = self._flags
+        width = min(cols, g.nx - 2) - 2
+        blocks = self._row_blocks
+        if side:
+            j0, j1 = blocks[0]
+            self._launch_rows(self._interior_args(), j0 + 1, j1, width, self._fork_side())
+            blocks = [(j0, j0 + 1)]
         edges = self._edge_nodes(rows, cols)
         if edges:
             wp.launch(self._k_elasto.advance_edges, dim=edges,
                       inputs=[s.u, s.w, s.u_prev, s.w_prev, self._stencil, self._dt2, mirror, self._bottom_free,
                               *self._layer, rows, cols])
-        width = min(cols, g.nx - 2) - 2
-        blocks = self._row_blocks
         if width > 0 and blocks:
             args = self._interior_args()
-            if side:
-                j0, j1 = blocks[0]
-                self._launch_rows(args, j0, j0 + 1, width)
-                stream = self._side_stream()
-                stream.wait_stream(self.device.stream)  # fork after the edges
-                self._launch_rows(args, j0 + 1, j1, width, stream)
-            elif len(blocks) == 1:
+            if len(blocks) == 1:
                 self._launch_rows(args, *blocks[0], width)
             else:
                 futures = [_cpu_pool().submit(self._launch_rows, args, j0, j1, width) for j0, j1 in blocks]
@@ -536,9 +537,20 @@ class Solver:
 
     def _side_stream(self):
         """The second CUDA stream of ``overlapped`` steps (made at its first use)."""
-        if getattr(self, "_side", None) is None:
+        if self._side is None:
             self._side = self._wp.Stream(self.device)
         return self._side
+
+    def _fork_side(self):
+        """The second stream, made to wait for the step's stream (the start of an ``overlapped`` step: after the
+        previous step)."""
+        stream = self._side_stream()
+        stream.wait_stream(self.device.stream)
+        return stream
+
+    def _join_side(self) -> None:
+        """The step's stream waits for the second one (the end of an ``overlapped`` step)."""
+        self._wp.wait_stream(self._side_stream())
 
     def surface_solve(self, u, w, close: int = 0) -> None:
         """Red-black Gauss-Seidel sweeps of the surface conditions on (u, w) until the largest change is at most
