@@ -75,40 +75,44 @@ def test_interior_rows_fill_the_device():
 
 
 
+
 class _OrderedStream:
-    """Stands in on the CPU for the second CUDA stream of ``Solver.overlapped``: its launches run at once
-    (before the edges, row 2 and the face solve) or are queued until the step joins it (after them)."""
+    """Stands in on the CPU for the second CUDA stream of ``Solver.overlapped``: its launch runs at the fork
+    point (after the edges and row 2, before the face solve and the search) or where it is issued (after
+    them)."""
 
-    def __init__(self, deferred: bool):
-        self.deferred, self.queue = deferred, []
+    def __init__(self, at_fork: bool):
+        self.at_fork = at_fork
 
 
-def _run_two_streams(monkeypatch, problem, deferred: bool | None, row_two_aside: bool = False):
-    """A run whose interior below row 2 (``row_two_aside``: from row 2) is launched as on the second stream
-    (``deferred`` None: one stream)."""
+def _run_two_streams(monkeypatch, problem, at_fork: bool | None, row_two_aside: bool = False):
+    """A run whose interior below row 2 (``row_two_aside``: from row 2) is launched as on the second stream, at
+    the fork point or after the search (``at_fork`` None: one stream)."""
     launch_rows = Solver._launch_rows
+
+    def aside(self):
+        j0, j1 = self._row_blocks[0]
+        return self._interior_args(), j0 + 1 - int(row_two_aside), j1, min(self._box[1], self.grid.nx - 2) - 2
 
     def rows_on(self, args, j0, j1, width, stream=None):
         if isinstance(stream, _OrderedStream):
-            job = (args, j0 - int(row_two_aside), j1, width)
-            if stream.deferred:
-                stream.queue.append(job)
-            else:
-                launch_rows(self, *job)
-        elif not (row_two_aside and self.overlapped() and j1 == j0 + 1):  # (row 2 launched aside above)
+            if not stream.at_fork:
+                launch_rows(self, *aside(self))
+        elif not (row_two_aside and self.overlapped() and j1 == j0 + 1):  # (row 2 launched aside)
             launch_rows(self, args, j0, j1, width, stream)
 
-    def join(self):
-        while self._side.queue:
-            launch_rows(self, *self._side.queue.pop(0))
+    def fork_point(self):
+        if self._side.at_fork:
+            launch_rows(self, *aside(self))
 
     monkeypatch.setattr(Solver, "_launch_rows", rows_on)
-    monkeypatch.setattr(Solver, "_fork_side", lambda self: self._side)
-    monkeypatch.setattr(Solver, "_join_side", join)
+    monkeypatch.setattr(Solver, "_fork_point", fork_point)
+    monkeypatch.setattr(Solver, "_fork_side", lambda self, fork: self._side)
+    monkeypatch.setattr(Solver, "_join_side", lambda self: None)
     s = Solver(problem)
     s.use_graphs = False
-    if deferred is not None:
-        s._two_streams, s._side = True, _OrderedStream(deferred)
+    if at_fork is not None:
+        s._two_streams, s._side = True, _OrderedStream(at_fork)
     sides = 0
     for _ in range(s.n_steps):
         s.step()
@@ -118,9 +122,9 @@ def _run_two_streams(monkeypatch, problem, deferred: bool | None, row_two_aside:
 
 
 def test_two_stream_step_does_not_depend_on_the_order_of_its_branches(monkeypatch):
-    """On CUDA the interior below row 2 runs on a second stream beside the edges, row 2 and the face solve
+    """On CUDA the interior below row 2 runs on a second stream beside the face solve and the contact search
     (``Solver.overlapped``), so nothing either branch writes may be read by the other. Run here in either
-    order, the interior first (it must not read what the edges write) or after the whole search (the search
+    order, the interior before the search (it must not read what the solve writes) or after it (the search
     must not read the interior below row 2: the face stress reads row 2, which stays on the step's stream),
     the step is bitwise that of one stream, for a contact run (free bottom: both faces) and a pressure load."""
     from warpplate.scenes import lamb_problem
@@ -130,8 +134,8 @@ def test_two_stream_step_does_not_depend_on_the_order_of_its_branches(monkeypatc
     for problem in cases:
         ref = _run_two_streams(monkeypatch, problem, None)
         assert ref[0] == 0 and np.abs(ref[2][1]).max() > 0
-        for deferred in (False, True):
-            sides, steps, (u, w), history = _run_two_streams(monkeypatch, problem, deferred)
+        for at_fork in (True, False):
+            sides, steps, (u, w), history = _run_two_streams(monkeypatch, problem, at_fork)
             assert sides >= steps - 2  # the two-stream path ran (all but the first steps of the active region)
             assert np.array_equal(u, ref[2][0]) and np.array_equal(w, ref[2][1])
             if history is not None:
@@ -140,11 +144,11 @@ def test_two_stream_step_does_not_depend_on_the_order_of_its_branches(monkeypatc
 
 
 def test_the_branch_order_check_sees_the_search_reading_row_two(monkeypatch):
-    """The check above can fail: with row 2 on the second stream too, the deferred order changes the contact
-    history (the face stress' one-sided depth derivative reads row 2 of the new level)."""
+    """The check above can fail: with row 2 on the second stream too, launched after the search, the contact
+    history changes (the face stress' one-sided depth derivative reads row 2 of the new level), the force not."""
     problem = paper_case("sphere", "free", cells_per_h=16, t_end=1.5, device="cpu")
     ref = _run_two_streams(monkeypatch, problem, None)
-    moved = _run_two_streams(monkeypatch, problem, True, row_two_aside=True)
+    moved = _run_two_streams(monkeypatch, problem, False, row_two_aside=True)
     assert moved[0] >= moved[1] - 2
     assert [c.max_sigma_xx for c in moved[3]] != [c.max_sigma_xx for c in ref[3]]
-    assert [c.force for c in moved[3]] == [c.force for c in ref[3]]  # (only the stress reads row 2)
+    assert [c.force for c in moved[3]] == [c.force for c in ref[3]]

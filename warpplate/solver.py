@@ -239,7 +239,7 @@ class Solver:
         self.from_rest = True  # the plate starts at rest: only the region the waves can have reached is updated
         self._box = self.grid.shape
         self._face_threads = 1 if self.device.is_cpu else FACE_BLOCK
-        self._two_streams, self._side = self.device.is_cuda, None  # (``overlapped``)
+        self._two_streams, self._side, self._fork = self.device.is_cuda, None, None  # (``overlapped``)
         with wp.ScopedDevice(self.device):
             z = lambda: wp.zeros(self.grid.shape, dtype=dt_)  # noqa: E731
             self.state = State(z(), z(), z(), z())
@@ -441,9 +441,10 @@ class Solver:
         """Whether the step runs the interior below row 2 on a second stream, beside the face solve (CUDA). The
         face solve and the contact search read the new level only in the rows 0 and 1 (the faces' stencil) and
         2 (the face stress' one-sided depth derivative, ``diagnostics.d_depth``), and the bottom face's two
-        rows; those come from the edge kernel and a launch of row 2 on the step's stream, so the two branches
-        touch disjoint nodes and the result is bitwise the same (``advance_interior``). Not with the far-field
-        edges, which read the face row's first guess after the interior."""
+        rows; those come from the edge kernel and a launch of row 2 on the step's stream, and the interior
+        reads only level n and its own nodes of level n-1, which neither writes: the two branches touch
+        disjoint nodes and the result is bitwise the same (tests/test_threads.py runs them in either order).
+        Not with the far-field edges, which read the face row's first guess after the interior."""
         return (self.overlap and interior and self._two_streams and not self.far_field
                 and min(self._box[1], self.grid.nx - 2) > 2
                 and len(self._row_blocks) == 1 and self._row_blocks[0][1] - self._row_blocks[0][0] > 1)
@@ -455,6 +456,8 @@ class Solver:
         side = self.overlapped(interior)
         if interior:
             self.advance_interior(side)
+        if side:  # the rows below row 2 wait for this point but are launched after the face solve: issued
+            fork = self._fork_point()  # first, the solve's block gets an SM before the interior's blocks fill them
         if self._load_factor is not None:
             wp.launch(ctl.load_at_step, dim=self.grid.nx,
                       inputs=[self.top_value, self._profile, self._load_factor, self._ctl])
@@ -464,6 +467,9 @@ class Solver:
         else:
             self.surface_solve(s.u_prev, s.w_prev, close)
         if side:
+            j0, j1 = self._row_blocks[0]
+            self._launch_rows(self._interior_args(), j0 + 1, j1, min(box[1], self.grid.nx - 2) - 2,
+                              self._fork_side(fork))
             self._join_side()
         if self.log_energy:  # the energy between the new level (in u_prev) and level n
             self._launch_energy(s.u_prev, s.w_prev, s.u, s.w)
@@ -489,10 +495,8 @@ class Solver:
         of a face or an edge with the general force (one launch over them), the interior with the branch-free
         one (``advance_interior``). On the CPU, where a Warp launch runs on one core, the interior rows are split
         into one block per core and the blocks are launched from parallel threads (Warp releases the GIL during
-        a CPU launch); all nodes are independent, so the result is bitwise the same. ``side`` (CUDA, inside a
-        step: ``overlapped``): the rows below row 2 on the second stream, forked at the start (the interior
-        reads only level n and its own nodes of level n-1, none of which the edges write), then the edges and
-        row 2 on the current stream; the step joins the second stream after the face solve."""
+        a CPU launch); all nodes are independent, so the result is bitwise the same. ``side`` (inside an
+        ``overlapped`` step): the edges and row 2 only; the step launches the rows below on the second stream."""
         wp = self._wp
         s, g = self.state, self.grid
         rows, cols = self._box
@@ -500,9 +504,7 @@ class Solver:
         width = min(cols, g.nx - 2) - 2
         blocks = self._row_blocks
         if side:
-            j0, j1 = blocks[0]
-            self._launch_rows(self._interior_args(), j0 + 1, j1, width, self._fork_side())
-            blocks = [(j0, j0 + 1)]
+            blocks = [(blocks[0][0], blocks[0][0] + 1)]
         edges = self._edge_nodes(rows, cols)
         if edges:
             wp.launch(self._k_elasto.advance_edges, dim=edges,
@@ -541,11 +543,16 @@ class Solver:
             self._side = self._wp.Stream(self.device)
         return self._side
 
-    def _fork_side(self):
-        """The second stream, made to wait for the step's stream (the start of an ``overlapped`` step: after the
-        previous step)."""
+    def _fork_point(self):
+        """An event on the step's stream: where the second stream of an ``overlapped`` step starts."""
+        if self._fork is None:
+            self._fork = self._wp.Event(self.device)
+        return self._wp.record_event(self._fork)
+
+    def _fork_side(self, fork):
+        """The second stream, made to wait for the event ``fork``."""
         stream = self._side_stream()
-        stream.wait_stream(self.device.stream)
+        stream.wait_event(fork)
         return stream
 
     def _join_side(self) -> None:
