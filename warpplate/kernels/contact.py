@@ -28,7 +28,7 @@ from .control import (BOUNDARY_NOT_CONVERGED, CONTACT_BEYOND_OBSERVE, CONTACT_NO
                       STEP_SWEEPS, SWEEPS, close_step)
 from .diagnostics import stress_at
 from .elastodynamics import lateral_weight
-from .surfaces import DISPLACEMENT, TRACTION, band_force, block_barrier, face_body_in_block, face_solve
+from .surfaces import DISPLACEMENT, TRACTION, band_force, block_sync, face_body_in_block, face_solve
 
 wp.set_module_options({"enable_backward": False})  # no adjoints: compile the forward kernels only
 
@@ -60,6 +60,21 @@ OUTCOMES = ("converged", "chatter", "separated")
 
 PENETRATING = wp.constant(1)
 TENSILE = wp.constant(2)
+
+
+@wp.func
+def sum_and_max(a: wp.vec2d, b: wp.vec2d):
+    # (sum, max) of two (sum, max) pairs: the reaction and the largest |sigma| of a trial in one block reduction
+    # (in float64: the threads' float32 partial sums are added exactly enough; one thread's comes back unchanged)
+    return wp.vec2d(a[0] + b[0], wp.max(a[1], b[1]))
+
+
+@wp.func
+def summary_join(a: vec8d, b: vec8d):
+    # the accepted set's summary of two parts in one block reduction: the largest outer node + 1, -inner node,
+    # tension, overlap and face sigma_xx (0-4), the number of zones (5, a sum)
+    return vec8d(wp.max(a[0], b[0]), wp.max(a[1], b[1]), wp.max(a[2], b[2]), wp.max(a[3], b[3]),
+                 wp.max(a[4], b[4]), a[5] + b[5], wp.float64(0.0), wp.float64(0.0))
 
 
 @wp.func
@@ -174,7 +189,7 @@ def search_contact_kernel(direct: bool):
         force = zero
         searching = int(1)
         while searching == 1:
-            block_barrier(zero)  # the set imposed on all nodes before the sweeps
+            block_sync()  # the set imposed on all nodes before the solve
             sweeps, failed = wp.static(face_solve(direct))(u, w, top_mode, top_value, band, body, h, axisymmetric,
                                                            mirror, faces, cols, tolerance, max_sweeps, system, lane,
                                                            threads)
@@ -198,8 +213,10 @@ def search_contact_kernel(direct: bool):
                 else:
                     gap[i] = h.dtype(p_new - wp.float64(shape[i])) - w[0, i]
                 i = i + threads
-            force = wp.tile_extract(wp.tile_sum(wp.tile(f_sum)), 0)
-            tol_stress = h.dtype(1.0e-9) * block_barrier(s_max)
+            pair = wp.vec2d(wp.float64(f_sum), wp.float64(s_max))
+            reaction = wp.tile_extract(wp.tile_reduce(sum_and_max, wp.tile(pair, preserve_type=True)), 0)
+            force = h.dtype(reaction[0])
+            tol_stress = h.dtype(1.0e-9) * h.dtype(reaction[1])
             # classify: hashes of the members, the penetrating and the tensile nodes, and their counts
             tally = vec8d()
             i = lane
@@ -250,7 +267,7 @@ def search_contact_kernel(direct: bool):
                         final = 1  # the union is the joined set: solve it once more, then stop
                     else:
                         action = NONE  # the union is the current set
-            block_barrier(zero)  # all threads have read seen[] before it is written
+            block_sync()  # all threads have read seen[] before it is written
             if lane == 0:
                 seen[trial, 0] = tot[0]
                 seen[trial, 1] = tot[1]
@@ -275,7 +292,7 @@ def search_contact_kernel(direct: bool):
                 if action != NONE:
                     impose_set(in_contact, shape, top_mode, top_value, p_new, i)
                 i = i + threads
-        block_barrier(zero)  # the last move seen by all
+        block_sync()  # the last move seen by all
         # the accepted set: outermost and innermost node, separate zones, largest sigma in it, largest f - w outside;
         # sigma_xx along the face and the first node of its largest value (the far edge node left out)
         big = h.dtype(1.0e30)
@@ -302,12 +319,15 @@ def search_contact_kernel(direct: bool):
                     sxx = a
                     sxx_at = i
             i = i + threads
-        outer = wp.tile_extract(wp.tile_max(wp.tile(outer)), 0)
-        inner = wp.tile_extract(wp.tile_min(wp.tile(inner)), 0)
-        zones = wp.tile_extract(wp.tile_sum(wp.tile(zones)), 0)
-        tension = block_barrier(tension)
-        overlap = block_barrier(overlap)
-        sxx_max = block_barrier(sxx)
+        part = vec8d(wp.float64(outer), -wp.float64(inner), wp.float64(tension), wp.float64(overlap),
+                     wp.float64(sxx), wp.float64(zones), wp.float64(0.0), wp.float64(0.0))
+        whole = wp.tile_extract(wp.tile_reduce(summary_join, wp.tile(part, preserve_type=True)), 0)
+        outer = int(whole[0])
+        inner = int(-whole[1])
+        tension = h.dtype(whole[2])
+        overlap = h.dtype(whole[3])
+        sxx_max = h.dtype(whole[4])
+        zones = int(whole[5])
         if sxx != sxx_max:
             sxx_at = 1 << 30
         sxx_at = wp.tile_extract(wp.tile_min(wp.tile(sxx_at)), 0)

@@ -163,6 +163,13 @@ def relax_face_node(
     return u_new, w_new, change, wp.max(wp.abs(u_new), wp.abs(w_new))
 
 
+@wp.func_native("WP_TILE_SYNC();")
+def block_sync():
+    # all threads of the block wait here and see each other's earlier writes (__syncthreads; the CPU's blocks
+    # of cooperative threads alike)
+    ...
+
+
 @wp.func
 def block_barrier(x: Any):
     # all threads of the block wait here (a block reduction), and see each other's earlier writes
@@ -177,7 +184,7 @@ def face_body_in_block(u: wp.array2d(dtype=Any), w: wp.array2d(dtype=Any), stenc
     while node < faces * cols:
         face_body(u, w, stencil, mirror, body, node / cols, node % cols)
         node = node + threads
-    block_barrier(stencil.dtype(0.0))
+    block_sync()
 
 
 @wp.func
@@ -274,13 +281,6 @@ def sweep_to_tolerance(
 
 
 EQUATION = wp.constant(14)  # entries of one equation in ``system``: A (0-3), B (4-7), C (8-11), d (12, 13)
-
-
-@wp.func_native("WP_TILE_SYNC();")
-def block_sync():
-    # all threads of the block wait here and see each other's earlier writes (__syncthreads; the CPU's blocks
-    # of cooperative threads alike)
-    ...
 
 
 @wp.func
