@@ -285,3 +285,30 @@ def test_face_system_is_symmetric_positive_definite(geometry, bottom, symmetric)
         low = np.linalg.eigvalsh(0.5 * (k + k.T)).min()
         print(f"{geometry} {bottom} side {side}: asymmetry {asym:.1e}, smallest eigenvalue {low:.3f}")
         assert asym <= 1e-14 and low > 0.1
+
+
+@pytest.mark.parametrize("contact", [False, True])
+def test_direct_solve_reports_a_value_that_is_not_finite(contact):
+    """A field that is not finite (the scheme blew up) makes the direct solve's values not finite (a NaN in one
+    equation reaches every unknown through the reduction, so every thread flags it): the block's reduction
+    hands the flag to the step (``solve_faces``, or with the trial's reaction in ``search_contact``), and the
+    host raises BoundaryNotConverged naming the step, with one thread and with 64."""
+    from warpplate.scenes import paper_case
+    from warpplate.solver import BoundaryNotConverged
+
+    if contact:
+        problem = paper_case("sphere", "free", cells_per_h=12, t_end=2.0, device="cpu")
+    else:
+        problem = lamb_problem("axisymmetric", cells_per_h=12, t_end=2.0, observe=1.0, device="cpu")
+        problem = dataclasses.replace(problem, plate=dataclasses.replace(problem.plate, bottom="free"))
+    for s in solvers_with_face_threads(problem):
+        s.use_active_region = False
+        for _ in range(3):
+            s.step()
+        u = s.state.u.numpy()
+        u[1, s.grid.nx // 2 + 1] = np.nan  # next to the top face, at a node of thread 1 + nx // 2 (mod 64)
+        s.state.u.assign(u)
+        with pytest.raises(BoundaryNotConverged, match="not finite at step 4"):
+            for _ in range(3):
+                s.step()
+        assert s.stopped

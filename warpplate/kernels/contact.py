@@ -63,10 +63,10 @@ TENSILE = wp.constant(2)
 
 
 @wp.func
-def sum_and_max(a: wp.vec2d, b: wp.vec2d):
-    # (sum, max) of two (sum, max) pairs: the reaction and the largest |sigma| of a trial in one block reduction
-    # (in float64: the threads' float32 partial sums are added exactly enough; one thread's comes back unchanged)
-    return wp.vec2d(a[0] + b[0], wp.max(a[1], b[1]))
+def sum_and_max(a: wp.vec3d, b: wp.vec3d):
+    # (sum, max, max) of two parts: a trial's reaction, largest |sigma| and failure of the face solve in one block
+    # reduction (in float64: the threads' float32 partial sums added; one thread's comes back unchanged)
+    return wp.vec3d(a[0] + b[0], wp.max(a[1], b[1]), wp.max(a[2], b[2]))
 
 
 @wp.func
@@ -213,10 +213,11 @@ def search_contact_kernel(direct: bool):
                 else:
                     gap[i] = h.dtype(p_new - wp.float64(shape[i])) - w[0, i]
                 i = i + threads
-            pair = wp.vec2d(wp.float64(f_sum), wp.float64(s_max))
-            reaction = wp.tile_extract(wp.tile_reduce(sum_and_max, wp.tile(pair, preserve_type=True)), 0)
+            trial_part = wp.vec3d(wp.float64(f_sum), wp.float64(s_max), wp.float64(failed))
+            reaction = wp.tile_extract(wp.tile_reduce(sum_and_max, wp.tile(trial_part, preserve_type=True)), 0)
             force = h.dtype(reaction[0])
             tol_stress = h.dtype(1.0e-9) * h.dtype(reaction[1])
+            failed = int(reaction[2])  # (the direct solve's is this thread's)
             # classify: hashes of the members, the penetrating and the tensile nodes, and their counts
             tally = vec8d()
             i = lane

@@ -552,10 +552,11 @@ def face_solve_direct(
     threads: int,
 ):
     # the surface solve of a step by one block, directly (``solve_face_system``): returns (sweeps = 0, failed:
-    # a value not finite); ``face_solve_sweeps``' signature (tolerance and max_sweeps unused)
+    # a value of this thread's not finite; the caller reduces it over the block with what it reduces next);
+    # ``face_solve_sweeps``' signature (tolerance and max_sweeps unused)
     bad = solve_face_system(u, w, top_mode, top_value, band, body, h, axisymmetric, mirror, faces, cols, system,
                             lane, threads)
-    return int(0), wp.tile_extract(wp.tile_max(wp.tile(bad)), 0)
+    return int(0), bad
 
 
 @wp.func
@@ -578,7 +579,7 @@ def face_solve_sweeps(
     threads: int,
 ):
     # the surface solve of a step by one block, by sweeps to tolerance (``sweep_to_tolerance``): returns (sweeps,
-    # failed); ``face_solve_direct``'s signature (system unused)
+    # failed, the same in all threads); ``face_solve_direct``'s signature (system unused)
     return sweep_to_tolerance(u, w, top_mode, top_value, band, body, h, axisymmetric, mirror, faces, cols,
                               tolerance, max_sweeps, lane, threads)
 
@@ -625,6 +626,8 @@ def solve_faces_kernel(direct: bool):
             face_body_in_block(u, w, stencil, mirror, body, faces, cols, lane, wp.block_dim())
         sweeps, failed = wp.static(face_solve(direct))(u, w, top_mode, top_value, band, body, h, axisymmetric, mirror,
                                                        faces, cols, tolerance, max_sweeps, system, lane, wp.block_dim())
+        if wp.static(direct):  # (this thread's failure: over the block)
+            failed = wp.tile_extract(wp.tile_max(wp.tile(failed)), 0)
         if lane == 0:
             ctl[SWEEPS] = sweeps
             ctl[STEP_SWEEPS] = ctl[STEP_SWEEPS] + sweeps
