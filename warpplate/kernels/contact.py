@@ -268,8 +268,7 @@ def search_contact_kernel(direct: bool):
                         final = 1  # the union is the joined set: solve it once more, then stop
                     else:
                         action = NONE  # the union is the current set
-            block_sync()  # all threads have read seen[] before it is written
-            if lane == 0:
+            if lane == 0:  # (row `trial` is read from the next trial on, after its barriers)
                 seen[trial, 0] = tot[0]
                 seen[trial, 1] = tot[1]
             if action == LEAVE:
