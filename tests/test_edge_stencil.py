@@ -59,9 +59,8 @@ def test_stencil_step_is_the_general_force(geometry, bottom, symmetric, boxed):
         dst.assign(src.astype(s.np_dtype))
     rows, cols = (ny // 2, nx // 3) if boxed else (ny, nx)
     axi, mirror = s._flags
-    wp.launch(s._k_elasto.advance_edges, dim=s._edge_nodes(rows, cols), device=s.device,
-              inputs=[st.u, st.w, st.u_prev, st.w_prev, s._stencil, s._dt2, mirror, s._bottom_free, *s._layer,
-                      rows, cols])
+    with wp.ScopedDevice(s.device):
+        s._launch_edges(rows, cols, 0)
     new = (st.u_prev.numpy(), st.w_prev.numpy())
     # the same nodes by the general force: F / m and the undamped leapfrog (no absorbing layer here)
     out = wp.zeros((2, s._edge_nodes(ny, nx)), dtype=s.dtype, device=s.device)

@@ -98,8 +98,12 @@ def _run_two_streams(monkeypatch, problem, at_fork: bool | None, row_two_aside: 
         if isinstance(stream, _OrderedStream):
             if not stream.at_fork:
                 launch_rows(self, *aside(self))
-        elif not (row_two_aside and self.overlapped() and j1 == j0 + 1):  # (row 2 launched aside)
+        else:
             launch_rows(self, args, j0, j1, width, stream)
+
+    launch_edges = Solver._launch_edges
+    if row_two_aside:  # (not with the edges)
+        monkeypatch.setattr(Solver, "_launch_edges", lambda self, rows, cols, row_two: launch_edges(self, rows, cols, 0))
 
     def fork_point(self):
         if self._side.at_fork:
@@ -123,7 +127,8 @@ def _run_two_streams(monkeypatch, problem, at_fork: bool | None, row_two_aside: 
 
 def test_two_stream_step_does_not_depend_on_the_order_of_its_branches(monkeypatch):
     """On CUDA the interior below row 2 runs on a second stream beside the face solve and the contact search
-    (``Solver.overlapped``), so nothing either branch writes may be read by the other. Run here in either
+    (``Solver.overlapped``; row 2 with the edges, ``advance_edges``' last threads), so nothing either branch
+    writes may be read by the other. Run here in either
     order, the interior before the search (it must not read what the solve writes) or after it (the search
     must not read the interior below row 2: the face stress reads row 2, which stays on the step's stream),
     the step is bitwise that of one stream, for a contact run (free bottom: both faces) and a pressure load."""

@@ -496,20 +496,14 @@ class Solver:
         one (``advance_interior``). On the CPU, where a Warp launch runs on one core, the interior rows are split
         into one block per core and the blocks are launched from parallel threads (Warp releases the GIL during
         a CPU launch); all nodes are independent, so the result is bitwise the same. ``side`` (inside an
-        ``overlapped`` step): the edges and row 2 only; the step launches the rows below on the second stream."""
+        ``overlapped`` step): the edges and row 2 only, in one launch; the step launches the rows below on the
+        second stream."""
         wp = self._wp
         s, g = self.state, self.grid
         rows, cols = self._box
-        axi, mirror = self._flags
         width = min(cols, g.nx - 2) - 2
-        blocks = self._row_blocks
-        if side:
-            blocks = [(blocks[0][0], blocks[0][0] + 1)]
-        edges = self._edge_nodes(rows, cols)
-        if edges:
-            wp.launch(self._k_elasto.advance_edges, dim=edges,
-                      inputs=[s.u, s.w, s.u_prev, s.w_prev, self._stencil, self._dt2, mirror, self._bottom_free,
-                              *self._layer, rows, cols])
+        blocks = [] if side else self._row_blocks
+        self._launch_edges(rows, cols, width if side else 0)
         if width > 0 and blocks:
             args = self._interior_args()
             if len(blocks) == 1:
@@ -521,6 +515,16 @@ class Solver:
         if self.far_field:
             wp.launch(self._k_elasto.far_field_edge, dim=g.ny - 1, inputs=[s.u_prev, s.w_prev, 0])
             wp.launch(self._k_elasto.far_field_edge, dim=g.nx, inputs=[s.u_prev, s.w_prev, 1])
+
+    def _launch_edges(self, rows: int, cols: int, row_two: int) -> None:
+        """``advance_edges`` over the box's edge nodes, and the first ``row_two`` nodes of row 2 from column 2."""
+        s = self.state
+        edges = self._edge_nodes(rows, cols)
+        if edges + row_two:
+            self._wp.launch(self._k_elasto.advance_edges, dim=edges + row_two,
+                            inputs=[s.u, s.w, s.u_prev, s.w_prev, self._stencil, self._dt2, self._flags[1],
+                                    self._bottom_free, *self._layer, rows, cols, edges, self._k2, self._h,
+                                    self._flags[0]])
 
     def _edge_nodes(self, rows: int, cols: int) -> int:
         """The number of nodes of the box outside the interior [2, ny-2) x [2, nx-2) (``edge_node``'s order)."""

@@ -354,6 +354,21 @@ def rows_ahead(h: wp.float64):
     return 1
 
 
+@wp.func
+def interior_node(u: wp.array2d(dtype=Any), w: wp.array2d(dtype=Any), u_prev: wp.array2d(dtype=Any),
+                  w_prev: wp.array2d(dtype=Any), j: int, i: int, k2: Any, h: Any, dt2: Any, axisymmetric: int,
+                  layer_i: int, layer_j: int, layer_cells: Any, layer_gamma: Any):
+    # one interior node, level n-1 -> n+1 in place: advance_interior's update of a node without the march
+    ua, ub, uc_, wa, wb, wc_ = row_values(u, w, j - 1, i)
+    um, uc, up, wm, wc, wq = row_values(u, w, j, i)
+    da, db, dc, ea, eb, ec = row_values(u, w, j + 1, i)
+    au, aw = interior_acceleration(ua, ub, uc_, wa, wb, wc_, um, uc, up, wm, wc, wq, da, db, dc, ea, eb, ec,
+                                   i, k2, h, axisymmetric)
+    g = layer_damping(j, i, layer_i, layer_j, layer_cells, layer_gamma)
+    u_prev[j, i] = leapfrog(uc, u_prev[j, i], au, dt2, g)
+    w_prev[j, i] = leapfrog(wc, w_prev[j, i], aw, dt2, g)
+
+
 @wp.kernel
 def advance_interior(
     u: wp.array2d(dtype=Any),
@@ -521,13 +536,23 @@ def advance_edges(
     layer_gamma: Any,
     rows: int,
     cols: int,
+    edges: int,
+    k2: Any,
+    h: Any,
+    axisymmetric: int,
 ):
-    # the nodes of the box rows x cols that advance_interior does not update (launched over their number,
-    # ``edge_node``): a = F / m from the probed 3 x 3 stencil of the general force (faces, axis, edges); the
-    # massless faces get an extrapolated first guess
+    # the `edges` nodes of the box rows x cols that advance_interior does not update (``edge_node``): a = F / m
+    # from the probed 3 x 3 stencil of the general force (faces, axis, edges); the massless faces get an
+    # extrapolated first guess. Threads from `edges` on: row 2 from column 2 (``interior_node``; a two-stream
+    # step, Solver.overlapped, whose face stress reads row 2)
     ny = u.shape[0]
     nx = u.shape[1]
-    j, i = edge_node(wp.tid(), rows, cols, ny, nx)
+    k = wp.tid()
+    if k >= edges:
+        interior_node(u, w, u_prev, w_prev, 2, 2 + k - edges, k2, h, dt2, axisymmetric, layer_i, layer_j,
+                      layer_cells, layer_gamma)
+        return
+    j, i = edge_node(k, rows, cols, ny, nx)
     if is_fixed(j, i, ny, nx, mirror, bottom_free):
         return
     if j == 0 or (j == ny - 1 and bottom_free == 1):
