@@ -441,8 +441,8 @@ class Solver:
         """Whether the step runs the interior below row 2 on a second stream, beside the face solve (CUDA). The
         face solve and the contact search read the new level only in the rows 0 and 1 (the faces' stencil) and
         2 (the face stress' one-sided depth derivative, ``diagnostics.d_depth``), and the bottom face's two
-        rows; those come from the edge kernel and a launch of row 2 on the step's stream, and the interior
-        reads only level n and its own nodes of level n-1, which neither writes: the two branches touch
+        rows; those come from the edge kernel, whose last threads do row 2 (``advance_edges``), and the
+        interior reads only level n and its own nodes of level n-1, which neither writes: the two branches touch
         disjoint nodes and the result is bitwise the same (tests/test_threads.py runs them in either order).
         Not with the far-field edges, which read the face row's first guess after the interior."""
         return (self.overlap and interior and self._two_streams and not self.far_field
