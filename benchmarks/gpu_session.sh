@@ -42,7 +42,8 @@ for part in "$@"; do
         --scene contact --repeats 3 --min-block 0.1 --eager-up-to 0 --sizes 1e4 2e5 1.6e7 --copy-mib 512 2>&1) \
         | grep -v "^Module\|^Warp" | tee "$out/bench_contact_baseline.log" | tail -30 ;;
     rows)
-      timeout 300 python3 benchmarks/interior_rows.py --device cuda --sizes 1e4 1e5 2e5 1e6 4e6 1.6e7 2>&1 \
+      timeout 400 python3 benchmarks/interior_rows.py --device cuda --sizes 1e4 1e5 2e5 1e6 4e6 1.6e7 \
+        --block-dims 256 512 2>&1 \
         | grep -v "^Module\|^Warp" | tee "$out/interior_rows.log" | tail -16 ;;
     load)
       timeout 240 python3 benchmarks/bench_step.py --device cuda --scene load --repeats 3 --min-block 0.1 \

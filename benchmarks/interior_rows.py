@@ -6,11 +6,14 @@ A thread that marches down R rows of its column keeps the 3 x 3 neighbourhood in
 values of u and of w per node (instead of nine), but a grid of nx x ny points has only nx ny / R threads: on a
 small grid a large R leaves the GPU nearly empty and the time is one thread's chain of R dependent nodes. For
 each size (the square grids of ``bench_step.py``, random data) and precision this times the interior kernel
-alone with R = 1, 2, 4, 8, 16 (on CUDA ten launches captured as one graph and replayed; medians of
+alone with R = 1, 2, 4, 8, 16, 32 (on CUDA ten launches captured as one graph and replayed; medians of
 ``--repeats`` blocks) and prints the time per update, the threads launched, the best R and the R that
-``solver.interior_rows`` picks.
+``solver.interior_rows`` picks. ``--block-dims`` times each R with other threads per block too (Warp's
+default is 256; a block of more threads covers more of a row, longer runs of each array in memory; at most
+65536 / registers threads fit on an SM: 682 at the float32 kernel's 96, 520 at float64's 126).
 
     python benchmarks/interior_rows.py --device cuda --sizes 1e4 1e5 2e5 1e6 4e6 1.6e7
+    python benchmarks/interior_rows.py --device cuda --sizes 1.6e7 --block-dims 128 256 512
 """
 
 from __future__ import annotations
@@ -23,12 +26,13 @@ sys.path.insert(0, os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
 
 from benchmarks.bench_step import build_solver, fill_random, fmt_t, time_per_call  # noqa: E402
 
-CHOICES = (1, 2, 4, 8, 16)
+CHOICES = (1, 2, 4, 8, 16, 32)
 LAUNCHES = 10  # launches per timed call (one graph on CUDA)
 
 
-def time_rows(wp, solver, rows: int, repeats: int, min_block: float) -> float:
-    """Seconds per launch of the interior kernel over the whole interior with ``rows`` rows per thread."""
+def time_rows(wp, solver, rows: int, repeats: int, min_block: float, block_dim: int = 256) -> float:
+    """Seconds per launch of the interior kernel over the whole interior with ``rows`` rows per thread and
+    ``block_dim`` threads per block."""
     g = solver.grid
     j0, j1, width = 2, g.ny - 2, g.nx - 4
     args = solver._interior_args() + [j0, j1, rows]
@@ -37,7 +41,7 @@ def time_rows(wp, solver, rows: int, repeats: int, min_block: float) -> float:
 
     def launches():
         for _ in range(LAUNCHES):
-            wp.launch(kernel, dim=dim, inputs=args)
+            wp.launch(kernel, dim=dim, inputs=args, block_dim=block_dim)
 
     with wp.ScopedDevice(solver.device):
         launches()  # compile, warm up
@@ -57,7 +61,11 @@ def main(argv=None) -> int:
     p.add_argument("--precision", nargs="+", choices=("float32", "float64"), default=["float32", "float64"])
     p.add_argument("--repeats", type=int, default=3)
     p.add_argument("--min-block", type=float, default=0.1)
+    p.add_argument("--block-dims", nargs="+", type=int, default=[256],
+                   help="threads per block to time (default 256, Warp's default and the solver's)")
     a = p.parse_args(argv)
+    if any(b < 32 or b > 1024 or b % 32 for b in a.block_dims):
+        p.error(f"--block-dims {a.block_dims}: allowed multiples of 32 from 32 to 1024")
     import warp as wp
 
     from warpplate.solver import interior_rows
@@ -69,20 +77,29 @@ def main(argv=None) -> int:
         return 2
     dev = wp.get_device(a.device)
     print(f"device: {dev.name} ({dev.alias}), warp {wp.config.version}")
-    head = "| points | nx x ny | precision | " + " | ".join(f"R = {r}" for r in CHOICES) + " | best | picked |"
+    head = ("| points | nx x ny | precision | block | " + " | ".join(f"R = {r}" for r in CHOICES)
+            + " | best | picked | Mpt/s best |")
     print(head)
     print("|" + " --- |" * (head.count("|") - 1))
     for size in a.sizes:
         for prec in a.precision:
             s = build_solver(int(size), prec, "axisymmetric", a.device)
             fill_random(s)
-            times = {r: time_rows(wp, s, r, a.repeats, a.min_block) for r in CHOICES}
-            best = min(times, key=times.get)
-            picked = interior_rows(s.device.is_cpu, s.grid.ny - 4, s.grid.nx - 4)
-            cells = " | ".join(f"{fmt_t(t)} ({-(-(s.grid.ny - 4) // r) * (s.grid.nx - 4)})"
-                               for r, t in times.items())
-            print(f"| {size:.0e} | {s.grid.nx} x {s.grid.ny} | {prec} | {cells} | {best} | {picked} "
-                  f"({times[picked] / times[best]:.2f}x best) |", flush=True)
+            for block in a.block_dims:
+                times = {}
+                for r in CHOICES:
+                    try:
+                        times[r] = time_rows(wp, s, r, a.repeats, a.min_block, block)
+                    except RuntimeError as err:  # too many threads for the kernel's registers
+                        print(f"  (R = {r}, block {block}: {err})", flush=True)
+                best = min(times, key=times.get) if times else None
+                picked = interior_rows(s.device.is_cpu, s.grid.ny - 4, s.grid.nx - 4)
+                cells = " | ".join(f"{fmt_t(times[r])} ({-(-(s.grid.ny - 4) // r) * (s.grid.nx - 4)})"
+                                   if r in times else "-" for r in CHOICES)
+                ratio = f"({times[picked] / times[best]:.2f}x best)" if picked in times else ""
+                rate = f"{(s.grid.ny - 4) * (s.grid.nx - 4) / times[best] / 1e6:.0f}" if best else "-"
+                print(f"| {size:.0e} | {s.grid.nx} x {s.grid.ny} | {prec} | {block} | {cells} | {best} | {picked} "
+                      f"{ratio} | {rate} |", flush=True)
     print("(each cell: time per interior update (threads launched))")
     return 0
 
