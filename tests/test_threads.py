@@ -157,3 +157,46 @@ def test_the_branch_order_check_sees_the_search_reading_row_two(monkeypatch):
     assert moved[0] >= moved[1] - 2
     assert [c.max_sigma_xx for c in moved[3]] != [c.max_sigma_xx for c in ref[3]]
     assert [c.force for c in moved[3]] == [c.force for c in ref[3]]
+
+
+
+def _history(problem, device_runs: bool, stop: bool = False, min_steps: int = 0):
+    from warpplate.scenes import run_contact
+
+    solver_module.RUN_MIN_STEPS, default = min_steps, solver_module.RUN_MIN_STEPS
+    s = Solver(problem)
+    s.device_runs = device_runs
+    launches = []
+    run, single = s._run, s._single_step
+    s._run = lambda pairs: (launches.append(2 * pairs), run(pairs))[1]  # this instance only
+    s._single_step = lambda: (launches.append(1), single())
+    try:
+        result = run_contact(problem, solver=s, stop_at_separation=stop)[0]
+    finally:
+        solver_module.RUN_MIN_STEPS = default
+    return result, s.displacement(), launches
+
+
+def test_device_loop_of_steps_equals_single_steps():
+    """``Solver.advance`` runs pairs of steps in a device loop (``capture_while``, two launches of the host for
+    the run) where nothing changes between them (CUDA by default; Warp's CPU graphs replay it too): the same
+    history and field bit for bit as one step a launch, for an impact that stops at separation inside a loop
+    (the device ends it there), a cone whose active region grows (a loop never spans two sizes) and a
+    prescribed punch (its table ends at t_end)."""
+    cases = [(paper_case("sphere", "clamped", cells_per_h=10, t_end=40.0, device="cpu"), True),
+             (paper_case("cone", "halfspace", cells_per_h=40, t_end=5.0, device="cpu"), False),
+             (paper_case("wedge", "free", cells_per_h=12, t_end=2.0, device="cpu"), False)]
+    for problem, stop in cases:
+        one, (u1, w1), l1 = _history(problem, False, stop)
+        many, (u2, w2), l2 = _history(problem, True, stop)
+        assert set(l1) == {1} and max(l2) >= 4 and len(l2) < len(l1)  # (loops where the region holds still)
+        assert len(one.force) == len(many.force) > 30
+        for name in ("force", "contact_radius", "trials", "sweeps", "penetration", "tension", "outcome"):
+            np.testing.assert_array_equal(getattr(one, name), getattr(many, name))
+        assert np.array_equal(u1, u2) and np.array_equal(w1, w2)
+        if stop:  # the separation at step 233 (tests/test_hard_cases.py), inside a loop launched before it
+            ends = np.cumsum(l2)
+            k = int(np.searchsorted(ends, 233))
+            assert len(many.outcome) == 233 and many.outcome[-1] == "separated" and l2[k] >= 4 and ends[k] > 233
+    # by default a loop is captured only where RUN_MIN_STEPS steps remain at a size: not for the short runs
+    assert set(_history(cases[2][0], True, min_steps=solver_module.RUN_MIN_STEPS)[2]) == {1}
