@@ -32,10 +32,10 @@ for part in "$@"; do
         --overlap on off 2>&1 \
         | grep -v "^Module\|^Warp" | tee "$out/bench_contact.log" | tail -40 ;;
     face-solve)
-      timeout 200 python3 -m pytest -q -s -p no:cacheprovider tests/test_devices.py \
+      timeout 180 python3 -m pytest -q -s -p no:cacheprovider tests/test_devices.py \
         -k "direct_solve_and_sweeps or captured or overlapped or device_loop" 2>&1 | grep -v "^Module\|^Warp" | tee "$out/devices-face-solve.log" \
         | tail -12
-      timeout 300 python3 benchmarks/bench_step.py --device cuda --scene contact --repeats 3 --min-block 0.1 \
+      timeout 270 python3 benchmarks/bench_step.py --device cuda --scene contact --repeats 3 --min-block 0.1 \
         --eager-up-to 0 --sizes 1e4 2e5 1.6e7 --copy-mib 512 --profile --face-solve direct sweeps --overlap on off 2>&1 \
         | grep -v "^Module\|^Warp" | tee "$out/bench-contact-face-solve.log" | tail -50
       timeout 90 python3 benchmarks/bench_device_runs.py --device cuda --min-steps 0 --repeats 5 2>&1 \
