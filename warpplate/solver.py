@@ -244,6 +244,7 @@ class Solver:
         self._face_threads = 1 if self.device.is_cpu else FACE_BLOCK
         self._two_streams, self._side, self._fork = self.device.is_cuda, None, None  # (``overlapped``)
         self.device_runs = self.device.is_cuda  # ``advance`` loops over pairs of steps on the device
+        self._views = None  # (``_host_views``)
         with wp.ScopedDevice(self.device):
             z = lambda: wp.zeros(self.grid.shape, dtype=dt_)  # noqa: E731
             self.state = State(z(), z(), z(), z())
@@ -720,10 +721,10 @@ class Solver:
         """Read the device log of the steps since the last read: ``sweeps``, the contact history, ``stopped``;
         raise the error of a failed step (the state is then that of the failed step)."""
         c = self._k_ctl
-        ctl = self._ctl.numpy()
+        ctl, log, running = self._host_views()
         done = int(ctl[c.STEP])
         if done > self._synced:
-            log = self._log.numpy()
+            log = self._log.numpy() if log is None else log
             rows = log[(np.arange(self._synced, done)) % LOG_ROWS]
             self.sweeps.extend(int(r) for r in rows[:, c.LOG_SWEEPS])
             if self.contact is not None:
@@ -731,7 +732,7 @@ class Solver:
             self._synced = done
         if self.state.step != done:  # the device stopped before the steps launched since
             self.state.swap(self.dt, done - self.state.step)
-        self.stopped = bool(self._running.numpy()[0] == 0)
+        self.stopped = bool((self._running.numpy() if running is None else running)[0] == 0)
         error, at = int(ctl[c.ERROR]), int(ctl[c.ERROR_STEP])
         if error == c.BOUNDARY_NOT_CONVERGED:
             raise BoundaryNotConverged(self._boundary_message(at))
@@ -739,6 +740,16 @@ class Solver:
             from .contact import ContactNotResolved
 
             raise ContactNotResolved(self.contact.error_message(error, at))
+
+    def _host_views(self):
+        """(ctl, log, running) as the host reads them: on the CPU numpy views of the same memory, made once (the
+        CPU reads the log every step); on CUDA the control array copied now, the others None (copied where
+        needed)."""
+        if self.device.is_cuda:
+            return self._ctl.numpy(), None, None
+        if self._views is None:
+            self._views = (self._ctl.numpy(), self._log.numpy(), self._running.numpy())
+        return self._views
 
     @property
     def last_sweeps(self) -> int:
