@@ -92,7 +92,7 @@ class Contact:
         self._k = k = kernels
         p = s.problem
         self.indenter, self.drive = p.indenter, p.drive
-        x = s.grid.x
+        x = self._x_host = s.grid.x  # (the nodes' abscissae, for ``record``)
         self.mirror_factor = 2.0 if (s.grid.mirror and not s.grid.axisymmetric) else 1.0
         # level n-1: the impact's central velocity at t = 0 is V; a prescribed p(t) is continued to t = -dt
         self.p, self.force, self.separated = 0.0, 0.0, False
@@ -142,23 +142,23 @@ class Contact:
         from .kernels import control as c
 
         s = self.solver
-        x, h, dt, mf = s.grid.x, s.grid.h, s.dt, self.mirror_factor
+        x, h, dt, mf = self._x_host, s.grid.h, s.dt, self.mirror_factor
         mass = self.drive.mass if self.drive.impact else 0.0
-        for r in rows:
+        for r in rows.tolist():  # (Python floats: one conversion for the block)
             n, k = int(r[c.LOG_STEP]), int(r[c.LOG_NODES])
-            v = float(r[c.LOG_PENETRATION] - r[c.LOG_PREVIOUS]) / dt
-            kin, strain = mf * float(r[c.LOG_KINETIC]), mf * float(r[c.LOG_STRAIN])
+            v = (r[c.LOG_PENETRATION] - r[c.LOG_PREVIOUS]) / dt
+            kin, strain = mf * r[c.LOG_KINETIC], mf * r[c.LOG_STRAIN]
             outcome = self._k.OUTCOMES[int(r[c.LOG_OUTCOME])]
             sxx_node = min(int(r[c.LOG_SXX_NODE]), s.grid.nx - 2)
             self.history.append(ContactStep(
-                step=n, time=n * dt, penetration=float(r[c.LOG_PENETRATION]),
-                velocity=v, force=float(r[c.LOG_FORCE]),
+                step=n, time=n * dt, penetration=r[c.LOG_PENETRATION],
+                velocity=v, force=r[c.LOG_FORCE],
                 contact_radius=max(k - 0.5, 0.0) * h, contact_nodes=k, trials=int(r[c.LOG_TRIALS]),
-                sweeps=int(r[c.LOG_SWEEPS]), outcome=outcome, tension=float(r[c.LOG_TENSION]) if k > 0 else 0.0,
+                sweeps=int(r[c.LOG_SWEEPS]), outcome=outcome, tension=r[c.LOG_TENSION] if k > 0 else 0.0,
                 zones=int(r[c.LOG_ZONES]), inner_radius=float(x[int(r[c.LOG_INNER])]) if k > 0 else 0.0,
-                overlap=float(r[c.LOG_OVERLAP]), max_sigma_xx=float(r[c.LOG_SXX]),
+                overlap=r[c.LOG_OVERLAP], max_sigma_xx=r[c.LOG_SXX],
                 max_sigma_xx_at=float(x[sxx_node]), plate_kinetic=kin, plate_strain=strain,
-                indenter_kinetic=0.5 * mass * v * v, work=float(r[c.LOG_WORK]), released=int(r[c.LOG_RELEASED]),
+                indenter_kinetic=0.5 * mass * v * v, work=r[c.LOG_WORK], released=int(r[c.LOG_RELEASED]),
                 total_energy=kin + strain + 0.5 * mass * v * v))
             self.separated = self.separated or outcome == "separated"
         if len(rows):
