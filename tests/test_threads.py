@@ -200,3 +200,26 @@ def test_device_loop_of_steps_equals_single_steps():
             assert len(many.outcome) == 233 and many.outcome[-1] == "separated" and l2[k] >= 4 and ends[k] > 233
     # by default a loop is captured only where RUN_MIN_STEPS steps remain at a size: not for the short runs
     assert set(_history(cases[2][0], True, min_steps=solver_module.RUN_MIN_STEPS)[2]) == {1}
+
+
+def test_a_device_loop_that_cannot_be_captured_falls_back_to_single_steps(monkeypatch):
+    """If a run of steps cannot be captured as a device loop, the solver warns once and steps one at a time:
+    the same history bit for bit."""
+    import pytest
+
+    problem = paper_case("sphere", "clamped", cells_per_h=10, t_end=6.0, device="cpu")
+    ref, _, _ = _history(problem, False)
+    capture = Solver._capture
+
+    def no_loops(self, box, interior, run=False):
+        if run:
+            raise RuntimeError("conditional nodes cannot nest here")
+        return capture(self, box, interior)
+
+    monkeypatch.setattr(Solver, "_capture", no_loops)
+    with pytest.warns(RuntimeWarning, match="stepping one at a time"):
+        run, _, launches = _history(problem, True)
+    assert set(launches) == {1, 50} and launches.count(50) == 1  # one attempt (a run to the first check), then
+    # single steps
+    np.testing.assert_array_equal(run.force, ref.force)
+    np.testing.assert_array_equal(run.trials, ref.trials)
