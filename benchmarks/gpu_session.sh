@@ -8,6 +8,8 @@
 #                                            tests/test_devices.py), then the contact step with both solves, on
 #                                            one and two streams, at 1e4, 2e5 and 1.6e7 points; whole runs
 #                                            with device loops of steps off and on (bench_device_runs.py)
+#   bash benchmarks/gpu_session.sh short     the least: two streams and device loops on the GPU (tests), the contact
+#                                            step (direct solve) at 1e4 and 1.6e7 on one and two streams
 #   bash benchmarks/gpu_session.sh baseline  the same with the tree in .baseline (an older commit, side by side)
 #   bash benchmarks/gpu_session.sh rows      rows per interior thread by grid size (interior_rows.py)
 #   bash benchmarks/gpu_session.sh load      the pressure-load step (bench_step --scene load)
@@ -40,6 +42,12 @@ for part in "$@"; do
         | grep -v "^Module\|^Warp" | tee "$out/bench-contact-face-solve.log" | tail -50
       timeout 90 python3 benchmarks/bench_device_runs.py --device cuda --min-steps 0 --repeats 5 2>&1 \
         | grep -v "^Module\|^Warp" | tee "$out/bench-device-runs.log" | tail -9 ;;
+    short)
+      timeout 150 python3 -m pytest -q -s -p no:cacheprovider tests/test_devices.py -k "overlapped or device_loop" \
+        2>&1 | grep -v "^Module\|^Warp" | tee "$out/devices-short.log" | tail -8
+      timeout 200 python3 benchmarks/bench_step.py --device cuda --scene contact --repeats 3 --min-block 0.1 \
+        --eager-up-to 0 --sizes 1e4 1.6e7 --copy-mib 512 --profile --overlap on off 2>&1 \
+        | grep -v "^Module\|^Warp" | tee "$out/bench-contact-short.log" | tail -30 ;;
     baseline)
       (cd "$here/.baseline" && PYTHONPATH=${PYTHONPATH:-}:$PWD timeout 300 python3 benchmarks/bench_step.py --device cuda \
         --scene contact --repeats 3 --min-block 0.1 --eager-up-to 0 --sizes 1e4 2e5 1.6e7 --copy-mib 512 2>&1) \
