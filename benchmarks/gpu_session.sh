@@ -43,9 +43,9 @@ for part in "$@"; do
       timeout 90 python3 benchmarks/bench_device_runs.py --device cuda --min-steps 0 --repeats 5 2>&1 \
         | grep -v "^Module\|^Warp" | tee "$out/bench-device-runs.log" | tail -9 ;;
     short)
-      timeout 150 python3 -m pytest -q -s -p no:cacheprovider tests/test_devices.py -k "overlapped or device_loop" \
+      timeout 130 python3 -m pytest -q -s -p no:cacheprovider tests/test_devices.py -k "overlapped or device_loop" \
         2>&1 | grep -v "^Module\|^Warp" | tee "$out/devices-short.log" | tail -8
-      timeout 200 python3 benchmarks/bench_step.py --device cuda --scene contact --repeats 3 --min-block 0.1 \
+      timeout 170 python3 benchmarks/bench_step.py --device cuda --scene contact --repeats 3 --min-block 0.1 \
         --eager-up-to 0 --sizes 1e4 1.6e7 --copy-mib 512 --profile --overlap on off 2>&1 \
         | grep -v "^Module\|^Warp" | tee "$out/bench-contact-short.log" | tail -30 ;;
     baseline)
