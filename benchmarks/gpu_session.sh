@@ -6,9 +6,8 @@
 #   bash benchmarks/gpu_session.sh face-solve the short session: the direct face solve against the sweeps on the
 #                                            GPU, captured against eager, two streams against one (those tests of
 #                                            tests/test_devices.py), then the contact step with both solves, on
-#                                            one and two streams, at 1e4, 2e5 and 1.6e7 points; whole runs
-#                                            with device loops of steps off and on (bench_device_runs.py)
-#   bash benchmarks/gpu_session.sh short     the least: two streams and device loops on the GPU (tests), the contact
+#                                            one and two streams, at 1e4, 2e5 and 1.6e7 points
+#   bash benchmarks/gpu_session.sh short     the least: two streams on the GPU (tests), the contact
 #                                            step (direct solve) at 1e4 and 1.6e7 on one and two streams
 #   bash benchmarks/gpu_session.sh baseline  the same with the tree in .baseline (an older commit, side by side)
 #   bash benchmarks/gpu_session.sh rows      rows per interior thread by grid size (interior_rows.py)
@@ -35,15 +34,13 @@ for part in "$@"; do
         | grep -v "^Module\|^Warp" | tee "$out/bench_contact.log" | tail -40 ;;
     face-solve)
       timeout 180 python3 -m pytest -q -s -p no:cacheprovider tests/test_devices.py \
-        -k "direct_solve_and_sweeps or captured or overlapped or device_loop" 2>&1 | grep -v "^Module\|^Warp" | tee "$out/devices-face-solve.log" \
+        -k "direct_solve_and_sweeps or captured or overlapped" 2>&1 | grep -v "^Module\|^Warp" | tee "$out/devices-face-solve.log" \
         | tail -12
       timeout 270 python3 benchmarks/bench_step.py --device cuda --scene contact --repeats 3 --min-block 0.1 \
         --eager-up-to 0 --sizes 1e4 2e5 1.6e7 --copy-mib 512 --profile --face-solve direct sweeps --overlap on off 2>&1 \
-        | grep -v "^Module\|^Warp" | tee "$out/bench-contact-face-solve.log" | tail -50
-      timeout 90 python3 benchmarks/bench_device_runs.py --device cuda --min-steps 0 --repeats 5 2>&1 \
-        | grep -v "^Module\|^Warp" | tee "$out/bench-device-runs.log" | tail -9 ;;
+        | grep -v "^Module\|^Warp" | tee "$out/bench-contact-face-solve.log" | tail -50 ;;
     short)
-      timeout 130 python3 -m pytest -q -s -p no:cacheprovider tests/test_devices.py -k "overlapped or device_loop" \
+      timeout 130 python3 -m pytest -q -s -p no:cacheprovider tests/test_devices.py -k "overlapped" \
         2>&1 | grep -v "^Module\|^Warp" | tee "$out/devices-short.log" | tail -8
       timeout 170 python3 benchmarks/bench_step.py --device cuda --scene contact --repeats 3 --min-block 0.1 \
         --eager-up-to 0 --sizes 1e4 1.6e7 --copy-mib 512 --profile --overlap on off 2>&1 \

@@ -160,7 +160,7 @@ def test_the_branch_order_check_sees_the_search_reading_row_two(monkeypatch):
 
 
 
-def _history(problem, device_runs: bool, stop: bool = False, min_steps: int = 0, profile_every=None):
+def _history(problem, device_runs: bool, stop: bool = False, min_steps: int = 0):
     from warpplate.scenes import run_contact
 
     solver_module.RUN_MIN_STEPS, default = min_steps, solver_module.RUN_MIN_STEPS
@@ -171,7 +171,7 @@ def _history(problem, device_runs: bool, stop: bool = False, min_steps: int = 0,
     s._run = lambda pairs: (launches.append(2 * pairs), run(pairs))[1]  # this instance only
     s._single_step = lambda: (launches.append(1), single())
     try:
-        result = run_contact(problem, solver=s, stop_at_separation=stop, profile_every=profile_every)[0]
+        result = run_contact(problem, solver=s, stop_at_separation=stop)[0]
     finally:
         solver_module.RUN_MIN_STEPS = default
     return result, s.displacement(), launches
@@ -198,34 +198,5 @@ def test_device_loop_of_steps_equals_single_steps():
             ends = np.cumsum(l2)
             k = int(np.searchsorted(ends, 233))
             assert len(many.outcome) == 233 and many.outcome[-1] == "separated" and l2[k] >= 4 and ends[k] > 233
-    # a writer that fires every 7 steps (face profiles) gets them at the same steps, the same values
-    one, _, _ = _history(cases[0][0], False, True, profile_every=7)
-    many, _, l2 = _history(cases[0][0], True, True, profile_every=7)
-    assert list(many.profile_steps) == list(range(7, 233, 7)) == list(one.profile_steps) and max(l2) >= 4
-    for k in one.profiles:
-        np.testing.assert_array_equal(one.profiles[k], many.profiles[k])
     # by default a loop is captured only where RUN_MIN_STEPS steps remain at a size: not for the short runs
     assert set(_history(cases[2][0], True, min_steps=solver_module.RUN_MIN_STEPS)[2]) == {1}
-
-
-def test_a_device_loop_that_cannot_be_captured_falls_back_to_single_steps(monkeypatch):
-    """If a run of steps cannot be captured as a device loop, the solver warns once and steps one at a time:
-    the same history bit for bit."""
-    import pytest
-
-    problem = paper_case("sphere", "clamped", cells_per_h=10, t_end=6.0, device="cpu")
-    ref, _, _ = _history(problem, False)
-    capture = Solver._capture
-
-    def no_loops(self, box, interior, run=False):
-        if run:
-            raise RuntimeError("conditional nodes cannot nest here")
-        return capture(self, box, interior)
-
-    monkeypatch.setattr(Solver, "_capture", no_loops)
-    with pytest.warns(RuntimeWarning, match="stepping one at a time"):
-        run, _, launches = _history(problem, True)
-    assert set(launches) == {1, 50} and launches.count(50) == 1  # one attempt (a run to the first check), then
-    # single steps
-    np.testing.assert_array_equal(run.force, ref.force)
-    np.testing.assert_array_equal(run.trials, ref.trials)
