@@ -266,9 +266,6 @@ def kernel_profile(wp, solver, steps: int = 20) -> dict[str, float]:
     return per
 
 
-RUN_STEPS = 64  # steps of one Solver.advance call in the 'run' timing (a device loop of 32 pairs)
-
-
 def run_case(wp, size: int, precision: str, geometry: str, device, device_name: str, repeats: int,
              min_block: float, scene: str = "load", eager_up_to: float = 0.0, profile: bool = False,
              face_solve: str = "direct", overlap: bool = True) -> dict:
@@ -297,11 +294,6 @@ def run_case(wp, size: int, precision: str, geometry: str, device, device_name: 
         row["step_s"], row["step_cpu_s"], row["step_calls"] = t_step, c_step, calls
         row["sweeps"] = (solver.total_sweeps - sweeps0) / (solver.state.step - steps0)
         row["streams"] = 2 if solver.overlapped() else 1
-        if solver.device_runs:  # the same steps as a run does them (Solver.advance: a device loop of pairs)
-            run = lambda: solver.advance(RUN_STEPS)  # noqa: E731
-            run()
-            sync()
-            row["run_s"] = time_per_call(run, sync, repeats, min_block)[0] / RUN_STEPS
     except BoundaryNotConverged as exc:
         row["error"] = f"Gauss-Seidel did not converge: {exc}"
         return row
@@ -470,7 +462,7 @@ def main(argv=None) -> int:
     print()
     head = (f"{'points':>9} {'nx x ny':>13} {'prec':>7} {'solve':>6} {'str':>3} | {'interior':>10} {'Mpt/s':>9} {'%bound':>7} | "
             f"{'step':>10} {'Mpt/s':>9} {'%bound':>7} {'GS/step':>7} {'int/step':>8} {'us/sweep':>8} | {'bound Mpt/s':>11}"
-            f" | {'eager step':>10} {'graph x':>7} | {'run step':>10} {'%bound':>7}")
+            f" | {'eager step':>10} {'graph x':>7}")
     print(head)
     print("-" * len(head))
     for r in rows:
@@ -486,16 +478,12 @@ def main(argv=None) -> int:
               f"{100 * ps / r['bound']:>6.1f}% {r['sweeps']:>7.1f} {100 * r['interior_s'] / r['step_s']:>7.1f}% "
               f"{fmt_sweep(r):>8} | "
               f"{r['bound'] / 1e6:>11.1f} | "
-              + (f"{fmt_t(r['eager_s']):>10} {r['eager_s'] / r['step_s']:>7.2f}" if "eager_s" in r else f"{'':>10} {'':>7}")
-              + (f" | {fmt_t(r['run_s']):>10} {100 * r['points'] / r['run_s'] / r['bound']:>6.1f}%" if "run_s" in r
-                 else ""))
+              + (f"{fmt_t(r['eager_s']):>10} {r['eager_s'] / r['step_s']:>7.2f}" if "eager_s" in r else f"{'':>10} {'':>7}"))
     print()
     print("interior: the interior update (Solver.advance_interior; a graph replay on CUDA); step: Solver.step() "
           "(interior + load or contact-edge iteration + face sweeps to tolerance), captured as a graph where the "
           "device can;")
     print("str: the CUDA streams of the step (2: the interior below row 2 beside the face solve, Solver.overlapped);")
-    print(f"run step: a step of Solver.advance({RUN_STEPS}), as a simulation runs them (CUDA: pairs of steps in a "
-          "device loop, capture_while; two host launches for the run);")
     print("eager step: the same launches not captured (host loop on the device conditions); graph x = eager / graph;")
     print("Mpt/s = nx*ny point updates per second; %bound = fraction of the copy-bandwidth bound; GS/step = mean "
           "Gauss-Seidel")

@@ -431,13 +431,15 @@ def _run_and_report(problem, params, rec_path, csv_path, quiet, choice=None):
     from warpplate.output.runner import run_with_outputs
 
     n_steps = solver.n_steps
+    every = max(1, n_steps // 200)
     progress = Progress(TextColumn("[bold]{task.description}"), BarColumn(), MofNCompleteColumn(),
                         TextColumn("c1 t/H {task.fields[t]:.3f}"), TimeRemainingColumn(),
                         console=Console(stderr=True), disable=quiet, transient=True)
     task = progress.add_task(f"{params['case']}-{problem.plate.bottom}", total=n_steps, t=0.0)
 
-    def on_step(n, total):  # (called where the host reads the device: every check_every steps at most)
-        progress.update(task, completed=n, t=n * solver.dt)
+    def on_step(n, total):
+        if n % every == 0 or n == total:
+            progress.update(task, completed=n, t=n * solver.dt)
 
     typer.echo(f"{params['case']} on a {problem.plate.bottom} plate: {solver.grid.nx} x {solver.grid.ny} nodes, "
                f"{n_steps} steps, {problem.numerics.precision} on {solver.device}")

@@ -175,7 +175,7 @@ def test_ctrl_c_keeps_a_readable_recording_and_csv(tmp_path, monkeypatch):
     from warpplate.output.readback import read_series, read_static
     from warpplate.solver import Solver
 
-    real_step, calls = Solver._single_step, []
+    real_step, calls = Solver.step, []
 
     def step(self):
         calls.append(1)
@@ -183,7 +183,7 @@ def test_ctrl_c_keeps_a_readable_recording_and_csv(tmp_path, monkeypatch):
             raise KeyboardInterrupt
         real_step(self)
 
-    monkeypatch.setattr(Solver, "_single_step", step)  # (the CPU steps one at a time)
+    monkeypatch.setattr(Solver, "step", step)
     rec, csv = tmp_path / "run.rrd", tmp_path / "run.csv"
     res = invoke("simulate", *SMALL, "--record", rec, "--csv", csv)
     assert res.exit_code == 130, res.output

@@ -132,29 +132,6 @@ def test_overlapped_step_equals_one_stream_step_on_gpu(precision, graphs):
 
 
 @pytest.mark.skipif(not _cuda_available(), reason="no CUDA device here (CI has none; run on a GPU machine)")
-@pytest.mark.parametrize("precision", ["float64", "float32"])
-def test_device_loop_of_steps_equals_single_steps_on_gpu(precision, monkeypatch):
-    """Pairs of steps in a device loop (``Solver.advance``: ``capture_while`` around two captured steps, the
-    default on CUDA where RUN_MIN_STEPS remain) and one graph launch a step give the same history bit for bit,
-    through a separation that stops the device inside a loop."""
-    import warpplate.solver as solver_module
-    from warpplate.scenes import paper_case, run_contact
-    from warpplate.solver import Solver
-
-    monkeypatch.setattr(solver_module, "RUN_MIN_STEPS", 0)
-    problem = paper_case("sphere", "clamped", cells_per_h=10, t_end=40.0, device="cuda", precision=precision)
-    runs = []
-    for loops in (True, False):
-        s = Solver(problem)
-        s.device_runs = loops
-        runs.append(run_contact(problem, solver=s, stop_at_separation=True)[0])
-        assert s.device_runs == loops and any(k[-1] == "run" for k in s._graphs) == loops  # (no fallback)
-    for name in ("force", "sweeps", "trials", "contact_radius", "outcome"):
-        np.testing.assert_array_equal(getattr(runs[0], name), getattr(runs[1], name))
-    assert runs[0].outcome[-1] == "separated"
-
-
-@pytest.mark.skipif(not _cuda_available(), reason="no CUDA device here (CI has none; run on a GPU machine)")
 def test_cpu_and_gpu_agree_on_random_scenes():
     """Property-based: random material, geometry, bottom and load; CPU and GPU (float64) agree to 1e-12 of max |w|
     after 40 steps, with the same sweeps."""

@@ -90,7 +90,7 @@ def test_failure_removes_partial_files(tmp_path, monkeypatch):
     from warpplate.solver import Solver
 
     problem = paper_case("wedge", "clamped", cells_per_h=10, t_end=1.5, device="cpu")
-    real, calls = Solver._single_step, []
+    real, calls = Solver.step, []
 
     def step(self):
         calls.append(1)
@@ -98,7 +98,7 @@ def test_failure_removes_partial_files(tmp_path, monkeypatch):
             raise RuntimeError("boom")
         real(self)
 
-    monkeypatch.setattr(Solver, "_single_step", step)
+    monkeypatch.setattr(Solver, "step", step)
     with pytest.raises(RuntimeError):
         run_with_outputs(problem, record=tmp_path / "w.rrd", csv=tmp_path / "w.csv")
     assert list(tmp_path.iterdir()) == []

@@ -163,16 +163,6 @@ class Simulation:
             raise SolutionBlewUp(f"the energy grew to {total / bound:.3g} times {what} {where}; "
                                  f"{_likely_cause(s)}")
 
-    def _steps_to_event(self, n: int, n_steps: int) -> int:
-        """Steps from step ``n`` to the next one where the host has something to do: a check, a writer that
-        fires, the end (at most ``check_every``; ``on_step`` is called there)."""
-        for m in range(n + 1, n_steps + 1):
-            if m % self.check_every == 0 or m == n_steps:
-                return m - n
-            if any(w.schedule(m, False) for w in self.writers):
-                return m - n
-        return n_steps - n
-
     def run(self) -> RunSummary:
         """Steps to t_end, or until the device stops (a requested stop at separation). The host reads the device
         log only at checks and where a writer fires."""
@@ -180,11 +170,8 @@ class Simulation:
         n_steps = s.n_steps
         t0 = time.perf_counter()
         first = s.state.step
-        n = first
-        while n < n_steps:
-            ahead = self._steps_to_event(n, n_steps)
-            s.advance(ahead)  # (several steps a launch of the host, where the device captures them)
-            n = n + ahead
+        for n in range(first + 1, n_steps + 1):
+            s.step()
             last = n == n_steps or s.stopped  # (known at once on the CPU, at the next read on CUDA)
             fire = [w for w in self.writers if w.schedule(n, last)]
             if n % self.check_every == 0 or last or fire:

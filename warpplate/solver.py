@@ -21,9 +21,6 @@ ACTIVE_MARGIN_CELLS = 24  # cells beyond c1 t that the active region keeps (the 
 ACTIVE_CHUNKS = 8  # the active region grows in steps of 1/8 of the grid (one captured graph per size)
 ACTIVE_MIN_POINTS = 20000  # below this the captures of the region's sizes cost more than the region saves
 LOG_ROWS = 256  # steps the device log holds between two host reads
-RUN_MIN_STEPS = 512  # ``advance`` captures a device loop for a region size only where this many steps remain at it
-# (the capture records four steps, ~3 ms of the host on a 2-core Xeon; a step in the loop saves the host's launch
-# and the device's gap between two graphs)
 FACE_BODY_IN_BLOCK = 1024  # up to this many face nodes the one-block solve computes their body force itself (a
 # few nodes per thread, one kernel fewer); wider faces get a launch of face_body_force over them first
 FACE_BLOCK = 256  # threads of the one block that solves the faces on CUDA (one thread on the CPU; a module is
@@ -243,7 +240,6 @@ class Solver:
         self._box = self.grid.shape
         self._face_threads = 1 if self.device.is_cpu else FACE_BLOCK
         self._two_streams, self._side, self._fork = self.device.is_cuda, None, None  # (``overlapped``)
-        self.device_runs = self.device.is_cuda  # ``advance`` loops over pairs of steps on the device
         self._views = None  # (``_host_views``)
         with wp.ScopedDevice(self.device):
             z = lambda: wp.zeros(self.grid.shape, dtype=dt_)  # noqa: E731
@@ -253,7 +249,6 @@ class Solver:
             self._energy = wp.zeros(3, dtype=wp.float64)
             self._ctl = wp.zeros(self._k_ctl.CTL_SIZE, dtype=wp.int32)
             self._running = wp.ones(1, dtype=wp.int32)
-            self._more = wp.zeros(1, dtype=wp.int32)  # the condition of a device loop of steps (``advance``)
             self._log = wp.zeros((LOG_ROWS, self._k_ctl.LOG_COLUMNS), dtype=wp.float64)
             self._profile = self._load_factor = None
             if problem.load is not None:
@@ -382,92 +377,12 @@ class Solver:
 
     def step(self) -> None:
         """One time level (nothing once ``stopped``)."""
-        if not self.stopped:
-            self._single_step()
-
-    def advance(self, steps: int) -> None:
-        """``steps`` time levels (fewer once ``stopped``). Where the device runs them (``device_runs``: CUDA)
-        and nothing changes between them that the host sets (the active region's size) or must read (the device
-        log's room), pairs of steps loop on the device (``capture_while``) in one graph: two launches of the host
-        for the whole run; the others one at a time."""
-        while steps > 0 and not self.stopped:
-            pairs = self._run_pairs(steps)
-            if pairs and self._run(pairs):
-                steps -= 2 * pairs
-            else:
-                self._single_step()
-                steps -= 1
-
-    def _tabled(self) -> bool:
-        """Whether the step reads a prescribed history tabulated to t_end (a load, a prescribed punch)."""
-        return self._load_factor is not None or (self.contact is not None and not self.contact.drive.impact)
-
-    def _run_pairs(self, steps: int) -> int:
-        """How many pairs of the next ``steps`` levels one device loop can run (0: none; at least two pairs)."""
-        n = self.state.step
-        m = min(steps, LOG_ROWS) // 2 * 2
-        if self._tabled():
-            m = min(m, (self.n_steps - n) // 2 * 2)
-        if not (self.device_runs and self.use_graphs and m >= 4):
-            return 0
-        box = self.active_region(n)
-        if len(self.row_blocks(*box)) > 1:  # (the CPU's threads: the interior is not captured)
-            return 0
-        left = self._steps_at(box, n)
-        if left < RUN_MIN_STEPS and not any(k[0] == box and k[-1] == "run" for k in self._graphs):
-            return 0  # (a loop's capture costs four steps' worth)
-        pairs = min(m, left) // 2
-        return pairs if pairs >= 2 else 0
-
-    def _steps_at(self, box, n: int) -> int:
-        """Steps from step ``n`` that the active region keeps the size ``box`` (it only grows), up to t_end."""
-        lo, hi = n, max(n, self.n_steps - 1)  # the last step of this size
-        while lo < hi:
-            mid = (lo + hi + 1) // 2
-            if self.active_region(mid) == box:
-                lo = mid
-            else:
-                hi = mid - 1
-        return lo + 1 - n
-
-    def _run(self, pairs: int) -> bool:
-        """``pairs`` pairs of steps in one device loop (False, with a warning once, where it cannot be
-        captured: the caller steps one at a time)."""
         wp = self._wp
         s = self.state
-        if s.step + 2 * pairs - self._synced > LOG_ROWS:  # the device log keeps LOG_ROWS steps
-            self.sync()
-            if self.stopped:
-                return True
-        box = self._box = self.active_region(s.step)
-        self._row_blocks = self.row_blocks(*box)
-        key = (box, self._dt2, self.log_energy, self.overlapped(), "run")
-        with wp.ScopedDevice(self.device):
-            if key not in self._graphs:
-                try:
-                    self._graphs[key] = self._capture(box, True, run=True)
-                except Exception as err:  # a speed-up only: single steps give the same result
-                    import warnings
-
-                    warnings.warn(f"warpplate: capturing a run of steps as a device loop failed on {self.device} "
-                                  f"({type(err).__name__}: {err}); stepping one at a time", RuntimeWarning,
-                                  stacklevel=3)
-                    self.device_runs = False
-                    return False
-            graphs = self._graphs[key]
-            if not graphs:
-                return False
-            wp.launch(self._k_ctl.begin_run, dim=1, inputs=[self._ctl, self._running, self._more, 2 * pairs])
-            wp.capture_launch(graphs[s.step % 2])
-        s.swap(self.dt, 2 * pairs)
-        if self.device.is_cpu or s.step - self._synced >= LOG_ROWS:
-            self.sync()
-        return True
-
-    def _single_step(self) -> None:
-        wp = self._wp
-        s = self.state
-        if self._tabled() and s.step >= self.n_steps:  # a prescribed history is tabulated to t_end
+        if self.stopped:
+            return
+        tabled = self._load_factor is not None or (self.contact is not None and not self.contact.drive.impact)
+        if s.step >= self.n_steps and tabled:  # a prescribed history is tabulated to t_end
             raise ValueError(f"step {s.step + 1} is out of range: allowed up to n_steps = {self.n_steps} "
                              f"(t_end = {self.problem.t_end})")
         box = self._box = self.active_region(s.step)
@@ -489,7 +404,7 @@ class Solver:
                         then = ("capturing it on one stream" if side else "running the same launches eagerly")
                         warnings.warn(f"warpplate: capturing the step{' on two streams' if side else ''} as a "
                                       f"graph failed on {self.device} ({type(err).__name__}: {err}); {then}",
-                                      RuntimeWarning, stacklevel=3)
+                                      RuntimeWarning, stacklevel=2)
                         if side:
                             self.overlap = False
                             continue
@@ -504,37 +419,24 @@ class Solver:
         if self.device.is_cpu or not graphs or s.step - self._synced >= LOG_ROWS:
             self.sync()
 
-    def _capture(self, box, interior: bool, run: bool = False):
-        """The step (``run``: the device loop over pairs of steps) captured as two graphs, for the two parities of
-        the level arrays at its start; [] if this device cannot capture the step's condition (CUDA conditional
-        nodes need CUDA 12.4)."""
+    def _capture(self, box, interior: bool):
+        """The step captured as two graphs, for the two parities of the level arrays; [] if this device cannot
+        capture the step's condition (CUDA conditional nodes need CUDA 12.4)."""
         wp = self._wp
         if self.device.is_cuda and not wp.is_conditional_graph_supported():
             return []
-        graphs, swaps = [], 0
+        graphs = []
         try:
             for parity in (0, 1):
                 with wp.ScopedCapture(device=self.device) as cap:
-                    if run:
-                        wp.capture_while(self._more, self._pair_body, box=box)
-                    else:
-                        wp.capture_if(self._running, self._step_body, box=box, interior=interior)
+                    wp.capture_if(self._running, self._step_body, box=box, interior=interior)
                 graphs.append(cap.graph)
                 self.state.swap(self.dt)
-                swaps += 1
         finally:
-            self.state.swap(self.dt, -swaps)
+            self.state.swap(self.dt, -len(graphs))
         if self.state.step % 2:  # graphs[k] serves the step that starts from an even / odd level count
             graphs.reverse()
         return graphs
-
-    def _pair_body(self, box) -> None:
-        """Two steps of a device loop, then its condition for the next pair (``control.continue_run``)."""
-        for _ in range(2):
-            self._wp.capture_if(self._running, self._step_body, box=box)
-            self.state.swap(self.dt)
-        self.state.swap(self.dt, -2)
-        self._wp.launch(self._k_ctl.continue_run, dim=1, inputs=[self._ctl, self._running, self._more])
 
     def overlapped(self, interior: bool = True) -> bool:
         """Whether the step runs the interior below row 2 on a second stream, beside the face solve (CUDA). The

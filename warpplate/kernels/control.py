@@ -19,8 +19,7 @@ SWEEPS = wp.constant(1)  # sweeps of the current surface solve
 STEP_SWEEPS = wp.constant(2)  # sweeps of the current step, all contact trials
 ERROR = wp.constant(3)  # 0, or the first error code
 ERROR_STEP = wp.constant(4)  # the step that raised it
-RUN_END = wp.constant(5)  # the step a device loop of steps (``Solver.advance``) ends at
-CTL_SIZE = 6
+CTL_SIZE = 5
 
 BOUNDARY_NOT_CONVERGED = wp.constant(1)
 CONTACT_NOT_RESOLVED = wp.constant(2)
@@ -86,21 +85,3 @@ def load_at_step(
     # prescribed normal stress at the new level: factor[n + 1] * profile
     i = wp.tid()
     top_value[i] = profile.dtype(factor[ctl[STEP] + 1]) * profile[i]
-
-
-@wp.kernel
-def begin_run(ctl: wp.array(dtype=wp.int32), running: wp.array(dtype=wp.int32), more: wp.array(dtype=wp.int32),
-              steps: int):
-    # a device loop of `steps` steps (pairs) from the steps done: where it ends, and its first condition
-    ctl[RUN_END] = ctl[STEP] + steps
-    more[0] = 0
-    if running[0] != 0 and steps >= 2:
-        more[0] = 1
-
-
-@wp.kernel
-def continue_run(ctl: wp.array(dtype=wp.int32), running: wp.array(dtype=wp.int32), more: wp.array(dtype=wp.int32)):
-    # after a pair of steps of the loop: another while running and two more fit before its end
-    more[0] = 0
-    if running[0] != 0 and ctl[STEP] + 2 <= ctl[RUN_END]:
-        more[0] = 1
