@@ -51,6 +51,7 @@ class Precision(str, Enum):
 
 
 class FaceSolve(str, Enum):
+    auto = "auto"
     direct = "direct"
     sweeps = "sweeps"
 
@@ -292,8 +293,9 @@ def simulate(
                                        "(default: from --cfl)."),
     face_solve: Optional[FaceSolve] = typer.Option(None, "--face-solve", case_sensitive=False, show_default=False,
                                                    help="How the surface conditions are solved each step: direct "
-                                                   "(block-tridiagonal cyclic reduction, exact; default) or "
-                                                   "sweeps (the paper's red-black Gauss-Seidel to a tolerance)."),
+                                                   "(block-tridiagonal cyclic reduction, exact), sweeps (the "
+                                                   "paper's red-black Gauss-Seidel to a tolerance) or auto (the "
+                                                   "default: sweeps for float32 on a GPU, else direct)."),
     boundary_tol: Optional[float] = typer.Option(None, "--boundary-tol", show_default=False,
                                                  help="With --face-solve sweeps: relative tolerance of the "
                                                  "sweeps, 0 < tol < 1e-2 (default 1e-12 float64, 1e-6 float32)."),
@@ -521,7 +523,7 @@ def summary_lines(result) -> list[str]:
     lines.append(f"steps {result.steps} of {s.n_steps} (dt = {s.dt:.4g}, stability limit {s.dt_limit:.4g}); "
                  f"wall {result.wall_seconds:.2f} s, {rate:.0f} steps/s on {s.device}")
     sweeps = s.sweeps or [0]
-    lines.append(face_solve_line(s.problem.numerics.face_solve, float(np.mean(sweeps)), int(max(sweeps))))
+    lines.append(face_solve_line(s.face_solve, float(np.mean(sweeps)), int(max(sweeps))))
     lines.append(f"domain: {s.grid.reason}")
     return lines
 

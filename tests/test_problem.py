@@ -257,3 +257,25 @@ def test_material_scales_convert_si_once():
     assert sc.time == pytest.approx(0.004 / math.sqrt(lam_2mu / 2500.0), rel=1e-12)
     with pytest.raises(ValueError, match="thickness"):
         m.scales(-1.0)
+
+
+def test_face_solve_auto_picks_the_measured_faster_one():
+    """``face_solve = 'auto'`` (the default): the sweeps for float32 on a CUDA device, where they were faster on
+    an H100 (docs/performance.md), else the direct solve; an explicit choice is kept; the sweeps' controls are
+    refused unless the sweeps are asked for by name."""
+    from warpplate.problem import Numerics
+    from warpplate.solver import face_solve_for
+
+    assert Numerics().face_solve == "auto"
+    assert face_solve_for("auto", True, "float32") == "sweeps"
+    assert face_solve_for("auto", True, "float64") == "direct"
+    assert face_solve_for("auto", False, "float32") == face_solve_for("auto", False, "float64") == "direct"
+    assert face_solve_for("direct", True, "float32") == "direct" and face_solve_for("sweeps", False, "float64") == "sweeps"
+    with pytest.raises(ValueError, match="boundary_tol"):
+        Numerics(boundary_tol=1e-8)
+    assert Numerics(face_solve="sweeps", boundary_tol=1e-8).tolerance == 1e-8
+    from warpplate.scenes import lamb_problem
+    from warpplate.solver import Solver
+
+    s = Solver(lamb_problem(cells_per_h=8, t_end=0.2, device="cpu", precision="float32"))
+    assert s.face_solve == "direct" and s.direct

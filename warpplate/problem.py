@@ -310,7 +310,7 @@ class Drive:
         return float(self.law(t)) if self.law is not None else self.velocity * t
 
 
-FACE_SOLVES = ("direct", "sweeps")
+FACE_SOLVES = ("auto", "direct", "sweeps")
 
 
 @dataclass(frozen=True)
@@ -319,9 +319,11 @@ class Numerics:
 
     ``cells_per_h``: grid cells per H (>= 4). ``cfl``: time step as a fraction of the stability limit
     (0 < cfl <= 1); or give ``dt`` explicitly (refused above the limit). ``face_solve``: how the surface
-    conditions are solved at each time level: ``direct`` (block-tridiagonal cyclic reduction, exact to rounding)
-    or ``sweeps`` (the paper's red-black Gauss-Seidel to a tolerance). ``boundary_tol``: relative tolerance of
-    the sweeps; ``boundary_max_sweeps``: a solve that needs more is an error (both for the sweeps only).
+    conditions are solved at each time level: ``direct`` (block-tridiagonal cyclic reduction, exact to rounding),
+    ``sweeps`` (the paper's red-black Gauss-Seidel to a tolerance), or ``auto`` (the default: the faster of the
+    two where measured, ``solver.face_solve_for``: the sweeps for float32 on a CUDA device, else direct).
+    ``boundary_tol``: relative tolerance of the sweeps; ``boundary_max_sweeps``: a solve that needs more is an
+    error (both only with ``face_solve = 'sweeps'``).
     """
 
     cells_per_h: int = 40
@@ -331,7 +333,7 @@ class Numerics:
     device: str = "auto"
     boundary_tol: float | None = None  # default: 1e-12 (float64) or 1e-6 (float32)
     boundary_max_sweeps: int | None = None  # default 500
-    face_solve: str = "direct"
+    face_solve: str = "auto"
 
     def __post_init__(self):
         _require(
@@ -353,10 +355,10 @@ class Numerics:
             _require(isinstance(self.boundary_max_sweeps, int) and self.boundary_max_sweeps >= 1,
                      "boundary_max_sweeps", "an integer >= 1", self.boundary_max_sweeps)
         _require(self.face_solve in FACE_SOLVES, "face_solve", " | ".join(FACE_SOLVES), self.face_solve)
-        if self.face_solve == "direct":
+        if self.face_solve != "sweeps":
             for name in ("boundary_tol", "boundary_max_sweeps"):  # the direct solve has no tolerance or sweeps
                 _require(getattr(self, name) is None, name, "only with face_solve = 'sweeps' (the direct solve "
-                         "is exact)", getattr(self, name))
+                         "is exact; 'auto' picks per device)", getattr(self, name))
 
     @property
     def h(self) -> float:

@@ -192,6 +192,6 @@ class Simulation:
         return RunSummary(
             steps=s.state.step, time=s.state.time, wall_seconds=wall,
             sweeps_mean=float(np.mean(sweeps)) if sweeps else 0.0, sweeps_max=int(max(sweeps, default=0)),
-            face_solve=s.problem.numerics.face_solve, device=str(s.device), grid=s.grid.reason, dt=s.dt,
+            face_solve=s.face_solve, device=str(s.device), grid=s.grid.reason, dt=s.dt,
             dt_limit=s.dt_limit,
         )

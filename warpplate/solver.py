@@ -13,7 +13,7 @@ from .grid import Grid
 from .problem import Problem
 
 __all__ = ["Solver", "State", "BoundaryNotConverged", "stable_time_step", "spectral_time_step",
-           "face_relaxation"]
+           "face_relaxation", "face_solve_for"]
 
 
 CPU_SPLIT_POINTS = 20000  # below this a single launch is faster than threads
@@ -45,6 +45,16 @@ def interior_rows(cpu: bool, rows: int, width: int) -> int:
     while r > 1 and width * -(-rows // r) < INTERIOR_THREADS_CUDA:
         r //= 2
     return r
+
+
+def face_solve_for(face_solve: str, cuda: bool, precision: str) -> str:
+    """The surface solve that runs: ``face_solve`` as given, or for ``auto`` the faster one where measured side by
+    side (one H100, the contact step, docs/performance.md: float32 the sweeps 40.1 against 51.9 us at 1e4 points
+    and 574 against 757 us at 1.6e7; float64 direct 66.3 against 77.0 us and 1.05 against 1.31 ms; on the CPU
+    direct, 263-266 against 271-317 us at 1e4)."""
+    if face_solve != "auto":
+        return face_solve
+    return "sweeps" if cuda and precision == "float32" else "direct"
 
 
 def _cpu_pool():
@@ -255,7 +265,8 @@ class Solver:
                 self._profile = wp.array(problem.load.profile(self.grid.x).astype(self.np_dtype), dtype=dt_)
             self._stencil, self._band = self._edge_stencil()
             self._body = wp.zeros((self.free_faces, self.grid.nx, 2), dtype=dt_)
-            self.direct = num.face_solve == "direct"
+            self.face_solve = face_solve_for(num.face_solve, self.device.is_cuda, num.precision)
+            self.direct = self.face_solve == "direct"
             # the direct solve's equations, two buffers per face (``surfaces.solve_face_system``)
             self._system = wp.zeros((2 * self.free_faces, self.grid.nx if self.direct else 1,
                                      self._k_surf.EQUATION), dtype=dt_)
