@@ -458,7 +458,7 @@ class Solver:
         disjoint nodes and the result is bitwise the same (tests/test_threads.py runs them in either order).
         Not with the far-field edges, which read the face row's first guess after the interior."""
         return (self.overlap and interior and self._two_streams and not self.far_field
-                and min(self._box[1], self.grid.nx - 2) > 2
+                and self._interior_width(self._box[1]) > 0
                 and len(self._row_blocks) == 1 and self._row_blocks[0][1] - self._row_blocks[0][0] > 1)
 
     def _step_body(self, box, interior: bool = True) -> None:
@@ -480,7 +480,7 @@ class Solver:
             self.surface_solve(s.u_prev, s.w_prev, close)
         if side:
             j0, j1 = self._row_blocks[0]
-            self._launch_rows(self._interior_args(), j0 + 1, j1, min(box[1], self.grid.nx - 2) - 2,
+            self._launch_rows(self._interior_args(), j0 + 1, j1, self._interior_width(box[1]),
                               self._fork_side(fork))
             self._join_side()
         if self.log_energy:  # the energy between the new level (in u_prev) and level n
@@ -513,7 +513,7 @@ class Solver:
         wp = self._wp
         s, g = self.state, self.grid
         rows, cols = self._box
-        width = min(cols, g.nx - 2) - 2
+        width = self._interior_width(cols)
         blocks = [] if side else self._row_blocks
         self._launch_edges(rows, cols, width if side else 0)
         if width > 0 and blocks:
@@ -527,6 +527,10 @@ class Solver:
         if self.far_field:
             wp.launch(self._k_elasto.far_field_edge, dim=g.ny - 1, inputs=[s.u_prev, s.w_prev, 0])
             wp.launch(self._k_elasto.far_field_edge, dim=g.nx, inputs=[s.u_prev, s.w_prev, 1])
+
+    def _interior_width(self, cols: int) -> int:
+        """Columns of ``advance_interior`` (from column 2) in a box ``cols`` wide."""
+        return min(cols, self.grid.nx - 2) - 2
 
     def _launch_edges(self, rows: int, cols: int, row_two: int) -> None:
         """``advance_edges`` over the box's edge nodes, and the first ``row_two`` nodes of row 2 from column 2."""

@@ -355,6 +355,20 @@ def rows_ahead(h: wp.float64):
 
 
 @wp.func
+def interior_update(ua: Any, ub: Any, uc_: Any, wa: Any, wb: Any, wc_: Any,
+                    um: Any, uc: Any, up: Any, wm: Any, wc: Any, wq: Any,
+                    da: Any, db: Any, dc: Any, ea: Any, eb: Any, ec: Any, uo: Any, wo: Any,
+                    j: int, i: int, k2: Any, h: Any, dt2: Any, axisymmetric: int,
+                    layer_i: int, layer_j: int, layer_cells: Any, layer_gamma: Any):
+    # u^{n+1}, w^{n+1} of interior node (j, i) from its 3 x 3 neighbourhood of level n (interior_acceleration's
+    # order) and its level n-1 (uo, wo): the leapfrog, damped in the absorbing layer
+    au, aw = interior_acceleration(ua, ub, uc_, wa, wb, wc_, um, uc, up, wm, wc, wq, da, db, dc, ea, eb, ec,
+                                   i, k2, h, axisymmetric)
+    g = layer_damping(j, i, layer_i, layer_j, layer_cells, layer_gamma)
+    return leapfrog(uc, uo, au, dt2, g), leapfrog(wc, wo, aw, dt2, g)
+
+
+@wp.func
 def interior_node(u: wp.array2d(dtype=Any), w: wp.array2d(dtype=Any), u_prev: wp.array2d(dtype=Any),
                   w_prev: wp.array2d(dtype=Any), j: int, i: int, k2: Any, h: Any, dt2: Any, axisymmetric: int,
                   layer_i: int, layer_j: int, layer_cells: Any, layer_gamma: Any):
@@ -362,11 +376,11 @@ def interior_node(u: wp.array2d(dtype=Any), w: wp.array2d(dtype=Any), u_prev: wp
     ua, ub, uc_, wa, wb, wc_ = row_values(u, w, j - 1, i)
     um, uc, up, wm, wc, wq = row_values(u, w, j, i)
     da, db, dc, ea, eb, ec = row_values(u, w, j + 1, i)
-    au, aw = interior_acceleration(ua, ub, uc_, wa, wb, wc_, um, uc, up, wm, wc, wq, da, db, dc, ea, eb, ec,
-                                   i, k2, h, axisymmetric)
-    g = layer_damping(j, i, layer_i, layer_j, layer_cells, layer_gamma)
-    u_prev[j, i] = leapfrog(uc, u_prev[j, i], au, dt2, g)
-    w_prev[j, i] = leapfrog(wc, w_prev[j, i], aw, dt2, g)
+    u_new, w_new = interior_update(ua, ub, uc_, wa, wb, wc_, um, uc, up, wm, wc, wq, da, db, dc, ea, eb, ec,
+                                   u_prev[j, i], w_prev[j, i], j, i, k2, h, dt2, axisymmetric, layer_i, layer_j,
+                                   layer_cells, layer_gamma)
+    u_prev[j, i] = u_new
+    w_prev[j, i] = w_new
 
 
 @wp.kernel
@@ -417,11 +431,9 @@ def advance_interior(
         uo_n = u_prev[j0 + 1, i]
         wo_n = w_prev[j0 + 1, i]
     for j in range(j0, j1):
-        au, aw = interior_acceleration(ua, ub, uc_, wa, wb, wc_, um, uc, up, wm, wc, wq, da, db, dc, ea, eb, ec,
-                                       i, k2, h, axisymmetric)
-        g = layer_damping(j, i, layer_i, layer_j, layer_cells, layer_gamma)
-        u_new = leapfrog(uc, uo, au, dt2, g)
-        w_new = leapfrog(wc, wo, aw, dt2, g)
+        u_new, w_new = interior_update(ua, ub, uc_, wa, wb, wc_, um, uc, up, wm, wc, wq, da, db, dc, ea, eb, ec,
+                                       uo, wo, j, i, k2, h, dt2, axisymmetric, layer_i, layer_j, layer_cells,
+                                       layer_gamma)
         ua = um
         ub = uc
         uc_ = up
