@@ -10,6 +10,8 @@
 #   bash benchmarks/gpu_session.sh short     the least: two streams on the GPU (tests), the contact
 #                                            step (direct solve) at 1e4 and 1.6e7 on one and two streams
 #   bash benchmarks/gpu_session.sh solves    the direct face solve against the sweeps, the contact step at 1e4 and 1.6e7
+#   bash benchmarks/gpu_session.sh phases    the contact search phase by phase and its block primitives
+#                                            (search_phases.py: 1e4, 2e5, 1.6e7, both solves and precisions)
 #   bash benchmarks/gpu_session.sh baseline  the same with the tree in .baseline (an older commit, side by side)
 #   bash benchmarks/gpu_session.sh rows      rows per interior thread by grid size (interior_rows.py)
 #   bash benchmarks/gpu_session.sh load      the pressure-load step (bench_step --scene load)
@@ -50,6 +52,9 @@ for part in "$@"; do
       timeout 170 python3 benchmarks/bench_step.py --device cuda --scene contact --repeats 3 --min-block 0.1 \
         --eager-up-to 0 --sizes 1e4 1.6e7 --copy-mib 512 --face-solve direct sweeps 2>&1 \
         | grep -v "^Module\|^Warp" | tee "$out/bench-contact-solves.log" | tail -16 ;;
+    phases)
+      timeout 400 python3 benchmarks/search_phases.py --device cuda --sizes 1e4 2e5 1.6e7 --steps 30 2>&1 \
+        | grep -v "^Module\|^Warp" | tee "$out/search-phases.log" | tail -24 ;;
     baseline)
       (cd "$here/.baseline" && PYTHONPATH=${PYTHONPATH:-}:$PWD timeout 300 python3 benchmarks/bench_step.py --device cuda \
         --scene contact --repeats 3 --min-block 0.1 --eager-up-to 0 --sizes 1e4 2e5 1.6e7 --copy-mib 512 2>&1) \

@@ -96,6 +96,7 @@ class Contact:
         self.mirror_factor = 2.0 if (s.grid.mirror and not s.grid.axisymmetric) else 1.0
         # level n-1: the impact's central velocity at t = 0 is V; a prescribed p(t) is continued to t = -dt
         self.p, self.force, self.separated = 0.0, 0.0, False
+        self.timed = False  # search with the phase stamps (benchmarks/search_phases.py)
         self.p_prev = -self.drive.velocity * s.dt if self.drive.impact else -self.drive.penetration(s.dt)
         ind = np.zeros(k.IND_SIZE)
         ind[k.P_PREV] = self.p_prev
@@ -109,6 +110,7 @@ class Contact:
             self._ind = wp.array(ind, dtype=wp.float64)
             self._cnt = wp.zeros(k.CNT_SIZE, dtype=wp.int32)
             self._seen = wp.zeros((MAX_TRIALS, 2), dtype=wp.float64)
+            self._clock = wp.zeros(k.STAMPS, dtype=wp.int64)  # a timed search's phase stamps (``timed``)
             self._table = (wp.zeros(1, dtype=wp.float64) if self.drive.impact
                            else s.time_table(self.drive.penetration))
 
@@ -130,11 +132,11 @@ class Contact:
         k = self._k
         dt2_m = s.dt * s.dt / self.drive.mass if self.drive.impact else 0.0
         s.face_body_force(u, w)
-        wp.launch(k.search_contact_kernel(s.direct), dim=s._face_threads, block_dim=s._face_threads,
+        wp.launch(k.search_contact_kernel(s.direct, self.timed), dim=s._face_threads, block_dim=s._face_threads,
                   inputs=s.face_solve_args(u, w, close) + [
                       s._k2, self._in_contact, self._shape, self._ind, self._table, wp.float64(dt2_m),
                       int(self.drive.impact), self._stress, self._gap, self._verdict, self._cnt, self._seen, self._x,
-                      wp.float64(s.problem.observe), wp.float64(self.mirror_factor)])
+                      wp.float64(s.problem.observe), wp.float64(self.mirror_factor), self._clock])
 
     # -- results --------------------------------------------------------------------------------------------
     def record(self, rows: np.ndarray) -> None:

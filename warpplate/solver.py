@@ -267,8 +267,8 @@ class Solver:
             self._body = wp.zeros((self.free_faces, self.grid.nx, 2), dtype=dt_)
             self.face_solve = face_solve_for(num.face_solve, self.device.is_cuda, num.precision)
             self.direct = self.face_solve == "direct"
-            # the direct solve's equations, two buffers per face (``surfaces.solve_face_system``)
-            self._system = wp.zeros((2 * self.free_faces, self.grid.nx if self.direct else 1,
+            # the direct solve's equations, one row per face (``surfaces.solve_face_system``)
+            self._system = wp.zeros((self.free_faces, self.grid.nx if self.direct else 1,
                                      self._k_surf.EQUATION), dtype=dt_)
         if _time_step is not None:  # a probe for the stability limit
             self.dt_limit = self.dt = _time_step

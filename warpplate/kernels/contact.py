@@ -25,7 +25,7 @@ import warp as wp
 from .control import (BOUNDARY_NOT_CONVERGED, CONTACT_BEYOND_OBSERVE, CONTACT_NOT_RESOLVED, ERROR, ERROR_STEP,
                       LOG_FORCE, LOG_INNER, LOG_NODES, LOG_OUTCOME, LOG_OVERLAP, LOG_PENETRATION, LOG_PREVIOUS,
                       LOG_RELEASED, LOG_SXX, LOG_SXX_NODE, LOG_TENSION, LOG_TRIALS, LOG_WORK, LOG_ZONES, STEP,
-                      STEP_SWEEPS, SWEEPS, close_step)
+                      STEP_SWEEPS, SWEEPS, close_step, global_ns, sm_clock)
 from .diagnostics import stress_at
 from .elastodynamics import lateral_weight
 from .surfaces import DISPLACEMENT, TRACTION, band_force, block_sync, face_body_in_block, face_solve
@@ -46,8 +46,9 @@ SEPARATED = wp.constant(2)
 STOP_AT_SEPARATION = wp.constant(3)
 CNT_SIZE = 4
 
-vec8d = wp.types.vector(length=8, dtype=wp.float64)  # a trial's tally: hashes (members, penetrating, tensile; two
-# each) and the penetrating and tensile counts
+vec12d = wp.types.vector(length=12, dtype=wp.float64)  # a trial's solve, test and summary (``trial_join``)
+vec8d = wp.types.vector(length=8, dtype=wp.float64)  # a moving trial's tally: hashes (members, penetrating,
+# tensile; two each) and the penetrating and tensile counts
 
 # actions and outcomes
 NONE = wp.constant(0)
@@ -63,18 +64,19 @@ TENSILE = wp.constant(2)
 
 
 @wp.func
-def sum_and_max(a: wp.vec3d, b: wp.vec3d):
-    # (sum, max, max) of two parts: a trial's reaction, largest |sigma| and failure of the face solve in one block
-    # reduction (in float64: the threads' float32 partial sums added; one thread's comes back unchanged)
-    return wp.vec3d(a[0] + b[0], wp.max(a[1], b[1]), wp.max(a[2], b[2]))
-
-
-@wp.func
-def summary_join(a: vec8d, b: vec8d):
-    # the accepted set's summary of two parts in one block reduction: the largest outer node + 1, -inner node,
-    # tension, overlap and face sigma_xx (0-4), the number of zones (5, a sum)
-    return vec8d(wp.max(a[0], b[0]), wp.max(a[1], b[1]), wp.max(a[2], b[2]), wp.max(a[3], b[3]),
-                 wp.max(a[4], b[4]), a[5] + b[5], wp.float64(0.0), wp.float64(0.0))
+def trial_join(a: vec12d, b: vec12d):
+    # a trial's solve and test of two parts in one block reduction (float64: the threads' partial sums added):
+    # the reaction (0, a sum), the largest |sigma| (1), the solve's failure (2), the penetrating nodes (10, a
+    # sum); and the set's summary, the step's if the set is accepted: the outermost node + 1, -innermost node,
+    # tension, overlap (3-6, maxima), the face's largest sigma_xx and its first node (7, 9: the larger, of equal
+    # ones the smaller node), the number of zones (8, a sum)
+    sxx = a[7]
+    at = a[9]
+    if b[7] > sxx or (b[7] == sxx and b[9] < at):
+        sxx = b[7]
+        at = b[9]
+    return vec12d(a[0] + b[0], wp.max(a[1], b[1]), wp.max(a[2], b[2]), wp.max(a[3], b[3]), wp.max(a[4], b[4]),
+                  wp.max(a[5], b[5]), wp.max(a[6], b[6]), sxx, a[8] + b[8], at, a[10] + b[10], wp.float64(0.0))
 
 
 @wp.func
@@ -99,9 +101,35 @@ def impose_set(in_contact: wp.array(dtype=wp.int32), shape: wp.array(dtype=Any),
         top_value[i] = shape.dtype(0.0)
 
 
+# stamps of a timed search (``search_contact_kernel(direct, timed=True)``: benchmarks/search_phases.py), SM clock
+# cycles read by thread 0 at the end of each phase; trial t's four at TRIAL_STAMPS + 4 t (the first TIMED_TRIALS)
+STAMP_START = wp.constant(0)
+STAMP_BODY = wp.constant(1)  # the face body (narrow faces)
+STAMP_SET = wp.constant(2)  # the prediction and the first set imposed
+TRIAL_STAMPS = wp.constant(3)  # + 0: the face solve, 1: (a) and (b) and their reduction, 2: the tally, 3: the move
+TIMED_TRIALS = wp.constant(8)
+STAMP_SUMMARY = wp.constant(35)  # the accepted set's summary and its reductions
+STAMP_END = wp.constant(36)  # the log row and the step's close
+STAMP_NS = wp.constant(37)  # the global timer (ns) at the start and at the end: 37, 38 (cycles -> seconds)
+STAMPS = 39
+
+
+@wp.func
+def stamp(clock: wp.array(dtype=wp.int64), slot: int, lane: int, t: wp.int64):
+    if lane == 0:
+        clock[slot] = t
+
+
+@wp.func
+def stamp_trial(clock: wp.array(dtype=wp.int64), trial: int, k: int, lane: int, t: wp.int64):
+    if lane == 0 and trial < TIMED_TRIALS:
+        clock[TRIAL_STAMPS + 4 * trial + k] = t
+
+
 @functools.cache
-def search_contact_kernel(direct: bool):
-    """``search_contact`` built for one face solve (direct or the sweeps)."""
+def search_contact_kernel(direct: bool, timed: bool = False):
+    """``search_contact`` built for one face solve (direct or the sweeps); ``timed``: with the phase stamps
+    (``clock``; untimed, the argument is not touched)."""
 
     @wp.kernel(module="unique")
     def search_contact(
@@ -141,6 +169,7 @@ def search_contact_kernel(direct: bool):
         x: wp.array(dtype=wp.float64),
         observe: wp.float64,
         mirror_factor: wp.float64,
+        clock: wp.array(dtype=wp.int64),
     ):
         # The contact part of one step in one block (dim = block_dim; one thread on the CPU), after face_body_force
         # (body_here = 1: the face body computed here first, ``face_body_in_block``).
@@ -149,18 +178,26 @@ def search_contact_kernel(direct: bool):
         # separation) the paper's S0, the nodes of the undeformed face inside the indenter. Each trial: impose the set
         # (w = f = p - shape in contact, zero traction outside), sweep the faces to tolerance, test
         #   stress[i] = sigma_yy = F_w / A_i in contact (F_w banded: body + band . face), gap[i] = f_i - w_i outside,
-        # classify (a) violated: sigma > 1e-9 max |sigma|; (b) violated: f - w > 1e-9 |p|, and decide: join the
-        # penetrating nodes, else release the tensile ones, else accept; a new set met before in this step is a
-        # cycle (two 20-bit hashes of the members, sums exact in float64). Then the accepted set's summary, the
-        # face's largest sigma_xx (sigma_rr) and where, and the step's log row; the indenter moves on. Thread `lane`
+        # with the set's summary (outermost and innermost node, zones, tension, overlap, the face's largest
+        # sigma_xx (sigma_rr) and where: the step's if the set is accepted) in the same pass and block reduction;
+        # (a) violated: sigma > 1e-9 max |sigma|; (b) violated: f - w > 1e-9 |p|. Where neither is (the
+        # reduction's penetrating count, and its tension against 1e-9 max |sigma|), accept; else classify the
+        # nodes and decide: join the penetrating nodes, else release the tensile ones; a new set met before in
+        # this step is a cycle (two 20-bit hashes of the members, sums exact in float64). Then the step's log
+        # row; the indenter moves on. Thread `lane`
         # owns nodes lane + k threads. The arguments up to `system` are solve_faces' (close = 1: the kernel also closes
         # the step, ``close_step``).
         lane = wp.tid()
         threads = wp.block_dim()
         nx = u.shape[1]
         zero = h.dtype(0.0)
+        if wp.static(timed):
+            stamp(clock, STAMP_NS, lane, global_ns())
+            stamp(clock, STAMP_START, lane, sm_clock())
         if body_here == 1:
             face_body_in_block(u, w, stencil, mirror, body, faces, cols, lane, threads)
+        if wp.static(timed):
+            stamp(clock, STAMP_BODY, lane, sm_clock())
         n = ctl[STEP] + 1
         p_new = wp.float64(0.0)
         if impact == 1:
@@ -187,22 +224,46 @@ def search_contact_kernel(direct: bool):
         failed = int(0)
         unresolved = int(0)
         force = zero
+        outer = int(0)
+        inner = int(1 << 30)
+        zones = int(0)
+        tension = zero
+        overlap = zero
+        sxx_max = zero
+        sxx_at = int(1 << 30)
         searching = int(1)
+        if wp.static(timed):
+            stamp(clock, STAMP_SET, lane, sm_clock())
         while searching == 1:
             block_sync()  # the set imposed on all nodes before the solve
             sweeps, failed = wp.static(face_solve(direct))(u, w, top_mode, top_value, band, body, h, axisymmetric,
                                                            mirror, faces, cols, tolerance, max_sweeps, system, lane,
                                                            threads)
+            if wp.static(timed):
+                stamp_trial(clock, trial, 0, lane, sm_clock())
             total = total + sweeps
-            # (a), (b): the reactions over the set, the gaps outside
+            # (a), (b): the reactions over the set, the gaps outside; the set's summary (outermost and innermost
+            # node, separate zones, largest sigma in it, largest f - w outside; sigma_xx along the face and the
+            # first node of its largest value, the far edge node left out), the step's if the set is accepted
             f_sum = zero
             s_max = zero
+            big = h.dtype(1.0e30)
+            outer = int(0)
+            inner = int(1 << 30)
+            zones = int(0)
+            tension = -big
+            overlap = -big
+            sxx = -big
+            sxx_at = int(1 << 30)
+            penetrating = int(0)
             i = lane
             while i < nx:
                 stress[i] = zero
                 gap[i] = zero
+                g = zero
                 if i == nx - 1 or (i == 0 and mirror == 0):
-                    gap[i] = -h.dtype(1.0e30)
+                    g = -h.dtype(1.0e30)
+                    gap[i] = g
                 elif in_contact[i] == 1:
                     fu, fw = band_force(u, w, band, 0, 0, i, w[0, i])
                     fw = body[0, i, 1] + fw
@@ -211,37 +272,68 @@ def search_contact_kernel(direct: bool):
                     f_sum = f_sum + fw
                     s_max = wp.max(s_max, wp.abs(sigma))
                 else:
-                    gap[i] = h.dtype(p_new - wp.float64(shape[i])) - w[0, i]
+                    g = h.dtype(p_new - wp.float64(shape[i])) - w[0, i]
+                    gap[i] = g
+                if in_contact[i] == 1:
+                    outer = i + 1
+                    inner = wp.min(inner, i)
+                    tension = wp.max(tension, stress[i])
+                    if i == 0 or in_contact[i - 1] == 0:
+                        zones = zones + 1
+                else:
+                    overlap = wp.max(overlap, g)
+                    if g > tol_gap:
+                        penetrating = penetrating + 1
+                if i < nx - 1:
+                    a, b, c, d = stress_at(u, w, 0, i, k2, h, axisymmetric, mirror)
+                    if a > sxx:
+                        sxx = a
+                        sxx_at = i
                 i = i + threads
-            trial_part = wp.vec3d(wp.float64(f_sum), wp.float64(s_max), wp.float64(failed))
-            reaction = wp.tile_extract(wp.tile_reduce(sum_and_max, wp.tile(trial_part, preserve_type=True)), 0)
+            trial_part = vec12d(wp.float64(f_sum), wp.float64(s_max), wp.float64(failed), wp.float64(outer),
+                                -wp.float64(inner), wp.float64(tension), wp.float64(overlap), wp.float64(sxx),
+                                wp.float64(zones), wp.float64(sxx_at), wp.float64(penetrating), wp.float64(0.0))
+            reaction = wp.tile_extract(wp.tile_reduce(trial_join, wp.tile(trial_part, preserve_type=True)), 0)
             force = h.dtype(reaction[0])
             tol_stress = h.dtype(1.0e-9) * h.dtype(reaction[1])
             failed = int(reaction[2])  # (the direct solve's is this thread's)
+            outer = int(reaction[3])
+            inner = int(-reaction[4])
+            tension = h.dtype(reaction[5])
+            overlap = h.dtype(reaction[6])
+            sxx_max = h.dtype(reaction[7])
+            zones = int(reaction[8])
+            sxx_at = int(reaction[9])
+            if wp.static(timed):
+                stamp_trial(clock, trial, 1, lane, sm_clock())
+            # a move (some node penetrating, or one in contact tensile: the set's largest sigma > tol_stress):
             # classify: hashes of the members, the penetrating and the tensile nodes, and their counts
-            tally = vec8d()
-            i = lane
-            while i < nx:
-                h1 = node_hash(i, 1)
-                h2 = node_hash(i, 2)
-                v = 0
-                if in_contact[i] == 1:
-                    tally[0] = tally[0] + h1
-                    tally[1] = tally[1] + h2
-                    if stress[i] > tol_stress:
-                        v = TENSILE
-                        tally[4] = tally[4] + h1
-                        tally[5] = tally[5] + h2
-                        tally[7] = tally[7] + wp.float64(1.0)
-                elif gap[i] > tol_gap:
-                    v = PENETRATING
-                    tally[2] = tally[2] + h1
-                    tally[3] = tally[3] + h2
-                    tally[6] = tally[6] + wp.float64(1.0)
-                verdict[i] = v
-                i = i + threads
-            sums = wp.tile_sum(wp.tile(tally, preserve_type=True))
-            tot = wp.tile_extract(sums, 0)
+            tot = vec8d()
+            if final == 0 and (reaction[10] > wp.float64(0.0) or tension > tol_stress):
+                tally = vec8d()
+                i = lane
+                while i < nx:
+                    h1 = node_hash(i, 1)
+                    h2 = node_hash(i, 2)
+                    v = 0
+                    if in_contact[i] == 1:
+                        tally[0] = tally[0] + h1
+                        tally[1] = tally[1] + h2
+                        if stress[i] > tol_stress:
+                            v = TENSILE
+                            tally[4] = tally[4] + h1
+                            tally[5] = tally[5] + h2
+                            tally[7] = tally[7] + wp.float64(1.0)
+                    elif gap[i] > tol_gap:
+                        v = PENETRATING
+                        tally[2] = tally[2] + h1
+                        tally[3] = tally[3] + h2
+                        tally[6] = tally[6] + wp.float64(1.0)
+                    verdict[i] = v
+                    i = i + threads
+                tot = wp.tile_extract(wp.tile_sum(wp.tile(tally, preserve_type=True)), 0)
+            if wp.static(timed):
+                stamp_trial(clock, trial, 2, lane, sm_clock())
             # decide (every thread alike): the set after the move, and whether it was met before in this step
             action = NONE
             h1 = tot[0]
@@ -268,7 +360,7 @@ def search_contact_kernel(direct: bool):
                         final = 1  # the union is the joined set: solve it once more, then stop
                     else:
                         action = NONE  # the union is the current set
-            if lane == 0:  # (row `trial` is read from the next trial on, after its barriers)
+            if lane == 0 and action != NONE:  # (row `trial` is read from the next trial on, after its barriers)
                 seen[trial, 0] = tot[0]
                 seen[trial, 1] = tot[1]
             if action == LEAVE:
@@ -292,45 +384,11 @@ def search_contact_kernel(direct: bool):
                 if action != NONE:
                     impose_set(in_contact, shape, top_mode, top_value, p_new, i)
                 i = i + threads
-        block_sync()  # the last move seen by all
-        # the accepted set: outermost and innermost node, separate zones, largest sigma in it, largest f - w outside;
-        # sigma_xx along the face and the first node of its largest value (the far edge node left out)
-        big = h.dtype(1.0e30)
-        outer = int(0)
-        inner = int(1 << 30)
-        zones = int(0)
-        tension = -big
-        overlap = -big
-        sxx = -big
-        sxx_at = int(1 << 30)
-        i = lane
-        while i < nx:
-            if in_contact[i] == 1:
-                outer = i + 1
-                inner = wp.min(inner, i)
-                tension = wp.max(tension, stress[i])
-                if i == 0 or in_contact[i - 1] == 0:
-                    zones = zones + 1
-            else:
-                overlap = wp.max(overlap, gap[i])
-            if i < nx - 1:
-                a, b, c, d = stress_at(u, w, 0, i, k2, h, axisymmetric, mirror)
-                if a > sxx:
-                    sxx = a
-                    sxx_at = i
-            i = i + threads
-        part = vec8d(wp.float64(outer), -wp.float64(inner), wp.float64(tension), wp.float64(overlap),
-                     wp.float64(sxx), wp.float64(zones), wp.float64(0.0), wp.float64(0.0))
-        whole = wp.tile_extract(wp.tile_reduce(summary_join, wp.tile(part, preserve_type=True)), 0)
-        outer = int(whole[0])
-        inner = int(-whole[1])
-        tension = h.dtype(whole[2])
-        overlap = h.dtype(whole[3])
-        sxx_max = h.dtype(whole[4])
-        zones = int(whole[5])
-        if sxx != sxx_max:
-            sxx_at = 1 << 30
-        sxx_at = wp.tile_extract(wp.tile_min(wp.tile(sxx_at)), 0)
+            if wp.static(timed):
+                stamp_trial(clock, trial - 1, 3, lane, sm_clock())
+        # (the accepted set is the last trial's: its summary is that trial's)
+        if wp.static(timed):
+            stamp(clock, STAMP_SUMMARY, lane, sm_clock())
         if lane == 0:
             if ctl[ERROR] == 0:
                 if failed == 1:
@@ -374,5 +432,8 @@ def search_contact_kernel(direct: bool):
             cnt[N_CONTACT] = outer
             if close == 1:
                 close_step(ctl, running, log, energy, 0)
+        if wp.static(timed):
+            stamp(clock, STAMP_END, lane, sm_clock())
+            stamp(clock, STAMP_NS + 1, lane, global_ns())
 
     return search_contact

@@ -47,6 +47,32 @@ LOG_RELEASED = wp.constant(17)  # contact nodes released in tension during this 
 LOG_COLUMNS = 18
 
 
+@wp.func_native("""
+#if defined(__CUDA_ARCH__)
+return clock64();
+#else
+return 0;
+#endif
+""")
+def sm_clock() -> wp.int64:
+    # the SM's cycle counter (0 on the CPU): the phase stamps of a timed kernel
+    ...
+
+
+@wp.func_native("""
+#if defined(__CUDA_ARCH__)
+long long t;
+asm volatile("mov.u64 %0, %%globaltimer;" : "=l"(t));
+return t;
+#else
+return 0;
+#endif
+""")
+def global_ns() -> wp.int64:
+    # the device's global timer in ns (0 on the CPU): converts a timed kernel's cycles to seconds
+    ...
+
+
 @wp.func
 def close_step(ctl: wp.array(dtype=wp.int32), running: wp.array(dtype=wp.int32), log: wp.array2d(dtype=wp.float64),
                energy: wp.array(dtype=wp.float64), logged: int):

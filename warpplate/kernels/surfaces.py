@@ -32,10 +32,11 @@ x_{k+s}:
     A_k <- alpha A_{k-s},  C_k <- gamma C_{k+s},  B_k <- B_k + alpha C_{k-s} + gamma A_{k+s},  d_k likewise
 which couples k to k -+ 2s. Cyclic reduction (CR) reduces the equations at multiples of 2s (in place: their
 neighbours, odd multiples of s, are not changed at that level) until few enough remain for the block's threads;
-parallel cyclic reduction (PCR) then reduces all of them at each stride (ping-pong between two buffers) until
-each stands alone, B_k x_k = d_k; back-substitution solves the eliminated ones level by level,
+parallel cyclic reduction (PCR) then reduces all of them at each stride until each stands alone, B_k x_k = d_k,
+each thread holding one equation and reading its neighbours' from a buffer in the block's shared memory (two
+halves, ping-pong); back-substitution solves the eliminated ones level by level,
 x_k = B_k^-1 (d_k - A_k x_{k-s} - C_k x_{k+s}). Work ~ 2 m reductions, 2 log2(m / threads) + log2(threads)
-levels, each closed by a barrier. ``system[buffer * faces + side, i, :]`` holds A, B, C (row-major 2 x 2) and d.
+levels, each closed by a barrier. ``system[side, i, :]`` holds A, B, C (row-major 2 x 2) and d for CR.
 """
 
 import functools
@@ -365,6 +366,56 @@ def reduce_equation(system: wp.array3d(dtype=Any), src: int, dst: int, k: int, s
     system[dst, k, 13] = d1
 
 
+PCR_SLOTS = wp.constant(256)  # equations the shared buffer of parallel cyclic reduction holds (the CUDA block's
+# threads, ``solver.FACE_BLOCK``)
+Equation = wp.types.vector(length=14, dtype=wp.float64)  # one equation, A B C d as in ``system``, in that buffer
+# (float64 whatever the field's precision: a float32 value is stored and read back exactly)
+
+
+@wp.func
+def fold_stored(eq: Equation, n: Equation, toward: int, b0: Any, b1: Any, b2: Any, b3: Any, d0: Any, d1: Any):
+    # ``fold_neighbour`` with both equations held (eq: k's, n: its neighbour's), in the field's precision
+    e0, e1, e2, e3 = eliminator(type(b0)(eq[toward]), type(b0)(eq[toward + 1]), type(b0)(eq[toward + 2]),
+                                type(b0)(eq[toward + 3]), type(b0)(n[4]), type(b0)(n[5]), type(b0)(n[6]),
+                                type(b0)(n[7]))
+    c0, c1, c2, c3 = product22(e0, e1, e2, e3, type(b0)(n[toward]), type(b0)(n[toward + 1]),
+                               type(b0)(n[toward + 2]), type(b0)(n[toward + 3]))
+    back = 8 - toward
+    q0, q1, q2, q3 = product22(e0, e1, e2, e3, type(b0)(n[back]), type(b0)(n[back + 1]), type(b0)(n[back + 2]),
+                               type(b0)(n[back + 3]))
+    dn0 = type(b0)(n[12])
+    dn1 = type(b0)(n[13])
+    return (c0, c1, c2, c3, b0 + q0, b1 + q1, b2 + q2, b3 + q3, d0 + e0 * dn0 + e1 * dn1,
+            d1 + e2 * dn0 + e3 * dn1)
+
+
+@wp.func
+def reduce_stored(eq: Equation, lo: Equation, has_lo: bool, hi: Equation, has_hi: bool, h: Any):
+    # ``reduce_equation`` on held equations: eq with its neighbours lo (k - s) and hi (k + s) eliminated
+    b0 = h.dtype(eq[4])
+    b1 = h.dtype(eq[5])
+    b2 = h.dtype(eq[6])
+    b3 = h.dtype(eq[7])
+    d0 = h.dtype(eq[12])
+    d1 = h.dtype(eq[13])
+    zero = h.dtype(0.0)
+    a0 = zero
+    a1 = zero
+    a2 = zero
+    a3 = zero
+    if has_lo:
+        a0, a1, a2, a3, b0, b1, b2, b3, d0, d1 = fold_stored(eq, lo, 0, b0, b1, b2, b3, d0, d1)
+    c0 = zero
+    c1 = zero
+    c2 = zero
+    c3 = zero
+    if has_hi:
+        c0, c1, c2, c3, b0, b1, b2, b3, d0, d1 = fold_stored(eq, hi, 8, b0, b1, b2, b3, d0, d1)
+    return Equation(wp.float64(a0), wp.float64(a1), wp.float64(a2), wp.float64(a3), wp.float64(b0),
+                    wp.float64(b1), wp.float64(b2), wp.float64(b3), wp.float64(c0), wp.float64(c1),
+                    wp.float64(c2), wp.float64(c3), wp.float64(d0), wp.float64(d1))
+
+
 @wp.func
 def prescribed(top_mode: wp.array(dtype=wp.int32), mirror: int, side: int, i: int, m: int):
     # whether u_i, w_i of the face are prescribed during the solve: the axis' / mirror's u, the fixed first
@@ -390,24 +441,21 @@ def known_value(u: wp.array2d(dtype=Any), w: wp.array2d(dtype=Any), top_mode: wp
 
 
 @wp.func
-def set_equation(u: wp.array2d(dtype=Any), w: wp.array2d(dtype=Any), top_mode: wp.array(dtype=wp.int32),
-                 top_value: wp.array(dtype=Any), band: wp.array3d(dtype=Any), body: wp.array3d(dtype=Any),
-                 h: Any, axisymmetric: int, mirror: int, system: wp.array3d(dtype=Any), j: int, side: int, i: int,
-                 m: int):
-    # face node i's two equations into system[side, i] (buffer 0): the band's blocks on the free components,
+def face_equation(u: wp.array2d(dtype=Any), w: wp.array2d(dtype=Any), top_mode: wp.array(dtype=wp.int32),
+                  top_value: wp.array(dtype=Any), band: wp.array3d(dtype=Any), body: wp.array3d(dtype=Any),
+                  h: Any, axisymmetric: int, mirror: int, j: int, side: int, i: int, m: int):
+    # face node i's two equations: the band's blocks on the free components,
     #   d_out = -(body_out + f_out) - sum over prescribed neighbour components of band . value
     # and the identity with the prescribed value for a prescribed row
-    zero = h.dtype(0.0)
-    for e in range(EQUATION):
-        system[side, i, e] = zero
+    eq = Equation()
     fixed_u, fixed_w = prescribed(top_mode, mirror, side, i, m)
     for out in range(2):
         own_fixed = fixed_u
         if out == 1:
             own_fixed = fixed_w
         if own_fixed:
-            system[side, i, 4 + 3 * out] = h.dtype(1.0)  # B[out, out] = 1
-            system[side, i, 12 + out] = known_value(u, w, top_mode, top_value, mirror, j, side, i, out, m)
+            eq[4 + 3 * out] = wp.float64(1.0)  # B[out, out] = 1
+            eq[12 + out] = wp.float64(known_value(u, w, top_mode, top_value, mirror, j, side, i, out, m))
         else:
             rhs = -body[side, i, out]
             if out == 1 and side == 0:
@@ -425,8 +473,9 @@ def set_equation(u: wp.array2d(dtype=Any), w: wp.array2d(dtype=Any), top_mode: w
                         if fixed:
                             rhs = rhs - coef * known_value(u, w, top_mode, top_value, mirror, j, side, t, comp, m)
                         else:
-                            system[side, i, 4 * d + 2 * out + comp] = coef
-            system[side, i, 12 + out] = rhs
+                            eq[4 * d + 2 * out + comp] = wp.float64(coef)
+            eq[12 + out] = wp.float64(rhs)
+    return eq
 
 
 @wp.func
@@ -452,54 +501,84 @@ def solve_face_system(
     ny = u.shape[0]
     nx = u.shape[1]
     m = wp.min(cols, nx - 1)
-    node = lane
-    while node < faces * m:
-        side = node / m
-        i = node - side * m
-        set_equation(u, w, top_mode, top_value, band, body, h, axisymmetric, mirror, system,
-                     side * (ny - 1), side, i, m)
-        node = node + threads
-    block_sync()
-    # CR: reduce the multiples of 2s while more equations remain than threads (and more than one a face)
+    slots = wp.min(threads, PCR_SLOTS)
+    held = m > 1 and faces * m <= slots  # every equation held by a thread from the start: no CR, no `system`
     s = int(1)
-    while faces * ((m + s - 1) / s) > threads and s < m:
-        half = (m + 2 * s - 1) / (2 * s)  # multiples of 2s below m
+    if not held:
         node = lane
-        while node < faces * half:
-            side = node / half
-            reduce_equation(system, side, side, 2 * s * (node - side * half), s, m)
+        while node < faces * m:
+            side = node / m
+            i = node - side * m
+            eq = face_equation(u, w, top_mode, top_value, band, body, h, axisymmetric, mirror, side * (ny - 1),
+                               side, i, m)
+            for e in range(EQUATION):
+                system[side, i, e] = h.dtype(eq[e])
             node = node + threads
         block_sync()
-        s = 2 * s
+        # CR: reduce the multiples of 2s while more equations remain than PCR slots (and more than one a face)
+        while faces * ((m + s - 1) / s) > slots and s < m:
+            half = (m + 2 * s - 1) / (2 * s)  # multiples of 2s below m
+            node = lane
+            while node < faces * half:
+                side = node / half
+                reduce_equation(system, side, side, 2 * s * (node - side * half), s, m)
+                node = node + threads
+            block_sync()
+            s = 2 * s
     base = s
-    # PCR on the multiples of base: all of them at each stride, buffer 0 <-> 1
+    # PCR on the multiples of base (faces * left <= the slots): thread `lane` holds equation k = base (node -
+    # side left), all of them reduced at each stride t through the block's shared buffer (two halves, ping-pong:
+    # a level reads one and writes the other, its barrier in the write), until each stands alone
     left = (m + base - 1) / base
-    src = int(0)
-    t = base
-    while t < m:
+    bad = int(0)
+    if base < m:
+        pcr = wp.tile_empty(shape=(2, PCR_SLOTS), dtype=Equation, storage="shared")
+        mine = lane < faces * left
+        side = lane / left
+        k = base * (lane - side * left)
+        eq = Equation()
+        if mine and held:
+            eq = face_equation(u, w, top_mode, top_value, band, body, h, axisymmetric, mirror, side * (ny - 1),
+                               side, k, m)
+        elif mine:
+            for e in range(EQUATION):
+                eq[e] = wp.float64(system[side, k, e])
+        wp.tile_scatter_masked(pcr, 0, lane, eq, mine)
+        src = int(0)
+        t = base
+        while t < m:
+            if mine:
+                lo = eq
+                hi = eq
+                if k >= t:
+                    lo = pcr[src, lane - t / base]
+                if k + t < m:
+                    hi = pcr[src, lane + t / base]
+                eq = reduce_stored(eq, lo, k >= t, hi, k + t < m, h)
+            wp.tile_scatter_masked(pcr, 1 - src, lane, eq, mine)
+            src = 1 - src
+            t = 2 * t
+        if mine:
+            x0, x1 = solve22(h.dtype(eq[4]), h.dtype(eq[5]), h.dtype(eq[6]), h.dtype(eq[7]), h.dtype(eq[12]),
+                             h.dtype(eq[13]))
+            j = side * (ny - 1)
+            u[j, k] = x0
+            w[j, k] = x1
+            if not (wp.isfinite(x0) and wp.isfinite(x1)):
+                bad = 1
+    else:  # one equation a face left (few threads): solve them
         node = lane
         while node < faces * left:
             side = node / left
             k = base * (node - side * left)
-            reduce_equation(system, src * faces + side, (1 - src) * faces + side, k, t, m)
+            b0, b1, b2, b3 = block_at(system, side, k, 4)
+            x0, x1 = solve22(b0, b1, b2, b3, system[side, k, 12], system[side, k, 13])
+            j = side * (ny - 1)
+            u[j, k] = x0
+            w[j, k] = x1
+            if not (wp.isfinite(x0) and wp.isfinite(x1)):
+                bad = 1
             node = node + threads
-        block_sync()
-        src = 1 - src
-        t = 2 * t
-    bad = int(0)
-    node = lane
-    while node < faces * left:
-        side = node / left
-        k = base * (node - side * left)
-        r = src * faces + side
-        b0, b1, b2, b3 = block_at(system, r, k, 4)
-        x0, x1 = solve22(b0, b1, b2, b3, system[r, k, 12], system[r, k, 13])
-        j = side * (ny - 1)
-        u[j, k] = x0
-        w[j, k] = x1
-        if not (wp.isfinite(x0) and wp.isfinite(x1)):
-            bad = 1
-        node = node + threads
     block_sync()
     # back-substitution: the odd multiples of s, from the coarsest CR level down
     while s > 1:

@@ -1,0 +1,242 @@
+#!/usr/bin/env python
+"""Where the one-block contact search spends its time, phase by phase, and what its block primitives cost.
+
+(1) Phases. The contact scene of ``bench_step.py --scene contact`` (a flat punch of radius H/2 pressed at
+V = 0.01 c1 into a clamped plate, nx = 4 ny), stepped eagerly with the search built ``timed``
+(``kernels.contact.search_contact_kernel(direct, timed=True)``): thread 0 reads the SM's cycle counter
+(``clock64``) at the end of each phase, and the global timer (ns) at the start and the end, which converts
+cycles to time. Phases: the face body (narrow faces), the prediction and first set, and per trial the face
+solve, (a) and (b) and the set's summary with their block reduction, the tally and its reduction (a moving
+trial only), the move; then
+what is left before the log row (nothing since the summary went into the trials), and the log row. Printed: the median over ``--steps`` steps of each phase (trials beyond the first
+summed), the median trials per step, and the kernel's whole duration from the stamps.
+
+(2) Primitives, one block of ``--threads`` threads looping ``--loops`` times (cycles per iteration from clock64,
+ns from the global timer): a barrier (``block_sync``), a scalar block maximum (``tile_max``, as a colour's
+check), a trial's vec12d reduction (``trial_join``), a moving trial's vec8d tally (``tile_sum``), a round trip through global memory (store, barrier,
+load a neighbour's value: a reduction level of the direct solve or a colour pass with its data in memory), and
+the same through a shared-memory tile (``tile_scatter_masked`` with its barrier, then a neighbour's element).
+
+On the CPU the stamps are zero; the script is for CUDA (``--device cuda``).
+
+Example::
+
+    python benchmarks/search_phases.py --device cuda --sizes 1e4 2e5 1.6e7 --face-solve direct sweeps
+"""
+
+from __future__ import annotations
+
+import argparse
+import os
+import sys
+
+import numpy as np
+
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), os.pardir))
+
+import warp as wp  # noqa: E402
+
+from warpplate.kernels.contact import (STAMP_BODY, STAMP_END, STAMP_NS, STAMP_SET, STAMP_START,  # noqa: E402
+                                       STAMP_SUMMARY, TIMED_TRIALS, TRIAL_STAMPS, trial_join, vec8d,
+                                       vec12d)
+from warpplate.kernels.control import global_ns, sm_clock  # noqa: E402
+from warpplate.kernels.surfaces import block_sync  # noqa: E402
+
+PRIMITIVE_THREADS = 256
+PHASES = ("face body", "set", "solve", "(a),(b)", "tally", "move", "summary", "log row")
+
+
+def phase_table(solver, steps: int) -> dict:
+    """Median per phase (us) over ``steps`` timed steps, trials summed; the median trials and kernel time."""
+    c = solver.contact
+    c.timed = True
+    solver.use_graphs, solver.overlap = False, False
+    solver.step()  # compiles the timed kernel
+    wp.synchronize_device(solver.device)
+    rows, trials, totals = [], [], []
+    for _ in range(steps):
+        solver.step()
+        wp.synchronize_device(solver.device)
+        t = c._clock.numpy().astype(np.float64)
+        ns_per_cycle = (t[STAMP_NS + 1] - t[STAMP_NS]) / max(t[STAMP_END] - t[STAMP_START], 1.0)
+        log_trials = int(solver._log.numpy()[(solver.state.step - 1) % solver._log.shape[0], 6])
+        n = min(log_trials, int(TIMED_TRIALS))
+        us = lambda a, b: (b - a) * ns_per_cycle * 1e-3  # noqa: E731
+        solve = ab = tally = move = 0.0
+        prev = t[STAMP_SET]
+        for k in range(n):
+            base = int(TRIAL_STAMPS) + 4 * k
+            solve += us(prev, t[base])
+            ab += us(t[base], t[base + 1])
+            tally += us(t[base + 1], t[base + 2])
+            move += us(t[base + 2], t[base + 3])
+            prev = t[base + 3]
+        rows.append((us(t[STAMP_START], t[STAMP_BODY]), us(t[STAMP_BODY], t[STAMP_SET]), solve, ab, tally, move,
+                     us(prev, t[STAMP_SUMMARY]), us(t[STAMP_SUMMARY], t[STAMP_END])))
+        trials.append(log_trials)
+        totals.append((t[STAMP_NS + 1] - t[STAMP_NS]) * 1e-3)
+    c.timed = False
+    med = np.median(np.array(rows), axis=0)
+    return {"phases": dict(zip(PHASES, med)), "trials": float(np.median(trials)), "total": float(np.median(totals)),
+            "sweeps": solver.last_sweeps}
+
+
+# -- primitives -------------------------------------------------------------------------------------------------
+@wp.kernel
+def loop_sync(loops: int, clock: wp.array(dtype=wp.int64)):
+    lane = wp.tid()
+    block_sync()
+    t0 = sm_clock()
+    g0 = global_ns()
+    for _ in range(loops):
+        block_sync()
+    if lane == 0:
+        clock[0] = sm_clock() - t0
+        clock[1] = global_ns() - g0
+
+
+@wp.kernel
+def loop_max(loops: int, clock: wp.array(dtype=wp.int64), sink: wp.array(dtype=wp.float64)):
+    lane = wp.tid()
+    x = wp.float64(lane)
+    block_sync()
+    t0 = sm_clock()
+    g0 = global_ns()
+    for _ in range(loops):
+        x = wp.tile_extract(wp.tile_max(wp.tile(x)), 0) - wp.float64(lane)
+    if lane == 0:
+        clock[0] = sm_clock() - t0
+        clock[1] = global_ns() - g0
+        sink[0] = x
+
+
+@wp.kernel
+def loop_trial(loops: int, clock: wp.array(dtype=wp.int64), sink: wp.array(dtype=wp.float64)):
+    lane = wp.tid()
+    x = vec12d()
+    x[0] = wp.float64(lane)
+    block_sync()
+    t0 = sm_clock()
+    g0 = global_ns()
+    for _ in range(loops):
+        r = wp.tile_extract(wp.tile_reduce(trial_join, wp.tile(x, preserve_type=True)), 0)
+        x[0] = r[0] - wp.float64(lane)
+    if lane == 0:
+        clock[0] = sm_clock() - t0
+        clock[1] = global_ns() - g0
+        sink[0] = x[0]
+
+
+@wp.kernel
+def loop_tally(loops: int, clock: wp.array(dtype=wp.int64), sink: wp.array(dtype=wp.float64)):
+    lane = wp.tid()
+    x = vec8d()
+    x[0] = wp.float64(lane)
+    block_sync()
+    t0 = sm_clock()
+    g0 = global_ns()
+    for _ in range(loops):
+        r = wp.tile_extract(wp.tile_sum(wp.tile(x, preserve_type=True)), 0)
+        x[0] = r[0] - wp.float64(lane)
+    if lane == 0:
+        clock[0] = sm_clock() - t0
+        clock[1] = global_ns() - g0
+        sink[0] = x[0]
+
+
+@wp.kernel
+def loop_global(loops: int, clock: wp.array(dtype=wp.int64), data: wp.array(dtype=wp.float64)):
+    lane = wp.tid()
+    n = wp.block_dim()
+    x = wp.float64(lane)
+    block_sync()
+    t0 = sm_clock()
+    g0 = global_ns()
+    for k in range(loops):
+        data[(k % 2) * n + lane] = x
+        block_sync()
+        x = data[(k % 2) * n + (lane + 1) % n] + wp.float64(1.0)
+    if lane == 0:
+        clock[0] = sm_clock() - t0
+        clock[1] = global_ns() - g0
+        data[2 * n] = x
+
+
+@wp.kernel
+def loop_shared(loops: int, clock: wp.array(dtype=wp.int64), sink: wp.array(dtype=wp.float64)):
+    lane = wp.tid()
+    n = wp.block_dim()
+    buf = wp.tile_zeros(shape=(2, PRIMITIVE_THREADS), dtype=wp.float64, storage="shared")
+    x = wp.float64(lane)
+    block_sync()
+    t0 = sm_clock()
+    g0 = global_ns()
+    for k in range(loops):
+        wp.tile_scatter_masked(buf, k % 2, lane, x, True)
+        x = buf[k % 2, (lane + 1) % n] + wp.float64(1.0)
+    if lane == 0:
+        clock[0] = sm_clock() - t0
+        clock[1] = global_ns() - g0
+        sink[0] = x
+
+
+def primitives(device, loops: int) -> list[tuple[str, float, float]]:
+    clock = wp.zeros(2, dtype=wp.int64, device=device)
+    sink = wp.zeros(2 * PRIMITIVE_THREADS + 1, dtype=wp.float64, device=device)
+    out = []
+    for name, kernel, extra in (("barrier (block_sync)", loop_sync, []),
+                                ("scalar block max (tile_max)", loop_max, [sink]),
+                                ("a trial's reduction (trial_join)", loop_trial, [sink]),
+                                ("a moving trial's tally (tile_sum)", loop_tally, [sink]),
+                                ("global store, barrier, load", loop_global, [sink]),
+                                ("shared scatter (barrier), load", loop_shared, [sink])):
+        cycles, ns = [], []
+        for rep in range(6):
+            wp.launch(kernel, dim=PRIMITIVE_THREADS, block_dim=PRIMITIVE_THREADS, inputs=[loops, clock] + extra,
+                      device=device)
+            c = clock.numpy()
+            if rep:  # the first launch loads the module
+                cycles.append(c[0] / loops)
+                ns.append(c[1] / loops)
+        out.append((name, float(np.median(cycles)), float(np.median(ns))))
+    return out
+
+
+def main(argv=None) -> int:
+    p = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
+    p.add_argument("--device", default="cuda")
+    p.add_argument("--sizes", nargs="+", type=float, default=[1e4, 2e5, 1.6e7])
+    p.add_argument("--precision", nargs="+", choices=("float32", "float64"), default=["float32", "float64"])
+    p.add_argument("--face-solve", nargs="+", choices=("direct", "sweeps"), default=["direct", "sweeps"])
+    p.add_argument("--steps", type=int, default=40, help="timed steps per case (median reported)")
+    p.add_argument("--loops", type=int, default=2000, help="iterations of each primitive")
+    args = p.parse_args(argv)
+    wp.config.quiet = True
+    wp.init()
+    device = wp.get_device(args.device)
+    from bench_step import build_contact_solver
+
+    print(f"search phases: {device.name} ({device}), warp {wp.__version__}; median of {args.steps} eager steps "
+          "each; us")
+    head = " ".join(f"{p:>9}" for p in PHASES)
+    print(f"{'points':>9} {'nx x ny':>11} {'prec':>7} {'solve':>6} | {head} | {'total':>7} trials sweeps")
+    for size in args.sizes:
+        for prec in args.precision:
+            for solve in args.face_solve:
+                s = build_contact_solver(int(size), prec, "axisymmetric", args.device, graphs=False,
+                                         face_solve=solve)
+                for _ in range(5):
+                    s.step()
+                r = phase_table(s, args.steps)
+                cells = " ".join(f"{r['phases'][p]:9.2f}" for p in PHASES)
+                print(f"{size:9.2e} {s.grid.nx:>5}x{s.grid.ny:<5} {prec:>7} {solve:>6} | {cells} | "
+                      f"{r['total']:7.2f} {r['trials']:6.1f} {r['sweeps']:6d}")
+                del s
+    print(f"\nblock primitives, one block of {PRIMITIVE_THREADS} threads, {args.loops} iterations, median of 5:")
+    for name, cyc, ns in primitives(device, args.loops):
+        print(f"  {name:<34} {cyc:8.1f} cycles {ns:8.1f} ns")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
