@@ -13,6 +13,9 @@
 #   bash benchmarks/gpu_session.sh phases    the contact search phase by phase and its block primitives
 #                                            (search_phases.py: 1e4, 2e5, 1.6e7, both solves and precisions)
 #   bash benchmarks/gpu_session.sh baseline  the same with the tree in .baseline (an older commit, side by side)
+#   bash benchmarks/gpu_session.sh solves-test   the direct solve and the sweeps, CPU against GPU (those tests of
+#                                            tests/test_devices.py)
+#   bash benchmarks/gpu_session.sh baseline-solves  the solves part with the tree in .baseline
 #   bash benchmarks/gpu_session.sh rows      rows per interior thread by grid size (interior_rows.py)
 #   bash benchmarks/gpu_session.sh load      the pressure-load step (bench_step --scene load)
 #   bash benchmarks/gpu_session.sh accuracy  speed against error on the GPU (speed_vs_error: sphere float64 and
@@ -55,6 +58,13 @@ for part in "$@"; do
     phases)
       timeout 400 python3 benchmarks/search_phases.py --device cuda --sizes 1e4 2e5 1.6e7 --steps 30 2>&1 \
         | grep -v "^Module\|^Warp" | tee "$out/search-phases.log" | tail -24 ;;
+    solves-test)
+      timeout 220 python3 -m pytest -q -s -p no:cacheprovider tests/test_devices.py -k "agree and not random" \
+        2>&1 | grep -v "^Module\|^Warp" | tee "$out/devices-solves.log" | tail -8 ;;
+    baseline-solves)
+      (cd "$here/.baseline" && PYTHONPATH=${PYTHONPATH:-}:$PWD timeout 170 python3 benchmarks/bench_step.py --device cuda \
+        --scene contact --repeats 3 --min-block 0.1 --eager-up-to 0 --sizes 1e4 1.6e7 --copy-mib 512 \
+        --face-solve direct sweeps 2>&1) | grep -v "^Module\|^Warp" | tee "$out/bench-contact-solves-baseline.log" | tail -16 ;;
     baseline)
       (cd "$here/.baseline" && PYTHONPATH=${PYTHONPATH:-}:$PWD timeout 300 python3 benchmarks/bench_step.py --device cuda \
         --scene contact --repeats 3 --min-block 0.1 --eager-up-to 0 --sizes 1e4 2e5 1.6e7 --copy-mib 512 2>&1) \
