@@ -184,3 +184,48 @@ def test_direct_solve_and_sweeps_agree_on_gpu(case, bottom, precision, tol):
           f"{di.trials.sum()} / {sw.trials.sum()}")
     np.testing.assert_array_equal(di.contact_radius, sw.contact_radius)
     assert di.sweeps.sum() == 0 and sw.sweeps.sum() > 0 and df < tol
+
+
+def _wide_run(scene: str, device: str, steps: int = 40):
+    """A run on faces wider than the GPU's block of 256 threads (700 columns, the whole width every step):
+    the direct solve's cyclic reduction down to 256 equations, then its parallel levels in shared memory."""
+    import dataclasses
+
+    from warpplate.grid import Grid
+    from warpplate.problem import Drive, Indenter
+
+    num = Numerics(cells_per_h=40, device=device, precision="float64", face_solve="direct")
+    if scene == "contact":  # one face (clamped bottom), a flat punch
+        p = Problem(plate=Plate(bottom="clamped"), indenter=Indenter(shape="flat", radius=0.5),
+                    drive=Drive(velocity=0.01), t_end=2.0, observe=1.0, numerics=num)
+    else:  # two faces (free bottom), a pressure load
+        p = Problem(plate=Plate(bottom="free"), load=PressureLoad(half_width=0.5, rise_time=0.2, amplitude=1e-3),
+                    t_end=2.0, observe=1.0, numerics=num)
+    g = Grid.for_problem(p)
+    s = Solver(p, dataclasses.replace(g, nx=700, reason="wide faces"))
+    s.use_active_region = False
+    for _ in range(steps):
+        s.step()
+    s.sync()
+    forces = [r.force for r in s.contact.history] if s.contact is not None else []
+    nodes = [r.contact_nodes for r in s.contact.history] if s.contact is not None else []
+    return s.displacement(), forces, nodes
+
+
+@pytest.mark.skipif(not _cuda_available(), reason="no CUDA device here (CI has none; run on a GPU machine)")
+@pytest.mark.parametrize("scene", ["contact", "load"])
+def test_cpu_and_gpu_agree_on_wide_faces(scene):
+    """Faces of 699 moving nodes (one, under a flat punch; two, a free plate under a pressure load): on the GPU
+    the direct solve reduces cyclically to at most 256 equations, solves those by parallel levels through shared
+    memory and substitutes back; on the CPU one thread reduces all the way. float64 agrees to 1e-12 of max |w|,
+    the contact's force to 1e-12 of its largest, with the same contact nodes at every step."""
+    (uc, wc), fc, nc = _wide_run(scene, "cpu")
+    (ug, wg), fg, ng = _wide_run(scene, "cuda")
+    scale = np.abs(wc).max()
+    assert scale > 0
+    d = max(np.abs(ug - uc).max(), np.abs(wg - wc).max()) / scale
+    print(f"wide faces, {scene}: max |GPU - CPU| / max |w| = {d:.2e}")
+    assert d < 1e-12
+    assert nc == ng
+    if fc:
+        assert np.abs(np.array(fg) - np.array(fc)).max() <= 1e-12 * np.abs(fc).max() and np.abs(fc).max() > 0
