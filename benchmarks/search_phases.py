@@ -13,7 +13,7 @@ summed), the median trials per step, and the kernel's whole duration from the st
 
 (2) Primitives, one block of ``--threads`` threads looping ``--loops`` times (cycles per iteration from clock64,
 ns from the global timer): a barrier (``block_sync``), a scalar block maximum (``tile_max``, as a colour's
-check), a trial's vec12d reduction (``trial_join``), a moving trial's vec8d tally (``tile_sum``), a round trip through global memory (store, barrier,
+check), a trial's vec12d reduction (``trial_join``), a round trip through global memory (store, barrier,
 load a neighbour's value: a reduction level of the direct solve or a colour pass with its data in memory), and
 the same through a shared-memory tile (``tile_scatter_masked`` with its barrier, then a neighbour's element).
 
@@ -37,8 +37,7 @@ sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), os.p
 import warp as wp  # noqa: E402
 
 from warpplate.kernels.contact import (STAMP_BODY, STAMP_END, STAMP_NS, STAMP_SET, STAMP_START,  # noqa: E402
-                                       STAMP_SUMMARY, TIMED_TRIALS, TRIAL_STAMPS, trial_join, vec8d,
-                                       vec12d)
+                                       STAMP_SUMMARY, TIMED_TRIALS, TRIAL_STAMPS, trial_join, vec12d)
 from warpplate.kernels.control import global_ns, sm_clock  # noqa: E402
 from warpplate.kernels.surfaces import block_sync  # noqa: E402
 
@@ -82,6 +81,14 @@ def phase_table(solver, steps: int) -> dict:
 
 
 # -- primitives -------------------------------------------------------------------------------------------------
+@wp.func
+def loop_end(lane: int, clock: wp.array(dtype=wp.int64), t0: wp.int64, g0: wp.int64):
+    # thread 0 records the loop's cycles and ns
+    if lane == 0:
+        clock[0] = sm_clock() - t0
+        clock[1] = global_ns() - g0
+
+
 @wp.kernel
 def loop_sync(loops: int, clock: wp.array(dtype=wp.int64)):
     lane = wp.tid()
@@ -90,9 +97,7 @@ def loop_sync(loops: int, clock: wp.array(dtype=wp.int64)):
     g0 = global_ns()
     for _ in range(loops):
         block_sync()
-    if lane == 0:
-        clock[0] = sm_clock() - t0
-        clock[1] = global_ns() - g0
+    loop_end(lane, clock, t0, g0)
 
 
 @wp.kernel
@@ -104,9 +109,8 @@ def loop_max(loops: int, clock: wp.array(dtype=wp.int64), sink: wp.array(dtype=w
     g0 = global_ns()
     for _ in range(loops):
         x = wp.tile_extract(wp.tile_max(wp.tile(x)), 0) - wp.float64(lane)
+    loop_end(lane, clock, t0, g0)
     if lane == 0:
-        clock[0] = sm_clock() - t0
-        clock[1] = global_ns() - g0
         sink[0] = x
 
 
@@ -121,26 +125,8 @@ def loop_trial(loops: int, clock: wp.array(dtype=wp.int64), sink: wp.array(dtype
     for _ in range(loops):
         r = wp.tile_extract(wp.tile_reduce(trial_join, wp.tile(x, preserve_type=True)), 0)
         x[0] = r[0] - wp.float64(lane)
+    loop_end(lane, clock, t0, g0)
     if lane == 0:
-        clock[0] = sm_clock() - t0
-        clock[1] = global_ns() - g0
-        sink[0] = x[0]
-
-
-@wp.kernel
-def loop_tally(loops: int, clock: wp.array(dtype=wp.int64), sink: wp.array(dtype=wp.float64)):
-    lane = wp.tid()
-    x = vec8d()
-    x[0] = wp.float64(lane)
-    block_sync()
-    t0 = sm_clock()
-    g0 = global_ns()
-    for _ in range(loops):
-        r = wp.tile_extract(wp.tile_sum(wp.tile(x, preserve_type=True)), 0)
-        x[0] = r[0] - wp.float64(lane)
-    if lane == 0:
-        clock[0] = sm_clock() - t0
-        clock[1] = global_ns() - g0
         sink[0] = x[0]
 
 
@@ -156,9 +142,8 @@ def loop_global(loops: int, clock: wp.array(dtype=wp.int64), data: wp.array(dtyp
         data[(k % 2) * n + lane] = x
         block_sync()
         x = data[(k % 2) * n + (lane + 1) % n] + wp.float64(1.0)
+    loop_end(lane, clock, t0, g0)
     if lane == 0:
-        clock[0] = sm_clock() - t0
-        clock[1] = global_ns() - g0
         data[2 * n] = x
 
 
@@ -174,9 +159,8 @@ def loop_shared(loops: int, clock: wp.array(dtype=wp.int64), sink: wp.array(dtyp
     for k in range(loops):
         wp.tile_scatter_masked(buf, k % 2, lane, x, True)
         x = buf[k % 2, (lane + 1) % n] + wp.float64(1.0)
+    loop_end(lane, clock, t0, g0)
     if lane == 0:
-        clock[0] = sm_clock() - t0
-        clock[1] = global_ns() - g0
         sink[0] = x
 
 
@@ -187,7 +171,6 @@ def primitives(device, loops: int) -> list[tuple[str, float, float]]:
     for name, kernel, extra in (("barrier (block_sync)", loop_sync, []),
                                 ("scalar block max (tile_max)", loop_max, [sink]),
                                 ("a trial's reduction (trial_join)", loop_trial, [sink]),
-                                ("a moving trial's tally (tile_sum)", loop_tally, [sink]),
                                 ("global store, barrier, load", loop_global, [sink]),
                                 ("shared scatter (barrier), load", loop_shared, [sink])):
         cycles, ns = [], []

@@ -390,30 +390,36 @@ def fold_stored(eq: Equation, n: Equation, toward: int, b0: Any, b1: Any, b2: An
 
 
 @wp.func
+def with_block(eq: Equation, at: int, x0: Any, x1: Any, x2: Any, x3: Any):
+    # eq with the 2 x 2 block stored from entry `at` (0: A, 4: B, 8: C) set to [x0 x1; x2 x3]
+    out = eq
+    out[at] = wp.float64(x0)
+    out[at + 1] = wp.float64(x1)
+    out[at + 2] = wp.float64(x2)
+    out[at + 3] = wp.float64(x3)
+    return out
+
+
+@wp.func
 def reduce_stored(eq: Equation, lo: Equation, has_lo: bool, hi: Equation, has_hi: bool, h: Any):
     # ``reduce_equation`` on held equations: eq with its neighbours lo (k - s) and hi (k + s) eliminated
+    out = Equation()  # (no neighbour k - s: A = 0; none at k + s: C = 0)
     b0 = h.dtype(eq[4])
     b1 = h.dtype(eq[5])
     b2 = h.dtype(eq[6])
     b3 = h.dtype(eq[7])
     d0 = h.dtype(eq[12])
     d1 = h.dtype(eq[13])
-    zero = h.dtype(0.0)
-    a0 = zero
-    a1 = zero
-    a2 = zero
-    a3 = zero
     if has_lo:
         a0, a1, a2, a3, b0, b1, b2, b3, d0, d1 = fold_stored(eq, lo, 0, b0, b1, b2, b3, d0, d1)
-    c0 = zero
-    c1 = zero
-    c2 = zero
-    c3 = zero
+        out = with_block(out, 0, a0, a1, a2, a3)
     if has_hi:
         c0, c1, c2, c3, b0, b1, b2, b3, d0, d1 = fold_stored(eq, hi, 8, b0, b1, b2, b3, d0, d1)
-    return Equation(wp.float64(a0), wp.float64(a1), wp.float64(a2), wp.float64(a3), wp.float64(b0),
-                    wp.float64(b1), wp.float64(b2), wp.float64(b3), wp.float64(c0), wp.float64(c1),
-                    wp.float64(c2), wp.float64(c3), wp.float64(d0), wp.float64(d1))
+        out = with_block(out, 8, c0, c1, c2, c3)
+    out = with_block(out, 4, b0, b1, b2, b3)
+    out[12] = wp.float64(d0)
+    out[13] = wp.float64(d1)
+    return out
 
 
 @wp.func
