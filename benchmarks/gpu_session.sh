@@ -19,6 +19,8 @@
 #   bash benchmarks/gpu_session.sh pcr       the least for the shared-memory PCR: its CPU-against-GPU tests (wide
 #                                            faces, contact, direct against sweeps), then the solves part in this
 #                                            tree and in .baseline, one after the other
+#   bash benchmarks/gpu_session.sh pcr-lite  less of the same (for a short device budget): the wide-face and
+#                                            contact tests, both solves at 1e4 and 1.6e7 here, at 1e4 in .baseline
 #   bash benchmarks/gpu_session.sh rows      rows per interior thread by grid size (interior_rows.py)
 #   bash benchmarks/gpu_session.sh load      the pressure-load step (bench_step --scene load)
 #   bash benchmarks/gpu_session.sh accuracy  speed against error on the GPU (speed_vs_error: sphere float64 and
@@ -77,6 +79,18 @@ for part in "$@"; do
           --scene contact --repeats 3 --min-block 0.1 --eager-up-to 0 --sizes 1e4 1.6e7 --copy-mib 512 \
           --face-solve direct sweeps 2>&1) | grep -v "^Module\|^Warp" \
           | tee "$out/bench-contact-solves-$(basename "$tree").log" | tail -14
+      done ;;
+    pcr-lite)
+      timeout 100 python3 -m pytest -q -s -p no:cacheprovider tests/test_devices.py \
+        -k "wide_faces or (agree_on_contact and direct)" 2>&1 \
+        | grep -v "^Module\|^Warp" | tee "$out/devices-pcr.log" | tail -8
+      sizes="1e4 1.6e7"
+      for tree in "$here" "$here/.baseline"; do
+        (cd "$tree" && PYTHONPATH=${PYTHONPATH:-}:$PWD timeout 150 python3 benchmarks/bench_step.py --device cuda \
+          --scene contact --repeats 3 --min-block 0.1 --eager-up-to 0 --sizes $sizes --copy-mib 512 \
+          --face-solve direct sweeps 2>&1) | grep -v "^Module\|^Warp" \
+          | tee "$out/bench-contact-solves-$(basename "$tree").log" | tail -14
+        sizes="1e4"
       done ;;
     baseline)
       (cd "$here/.baseline" && PYTHONPATH=${PYTHONPATH:-}:$PWD timeout 300 python3 benchmarks/bench_step.py --device cuda \
