@@ -26,8 +26,8 @@
 #   bash benchmarks/gpu_session.sh accuracy  speed against error on the GPU (speed_vs_error: sphere float64 and
 #                                            float32 against an 80 cells/H reference, cone against the exact solution)
 # (on the GPU host, warp importable; each part fits one 10-minute device call; .baseline is made here before the
-#  call, untracked so that it travels with the tree: mkdir .baseline && git archive COMMIT warpplate benchmarks |
-#  tar -x -C .baseline)
+#  call, mkdir .baseline && git archive COMMIT warpplate benchmarks | tar -x -C .baseline, and named in the call's
+#  carry where it is git-ignored, e.g. by .git/info/exclude)
 set -u
 out=${OUT:-gpu-logs}
 mkdir -p "$out"
