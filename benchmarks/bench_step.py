@@ -268,7 +268,7 @@ def kernel_profile(wp, solver, steps: int = 20) -> dict[str, float]:
 
 def run_case(wp, size: int, precision: str, geometry: str, device, device_name: str, repeats: int,
              min_block: float, scene: str = "load", eager_up_to: float = 0.0, profile: bool = False,
-             face_solve: str = "direct", overlap: bool = True) -> dict:
+             face_solve: str = "direct", overlap: str = "on") -> dict:
     from warpplate.solver import BoundaryNotConverged
 
     t0 = time.perf_counter()
@@ -277,7 +277,7 @@ def run_case(wp, size: int, precision: str, geometry: str, device, device_name: 
     else:
         solver = build_solver(size, precision, geometry, device_name, face_solve)
         fill_random(solver)
-    solver.overlap = overlap
+    solver.overlap, solver.spare_sm = overlap != "off", overlap == "on"
     setup = time.perf_counter() - t0
     g = solver.grid
     sync = lambda: wp.synchronize_device(device)  # noqa: E731
@@ -293,14 +293,14 @@ def run_case(wp, size: int, precision: str, geometry: str, device, device_name: 
         t_step, c_step, calls = time_per_call(solver.step, sync, repeats, min_block)
         row["step_s"], row["step_cpu_s"], row["step_calls"] = t_step, c_step, calls
         row["sweeps"] = (solver.total_sweeps - sweeps0) / (solver.state.step - steps0)
-        row["streams"] = 2 if solver.overlapped() else 1
+        row["streams"] = ("2" + ("" if solver.spare_sm else "f")) if solver.overlapped() else "1"
     except BoundaryNotConverged as exc:
         row["error"] = f"Gauss-Seidel did not converge: {exc}"
         return row
     if size <= eager_up_to:  # the same step with the same launches, not captured (a host loop on the conditions)
         other = (build_contact_solver(size, precision, geometry, device_name, graphs=False, face_solve=face_solve)
                  if scene == "contact" else build_solver(size, precision, geometry, device_name, face_solve))
-        other.overlap = overlap
+        other.overlap, other.spare_sm = overlap != "off", overlap == "on"
         if scene != "contact":
             other.use_graphs = False
             fill_random(other)
@@ -347,10 +347,11 @@ def parse_args(argv=None):
     p.add_argument("--geometry", choices=("plane", "axisymmetric"), default="axisymmetric")
     p.add_argument("--face-solve", nargs="+", choices=("direct", "sweeps"), default=["direct"],
                    help="the surface solve(s) to time, side by side (default direct)")
-    p.add_argument("--overlap", nargs="+", choices=("on", "off"), default=["on"],
+    p.add_argument("--overlap", nargs="+", choices=("on", "full", "off"), default=["on"],
                    help="on: the interior below row 2 on a second CUDA stream beside the face solve "
-                        "(Solver.overlap, the default); off: one stream; both: side by side (column 'str', the "
-                        "streams the step used; always 1 on the CPU)")
+                        "(Solver.overlap, the default), leaving one SM free for it (Solver.spare_sm); full: the "
+                        "same with the interior over every SM; off: one stream; several: side by side (column "
+                        "'str', the streams the step used, 2f for full; always 1 on the CPU)")
     p.add_argument("--scene", choices=("load", "contact"), default="load",
                    help="load: pressure on a free plate (both faces swept); contact: the full contact step (a flat "
                         "punch pressed into a clamped plate)")
@@ -448,7 +449,7 @@ def main(argv=None) -> int:
             continue
         print(f"  [run ] {size:.0e} {precision} {face_solve} overlap {overlap} ...", end="", flush=True)
         row = run_case(wp, size, precision, args.geometry, device, device_name, args.repeats, args.min_block,
-                       args.scene, args.eager_up_to, args.profile, face_solve, overlap == "on")
+                       args.scene, args.eager_up_to, args.profile, face_solve, overlap)
         row["bound"] = bandwidth / (BYTES_PER_POINT_VALUES * item)
         row["bound_cpu"] = bandwidth_cpu / (BYTES_PER_POINT_VALUES * item)
         rows.append(row)
@@ -483,7 +484,8 @@ def main(argv=None) -> int:
     print("interior: the interior update (Solver.advance_interior; a graph replay on CUDA); step: Solver.step() "
           "(interior + load or contact-edge iteration + face sweeps to tolerance), captured as a graph where the "
           "device can;")
-    print("str: the CUDA streams of the step (2: the interior below row 2 beside the face solve, Solver.overlapped);")
+    print("str: the CUDA streams of the step (2: the interior below row 2 beside the face solve, Solver.overlapped, "
+          "in blocks that leave one SM free for it, Solver.spare_sm; 2f: over every SM);")
     print("eager step: the same launches not captured (host loop on the device conditions); graph x = eager / graph;")
     print("Mpt/s = nx*ny point updates per second; %bound = fraction of the copy-bandwidth bound; GS/step = mean "
           "Gauss-Seidel")

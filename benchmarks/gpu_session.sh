@@ -21,6 +21,10 @@
 #                                            tree and in .baseline, one after the other
 #   bash benchmarks/gpu_session.sh pcr-lite  less of the same (for a short device budget): the wide-face and
 #                                            contact tests, both solves at 1e4 and 1.6e7 here, at 1e4 in .baseline
+#   bash benchmarks/gpu_session.sh spare     the shared-memory PCR and the interior leaving an SM free: their CPU-against-GPU
+#                                            and spare-against-every-SM tests, then the contact step with both solves
+#                                            at 1e4, 2e5 and 1.6e7, the interior leaving an SM free and over every SM
+#                                            (then baseline-solves for the tree before, and phases)
 #   bash benchmarks/gpu_session.sh rows      rows per interior thread by grid size (interior_rows.py)
 #   bash benchmarks/gpu_session.sh load      the pressure-load step (bench_step --scene load)
 #   bash benchmarks/gpu_session.sh accuracy  speed against error on the GPU (speed_vs_error: sphere float64 and
@@ -82,6 +86,13 @@ for part in "$@"; do
           --face-solve direct sweeps 2>&1) | grep -v "^Module\|^Warp" \
           | tee "$out/bench-contact-solves-$(basename "$tree").log" | tail -14
       done ;;
+    spare)
+      timeout 200 python3 -m pytest -q -s -p no:cacheprovider tests/test_devices.py \
+        -k "wide_faces or (agree_on_contact and direct) or leaving_an_sm or overlapped" 2>&1 \
+        | grep -v "^Module\|^Warp" | tee "$out/devices-spare.log" | tail -8
+      timeout 330 python3 benchmarks/bench_step.py --device cuda --scene contact --repeats 3 --min-block 0.1 \
+        --eager-up-to 0 --sizes 1e4 2e5 1.6e7 --copy-mib 512 --face-solve direct sweeps --overlap on full 2>&1 \
+        | grep -v "^Module\|^Warp" | tee "$out/bench-contact-spare.log" | tail -22 ;;
     pcr-lite)
       timeout 100 python3 -m pytest -q -s -p no:cacheprovider tests/test_devices.py \
         -k "wide_faces or (agree_on_contact and direct)" 2>&1 \

@@ -229,3 +229,40 @@ def test_cpu_and_gpu_agree_on_wide_faces(scene):
     assert nc == ng
     if fc:
         assert np.abs(np.array(fg) - np.array(fc)).max() <= 1e-12 * np.abs(fc).max() and np.abs(fc).max() > 0
+
+
+@pytest.mark.skipif(not _cuda_available(), reason="no CUDA device here (CI has none; run on a GPU machine)")
+@pytest.mark.parametrize("precision", ["float64", "float32"])
+def test_interior_leaving_an_sm_free_equals_every_sm_on_gpu(precision):
+    """An overlapped step whose interior runs in the blocks of ``Solver._spare_sm`` (one per SM but one, a
+    grid-stride loop; a grid of 200 cells/H and 1000 columns, more interior threads than those blocks hold)
+    gives the same contact history and field bit for bit as the interior over every SM and as one stream."""
+    import dataclasses
+
+    from warpplate.grid import Grid
+    from warpplate.problem import Drive, Indenter
+
+    num = Numerics(cells_per_h=200, device="cuda", precision=precision)
+    p = Problem(plate=Plate(bottom="clamped"), indenter=Indenter(shape="flat", radius=0.5),
+                drive=Drive(velocity=0.01), t_end=0.5, observe=0.2, numerics=num)
+    g = dataclasses.replace(Grid.for_problem(p), nx=1000, reason="interior over more threads than one wave")
+    results = []
+    for overlap, spare in ((True, True), (True, False), (False, False)):
+        s = Solver(p, g)
+        s.use_active_region, s.overlap, s.spare_sm = False, overlap, spare
+        for _ in range(30):
+            s.step()
+        s.sync()
+        assert s.overlapped() == overlap
+        capped = s.interior_blocks[1] > 0
+        assert capped == spare, s.interior_blocks  # the cap applied exactly where asked
+        if spare:
+            assert s.interior_blocks == (s._spare_sm()[0], s.device.sm_count - 1)
+        results.append((s.displacement(), [r.force for r in s.contact.history],
+                        [r.contact_nodes for r in s.contact.history]))
+    (u0, w0), f0, n0 = results[0]
+    assert np.abs(w0).max() > 0 and n0[-1] > 0
+    for (u, w), f, n in results[1:]:
+        np.testing.assert_array_equal(u, u0)
+        np.testing.assert_array_equal(w, w0)
+        assert f == f0 and n == n0

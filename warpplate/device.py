@@ -8,7 +8,7 @@ from __future__ import annotations
 
 import os
 
-__all__ = ["select_device", "warp_dtype", "numpy_dtype"]
+__all__ = ["select_device", "warp_dtype", "numpy_dtype", "resident_blocks"]
 
 _initialised = False
 
@@ -46,3 +46,16 @@ def numpy_dtype(precision: str):
     import numpy as np
 
     return {"float32": np.float32, "float64": np.float64}[precision]
+
+
+def resident_blocks(kernel, device, block_dim: int) -> int:
+    """Blocks of ``block_dim`` threads of the compiled CUDA ``kernel`` (a concrete overload) that one SM of
+    ``device`` holds at once as far as its registers and threads allow: 65536 registers an SM, allocated to each
+    warp in units of 256; at most 2048 threads and 32 blocks an SM (1536 and 16 on sm_86, sm_87 and sm_89).
+    Shared memory is not counted (for kernels that use none). Loads (compiles) the kernel for ``block_dim``."""
+    wp = _warp()
+    regs = wp.get_cuda_kernel_properties(kernel, device, block_dim)["register_count"]
+    small = device.arch in (86, 87, 89)
+    warps = -(-block_dim // 32)
+    per_warp = -(-regs * 32 // 256) * 256
+    return min(65536 // (per_warp * warps), (1536 if small else 2048) // block_dim, 16 if small else 32)

@@ -8,7 +8,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from .device import numpy_dtype, select_device, warp_dtype
+from .device import numpy_dtype, resident_blocks, select_device, warp_dtype
 from .grid import Grid
 from .problem import Problem
 
@@ -215,6 +215,7 @@ class Solver:
     use_active_region = True  # from rest, update only where the waves can have reached (``active_region``)
     log_energy = False  # also log the plate's kinetic and strain energy at every step (two full-grid passes)
     overlap = True  # CUDA: the interior below row 2 runs on a second stream beside the face solve (``overlapped``)
+    spare_sm = True  # CUDA, overlapped steps: the interior leaves one SM free for the one-block kernel (``_spare_sm``)
 
     def __init__(self, problem: Problem, grid: Grid | None = None, *, _time_step: float | None = None):
         import warp as wp
@@ -250,6 +251,7 @@ class Solver:
         self._box = self.grid.shape
         self._face_threads = 1 if self.device.is_cpu else FACE_BLOCK
         self._two_streams, self._side, self._fork = self.device.is_cuda, None, None  # (``overlapped``)
+        self._spare = None  # (``_spare_sm``)
         self._views = None  # (``_host_views``)
         with wp.ScopedDevice(self.device):
             z = lambda: wp.zeros(self.grid.shape, dtype=dt_)  # noqa: E731
@@ -437,6 +439,8 @@ class Solver:
         if self.device.is_cuda and not wp.is_conditional_graph_supported():
             return []
         graphs = []
+        if self.overlapped(interior):
+            self._spare_sm()  # (loads the interior for its block size before the capture)
         try:
             for parity in (0, 1):
                 with wp.ScopedCapture(device=self.device) as cap:
@@ -550,12 +554,39 @@ class Solver:
         return (min(rows, 2) + max(0, rows - max(2, ny - 2))) * cols + middle * per_row
 
     def _launch_rows(self, args, j0: int, j1: int, width: int, stream=None) -> None:
+        """``advance_interior`` over rows [j0, j1) and ``width`` columns; on the second stream of an
+        ``overlapped`` step (``stream``) in the blocks of ``_spare_sm`` where the launch would fill every SM."""
         wp = self._wp
         with wp.ScopedDevice(self.device):
             rows = interior_rows(self.device.is_cpu, j1 - j0, width)
             runs = -(-(j1 - j0) // rows)
+            block_dim, max_blocks = 256, 0
+            if stream is not None and self.spare_sm:
+                spare = self._spare_sm()
+                if spare[1] and runs * width > spare[0] * spare[1]:
+                    block_dim, max_blocks = spare
+            self.interior_blocks = (block_dim, max_blocks)  # the last launch's (block size, cap; 0: none)
             wp.launch(self._k_elasto.advance_interior, dim=(runs, width), inputs=args + [j0, j1, rows],
-                      stream=stream)
+                      stream=stream, block_dim=block_dim, max_blocks=max_blocks)
+
+    def _spare_sm(self) -> tuple[int, int]:
+        """(threads per block, blocks) of an interior launch that leaves one SM free, or (256, 0) where none
+        does. The one-block kernel (search or face solve) needs a whole SM (256 threads x ~255 registers), and
+        the block scheduler gives it one only when one is empty: an interior launched in thousands of blocks
+        is dispatched first and keeps every SM busy to its end, so its branch and the search's ran one after the
+        other (docs/performance.md, "Two streams on CUDA"). Instead the interior runs in blocks of the largest
+        size of 512 and 256 of which one SM holds one at a time (by the kernel's registers), at most one block
+        per SM but one (a grid-stride loop over its threads); whichever of the two is dispatched first, an SM
+        stays free for the other's block."""
+        if self._spare is None:
+            wp, self._spare = self._wp, (256, 0)
+            kernel = self._k_elasto.advance_interior
+            overload = kernel.add_overload(kernel.infer_argument_types(self._interior_args() + [0, 0, 1]))
+            for block_dim in (512, 256):
+                if resident_blocks(overload, self.device, block_dim) == 1:
+                    self._spare = (block_dim, self.device.sm_count - 1)
+                    break
+        return self._spare
 
     def _side_stream(self):
         """The second CUDA stream of ``overlapped`` steps (made at its first use)."""
