@@ -55,6 +55,7 @@ import itertools
 import dataclasses
 import math
 import os
+import re
 import platform
 import statistics
 import sys
@@ -268,7 +269,7 @@ def kernel_profile(wp, solver, steps: int = 20) -> dict[str, float]:
 
 def run_case(wp, size: int, precision: str, geometry: str, device, device_name: str, repeats: int,
              min_block: float, scene: str = "load", eager_up_to: float = 0.0, profile: bool = False,
-             face_solve: str = "direct", overlap: str = "on") -> dict:
+             face_solve: str = "direct", overlap: str = "on", interior: str = "march") -> dict:
     from warpplate.solver import BoundaryNotConverged
 
     t0 = time.perf_counter()
@@ -278,11 +279,12 @@ def run_case(wp, size: int, precision: str, geometry: str, device, device_name: 
         solver = build_solver(size, precision, geometry, device_name, face_solve)
         fill_random(solver)
     solver.overlap, solver.spare_sm = overlap != "off", overlap == "on"
+    solver.interior_tile = interior_tile(interior)
     setup = time.perf_counter() - t0
     g = solver.grid
     sync = lambda: wp.synchronize_device(device)  # noqa: E731
     row = {"size": size, "nx": g.nx, "ny": g.ny, "points": g.points, "precision": precision, "setup_s": setup,
-           "error": None, "face_solve": face_solve}
+           "error": None, "face_solve": face_solve, "interior": interior}
 
     # (b) the whole step (timed first, on the freshly filled state; warm-up steps excluded)
     try:
@@ -301,6 +303,7 @@ def run_case(wp, size: int, precision: str, geometry: str, device, device_name: 
         other = (build_contact_solver(size, precision, geometry, device_name, graphs=False, face_solve=face_solve)
                  if scene == "contact" else build_solver(size, precision, geometry, device_name, face_solve))
         other.overlap, other.spare_sm = overlap != "off", overlap == "on"
+        other.interior_tile = interior_tile(interior)
         if scene != "contact":
             other.use_graphs = False
             fill_random(other)
@@ -335,6 +338,11 @@ def run_case(wp, size: int, precision: str, geometry: str, device, device_name: 
     return row
 
 
+def interior_tile(name: str):
+    """``Solver.interior_tile`` for an ``--interior`` choice: None for march, (rows, columns) for RxC."""
+    return None if name == "march" else tuple(int(v) for v in name.split("x"))
+
+
 # -- the driver ---------------------------------------------------------------------------------------------
 def parse_args(argv=None):
     p = argparse.ArgumentParser(description=__doc__.split("\n\n")[0],
@@ -352,6 +360,10 @@ def parse_args(argv=None):
                         "(Solver.overlap, the default), leaving one SM free for it (Solver.spare_sm); full: the "
                         "same with the interior over every SM; off: one stream; several: side by side (column "
                         "'str', the streams the step used, 2f for full; always 1 on the CPU)")
+    p.add_argument("--interior", nargs="+", default=["march"],
+                   help="the interior update: march (each thread down rows of a column, the default) or RxC "
+                        "(a block per tile of R x C nodes through shared memory, Solver.interior_tile, e.g. 16x64); "
+                        "several: side by side (column 'intr')")
     p.add_argument("--scene", choices=("load", "contact"), default="load",
                    help="load: pressure on a free plate (both faces swept); contact: the full contact step (a flat "
                         "punch pressed into a clamped plate)")
@@ -368,6 +380,9 @@ def parse_args(argv=None):
         p.error("--repeats must be >= 1")
     if a.copy_mib is not None and a.copy_mib < 256:
         p.error("--copy-mib must be >= 256")
+    for name in a.interior:
+        if name != "march" and not re.fullmatch(r"[1-9]\d{0,2}x[1-9]\d{0,3}", name):
+            p.error(f"--interior {name!r} is out of range: allowed march or RxC, R and C positive integers (e.g. 16x64)")
     return a
 
 
@@ -430,8 +445,8 @@ def main(argv=None) -> int:
     print()
 
     rows, notes = [], []
-    for size, precision, face_solve, overlap in itertools.product(sizes, args.precision, args.face_solve,
-                                                                  args.overlap):
+    for size, precision, face_solve, overlap, interior in itertools.product(
+            sizes, args.precision, args.face_solve, args.overlap, args.interior):
         item = 4 if precision == "float32" else 8
         host_avail = mem_available_bytes()
         if device.is_cpu:
@@ -447,9 +462,10 @@ def main(argv=None) -> int:
             notes.append(f"skipped {size:.0e} {precision}: {why}")
             print(f"  [skip] {size:.0e} {precision}: {why}", flush=True)
             continue
-        print(f"  [run ] {size:.0e} {precision} {face_solve} overlap {overlap} ...", end="", flush=True)
+        print(f"  [run ] {size:.0e} {precision} {face_solve} overlap {overlap} interior {interior} ...", end="",
+              flush=True)
         row = run_case(wp, size, precision, args.geometry, device, device_name, args.repeats, args.min_block,
-                       args.scene, args.eager_up_to, args.profile, face_solve, overlap)
+                       args.scene, args.eager_up_to, args.profile, face_solve, overlap, interior)
         row["bound"] = bandwidth / (BYTES_PER_POINT_VALUES * item)
         row["bound_cpu"] = bandwidth_cpu / (BYTES_PER_POINT_VALUES * item)
         rows.append(row)
@@ -461,7 +477,7 @@ def main(argv=None) -> int:
                   f"{row['step_calls']} calls per block", flush=True)
 
     print()
-    head = (f"{'points':>9} {'nx x ny':>13} {'prec':>7} {'solve':>6} {'str':>3} | {'interior':>10} {'Mpt/s':>9} {'%bound':>7} | "
+    head = (f"{'points':>9} {'nx x ny':>13} {'prec':>7} {'solve':>6} {'str':>3} {'intr':>6} | {'interior':>10} {'Mpt/s':>9} {'%bound':>7} | "
             f"{'step':>10} {'Mpt/s':>9} {'%bound':>7} {'GS/step':>7} {'int/step':>8} {'us/sweep':>8} | {'bound Mpt/s':>11}"
             f" | {'eager step':>10} {'graph x':>7}")
     print(head)
@@ -473,7 +489,7 @@ def main(argv=None) -> int:
             continue
         pi = r["points"] / r["interior_s"]
         ps = r["points"] / r["step_s"]
-        print(f"{r['points']:>9.2e} {grid:>13} {r['precision']:>7} {r['face_solve']:>6} {r['streams']:>3} | "
+        print(f"{r['points']:>9.2e} {grid:>13} {r['precision']:>7} {r['face_solve']:>6} {r['streams']:>3} {r['interior']:>6} | "
               f"{fmt_t(r['interior_s']):>10} {pi / 1e6:>9.1f} "
               f"{100 * pi / r['bound']:>6.1f}% | {fmt_t(r['step_s']):>10} {ps / 1e6:>9.1f} "
               f"{100 * ps / r['bound']:>6.1f}% {r['sweeps']:>7.1f} {100 * r['interior_s'] / r['step_s']:>7.1f}% "

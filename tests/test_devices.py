@@ -233,10 +233,13 @@ def test_cpu_and_gpu_agree_on_wide_faces(scene):
 
 @pytest.mark.skipif(not _cuda_available(), reason="no CUDA device here (CI has none; run on a GPU machine)")
 @pytest.mark.parametrize("precision", ["float64", "float32"])
-def test_interior_leaving_an_sm_free_equals_every_sm_on_gpu(precision):
+@pytest.mark.parametrize("tile", [None, (16, 64)])
+def test_interior_leaving_an_sm_free_equals_every_sm_on_gpu(precision, tile):
     """An overlapped step whose interior runs in the blocks of ``Solver._spare_sm`` (one per SM but one, a
     grid-stride loop; a grid of 200 cells/H and 1000 columns, more interior threads than those blocks hold)
-    gives the same contact history and field bit for bit as the interior over every SM and as one stream."""
+    gives the same contact history and field bit for bit as the interior over every SM and as one stream; the
+    march down columns and the tiles through shared memory (``Solver.interior_tile``), and these two against
+    each other."""
     import dataclasses
 
     from warpplate.grid import Grid
@@ -247,9 +250,9 @@ def test_interior_leaving_an_sm_free_equals_every_sm_on_gpu(precision):
                 drive=Drive(velocity=0.01), t_end=0.5, observe=0.2, numerics=num)
     g = dataclasses.replace(Grid.for_problem(p), nx=1000, reason="interior over more threads than one wave")
     results = []
-    for overlap, spare in ((True, True), (True, False), (False, False)):
+    for overlap, spare, tiled in ((True, True, tile), (True, False, tile), (False, False, tile), (False, False, None)):
         s = Solver(p, g)
-        s.use_active_region, s.overlap, s.spare_sm = False, overlap, spare
+        s.use_active_region, s.overlap, s.spare_sm, s.interior_tile = False, overlap, spare, tiled
         for _ in range(30):
             s.step()
         s.sync()

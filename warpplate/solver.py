@@ -34,6 +34,7 @@ FACE_BLOCK = 256  # threads of the one block that solves the faces on CUDA (one 
 INTERIOR_ROWS_CPU = 8
 INTERIOR_ROWS_CUDA = 16
 INTERIOR_THREADS_CUDA = 1 << 16
+INTERIOR_BLOCK = 256  # threads per block of the interior update
 _POOL = None
 
 
@@ -216,6 +217,7 @@ class Solver:
     log_energy = False  # also log the plate's kinetic and strain energy at every step (two full-grid passes)
     overlap = True  # CUDA: the interior below row 2 runs on a second stream beside the face solve (``overlapped``)
     spare_sm = True  # CUDA, overlapped steps: the interior leaves one SM free for the one-block kernel (``_spare_sm``)
+    interior_tile = None  # (rows, columns): the interior by tiles through shared memory; None: by columns (march)
 
     def __init__(self, problem: Problem, grid: Grid | None = None, *, _time_step: float | None = None):
         import warp as wp
@@ -350,11 +352,13 @@ class Solver:
     # -- the time step --------------------------------------------------------------------------------------
     def row_blocks(self, rows: int, cols: int) -> list[tuple[int, int]]:
         """The interior rows [2, min(rows, ny - 2)) of a box rows x cols, split into one block per core on the CPU
-        (one block on CUDA, or below CPU_SPLIT_POINTS points, where a single launch is faster)."""
+        (one block on CUDA, or below CPU_SPLIT_POINTS points, where a single launch is faster; one block for a
+        tiled interior, ``interior_tile``: Warp's CPU tiles keep their shared memory in one buffer, and two tiled
+        launches at once from two threads crash)."""
         last = min(rows, self.grid.ny - 2)
         if last <= 2:
             return []
-        if self._threads > 1 and rows * cols >= CPU_SPLIT_POINTS:
+        if self._threads > 1 and rows * cols >= CPU_SPLIT_POINTS and self.interior_tile is None:
             edges = np.linspace(2, last, self._threads + 1).round().astype(int)
             return [(int(a), int(b)) for a, b in zip(edges[:-1], edges[1:])]
         return [(2, last)]
@@ -554,20 +558,31 @@ class Solver:
         return (min(rows, 2) + max(0, rows - max(2, ny - 2))) * cols + middle * per_row
 
     def _launch_rows(self, args, j0: int, j1: int, width: int, stream=None) -> None:
-        """``advance_interior`` over rows [j0, j1) and ``width`` columns; on the second stream of an
-        ``overlapped`` step (``stream``) in the blocks of ``_spare_sm`` where the launch would fill every SM."""
+        """The interior update of rows [j0, j1) and ``width`` columns from column 2: each thread marching down
+        rows of a column (``advance_interior``), or with ``interior_tile`` a block per tile of nodes
+        (``interior_tiles_kernel``); on the second stream of an ``overlapped`` step (``stream``) in the blocks of
+        ``_spare_sm`` where the launch would fill every SM."""
         wp = self._wp
         with wp.ScopedDevice(self.device):
-            rows = interior_rows(self.device.is_cpu, j1 - j0, width)
-            runs = -(-(j1 - j0) // rows)
-            block_dim, max_blocks = 256, 0
+            tile = self.interior_tile
+            if tile is None:
+                rows = interior_rows(self.device.is_cpu, j1 - j0, width)
+                kernel, dim, extra, per_item = self._k_elasto.advance_interior, (-(-(j1 - j0) // rows), width), rows, 1
+            else:
+                kernel = self._k_elasto.interior_tiles_kernel(*tile)
+                dim, extra, per_item = (-(-(j1 - j0) // tile[0]), -(-width // tile[1])), 2 + width, INTERIOR_BLOCK
+            block_dim, max_blocks = INTERIOR_BLOCK, 0
             if stream is not None and self.spare_sm:
                 spare = self._spare_sm()
-                if spare[1] and runs * width > spare[0] * spare[1]:
+                if spare[1] and dim[0] * dim[1] * (1 if tile is None else spare[0]) > spare[0] * spare[1]:
                     block_dim, max_blocks = spare
             self.interior_blocks = (block_dim, max_blocks)  # the last launch's (block size, cap; 0: none)
-            wp.launch(self._k_elasto.advance_interior, dim=(runs, width), inputs=args + [j0, j1, rows],
-                      stream=stream, block_dim=block_dim, max_blocks=max_blocks)
+            inputs = args + [j0, j1, extra]
+            if tile is None:
+                wp.launch(kernel, dim=dim, inputs=inputs, stream=stream, block_dim=block_dim, max_blocks=max_blocks)
+            else:
+                wp.launch_tiled(kernel, dim=list(dim), inputs=inputs, stream=stream, block_dim=block_dim,
+                                max_blocks=max_blocks)
 
     def _spare_sm(self) -> tuple[int, int]:
         """(threads per block, blocks) of an interior launch that leaves one SM free, or (256, 0) where none
@@ -575,15 +590,20 @@ class Solver:
         the block scheduler gives it one only when one is empty: an interior launched in thousands of blocks
         is dispatched first and keeps every SM busy to its end, so its branch and the search's ran one after the
         other (docs/performance.md, "Two streams on CUDA"). Instead the interior runs in blocks of the largest
-        size of 512 and 256 of which one SM holds one at a time (by the kernel's registers), at most one block
-        per SM but one (a grid-stride loop over its threads); whichever of the two is dispatched first, an SM
-        stays free for the other's block."""
+        size of 1024, 512 and 256 of which one SM holds one at a time (by the kernel's registers and, for tiles,
+        shared memory), at most one block per SM but one (a grid-stride loop); whichever of the two is
+        dispatched first, an SM stays free for the other's block."""
         if self._spare is None:
-            wp, self._spare = self._wp, (256, 0)
-            kernel = self._k_elasto.advance_interior
-            overload = kernel.add_overload(kernel.infer_argument_types(self._interior_args() + [0, 0, 1]))
-            for block_dim in (512, 256):
-                if resident_blocks(overload, self.device, block_dim) == 1:
+            wp, self._spare = self._wp, (INTERIOR_BLOCK, 0)
+            tile = self.interior_tile
+            if tile is None:
+                kernel, extra, shared = self._k_elasto.advance_interior, 1, 0
+            else:
+                kernel, extra = self._k_elasto.interior_tiles_kernel(*tile), 2
+                shared = 2 * ((tile[0] + 2) * (tile[1] + 2) + tile[0] * tile[1]) * np.dtype(self.np_dtype).itemsize
+            overload = kernel.add_overload(kernel.infer_argument_types(self._interior_args() + [0, 0, extra]))
+            for block_dim in (1024, 512, 256):
+                if resident_blocks(overload, self.device, block_dim, shared) == 1:
                     self._spare = (block_dim, self.device.sm_count - 1)
                     break
         return self._spare
