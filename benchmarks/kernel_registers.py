@@ -31,6 +31,7 @@ import sys
 import tempfile
 
 EIATTR_REGCOUNT = 0x2F
+INTERIOR_TILES = ((16, 64), (32, 64), (8, 128))  # those of gpu_session.sh tiles
 EIFMT_SVAL = 0x04
 
 
@@ -116,6 +117,9 @@ def instantiate() -> None:
         s = Solver(dataclasses.replace(p, numerics=dataclasses.replace(p.numerics, face_solve=face_solve)))
         for _ in range(3):
             s.step()
+        for tile in INTERIOR_TILES:  # the tiled interior (Solver.interior_tile)
+            s.interior_tile = tile
+            s.advance_interior()
 
 
 def main(argv=None) -> int:
@@ -142,6 +146,9 @@ def main(argv=None) -> int:
         for direct in (True, False):  # the one-block kernels, built for each face solve in a module of their own
             k = factory(direct)
             units.append((short, k.module, lambda name, k=k: k, " (direct)" if direct else " (sweeps)"))
+    for tile in INTERIOR_TILES:
+        k = elastodynamics.interior_tiles_kernel(*tile)
+        units.append(("elastodynamics", k.module, lambda name, k=k: k, f" ({tile[0]}x{tile[1]})"))
     for short, module, kernel_named, suffix in units:
         paths = wp.compile_aot_module(module, arch=args.arch, use_ptx=False)
         regs, spills = {}, {}
@@ -177,7 +184,7 @@ def main(argv=None) -> int:
                     cell += f" ({spills[symbol]} B spilled)"
                 cells.append(cell)
             print(f"{short:<15} {label:<24} {cells[0]:>8} {cells[1]:>8}")
-        if args.spills and suffix:  # a one-block kernel: its barriers, and no stale (non-coherent) loads
+        if args.spills and suffix and short != "elastodynamics":  # a one-block kernel: its barriers, and no stale (non-coherent) loads
             print(f"{'':<15} {'':<24} PTX of both precisions: {barriers} barriers (bar.sync), {nc_loads} "
                   "non-coherent global loads (ld.global.nc)")
     return 0

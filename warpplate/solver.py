@@ -564,47 +564,48 @@ class Solver:
         ``_spare_sm`` where the launch would fill every SM."""
         wp = self._wp
         with wp.ScopedDevice(self.device):
-            tile = self.interior_tile
+            tile, block_dim, max_blocks = self.interior_tile, INTERIOR_BLOCK, 0
+            if stream is not None and self.spare_sm:
+                spare_dim, spare_blocks, spare_tile = self._spare_sm()
+                blocks = (-(-(j1 - j0) // spare_tile[0]) * -(-width // spare_tile[1]) if tile is not None
+                          else -(-(j1 - j0) // interior_rows(False, j1 - j0, width)) * width / spare_dim)
+                if spare_blocks and blocks > spare_blocks:
+                    tile, block_dim, max_blocks = spare_tile, spare_dim, spare_blocks
+            self.interior_blocks = (block_dim, max_blocks)  # the last launch's (block size, cap; 0: none)
             if tile is None:
                 rows = interior_rows(self.device.is_cpu, j1 - j0, width)
-                kernel, dim, extra, per_item = self._k_elasto.advance_interior, (-(-(j1 - j0) // rows), width), rows, 1
+                wp.launch(self._k_elasto.advance_interior, dim=(-(-(j1 - j0) // rows), width),
+                          inputs=args + [j0, j1, rows], stream=stream, block_dim=block_dim, max_blocks=max_blocks)
             else:
-                kernel = self._k_elasto.interior_tiles_kernel(*tile)
-                dim, extra, per_item = (-(-(j1 - j0) // tile[0]), -(-width // tile[1])), 2 + width, INTERIOR_BLOCK
-            block_dim, max_blocks = INTERIOR_BLOCK, 0
-            if stream is not None and self.spare_sm:
-                spare = self._spare_sm()
-                if spare[1] and dim[0] * dim[1] * (1 if tile is None else spare[0]) > spare[0] * spare[1]:
-                    block_dim, max_blocks = spare
-            self.interior_blocks = (block_dim, max_blocks)  # the last launch's (block size, cap; 0: none)
-            inputs = args + [j0, j1, extra]
-            if tile is None:
-                wp.launch(kernel, dim=dim, inputs=inputs, stream=stream, block_dim=block_dim, max_blocks=max_blocks)
-            else:
-                wp.launch_tiled(kernel, dim=list(dim), inputs=inputs, stream=stream, block_dim=block_dim,
-                                max_blocks=max_blocks)
+                wp.launch_tiled(self._k_elasto.interior_tiles_kernel(*tile),
+                                dim=[-(-(j1 - j0) // tile[0]), -(-width // tile[1])], inputs=args + [j0, j1, 2 + width],
+                                stream=stream, block_dim=block_dim, max_blocks=max_blocks)
 
-    def _spare_sm(self) -> tuple[int, int]:
-        """(threads per block, blocks) of an interior launch that leaves one SM free, or (256, 0) where none
-        does. The one-block kernel (search or face solve) needs a whole SM (256 threads x ~255 registers), and
-        the block scheduler gives it one only when one is empty: an interior launched in thousands of blocks
-        is dispatched first and keeps every SM busy to its end, so its branch and the search's ran one after the
-        other (docs/performance.md, "Two streams on CUDA"). Instead the interior runs in blocks of the largest
-        size of 1024, 512 and 256 of which one SM holds one at a time (by the kernel's registers and, for tiles,
-        shared memory), at most one block per SM but one (a grid-stride loop); whichever of the two is
-        dispatched first, an SM stays free for the other's block."""
+    def _spare_sm(self) -> tuple[int, int, tuple[int, int] | None]:
+        """(threads per block, blocks, tile) of an interior launch that leaves one SM free, or (256, 0, tile)
+        where none does. The one-block kernel (search or face solve) needs a whole SM (256 threads x ~255
+        registers), and the block scheduler gives it one only when one is empty: an interior launched in
+        thousands of blocks is dispatched first and keeps every SM busy to its end, so its branch and the
+        search's ran one after the other (docs/performance.md, "Two streams on CUDA"). Instead the interior runs
+        in blocks of the largest size of 1024, 512 and 256 of which one SM holds one at a time (by the kernel's
+        registers and, for tiles, shared memory), at most one block per SM but one (a grid-stride loop);
+        whichever of the two is dispatched first, an SM stays free for the other's block. Tiles grow in rows with
+        the block (``interior_tile`` is for 256 threads), so that each thread keeps as many nodes and the SM as
+        many bytes in flight."""
         if self._spare is None:
-            wp, self._spare = self._wp, (INTERIOR_BLOCK, 0)
             tile = self.interior_tile
-            if tile is None:
-                kernel, extra, shared = self._k_elasto.advance_interior, 1, 0
-            else:
-                kernel, extra = self._k_elasto.interior_tiles_kernel(*tile), 2
-                shared = 2 * ((tile[0] + 2) * (tile[1] + 2) + tile[0] * tile[1]) * np.dtype(self.np_dtype).itemsize
-            overload = kernel.add_overload(kernel.infer_argument_types(self._interior_args() + [0, 0, extra]))
+            self._spare = (INTERIOR_BLOCK, 0, tile)
+            item = np.dtype(self.np_dtype).itemsize
             for block_dim in (1024, 512, 256):
+                if tile is None:
+                    kernel, extra, shared, grown = self._k_elasto.advance_interior, 1, 0, None
+                else:
+                    grown = (tile[0] * block_dim // INTERIOR_BLOCK, tile[1])
+                    kernel, extra = self._k_elasto.interior_tiles_kernel(*grown), 2
+                    shared = 2 * ((grown[0] + 2) * (grown[1] + 2) + grown[0] * grown[1]) * item
+                overload = kernel.add_overload(kernel.infer_argument_types(self._interior_args() + [0, 0, extra]))
                 if resident_blocks(overload, self.device, block_dim, shared) == 1:
-                    self._spare = (block_dim, self.device.sm_count - 1)
+                    self._spare = (block_dim, self.device.sm_count - 1, grown)
                     break
         return self._spare
 
