@@ -26,7 +26,8 @@
 #                                            at 1e4, 2e5 and 1.6e7, the interior leaving an SM free and over every SM
 #                                            (then baseline-solves for the tree before, and phases)
 #   bash benchmarks/gpu_session.sh tiles     the interior by tiles through shared memory against the march (bench_step
-#                                            --interior march 16x64 32x64 8x128; 1e6, 1.6e7, 6.4e7 points)
+#                                            --interior march 16x64 32x64 8x128; 1e6, 1.6e7, 6.4e7 points), the
+#                                            interior leaving an SM free and over every SM
 #   bash benchmarks/gpu_session.sh rows      rows per interior thread by grid size (interior_rows.py)
 #   bash benchmarks/gpu_session.sh load      the pressure-load step (bench_step --scene load)
 #   bash benchmarks/gpu_session.sh accuracy  speed against error on the GPU (speed_vs_error: sphere float64 and
@@ -97,7 +98,7 @@ for part in "$@"; do
         | grep -v "^Module\|^Warp" | tee "$out/bench-contact-spare.log" | tail -22 ;;
     tiles)
       timeout 560 python3 benchmarks/bench_step.py --device cuda --scene contact --repeats 3 --min-block 0.1 \
-        --eager-up-to 0 --sizes 1e6 1.6e7 6.4e7 --copy-mib 512 --overlap on \
+        --eager-up-to 0 --sizes 1e6 1.6e7 6.4e7 --copy-mib 512 --overlap on full \
         --interior march 16x64 32x64 8x128 2>&1 \
         | grep -v "^Module\|^Warp" | tee "$out/bench-contact-tiles.log" | tail -30 ;;
     pcr-lite)
