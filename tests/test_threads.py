@@ -78,8 +78,8 @@ def test_interior_rows_fill_the_device():
 
 class _OrderedStream:
     """Stands in on the CPU for the second CUDA stream of ``Solver.overlapped``: its launch runs at the fork
-    point (after the edges and row 2, before the face solve and the search) or where it is issued (after
-    them)."""
+    point (the step's start, before the edges and row 2, the face solve and the search) or where it is issued
+    (after them)."""
 
     def __init__(self, at_fork: bool):
         self.at_fork = at_fork
@@ -129,8 +129,8 @@ def test_two_stream_step_does_not_depend_on_the_order_of_its_branches(monkeypatc
     """On CUDA the interior below row 2 runs on a second stream beside the face solve and the contact search
     (``Solver.overlapped``; row 2 with the edges, ``advance_edges``' last threads), so nothing either branch
     writes may be read by the other. Run here in either
-    order, the interior before the search (it must not read what the solve writes) or after it (the search
-    must not read the interior below row 2: the face stress reads row 2, which stays on the step's stream),
+    order, the interior before the edges and the search (it must not read what they write) or after them (the
+    search must not read the interior below row 2: the face stress reads row 2, which stays on the step's stream),
     the step is bitwise that of one stream, for a contact run (free bottom: both faces) and a pressure load."""
     from warpplate.scenes import lamb_problem
 

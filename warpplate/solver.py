@@ -458,12 +458,13 @@ class Solver:
         return graphs
 
     def overlapped(self, interior: bool = True) -> bool:
-        """Whether the step runs the interior below row 2 on a second stream, beside the face solve (CUDA). The
-        face solve and the contact search read the new level only in the rows 0 and 1 (the faces' stencil) and
-        2 (the face stress' one-sided depth derivative, ``diagnostics.d_depth``), and the bottom face's two
-        rows; those come from the edge kernel, whose last threads do row 2 (``advance_edges``), and the
-        interior reads only level n and its own nodes of level n-1, which neither writes: the two branches touch
-        disjoint nodes and the result is bitwise the same (tests/test_threads.py runs them in either order).
+        """Whether the step runs the interior below row 2 on a second stream, beside the edges and the face
+        solve (CUDA), from the step's start. The face solve and the contact search read the new level only in
+        the rows 0 and 1 (the faces' stencil) and 2 (the face stress' one-sided depth derivative,
+        ``diagnostics.d_depth``), and the bottom face's two rows; those come from the edge kernel, whose last
+        threads do row 2 (``advance_edges``), which reads level n only; the interior reads only level n and its
+        own nodes of level n-1, which neither writes: the two branches touch disjoint nodes and the result is
+        bitwise the same (tests/test_threads.py runs the interior before the edges and after the search).
         Not with the far-field edges, which read the face row's first guess after the interior."""
         return (self.overlap and interior and self._two_streams and not self.far_field
                 and self._interior_width(self._box[1]) > 0
@@ -474,10 +475,10 @@ class Solver:
         s = self.state
         ctl = self._k_ctl
         side = self.overlapped(interior)
-        if interior:
+        if side:  # the rows below row 2 need nothing of this step (level n, and their own nodes of n-1): they wait
+            fork = self._fork_point()  # for its start only, but are issued after the face solve, so that the
+        if interior:  # solve's block is dispatched first
             self.advance_interior(side)
-        if side:  # the rows below row 2 wait for this point but are launched after the face solve: issued
-            fork = self._fork_point()  # first, the solve's block gets an SM before the interior's blocks fill them
         if self._load_factor is not None:
             wp.launch(ctl.load_at_step, dim=self.grid.nx,
                       inputs=[self.top_value, self._profile, self._load_factor, self._ctl])
