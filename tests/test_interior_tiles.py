@@ -78,3 +78,22 @@ def test_tiled_interior_on_the_cpu_runs_in_one_row_block():
     assert len(s.row_blocks(*s.grid.shape)) == 2
     s.interior_tile = (16, 64)
     assert s.row_blocks(*s.grid.shape) == [(2, s.grid.ny - 2)]
+
+
+def test_resident_blocks_by_registers_threads_and_shared_memory():
+    """``device.resident_blocks``, the occupancy that ``Solver._spare_sm`` relies on (one block an SM), against
+    the CUDA occupancy rules worked by hand for an H100 (sm_90: 65536 registers in units of 256 per warp,
+    2048 threads, 32 blocks, 228 KiB of shared memory with 1 KiB reserved per block) and an sm_89 card."""
+    from warpplate.device import resident_blocks
+
+    assert resident_blocks(96, 256) == 2  # the march in float32: 3072 registers a warp, 24576 a block
+    assert resident_blocks(96, 512) == 1  # 49152 of 65536
+    assert resident_blocks(126, 512) == 1  # float64: rounded up to 128 a thread, exactly 65536
+    assert resident_blocks(130, 512) == 0  # more than an SM holds
+    assert resident_blocks(255, 256) == 1  # the search's block: 256 x 256
+    assert resident_blocks(64, 1024) == 1 and resident_blocks(65, 1024) == 0
+    assert resident_blocks(32, 256) == 8  # 2048 threads an SM
+    assert resident_blocks(16, 32) == 32  # 32 blocks an SM
+    assert resident_blocks(64, 256, 17_664) == 4 and resident_blocks(32, 256, 17_664) == 8
+    assert resident_blocks(32, 256, 70_000) == 3  # 233472 // 71024
+    assert resident_blocks(32, 256, 0, arch=89) == 6 and resident_blocks(16, 32, 0, arch=89) == 16

@@ -594,7 +594,7 @@ class Solver:
         the block (``interior_tile`` is for 256 threads), so that each thread keeps as many nodes and the SM as
         many bytes in flight."""
         if self._spare is None:
-            tile = self.interior_tile
+            wp, tile = self._wp, self.interior_tile
             self._spare = (INTERIOR_BLOCK, 0, tile)
             item = np.dtype(self.np_dtype).itemsize
             for block_dim in (1024, 512, 256):
@@ -605,7 +605,9 @@ class Solver:
                     kernel, extra = self._k_elasto.interior_tiles_kernel(*grown), 2
                     shared = 2 * ((grown[0] + 2) * (grown[1] + 2) + grown[0] * grown[1]) * item
                 overload = kernel.add_overload(kernel.infer_argument_types(self._interior_args() + [0, 0, extra]))
-                if resident_blocks(overload, self.device, block_dim, shared) == 1:
+                regs = wp.get_cuda_kernel_properties(overload, self.device, INTERIOR_BLOCK)["register_count"]
+                if resident_blocks(regs, block_dim, shared, self.device.arch) == 1:
+                    wp.get_cuda_kernel_properties(overload, self.device, block_dim)  # (loaded for it)
                     self._spare = (block_dim, self.device.sm_count - 1, grown)
                     break
         return self._spare
