@@ -38,8 +38,7 @@ import warp as wp  # noqa: E402
 
 from warpplate.kernels.contact import (STAMP_BODY, STAMP_END, STAMP_NS, STAMP_SET, STAMP_START,  # noqa: E402
                                        STAMP_SUMMARY, TIMED_TRIALS, TRIAL_STAMPS, trial_join, vec12d)
-from warpplate.kernels.control import global_ns, sm_clock  # noqa: E402
-from warpplate.kernels.surfaces import block_sync  # noqa: E402
+from warpplate.kernels.control import block_sync, global_ns, sm_clock  # noqa: E402
 
 PRIMITIVE_THREADS = 256
 PHASES = ("face body", "set", "solve", "(a),(b)", "tally", "move", "summary", "log row")

@@ -25,10 +25,10 @@ import warp as wp
 from .control import (BOUNDARY_NOT_CONVERGED, CONTACT_BEYOND_OBSERVE, CONTACT_NOT_RESOLVED, ERROR, ERROR_STEP,
                       LOG_FORCE, LOG_INNER, LOG_NODES, LOG_OUTCOME, LOG_OVERLAP, LOG_PENETRATION, LOG_PREVIOUS,
                       LOG_RELEASED, LOG_SXX, LOG_SXX_NODE, LOG_TENSION, LOG_TRIALS, LOG_WORK, LOG_ZONES, STEP,
-                      STEP_SWEEPS, SWEEPS, close_step, global_ns, sm_clock)
+                      STEP_SWEEPS, SWEEPS, block_sync, close_step, global_ns, sm_clock)
 from .diagnostics import stress_at
 from .elastodynamics import lateral_weight
-from .surfaces import DISPLACEMENT, TRACTION, band_force, block_sync, face_body_in_block, face_solve
+from .surfaces import DISPLACEMENT, TRACTION, band_force, face_body_in_block, face_solve
 
 wp.set_module_options({"enable_backward": False})  # no adjoints: compile the forward kernels only
 

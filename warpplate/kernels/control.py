@@ -47,6 +47,13 @@ LOG_RELEASED = wp.constant(17)  # contact nodes released in tension during this 
 LOG_COLUMNS = 18
 
 
+@wp.func_native("WP_TILE_SYNC();")
+def block_sync():
+    # all threads of the block wait here and see each other's earlier writes (__syncthreads; the CPU's blocks
+    # of cooperative threads alike)
+    ...
+
+
 @wp.func_native("""
 #if defined(__CUDA_ARCH__)
 return clock64();

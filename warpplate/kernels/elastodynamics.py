@@ -26,6 +26,8 @@ from typing import Any
 
 import warp as wp
 
+from .control import block_sync
+
 wp.set_module_options({"enable_backward": False})  # no adjoints: compile the forward kernels only
 
 
@@ -524,6 +526,9 @@ def interior_tiles_kernel(tile_rows: int, tile_cols: int):
                 u_prev[j, i] = u_new
                 w_prev[j, i] = w_new
             k = k + threads
+        # the block's next tile (a grid-stride launch, Solver._spare_sm) reuses the shared memory, and Warp's
+        # tile_load of a new tile does not wait for the threads still reading this one
+        block_sync()
 
     return advance_interior_tiles
 

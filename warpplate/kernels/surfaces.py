@@ -44,7 +44,7 @@ from typing import Any
 
 import warp as wp
 
-from .control import BOUNDARY_NOT_CONVERGED, ERROR, ERROR_STEP, STEP, STEP_SWEEPS, SWEEPS, close_step
+from .control import BOUNDARY_NOT_CONVERGED, ERROR, ERROR_STEP, STEP, STEP_SWEEPS, SWEEPS, block_sync, close_step
 from .elastodynamics import edge_index, lateral_weight, stencil_row
 
 wp.set_module_options({"enable_backward": False})  # no adjoints: compile the forward kernels only
@@ -162,13 +162,6 @@ def relax_face_node(
     if not wp.isfinite(change):
         change = h.dtype(wp.inf)
     return u_new, w_new, change, wp.max(wp.abs(u_new), wp.abs(w_new))
-
-
-@wp.func_native("WP_TILE_SYNC();")
-def block_sync():
-    # all threads of the block wait here and see each other's earlier writes (__syncthreads; the CPU's blocks
-    # of cooperative threads alike)
-    ...
 
 
 @wp.func
