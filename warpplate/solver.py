@@ -443,7 +443,7 @@ class Solver:
         if self.device.is_cuda and not wp.is_conditional_graph_supported():
             return []
         graphs = []
-        if self.overlapped(interior):
+        if self.overlapped(interior) and self.spare_sm:
             self._spare_sm()  # (loads the interior for its block size before the capture)
         try:
             for parity in (0, 1):
