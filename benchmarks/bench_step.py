@@ -278,7 +278,7 @@ def run_case(wp, size: int, precision: str, geometry: str, device, device_name: 
     else:
         solver = build_solver(size, precision, geometry, device_name, face_solve)
         fill_random(solver)
-    solver.overlap, solver.spare_sm = overlap != "off", overlap == "on"
+    solver.overlap, solver.spare_sm = overlap != "off", overlap == "spare"
     solver.interior_tile = interior_tile(interior)
     setup = time.perf_counter() - t0
     g = solver.grid
@@ -295,14 +295,14 @@ def run_case(wp, size: int, precision: str, geometry: str, device, device_name: 
         t_step, c_step, calls = time_per_call(solver.step, sync, repeats, min_block)
         row["step_s"], row["step_cpu_s"], row["step_calls"] = t_step, c_step, calls
         row["sweeps"] = (solver.total_sweeps - sweeps0) / (solver.state.step - steps0)
-        row["streams"] = ("2" + ("" if solver.spare_sm else "f")) if solver.overlapped() else "1"
+        row["streams"] = ("2s" if solver.spare_sm else "2") if solver.overlapped() else "1"
     except BoundaryNotConverged as exc:
         row["error"] = f"Gauss-Seidel did not converge: {exc}"
         return row
     if size <= eager_up_to:  # the same step with the same launches, not captured (a host loop on the conditions)
         other = (build_contact_solver(size, precision, geometry, device_name, graphs=False, face_solve=face_solve)
                  if scene == "contact" else build_solver(size, precision, geometry, device_name, face_solve))
-        other.overlap, other.spare_sm = overlap != "off", overlap == "on"
+        other.overlap, other.spare_sm = overlap != "off", overlap == "spare"
         other.interior_tile = interior_tile(interior)
         if scene != "contact":
             other.use_graphs = False
@@ -355,11 +355,11 @@ def parse_args(argv=None):
     p.add_argument("--geometry", choices=("plane", "axisymmetric"), default="axisymmetric")
     p.add_argument("--face-solve", nargs="+", choices=("direct", "sweeps"), default=["direct"],
                    help="the surface solve(s) to time, side by side (default direct)")
-    p.add_argument("--overlap", nargs="+", choices=("on", "full", "off"), default=["on"],
+    p.add_argument("--overlap", nargs="+", choices=("on", "spare", "off"), default=["on"],
                    help="on: the interior below row 2 on a second CUDA stream beside the face solve "
-                        "(Solver.overlap, the default), leaving one SM free for it (Solver.spare_sm); full: the "
-                        "same with the interior over every SM; off: one stream; several: side by side (column "
-                        "'str', the streams the step used, 2f for full; always 1 on the CPU)")
+                        "(Solver.overlap, the default); spare: the same with the interior leaving one SM free for "
+                        "the face solve (Solver.spare_sm); off: one stream; several: side by side (column 'str', "
+                        "the streams the step used, 2s for spare; always 1 on the CPU)")
     p.add_argument("--interior", nargs="+", default=["march"],
                    help="the interior update: march (each thread down rows of a column, the default) or RxC "
                         "(a block per tile of R x C nodes through shared memory, Solver.interior_tile, e.g. 16x64); "
@@ -500,8 +500,8 @@ def main(argv=None) -> int:
     print("interior: the interior update (Solver.advance_interior; a graph replay on CUDA); step: Solver.step() "
           "(interior + load or contact-edge iteration + face sweeps to tolerance), captured as a graph where the "
           "device can;")
-    print("str: the CUDA streams of the step (2: the interior below row 2 beside the face solve, Solver.overlapped, "
-          "in blocks that leave one SM free for it, Solver.spare_sm; 2f: over every SM);")
+    print("str: the CUDA streams of the step (2: the interior below row 2 beside the face solve, Solver.overlapped; "
+          "2s: in blocks that leave one SM free for it, Solver.spare_sm);")
     print("eager step: the same launches not captured (host loop on the device conditions); graph x = eager / graph;")
     print("Mpt/s = nx*ny point updates per second; %bound = fraction of the copy-bandwidth bound; GS/step = mean "
           "Gauss-Seidel")

@@ -23,14 +23,14 @@
 #                                            contact tests, both solves at 1e4 and 1.6e7 here, at 1e4 in .baseline
 #   bash benchmarks/gpu_session.sh spare     the shared-memory PCR and the interior leaving an SM free: their CPU-against-GPU
 #                                            and spare-against-every-SM tests, then the contact step with both solves
-#                                            at 1e4, 2e5 and 1.6e7, the interior leaving an SM free and over every SM
+#                                            at 1e4, 2e5 and 1.6e7, the interior leaving an SM free and over every SM (--overlap spare on)
 #                                            (then baseline-solves for the tree before, and phases)
 #   bash benchmarks/gpu_session.sh first     the least for this tree in one call: the wide-face, contact (direct) and
 #                                            spare-SM tests, both solves at 1e4 and 2e5, and at 1.6e7 the direct
 #                                            solve with the interior leaving an SM free or not, by march or tiles
 #   bash benchmarks/gpu_session.sh tiles     the interior by tiles through shared memory against the march (bench_step
 #                                            --interior march 16x64 32x64 8x128; 1e6, 1.6e7, 6.4e7 points), the
-#                                            interior leaving an SM free and over every SM
+#                                            interior leaving an SM free and over every SM (--overlap spare on)
 #   bash benchmarks/gpu_session.sh rows      rows per interior thread by grid size (interior_rows.py)
 #   bash benchmarks/gpu_session.sh load      the pressure-load step (bench_step --scene load)
 #   bash benchmarks/gpu_session.sh accuracy  speed against error on the GPU (speed_vs_error: sphere float64 and
@@ -97,7 +97,7 @@ for part in "$@"; do
         -k "wide_faces or (agree_on_contact and direct) or leaving_an_sm or overlapped" 2>&1 \
         | grep -v "^Module\|^Warp" | tee "$out/devices-spare.log" | tail -8
       timeout 330 python3 benchmarks/bench_step.py --device cuda --scene contact --repeats 3 --min-block 0.1 \
-        --eager-up-to 0 --sizes 1e4 2e5 1.6e7 --copy-mib 512 --face-solve direct sweeps --overlap on full 2>&1 \
+        --eager-up-to 0 --sizes 1e4 2e5 1.6e7 --copy-mib 512 --face-solve direct sweeps --overlap on spare 2>&1 \
         | grep -v "^Module\|^Warp" | tee "$out/bench-contact-spare.log" | tail -22 ;;
     first)
       timeout 150 python3 -m pytest -q -s -p no:cacheprovider tests/test_devices.py \
@@ -107,11 +107,11 @@ for part in "$@"; do
         --eager-up-to 0 --sizes 1e4 2e5 --copy-mib 512 --face-solve direct sweeps 2>&1 \
         | grep -v "^Module\|^Warp" | tee "$out/bench-contact-small.log" | tail -8
       timeout 240 python3 benchmarks/bench_step.py --device cuda --scene contact --repeats 3 --min-block 0.1 \
-        --eager-up-to 0 --sizes 1.6e7 --copy-mib 512 --overlap on full \
+        --eager-up-to 0 --sizes 1.6e7 --copy-mib 512 --overlap on spare \
         --interior march 16x64 2>&1 | grep -v "^Module\|^Warp" | tee "$out/bench-contact-large.log" | tail -20 ;;
     tiles)
       timeout 560 python3 benchmarks/bench_step.py --device cuda --scene contact --repeats 3 --min-block 0.1 \
-        --eager-up-to 0 --sizes 1e6 1.6e7 6.4e7 --copy-mib 512 --overlap on full \
+        --eager-up-to 0 --sizes 1e6 1.6e7 6.4e7 --copy-mib 512 --overlap on spare \
         --interior march 16x64 32x64 8x128 2>&1 \
         | grep -v "^Module\|^Warp" | tee "$out/bench-contact-tiles.log" | tail -30 ;;
     pcr-lite)

@@ -216,7 +216,8 @@ class Solver:
     use_active_region = True  # from rest, update only where the waves can have reached (``active_region``)
     log_energy = False  # also log the plate's kinetic and strain energy at every step (two full-grid passes)
     overlap = True  # CUDA: the interior below row 2 runs on a second stream beside the face solve (``overlapped``)
-    spare_sm = True  # CUDA, overlapped steps: the interior leaves one SM free for the one-block kernel (``_spare_sm``)
+    spare_sm = False  # CUDA, overlapped steps: the interior leaves an SM free for the one-block kernel (``_spare_sm``;
+    # off until measured on a GPU: docs/performance.md, "An SM left free for the search")
     interior_tile = None  # (rows, columns): the interior by tiles through shared memory; None: by columns (march)
 
     def __init__(self, problem: Problem, grid: Grid | None = None, *, _time_step: float | None = None):
