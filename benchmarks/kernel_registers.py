@@ -31,8 +31,8 @@ import sys
 import tempfile
 
 EIATTR_REGCOUNT = 0x2F
-INTERIOR_TILES = ((16, 64), (32, 64), (8, 128))  # those of gpu_session.sh tiles
 EIFMT_SVAL = 0x04
+INTERIOR_TILES = ((16, 64), (32, 64), (8, 128))  # the tiled interiors of gpu_session.sh tiles
 
 
 def cubin_registers(path: str) -> dict[str, int]:

@@ -254,7 +254,7 @@ class Solver:
         self._box = self.grid.shape
         self._face_threads = 1 if self.device.is_cpu else FACE_BLOCK
         self._two_streams, self._side, self._fork = self.device.is_cuda, None, None  # (``overlapped``)
-        self._spare = None  # (``_spare_sm``)
+        self._spare = {}  # {interior_tile: ``_spare_sm``}
         self._views = None  # (``_host_views``)
         with wp.ScopedDevice(self.device):
             z = lambda: wp.zeros(self.grid.shape, dtype=dt_)  # noqa: E731
@@ -567,21 +567,27 @@ class Solver:
         wp = self._wp
         with wp.ScopedDevice(self.device):
             tile, block_dim, max_blocks = self.interior_tile, INTERIOR_BLOCK, 0
+            kernel, dim, last = self._interior_grid(tile, j0, j1, width)
             if stream is not None and self.spare_sm:
                 spare_dim, spare_blocks, spare_tile = self._spare_sm()
-                blocks = (-(-(j1 - j0) // spare_tile[0]) * -(-width // spare_tile[1]) if tile is not None
-                          else -(-(j1 - j0) // interior_rows(False, j1 - j0, width)) * width / spare_dim)
+                spare_grid = self._interior_grid(spare_tile, j0, j1, width)
+                blocks = spare_grid[1][0] * spare_grid[1][1] / (spare_dim if tile is None else 1)  # (a tile: a block)
                 if spare_blocks and blocks > spare_blocks:
-                    tile, block_dim, max_blocks = spare_tile, spare_dim, spare_blocks
+                    (kernel, dim, last), block_dim, max_blocks = spare_grid, spare_dim, spare_blocks
             self.interior_blocks = (block_dim, max_blocks)  # the last launch's (block size, cap; 0: none)
-            if tile is None:
-                rows = interior_rows(self.device.is_cpu, j1 - j0, width)
-                wp.launch(self._k_elasto.advance_interior, dim=(-(-(j1 - j0) // rows), width),
-                          inputs=args + [j0, j1, rows], stream=stream, block_dim=block_dim, max_blocks=max_blocks)
-            else:
-                wp.launch_tiled(self._k_elasto.interior_tiles_kernel(*tile),
-                                dim=[-(-(j1 - j0) // tile[0]), -(-width // tile[1])], inputs=args + [j0, j1, 2 + width],
-                                stream=stream, block_dim=block_dim, max_blocks=max_blocks)
+            launch = wp.launch if tile is None else wp.launch_tiled
+            launch(kernel, dim=dim, inputs=args + [j0, j1, last], stream=stream, block_dim=block_dim,
+                   max_blocks=max_blocks)
+
+    def _interior_grid(self, tile, j0: int, j1: int, width: int):
+        """(kernel, launch dimensions, last argument) of the interior update of rows [j0, j1) and ``width``
+        columns: the march (``tile`` None; the rows a thread marches down) or tiles of ``tile`` nodes (a block
+        per tile, ``launch_tiled``; the last column)."""
+        if tile is None:
+            rows = interior_rows(self.device.is_cpu, j1 - j0, width)
+            return self._k_elasto.advance_interior, [-(-(j1 - j0) // rows), width], rows
+        return (self._k_elasto.interior_tiles_kernel(*tile), [-(-(j1 - j0) // tile[0]), -(-width // tile[1])],
+                2 + width)
 
     def _spare_sm(self) -> tuple[int, int, tuple[int, int] | None]:
         """(threads per block, blocks, tile) of an interior launch that leaves one SM free, or (256, 0, tile)
@@ -594,9 +600,10 @@ class Solver:
         whichever of the two is dispatched first, an SM stays free for the other's block. Tiles grow in rows with
         the block (``interior_tile`` is for 256 threads), so that each thread keeps as many nodes and the SM as
         many bytes in flight."""
-        if self._spare is None:
-            wp, tile = self._wp, self.interior_tile
-            self._spare = (INTERIOR_BLOCK, 0, tile)
+        tile = self.interior_tile
+        if tile not in self._spare:
+            wp = self._wp
+            self._spare[tile] = (INTERIOR_BLOCK, 0, tile)
             item = np.dtype(self.np_dtype).itemsize
             for block_dim in (1024, 512, 256):
                 if tile is None:
@@ -609,9 +616,9 @@ class Solver:
                 regs = wp.get_cuda_kernel_properties(overload, self.device, INTERIOR_BLOCK)["register_count"]
                 if resident_blocks(regs, block_dim, shared, self.device.arch) == 1:
                     wp.get_cuda_kernel_properties(overload, self.device, block_dim)  # (loaded for it)
-                    self._spare = (block_dim, self.device.sm_count - 1, grown)
+                    self._spare[tile] = (block_dim, self.device.sm_count - 1, grown)
                     break
-        return self._spare
+        return self._spare[tile]
 
     def _side_stream(self):
         """The second CUDA stream of ``overlapped`` steps (made at its first use)."""
