@@ -279,7 +279,7 @@ def run_case(wp, size: int, precision: str, geometry: str, device, device_name: 
         solver = build_solver(size, precision, geometry, device_name, face_solve)
         fill_random(solver)
     solver.overlap, solver.spare_sm = overlap != "off", overlap == "spare"
-    solver.interior_tile = interior_tile(interior)
+    solver.interior_registers = interior_registers(interior)
     setup = time.perf_counter() - t0
     g = solver.grid
     sync = lambda: wp.synchronize_device(device)  # noqa: E731
@@ -303,7 +303,7 @@ def run_case(wp, size: int, precision: str, geometry: str, device, device_name: 
         other = (build_contact_solver(size, precision, geometry, device_name, graphs=False, face_solve=face_solve)
                  if scene == "contact" else build_solver(size, precision, geometry, device_name, face_solve))
         other.overlap, other.spare_sm = overlap != "off", overlap == "spare"
-        other.interior_tile = interior_tile(interior)
+        other.interior_registers = interior_registers(interior)
         if scene != "contact":
             other.use_graphs = False
             fill_random(other)
@@ -338,9 +338,9 @@ def run_case(wp, size: int, precision: str, geometry: str, device, device_name: 
     return row
 
 
-def interior_tile(name: str):
-    """``Solver.interior_tile`` for an ``--interior`` choice: None for march, (rows, columns) for RxC."""
-    return None if name == "march" else tuple(int(v) for v in name.split("x"))
+def interior_registers(name: str):
+    """``Solver.interior_registers`` for an ``--interior`` choice: None for march, R for march@R."""
+    return int(name[6:]) if name.startswith("march@") else None
 
 
 # -- the driver ---------------------------------------------------------------------------------------------
@@ -361,9 +361,9 @@ def parse_args(argv=None):
                         "the face solve (Solver.spare_sm); off: one stream; several: side by side (column 'str', "
                         "the streams the step used, 2s for spare; always 1 on the CPU)")
     p.add_argument("--interior", nargs="+", default=["march"],
-                   help="the interior update: march (each thread down rows of a column, the default) or RxC "
-                        "(a block per tile of R x C nodes through shared memory, Solver.interior_tile, e.g. 16x64); "
-                        "several: side by side (column 'intr')")
+                   help="the interior update: march (each thread down rows of a column, as compiled: the "
+                        "default) or march@R (the same with at most R registers a thread on CUDA, "
+                        "Solver.interior_registers, 16 <= R <= 255); several: side by side (column 'intr')")
     p.add_argument("--scene", choices=("load", "contact"), default="load",
                    help="load: pressure on a free plate (both faces swept); contact: the full contact step (a flat "
                         "punch pressed into a clamped plate)")
@@ -381,8 +381,9 @@ def parse_args(argv=None):
     if a.copy_mib is not None and a.copy_mib < 256:
         p.error("--copy-mib must be >= 256")
     for name in a.interior:
-        if name != "march" and not re.fullmatch(r"[1-9]\d{0,2}x[1-9]\d{0,3}", name):
-            p.error(f"--interior {name!r} is out of range: allowed march or RxC, R and C positive integers (e.g. 16x64)")
+        capped = re.fullmatch(r"march@(\d{1,3})", name)
+        if name != "march" and not (capped and 16 <= int(capped[1]) <= 255):
+            p.error(f"--interior {name!r} is out of range: allowed march or march@R with 16 <= R <= 255 registers")
     return a
 
 
@@ -477,7 +478,7 @@ def main(argv=None) -> int:
                   f"{row['step_calls']} calls per block", flush=True)
 
     print()
-    head = (f"{'points':>9} {'nx x ny':>13} {'prec':>7} {'solve':>6} {'str':>3} {'intr':>6} | {'interior':>10} {'Mpt/s':>9} {'%bound':>7} | "
+    head = (f"{'points':>9} {'nx x ny':>13} {'prec':>7} {'solve':>6} {'str':>3} {'intr':>9} | {'interior':>10} {'Mpt/s':>9} {'%bound':>7} | "
             f"{'step':>10} {'Mpt/s':>9} {'%bound':>7} {'GS/step':>7} {'int/step':>8} {'us/sweep':>8} | {'bound Mpt/s':>11}"
             f" | {'eager step':>10} {'graph x':>7}")
     print(head)
@@ -489,7 +490,7 @@ def main(argv=None) -> int:
             continue
         pi = r["points"] / r["interior_s"]
         ps = r["points"] / r["step_s"]
-        print(f"{r['points']:>9.2e} {grid:>13} {r['precision']:>7} {r['face_solve']:>6} {r['streams']:>3} {r['interior']:>6} | "
+        print(f"{r['points']:>9.2e} {grid:>13} {r['precision']:>7} {r['face_solve']:>6} {r['streams']:>3} {r['interior']:>9} | "
               f"{fmt_t(r['interior_s']):>10} {pi / 1e6:>9.1f} "
               f"{100 * pi / r['bound']:>6.1f}% | {fmt_t(r['step_s']):>10} {ps / 1e6:>9.1f} "
               f"{100 * ps / r['bound']:>6.1f}% {r['sweeps']:>7.1f} {100 * r['interior_s'] / r['step_s']:>7.1f}% "

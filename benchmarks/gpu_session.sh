@@ -26,11 +26,11 @@
 #                                            at 1e4, 2e5 and 1.6e7, the interior leaving an SM free and over every SM (--overlap spare on)
 #                                            (then baseline-solves for the tree before, and phases)
 #   bash benchmarks/gpu_session.sh first     the least for this tree in one call: the wide-face, contact (direct) and
-#                                            spare-SM tests, both solves at 1e4 and 2e5, and at 1.6e7 the direct
-#                                            solve with the interior leaving an SM free or not, by march or tiles
-#   bash benchmarks/gpu_session.sh tiles     the interior by tiles through shared memory against the march (bench_step
-#                                            --interior march 16x64 32x64 8x128; 1e6, 1.6e7, 6.4e7 points), the
-#                                            interior leaving an SM free and over every SM (--overlap spare on)
+#                                            spare-SM tests (march as compiled and capped at 64 registers), both
+#                                            solves at 1e4 and 2e5, and at 1.6e7 the march as compiled and capped
+#   bash benchmarks/gpu_session.sh registers the march with a register cap against the compiler's count (its spare-SM
+#                                            test, then bench_step --interior march march@48 march@64 march@80 at
+#                                            2e5, 1.6e7 and 6.4e7 points, --overlap spare)
 #   bash benchmarks/gpu_session.sh rows      rows per interior thread by grid size (interior_rows.py)
 #   bash benchmarks/gpu_session.sh load      the pressure-load step (bench_step --scene load)
 #   bash benchmarks/gpu_session.sh accuracy  speed against error on the GPU (speed_vs_error: sphere float64 and
@@ -103,17 +103,19 @@ for part in "$@"; do
       timeout 150 python3 -m pytest -q -s -p no:cacheprovider tests/test_devices.py \
         -k "wide_faces or (agree_on_contact and direct) or leaving_an_sm" 2>&1 \
         | grep -v "^Module\|^Warp" | tee "$out/devices-first.log" | tail -8
-      timeout 120 python3 benchmarks/bench_step.py --device cuda --scene contact --repeats 3 --min-block 0.1 \
+      timeout 200 python3 benchmarks/bench_step.py --device cuda --scene contact --repeats 3 --min-block 0.1 \
         --eager-up-to 0 --sizes 1e4 2e5 --copy-mib 512 --face-solve direct sweeps 2>&1 \
         | grep -v "^Module\|^Warp" | tee "$out/bench-contact-small.log" | tail -8
-      timeout 240 python3 benchmarks/bench_step.py --device cuda --scene contact --repeats 3 --min-block 0.1 \
-        --eager-up-to 0 --sizes 1.6e7 --copy-mib 512 --overlap on spare \
-        --interior march 16x64 2>&1 | grep -v "^Module\|^Warp" | tee "$out/bench-contact-large.log" | tail -20 ;;
-    tiles)
-      timeout 560 python3 benchmarks/bench_step.py --device cuda --scene contact --repeats 3 --min-block 0.1 \
-        --eager-up-to 0 --sizes 1e6 1.6e7 6.4e7 --copy-mib 512 --overlap on spare \
-        --interior march 16x64 32x64 8x128 2>&1 \
-        | grep -v "^Module\|^Warp" | tee "$out/bench-contact-tiles.log" | tail -30 ;;
+      timeout 220 python3 benchmarks/bench_step.py --device cuda --scene contact --repeats 3 --min-block 0.1 \
+        --eager-up-to 0 --sizes 1.6e7 --copy-mib 512 --interior march march@64 2>&1 \
+        | grep -v "^Module\|^Warp" | tee "$out/bench-contact-large.log" | tail -12 ;;
+    registers)
+      timeout 150 python3 -m pytest -q -s -p no:cacheprovider tests/test_devices.py -k "leaving_an_sm" 2>&1 \
+        | grep -v "^Module\|^Warp" | tee "$out/devices-registers.log" | tail -8
+      timeout 420 python3 benchmarks/bench_step.py --device cuda --scene contact --repeats 3 --min-block 0.1 \
+        --eager-up-to 0 --sizes 2e5 1.6e7 6.4e7 --copy-mib 512 --overlap spare \
+        --interior march march@48 march@64 march@80 2>&1 \
+        | grep -v "^Module\|^Warp" | tee "$out/bench-contact-registers.log" | tail -30 ;;
     pcr-lite)
       timeout 100 python3 -m pytest -q -s -p no:cacheprovider tests/test_devices.py \
         -k "wide_faces or (agree_on_contact and direct)" 2>&1 \

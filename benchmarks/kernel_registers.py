@@ -32,7 +32,7 @@ import tempfile
 
 EIATTR_REGCOUNT = 0x2F
 EIFMT_SVAL = 0x04
-INTERIOR_TILES = ((16, 64), (32, 64), (8, 128))  # the tiled interiors of gpu_session.sh tiles
+MARCH_CAPS = (64, 80)  # the register caps of the march in gpu_session.sh registers (Solver.interior_registers)
 
 
 def cubin_registers(path: str) -> dict[str, int]:
@@ -117,8 +117,8 @@ def instantiate() -> None:
         s = Solver(dataclasses.replace(p, numerics=dataclasses.replace(p.numerics, face_solve=face_solve)))
         for _ in range(3):
             s.step()
-        for tile in INTERIOR_TILES:  # the tiled interior (Solver.interior_tile)
-            s.interior_tile = tile
+        for cap in MARCH_CAPS:  # the march with a register cap (Solver.interior_registers)
+            s.interior_registers = cap
             s.advance_interior()
 
 
@@ -146,9 +146,9 @@ def main(argv=None) -> int:
         for direct in (True, False):  # the one-block kernels, built for each face solve in a module of their own
             k = factory(direct)
             units.append((short, k.module, lambda name, k=k: k, " (direct)" if direct else " (sweeps)"))
-    for tile in INTERIOR_TILES:
-        k = elastodynamics.interior_tiles_kernel(*tile)
-        units.append(("elastodynamics", k.module, lambda name, k=k: k, f" ({tile[0]}x{tile[1]})"))
+    for cap in MARCH_CAPS:
+        k = elastodynamics.march_kernel(cap)
+        units.append(("elastodynamics", k.module, lambda name, k=k: k, f" (<= {cap})"))
     for short, module, kernel_named, suffix in units:
         paths = wp.compile_aot_module(module, arch=args.arch, use_ptx=False)
         regs, spills = {}, {}

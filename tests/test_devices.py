@@ -233,13 +233,13 @@ def test_cpu_and_gpu_agree_on_wide_faces(scene):
 
 @pytest.mark.skipif(not _cuda_available(), reason="no CUDA device here (CI has none; run on a GPU machine)")
 @pytest.mark.parametrize("precision", ["float64", "float32"])
-@pytest.mark.parametrize("tile", [None, (16, 64)])
-def test_interior_leaving_an_sm_free_equals_every_sm_on_gpu(precision, tile):
+@pytest.mark.parametrize("registers", [None, 64])
+def test_interior_leaving_an_sm_free_equals_every_sm_on_gpu(precision, registers):
     """An overlapped step whose interior runs in the blocks of ``Solver._spare_sm`` (one per SM but one, a
-    grid-stride loop; a grid of 200 cells/H and 1000 columns, more interior threads than those blocks hold)
+    grid-stride loop; a grid of 200 cells/H and 4000 columns, more interior threads than those blocks hold)
     gives the same contact history and field bit for bit as the interior over every SM and as one stream; the
-    march down columns and the tiles through shared memory (``Solver.interior_tile``), and these two against
-    each other."""
+    march as compiled and with a register cap (``Solver.interior_registers``), each against the march as
+    compiled on one stream."""
     import dataclasses
 
     from warpplate.grid import Grid
@@ -247,12 +247,13 @@ def test_interior_leaving_an_sm_free_equals_every_sm_on_gpu(precision, tile):
 
     num = Numerics(cells_per_h=200, device="cuda", precision=precision)
     p = Problem(plate=Plate(bottom="clamped"), indenter=Indenter(shape="flat", radius=0.5),
-                drive=Drive(velocity=0.01), t_end=0.5, observe=0.2, numerics=num)
-    g = dataclasses.replace(Grid.for_problem(p), nx=1000, reason="interior over more threads than one wave")
+                drive=Drive(velocity=0.01), t_end=0.5, observe=0.8, numerics=num)
+    g = dataclasses.replace(Grid.for_problem(p), nx=4000, reason="interior over more threads than one wave")
     results = []
-    for overlap, spare, tiled in ((True, True, tile), (True, False, tile), (False, False, tile), (False, False, None)):
+    for overlap, spare, regs in ((True, True, registers), (True, False, registers), (False, False, registers),
+                                 (False, False, None)):
         s = Solver(p, g)
-        s.use_active_region, s.overlap, s.spare_sm, s.interior_tile = False, overlap, spare, tiled
+        s.use_active_region, s.overlap, s.spare_sm, s.interior_registers = False, overlap, spare, regs
         for _ in range(30):
             s.step()
         s.sync()

@@ -48,16 +48,13 @@ def numpy_dtype(precision: str):
     return {"float32": np.float32, "float64": np.float64}[precision]
 
 
-def resident_blocks(registers: int, block_dim: int, shared_bytes: int = 0, arch: int = 90) -> int:
-    """Blocks of ``block_dim`` threads of a CUDA kernel of ``registers`` registers per thread and
-    ``shared_bytes`` of shared memory per block that one SM of compute capability ``arch`` (x 10) holds at once:
-    65536 registers an SM, allocated to each warp in units of 256; at most 2048 threads and 32 blocks an SM (1536
-    and 16 on sm_86, sm_87 and sm_89); 228 KiB of shared memory an SM (100 KiB on sm_86 and sm_89, 164 KiB on
-    sm_80 and sm_87), 1 KiB of it reserved per block. (The registers of a compiled kernel:
-    ``wp.get_cuda_kernel_properties``; Warp sets no launch bounds, so they do not depend on the block size.)"""
+def resident_blocks(registers: int, block_dim: int, arch: int = 90) -> int:
+    """Blocks of ``block_dim`` threads of a CUDA kernel of ``registers`` registers per thread, without shared
+    memory, that one SM of compute capability ``arch`` (x 10) holds at once: 65536 registers an SM, allocated to
+    each warp in units of 256; at most 2048 threads and 32 blocks an SM (1536 and 16 on sm_86, sm_87 and sm_89).
+    (The registers of a compiled kernel: ``wp.get_cuda_kernel_properties``; Warp sets no launch bounds, so they
+    do not depend on the block size.)"""
     small = arch in (86, 87, 89)
     warps = -(-block_dim // 32)
     per_warp = -(-registers * 32 // 256) * 256
-    shared_sm = {80: 164, 86: 100, 87: 164, 89: 100}.get(arch, 228) * 1024
-    by_shared = shared_sm // (shared_bytes + 1024) if shared_bytes else 32
-    return min(65536 // (per_warp * warps), (1536 if small else 2048) // block_dim, 16 if small else 32, by_shared)
+    return min(65536 // (per_warp * warps), (1536 if small else 2048) // block_dim, 16 if small else 32)

@@ -50,9 +50,10 @@ def interior_rows(cpu: bool, rows: int, width: int) -> int:
 
 def face_solve_for(face_solve: str, cuda: bool, precision: str) -> str:
     """The surface solve that runs: ``face_solve`` as given, or for ``auto`` the faster one where measured side by
-    side (one H100, the contact step, docs/performance.md: float32 the sweeps 40.1 against 51.9 us at 1e4 points
-    and 574 against 757 us at 1.6e7; float64 direct 66.3 against 77.0 us and 1.05 against 1.31 ms; on the CPU
-    direct, 263-266 against 271-317 us at 1e4)."""
+    side (the contact step, docs/performance.md, "Measured on an H200": float32 the sweeps, 44.5 against 42.7 us
+    at 1e4 points (within the noise), 58.6 against 82.1 us at 2e5 and 465 against 489 us at 1.6e7; float64
+    direct, 49.8 against 74.5-81.8 us, 97.2 against 125.2 us and 0.86 against 1.23 ms; on the CPU direct,
+    263-266 against 271-317 us at 1e4)."""
     if face_solve != "auto":
         return face_solve
     return "sweeps" if cuda and precision == "float32" else "direct"
@@ -216,9 +217,11 @@ class Solver:
     use_active_region = True  # from rest, update only where the waves can have reached (``active_region``)
     log_energy = False  # also log the plate's kinetic and strain energy at every step (two full-grid passes)
     overlap = True  # CUDA: the interior below row 2 runs on a second stream beside the face solve (``overlapped``)
-    spare_sm = False  # CUDA, overlapped steps: the interior leaves an SM free for the one-block kernel (``_spare_sm``;
-    # off until measured on a GPU: docs/performance.md, "An SM left free for the search")
-    interior_tile = None  # (rows, columns): the interior by tiles through shared memory; None: by columns (march)
+    spare_sm = True  # CUDA, overlapped steps: the interior leaves an SM free for the one-block kernel (``_spare_sm``;
+    # on an H200 the contact step at 1.6e7 points, float32, direct solve: 482 against 628 us, float64 864 against
+    # 866; at 1e4 and 2e5 the same within the noise: docs/performance.md, "An SM left free for the search")
+    interior_registers = None  # CUDA: at most this many registers a thread of the march (``march_kernel``); None:
+    # the compiler's count (96 / 126, float32 / float64, on sm_90)
 
     def __init__(self, problem: Problem, grid: Grid | None = None, *, _time_step: float | None = None):
         import warp as wp
@@ -254,7 +257,7 @@ class Solver:
         self._box = self.grid.shape
         self._face_threads = 1 if self.device.is_cpu else FACE_BLOCK
         self._two_streams, self._side, self._fork = self.device.is_cuda, None, None  # (``overlapped``)
-        self._spare = {}  # {interior_tile: ``_spare_sm``}
+        self._spare = {}  # {interior_registers: ``_spare_sm``}
         self._views = None  # (``_host_views``)
         with wp.ScopedDevice(self.device):
             z = lambda: wp.zeros(self.grid.shape, dtype=dt_)  # noqa: E731
@@ -353,13 +356,11 @@ class Solver:
     # -- the time step --------------------------------------------------------------------------------------
     def row_blocks(self, rows: int, cols: int) -> list[tuple[int, int]]:
         """The interior rows [2, min(rows, ny - 2)) of a box rows x cols, split into one block per core on the CPU
-        (one block on CUDA, or below CPU_SPLIT_POINTS points, where a single launch is faster; one block for a
-        tiled interior, ``interior_tile``: Warp's CPU tiles keep their shared memory in one buffer, and two tiled
-        launches at once from two threads crash)."""
+        (one block on CUDA, or below CPU_SPLIT_POINTS points, where a single launch is faster)."""
         last = min(rows, self.grid.ny - 2)
         if last <= 2:
             return []
-        if self._threads > 1 and rows * cols >= CPU_SPLIT_POINTS and self.interior_tile is None:
+        if self._threads > 1 and rows * cols >= CPU_SPLIT_POINTS:
             edges = np.linspace(2, last, self._threads + 1).round().astype(int)
             return [(int(a), int(b)) for a, b in zip(edges[:-1], edges[1:])]
         return [(2, last)]
@@ -412,7 +413,8 @@ class Solver:
             graphs = None
             while self.use_graphs and graphs is None:
                 side = self.overlapped(not threaded)
-                key = (box, threaded, self._dt2, self.log_energy, side)  # (captured again if dt was changed)
+                key = (box, threaded, self._dt2, self.log_energy, side, self.spare_sm,
+                       self.interior_registers)  # (captured again if dt or the interior's launch was changed)
                 if key not in self._graphs:
                     try:
                         self._graphs[key] = self._capture(box, interior=not threaded)
@@ -560,65 +562,50 @@ class Solver:
         return (min(rows, 2) + max(0, rows - max(2, ny - 2))) * cols + middle * per_row
 
     def _launch_rows(self, args, j0: int, j1: int, width: int, stream=None) -> None:
-        """The interior update of rows [j0, j1) and ``width`` columns from column 2: each thread marching down
-        rows of a column (``advance_interior``), or with ``interior_tile`` a block per tile of nodes
-        (``interior_tiles_kernel``); on the second stream of an ``overlapped`` step (``stream``) in the blocks of
-        ``_spare_sm`` where the launch would fill every SM."""
+        """The interior update of rows [j0, j1) and ``width`` columns from column 2, each thread marching down
+        rows of a column (``advance_interior``); on the second stream of an ``overlapped`` step (``stream``) in
+        the blocks of ``_spare_sm`` where the launch would fill every SM."""
         wp = self._wp
+        rows = interior_rows(self.device.is_cpu, j1 - j0, width)
+        dim = [-(-(j1 - j0) // rows), width]
+        block_dim, max_blocks = INTERIOR_BLOCK, 0
+        if stream is not None and self.spare_sm:
+            spare_dim, spare_blocks = self._spare_sm()
+            if spare_blocks and dim[0] * dim[1] / spare_dim > spare_blocks:
+                block_dim, max_blocks = spare_dim, spare_blocks
+        self.interior_blocks = (block_dim, max_blocks)  # the last launch's (block size, cap; 0: none)
         with wp.ScopedDevice(self.device):
-            tile, block_dim, max_blocks = self.interior_tile, INTERIOR_BLOCK, 0
-            kernel, dim, last = self._interior_grid(tile, j0, j1, width)
-            if stream is not None and self.spare_sm:
-                spare_dim, spare_blocks, spare_tile = self._spare_sm()
-                spare_grid = self._interior_grid(spare_tile, j0, j1, width)
-                blocks = spare_grid[1][0] * spare_grid[1][1] / (spare_dim if tile is None else 1)  # (a tile: a block)
-                if spare_blocks and blocks > spare_blocks:
-                    (kernel, dim, last), block_dim, max_blocks = spare_grid, spare_dim, spare_blocks
-            self.interior_blocks = (block_dim, max_blocks)  # the last launch's (block size, cap; 0: none)
-            launch = wp.launch if tile is None else wp.launch_tiled
-            launch(kernel, dim=dim, inputs=args + [j0, j1, last], stream=stream, block_dim=block_dim,
-                   max_blocks=max_blocks)
+            wp.launch(self._march(), dim=dim, inputs=args + [j0, j1, rows], stream=stream, block_dim=block_dim,
+                      max_blocks=max_blocks)
 
-    def _interior_grid(self, tile, j0: int, j1: int, width: int):
-        """(kernel, launch dimensions, last argument) of the interior update of rows [j0, j1) and ``width``
-        columns: the march (``tile`` None; the rows a thread marches down) or tiles of ``tile`` nodes (a block
-        per tile, ``launch_tiled``; the last column)."""
-        if tile is None:
-            rows = interior_rows(self.device.is_cpu, j1 - j0, width)
-            return self._k_elasto.advance_interior, [-(-(j1 - j0) // rows), width], rows
-        return (self._k_elasto.interior_tiles_kernel(*tile), [-(-(j1 - j0) // tile[0]), -(-width // tile[1])],
-                2 + width)
-
-    def _spare_sm(self) -> tuple[int, int, tuple[int, int] | None]:
-        """(threads per block, blocks, tile) of an interior launch that leaves one SM free, or (256, 0, tile)
-        where none does. The one-block kernel (search or face solve) needs a whole SM (256 threads x ~255
-        registers), and the block scheduler gives it one only when one is empty: an interior launched in
-        thousands of blocks is dispatched first and keeps every SM busy to its end, so its branch and the
-        search's ran one after the other (docs/performance.md, "Two streams on CUDA"). Instead the interior runs
-        in blocks of the largest size of 1024, 512 and 256 of which one SM holds one at a time (by the kernel's
-        registers and, for tiles, shared memory), at most one block per SM but one (a grid-stride loop);
-        whichever of the two is dispatched first, an SM stays free for the other's block. Tiles grow in rows with
-        the block (``interior_tile`` is for 256 threads), so that each thread keeps as many nodes and the SM as
-        many bytes in flight."""
-        tile = self.interior_tile
-        if tile not in self._spare:
+    def _spare_sm(self) -> tuple[int, int]:
+        """(threads per block, blocks) of an interior launch that leaves one SM free, or (256, 0) where none
+        does. The one-block kernel (search or face solve) needs a whole SM (256 threads x ~255 registers), and the
+        block scheduler gives it one only when one is empty: an interior launched in thousands of blocks is
+        dispatched first and keeps every SM busy to its end, so its branch and the search's ran one after the
+        other (docs/performance.md, "Two streams on CUDA"). Instead the interior runs in blocks of the largest
+        size of 1024, 512 and 256 of which one SM holds one at a time (by the kernel's registers), at most one
+        block per SM but one (a grid-stride loop); whichever of the two is dispatched first, an SM stays free
+        for the other's block."""
+        key = self.interior_registers
+        if key not in self._spare:
             wp = self._wp
-            self._spare[tile] = (INTERIOR_BLOCK, 0, tile)
-            item = np.dtype(self.np_dtype).itemsize
+            self._spare[key] = (INTERIOR_BLOCK, 0)
+            kernel = self._march()
+            overload = kernel.add_overload(kernel.infer_argument_types(self._interior_args() + [0, 0, 1]))
+            regs = wp.get_cuda_kernel_properties(overload, self.device, INTERIOR_BLOCK)["register_count"]
             for block_dim in (1024, 512, 256):
-                if tile is None:
-                    kernel, extra, shared, grown = self._k_elasto.advance_interior, 1, 0, None
-                else:
-                    grown = (tile[0] * block_dim // INTERIOR_BLOCK, tile[1])
-                    kernel, extra = self._k_elasto.interior_tiles_kernel(*grown), 2
-                    shared = 2 * ((grown[0] + 2) * (grown[1] + 2) + grown[0] * grown[1]) * item
-                overload = kernel.add_overload(kernel.infer_argument_types(self._interior_args() + [0, 0, extra]))
-                regs = wp.get_cuda_kernel_properties(overload, self.device, INTERIOR_BLOCK)["register_count"]
-                if resident_blocks(regs, block_dim, shared, self.device.arch) == 1:
+                if resident_blocks(regs, block_dim, self.device.arch) == 1:
                     wp.get_cuda_kernel_properties(overload, self.device, block_dim)  # (loaded for it)
-                    self._spare[tile] = (block_dim, self.device.sm_count - 1, grown)
+                    self._spare[key] = (block_dim, self.device.sm_count - 1)
                     break
-        return self._spare[tile]
+        return self._spare[key]
+
+    def _march(self):
+        """The march's kernel: ``advance_interior``, or with ``interior_registers`` its register-capped build."""
+        if self.interior_registers is None:
+            return self._k_elasto.advance_interior
+        return self._k_elasto.march_kernel(self.interior_registers)
 
     def _side_stream(self):
         """The second CUDA stream of ``overlapped`` steps (made at its first use)."""

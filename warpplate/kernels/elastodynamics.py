@@ -26,7 +26,6 @@ from typing import Any
 
 import warp as wp
 
-from .control import block_sync
 
 wp.set_module_options({"enable_backward": False})  # no adjoints: compile the forward kernels only
 
@@ -386,7 +385,6 @@ def interior_node(u: wp.array2d(dtype=Any), w: wp.array2d(dtype=Any), u_prev: wp
     w_prev[j, i] = w_new
 
 
-@wp.kernel
 def advance_interior(
     u: wp.array2d(dtype=Any),
     w: wp.array2d(dtype=Any),
@@ -473,64 +471,15 @@ def advance_interior(
         w_prev[j, i] = w_new
 
 
+_march = advance_interior  # (the Python function: march_kernel compiles it again with a register cap)
+advance_interior = wp.kernel(_march)
+
+
 @functools.cache
-def interior_tiles_kernel(tile_rows: int, tile_cols: int):
-    """``advance_interior_tiles`` built for tiles of ``tile_rows`` x ``tile_cols`` nodes."""
-
-    @wp.kernel(module="unique")
-    def advance_interior_tiles(
-        u: wp.array2d(dtype=Any),
-        w: wp.array2d(dtype=Any),
-        u_prev: wp.array2d(dtype=Any),
-        w_prev: wp.array2d(dtype=Any),
-        k2: Any,
-        h: Any,
-        dt2: Any,
-        axisymmetric: int,
-        layer_i: int,
-        layer_j: int,
-        layer_cells: Any,
-        layer_gamma: Any,
-        first_row: int,
-        last_row: int,
-        last_col: int,
-    ):
-        # advance_interior's update of the interior nodes of rows [first_row, last_row), columns [2, last_col),
-        # a tile of tile_rows x tile_cols nodes per block (launch_tiled over (row tiles, column tiles)): the
-        # block loads level n on the tile and its one-node halo and level n-1 on the tile into shared memory
-        # (all loads of the tile issued before one barrier, so that many bytes are in flight), then its threads
-        # update the tile's nodes from there, level n+1 stored in place over n-1 (a block reads level n-1 only
-        # at its own nodes). The same arithmetic (interior_update) as the march, node by node.
-        ty, tx, lane = wp.tid()
-        threads = wp.block_dim()
-        j0 = first_row + ty * tile_rows
-        i0 = 2 + tx * tile_cols
-        tu = wp.tile_load(u, shape=(wp.static(tile_rows + 2), wp.static(tile_cols + 2)), offset=(j0 - 1, i0 - 1),
-                          storage="shared")
-        tw = wp.tile_load(w, shape=(wp.static(tile_rows + 2), wp.static(tile_cols + 2)), offset=(j0 - 1, i0 - 1),
-                          storage="shared")
-        tuo = wp.tile_load(u_prev, shape=(tile_rows, tile_cols), offset=(j0, i0), storage="shared")
-        two = wp.tile_load(w_prev, shape=(tile_rows, tile_cols), offset=(j0, i0), storage="shared")
-        k = lane
-        while k < wp.static(tile_rows * tile_cols):
-            y = k / tile_cols
-            x = k % tile_cols
-            j = j0 + y
-            i = i0 + x
-            if j < last_row and i < last_col:
-                u_new, w_new = interior_update(
-                    tu[y, x], tu[y, x + 1], tu[y, x + 2], tw[y, x], tw[y, x + 1], tw[y, x + 2],
-                    tu[y + 1, x], tu[y + 1, x + 1], tu[y + 1, x + 2], tw[y + 1, x], tw[y + 1, x + 1], tw[y + 1, x + 2],
-                    tu[y + 2, x], tu[y + 2, x + 1], tu[y + 2, x + 2], tw[y + 2, x], tw[y + 2, x + 1], tw[y + 2, x + 2],
-                    tuo[y, x], two[y, x], j, i, k2, h, dt2, axisymmetric, layer_i, layer_j, layer_cells, layer_gamma)
-                u_prev[j, i] = u_new
-                w_prev[j, i] = w_new
-            k = k + threads
-        # the block's next tile (a grid-stride launch, Solver._spare_sm) reuses the shared memory, and Warp's
-        # tile_load of a new tile does not wait for the threads still reading this one
-        block_sync()
-
-    return advance_interior_tiles
+def march_kernel(max_registers: int):
+    """``advance_interior`` with at most ``max_registers`` registers a thread on CUDA (``__maxnreg__``; the compiler
+    spills what does not fit): more threads resident an SM, so more loads in flight (ignored on the CPU)."""
+    return wp.kernel(_march, module="unique", cuda_max_registers=max_registers)
 
 
 @wp.func
