@@ -8,9 +8,10 @@ thickness, nx chosen so that nx * ny is about the requested size), fills the dis
 (uniform in [-1/2, 1/2), zero on the Dirichlet nodes and for u on the axis/mirror, starting at rest:
 u^{n-1} = u^n), and times
 
-(a) the interior update alone: ``Solver.advance_interior()`` (the edge-node and the interior kernel; on CUDA
-    captured as a graph and replayed, as inside the step, so that the figure is the kernels' and not the
-    host's launch cost);
+(a) the interior update alone: ``Solver.advance_interior()`` (the edge-node and the interior kernel; captured
+    as a graph and replayed, as inside the step, so that the figure is the kernels' and not the host's launch
+    cost: on CUDA, and on the CPU where the interior is one launch, below 2e4 points; launched from threads
+    above, as in the step);
 (b) the whole ``Solver.step()``, captured as a graph where the device can: the interior update, the load (or
     the contact-edge iteration), the face solve to the solver's tolerance (one-block kernels), the log row.
     The mean number of sweeps per step is reported with it.
@@ -322,7 +323,8 @@ def run_case(wp, size: int, precision: str, geometry: str, device, device_name: 
     # the interior update as the step does it: one launch (GPU), or one launch per row block from parallel
     # threads (CPU with several cores; Solver.advance_interior)
     launch = solver.advance_interior
-    if device.is_cuda:  # as inside the step's graph: captured, so the figure is the kernels', not the host's
+    if device.is_cuda or len(solver._row_blocks) == 1:  # as inside the step's graph: captured (on the CPU too,
+        # where the interior is one launch: Warp's CPU graphs), so the figure is the kernels', not the host's
         with wp.ScopedDevice(device), wp.ScopedCapture(device=device) as cap:
             solver.advance_interior()
         graph = cap.graph
