@@ -14,13 +14,17 @@ def _run(monkeypatch, cores: int, split_points: int):
     s = Solver(paper_case("sphere", "free", cells_per_h=24, t_end=0.5, device="cpu"))
     for _ in range(s.n_steps):
         s.step()
-    return len(s._row_blocks), s.displacement(), [c.force for c in s.contact.history]
+    return len(s._row_blocks), s.displacement(), [c.force for c in s.contact.history], s._recorded
 
 
 def test_row_blocks_are_bitwise_equal_to_one_launch(monkeypatch):
-    blocks1, (u1, w1), f1 = _run(monkeypatch, 1, 0)
-    blocks3, (u3, w3), f3 = _run(monkeypatch, 3, 0)
+    """Three row blocks, their launches recorded once per level parity and box and replayed
+    (``Solver._cpu_launches``), against one launch: the same field and forces bit for bit."""
+    blocks1, (u1, w1), f1, recorded1 = _run(monkeypatch, 1, 0)
+    blocks3, (u3, w3), f3, recorded3 = _run(monkeypatch, 3, 0)
     assert blocks1 == 1 and blocks3 == 3
+    assert not recorded1 and len(recorded3) >= 2  # (both parities of the level arrays)
+    assert all(len(launches) == 1 + 3 for launches in recorded3.values())  # the edges and three row blocks
     assert np.array_equal(u1, u3) and np.array_equal(w1, w3) and f1 == f3
 
 
@@ -54,7 +58,7 @@ def test_rows_per_thread_do_not_change_the_result(monkeypatch):
     for rows in (1, 3, 8, 16):
         monkeypatch.setattr(solver_module, "INTERIOR_ROWS_CPU", rows)
         runs.append(_run(monkeypatch, 1, 0))
-    for blocks, (u, w), f in runs[1:]:
+    for blocks, (u, w), f, _ in runs[1:]:
         assert np.array_equal(u, runs[0][1][0]) and np.array_equal(w, runs[0][1][1]) and f == runs[0][2]
     assert np.abs(runs[0][1][1]).max() > 0
 

@@ -258,6 +258,7 @@ class Solver:
         self._face_threads = 1 if self.device.is_cpu else FACE_BLOCK
         self._two_streams, self._side, self._fork = self.device.is_cuda, None, None  # (``overlapped``)
         self._spare = {}  # {interior_registers: ``_spare_sm``}
+        self._recorded = {}  # the threaded CPU interior's recorded launches (``_cpu_launches``)
         self._views = None  # (``_host_views``)
         with wp.ScopedDevice(self.device):
             z = lambda: wp.zeros(self.grid.shape, dtype=dt_)  # noqa: E731
@@ -527,15 +528,17 @@ class Solver:
         rows, cols = self._box
         width = self._interior_width(cols)
         blocks = [] if side else self._row_blocks
-        self._launch_edges(rows, cols, width if side else 0)
-        if width > 0 and blocks:
-            args = self._interior_args()
-            if len(blocks) == 1:
-                self._launch_rows(args, *blocks[0], width)
-            else:
-                futures = [_cpu_pool().submit(self._launch_rows, args, j0, j1, width) for j0, j1 in blocks]
-                for f in futures:
-                    f.result()
+        if width > 0 and len(blocks) > 1:  # CPU threads: the row blocks from the pool, the edges from here
+            edges, *row_launches = self._cpu_launches(rows, cols, width, blocks)
+            futures = [_cpu_pool().submit(launch.launch) for launch in row_launches]
+            if edges is not None:
+                edges.launch()
+            for f in futures:
+                f.result()
+        else:
+            self._launch_edges(rows, cols, width if side else 0)
+            if width > 0 and blocks:
+                self._launch_rows(self._interior_args(), *blocks[0], width)
         if self.far_field:
             wp.launch(self._k_elasto.far_field_edge, dim=g.ny - 1, inputs=[s.u_prev, s.w_prev, 0])
             wp.launch(self._k_elasto.far_field_edge, dim=g.nx, inputs=[s.u_prev, s.w_prev, 1])
@@ -544,15 +547,32 @@ class Solver:
         """Columns of ``advance_interior`` (from column 2) in a box ``cols`` wide."""
         return min(cols, self.grid.nx - 2) - 2
 
-    def _launch_edges(self, rows: int, cols: int, row_two: int) -> None:
-        """``advance_edges`` over the box's edge nodes, and the first ``row_two`` nodes of row 2 from column 2."""
+    def _cpu_launches(self, rows: int, cols: int, width: int, blocks) -> list:
+        """The launches of a threaded CPU interior update: the edges' (None if the box has no edge nodes) and one
+        per row block, recorded once for each level parity, box and dt (``wp.launch(record_cmd=True)``) and
+        replayed: a replay costs ~5 us of Python where a launch of these generic kernels costs ~70 us (their
+        argument types inferred and packed each time), which a step paid per launch, in part under the GIL."""
+        s = self.state
+        key = (id(s.u), rows, cols, width, tuple(blocks), float(self._dt2), self.interior_registers)
+        if key not in self._recorded:
+            if len(self._recorded) >= 4 * ACTIVE_CHUNKS:  # (boxes of a grown active region are not used again)
+                self._recorded.clear()
+            args = self._interior_args()
+            self._recorded[key] = [self._launch_edges(rows, cols, 0, record=True),
+                                   *(self._launch_rows(args, j0, j1, width, record=True) for j0, j1 in blocks)]
+        return self._recorded[key]
+
+    def _launch_edges(self, rows: int, cols: int, row_two: int, record: bool = False):
+        """``advance_edges`` over the box's edge nodes, and the first ``row_two`` nodes of row 2 from column 2
+        (``record``: not launched, returned as a ``wp.Launch``, or None where there is nothing to launch)."""
         s = self.state
         edges = self._edge_nodes(rows, cols)
         if edges + row_two:
-            self._wp.launch(self._k_elasto.advance_edges, dim=edges + row_two,
-                            inputs=[s.u, s.w, s.u_prev, s.w_prev, self._stencil, self._dt2, self._flags[1],
-                                    self._bottom_free, *self._layer, rows, cols, edges, self._k2, self._h,
-                                    self._flags[0]])
+            return self._wp.launch(self._k_elasto.advance_edges, dim=edges + row_two,
+                                   inputs=[s.u, s.w, s.u_prev, s.w_prev, self._stencil, self._dt2, self._flags[1],
+                                           self._bottom_free, *self._layer, rows, cols, edges, self._k2, self._h,
+                                           self._flags[0]], device=self.device, record_cmd=record)
+        return None
 
     def _edge_nodes(self, rows: int, cols: int) -> int:
         """The number of nodes of the box outside the interior [2, ny-2) x [2, nx-2) (``edge_node``'s order)."""
@@ -561,10 +581,11 @@ class Solver:
         per_row = min(cols, 2) + max(0, cols - max(2, nx - 2))
         return (min(rows, 2) + max(0, rows - max(2, ny - 2))) * cols + middle * per_row
 
-    def _launch_rows(self, args, j0: int, j1: int, width: int, stream=None) -> None:
+    def _launch_rows(self, args, j0: int, j1: int, width: int, stream=None, record: bool = False):
         """The interior update of rows [j0, j1) and ``width`` columns from column 2, each thread marching down
         rows of a column (``advance_interior``); on the second stream of an ``overlapped`` step (``stream``) in
-        the blocks of ``_spare_sm`` where the launch would fill every SM."""
+        the blocks of ``_spare_sm`` where the launch would fill every SM (``record``: not launched, returned as a
+        ``wp.Launch``)."""
         wp = self._wp
         rows = interior_rows(self.device.is_cpu, j1 - j0, width)
         dim = [-(-(j1 - j0) // rows), width]
@@ -575,8 +596,8 @@ class Solver:
                 block_dim, max_blocks = spare_dim, spare_blocks
         self.interior_blocks = (block_dim, max_blocks)  # the last launch's (block size, cap; 0: none)
         with wp.ScopedDevice(self.device):
-            wp.launch(self._march(), dim=dim, inputs=args + [j0, j1, rows], stream=stream, block_dim=block_dim,
-                      max_blocks=max_blocks)
+            return wp.launch(self._march(), dim=dim, inputs=args + [j0, j1, rows], stream=stream,
+                             block_dim=block_dim, max_blocks=max_blocks, record_cmd=record)
 
     def _spare_sm(self) -> tuple[int, int]:
         """(threads per block, blocks) of an interior launch that leaves one SM free, or (256, 0) where none
