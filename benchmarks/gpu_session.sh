@@ -35,7 +35,7 @@
 #   bash benchmarks/gpu_session.sh load      the pressure-load step (bench_step --scene load)
 #   bash benchmarks/gpu_session.sh accuracy  speed against error on the GPU (speed_vs_error: sphere float64 and
 #                                            float32 against an 80 cells/H reference, cone against the exact solution)
-# (on the GPU host, warp importable; each part fits one 10-minute device call; .baseline is made here before the
+# (on the GPU host, warp importable: benchmarks/gpu_site.sh packs it into two upload parts; each part fits one 10-minute device call; .baseline is made here before the
 #  call, mkdir .baseline && git archive COMMIT warpplate benchmarks | tar -x -C .baseline, and named in the call's
 #  carry where it is git-ignored, e.g. by .git/info/exclude)
 set -u
