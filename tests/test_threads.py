@@ -24,8 +24,33 @@ def test_row_blocks_are_bitwise_equal_to_one_launch(monkeypatch):
     blocks3, (u3, w3), f3, recorded3 = _run(monkeypatch, 3, 0)
     assert blocks1 == 1 and blocks3 == 3
     assert not recorded1 and len(recorded3) >= 2  # (both parities of the level arrays)
-    assert all(len(launches) == 1 + 3 for launches in recorded3.values())  # the edges and three row blocks
+    for edges, rows, far in recorded3.values():  # the edges, three row blocks and no far-field edges
+        assert edges is not None and len(rows) == 3 and far == []
     assert np.array_equal(u1, u3) and np.array_equal(w1, w3) and f1 == f3
+
+
+def test_row_blocks_with_far_field_edges_are_bitwise_equal_to_one_launch(monkeypatch):
+    """A half-space with an absorbing layer, whose far-field edges (``far_field_edge``) follow the interior:
+    recorded after the row blocks and replayed after them, against one launch, bit for bit."""
+    from warpplate.problem import AbsorbingLayer, Numerics, Plate, PressureLoad, Problem
+
+    runs = []
+    for cores in (1, 3):
+        monkeypatch.setattr(solver_module.os, "cpu_count", lambda cores=cores: cores)
+        monkeypatch.setattr(solver_module, "CPU_SPLIT_POINTS", 0)
+        p = Problem(plate=Plate(bottom="halfspace"), t_end=1.0, observe=1.0,
+                    load=PressureLoad(half_width=0.5, rise_time=0.5, amplitude=1e-3),
+                    absorbing=AbsorbingLayer(extent=1.5, width=0.5), numerics=Numerics(cells_per_h=24, device="cpu"))
+        s = Solver(p)
+        assert s.far_field
+        for _ in range(s.n_steps):
+            s.step()
+        runs.append((len(s._row_blocks), s.displacement(), s._recorded))
+    (b1, (u1, w1), rec1), (b3, (u3, w3), rec3) = runs
+    assert b1 == 1 and b3 == 3 and not rec1
+    assert rec3 and all(len(far) == 2 for _, _, far in rec3.values())
+    assert np.abs(w1).max() > 0
+    assert np.array_equal(u1, u3) and np.array_equal(w1, w3)
 
 
 def test_a_failed_graph_capture_falls_back_to_eager_launches(monkeypatch):

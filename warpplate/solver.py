@@ -523,33 +523,41 @@ class Solver:
         a CPU launch); all nodes are independent, so the result is bitwise the same. ``side`` (inside an
         ``overlapped`` step): the edges and row 2 only, in one launch; the step launches the rows below on the
         second stream."""
-        wp = self._wp
-        s, g = self.state, self.grid
         rows, cols = self._box
         width = self._interior_width(cols)
         blocks = [] if side else self._row_blocks
         if width > 0 and len(blocks) > 1:  # CPU threads: the row blocks from the pool, the edges from here
-            edges, *row_launches = self._cpu_launches(rows, cols, width, blocks)
+            edges, row_launches, far = self._cpu_launches(rows, cols, width, blocks)
             futures = [_cpu_pool().submit(launch.launch) for launch in row_launches]
             if edges is not None:
                 edges.launch()
             for f in futures:
                 f.result()
-        else:
-            self._launch_edges(rows, cols, width if side else 0)
-            if width > 0 and blocks:
-                self._launch_rows(self._interior_args(), *blocks[0], width)
-        if self.far_field:
-            wp.launch(self._k_elasto.far_field_edge, dim=g.ny - 1, inputs=[s.u_prev, s.w_prev, 0])
-            wp.launch(self._k_elasto.far_field_edge, dim=g.nx, inputs=[s.u_prev, s.w_prev, 1])
+            for launch in far:
+                launch.launch()
+            return
+        self._launch_edges(rows, cols, width if side else 0)
+        if width > 0 and blocks:
+            self._launch_rows(self._interior_args(), *blocks[0], width)
+        self._launch_far_field()
+
+    def _launch_far_field(self, record: bool = False) -> list:
+        """With ``far_field``: the quasi-static far-field edges (``far_field_edge``: the right edge, then the
+        bottom), after the interior, whose face-row first guess they read (``record``: recorded, not launched)."""
+        if not self.far_field:
+            return []
+        s, g = self.state, self.grid
+        return [self._wp.launch(self._k_elasto.far_field_edge, dim=n, inputs=[s.u_prev, s.w_prev, side],
+                                device=self.device, record_cmd=record) for side, n in ((0, g.ny - 1), (1, g.nx))]
 
     def _interior_width(self, cols: int) -> int:
         """Columns of ``advance_interior`` (from column 2) in a box ``cols`` wide."""
         return min(cols, self.grid.nx - 2) - 2
 
-    def _cpu_launches(self, rows: int, cols: int, width: int, blocks) -> list:
-        """The launches of a threaded CPU interior update: the edges' (None if the box has no edge nodes) and one
-        per row block, recorded once for each level parity, box and dt (``wp.launch(record_cmd=True)``) and
+    def _cpu_launches(self, rows: int, cols: int, width: int, blocks) -> tuple:
+        """The launches of a threaded CPU interior update: the edges' (None if the box has no edge nodes), one
+        per row block, and the far-field edges' (``_launch_far_field``), recorded once for each level parity, box
+        and dt (``wp.launch(record_cmd=True)``) and
         replayed: a replay costs ~5 us of Python where a launch of these generic kernels costs ~70 us (their
         argument types inferred and packed each time), which a step paid per launch, in part under the GIL."""
         s = self.state
@@ -558,8 +566,9 @@ class Solver:
             if len(self._recorded) >= 4 * ACTIVE_CHUNKS:  # (boxes of a grown active region are not used again)
                 self._recorded.clear()
             args = self._interior_args()
-            self._recorded[key] = [self._launch_edges(rows, cols, 0, record=True),
-                                   *(self._launch_rows(args, j0, j1, width, record=True) for j0, j1 in blocks)]
+            self._recorded[key] = (self._launch_edges(rows, cols, 0, record=True),
+                                   [self._launch_rows(args, j0, j1, width, record=True) for j0, j1 in blocks],
+                                   self._launch_far_field(record=True))
         return self._recorded[key]
 
     def _launch_edges(self, rows: int, cols: int, row_two: int, record: bool = False):
