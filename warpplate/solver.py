@@ -219,7 +219,7 @@ class Solver:
     overlap = True  # CUDA: the interior below row 2 runs on a second stream beside the face solve (``overlapped``)
     spare_sm = True  # CUDA, overlapped steps: the interior leaves an SM free for the one-block kernel (``_spare_sm``;
     # on an H200 the contact step at 1.6e7 points, float32, direct solve: 482 against 628 us, float64 864 against
-    # 866; at 1e4 and 2e5 the same within the noise: docs/performance.md, "An SM left free for the search")
+    # 866; at 1e4 and 2e5 the same within the noise: docs/performance.md, "Measured on an H200")
     interior_registers = None  # CUDA: at most this many registers a thread of the march (``march_kernel``); None:
     # the compiler's count (96 / 126, float32 / float64, on sm_90)
 
@@ -557,9 +557,9 @@ class Solver:
     def _cpu_launches(self, rows: int, cols: int, width: int, blocks) -> tuple:
         """The launches of a threaded CPU interior update: the edges' (None if the box has no edge nodes), one
         per row block, and the far-field edges' (``_launch_far_field``), recorded once for each level parity, box
-        and dt (``wp.launch(record_cmd=True)``) and
-        replayed: a replay costs ~5 us of Python where a launch of these generic kernels costs ~70 us (their
-        argument types inferred and packed each time), which a step paid per launch, in part under the GIL."""
+        and dt (``wp.launch(record_cmd=True)``) and replayed: a replay costs ~5 us of Python where a launch of
+        these generic kernels costs ~70 us (their argument types inferred and packed each time), which a step
+        paid per launch, in part under the GIL."""
         s = self.state
         key = (id(s.u), rows, cols, width, tuple(blocks), float(self._dt2), self.interior_registers)
         if key not in self._recorded:

@@ -26,7 +26,6 @@ from typing import Any
 
 import warp as wp
 
-
 wp.set_module_options({"enable_backward": False})  # no adjoints: compile the forward kernels only
 
 
