@@ -176,6 +176,21 @@ def launch_overhead(wp, device, repeats: int, min_block: float) -> tuple[float, 
     return t_launch, max(t_read - t_launch, 0.0)
 
 
+def march_launch_overhead(wp, device, device_name: str, repeats: int, min_block: float) -> tuple[float, float]:
+    """(seconds per wp.launch, seconds per replay of a recorded wp.Launch) of the march (``advance_interior``,
+    15 arguments, generic) over one node: the host's cost of a launch the step does not capture (the CPU's
+    threaded interior, which replays recorded launches: ``Solver._cpu_launches``)."""
+    solver = build_contact_solver(1e4, "float32", "axisymmetric", device_name)
+    sync = lambda: wp.synchronize_device(device)  # noqa: E731
+    args = solver._interior_args() + [2, 3, 1]
+    kernel = solver._k_elasto.advance_interior
+    launch = lambda: wp.launch(kernel, dim=[1, 1], inputs=args, device=device)  # noqa: E731
+    launch()
+    recorded = wp.launch(kernel, dim=[1, 1], inputs=args, device=device, record_cmd=True)
+    return (time_per_call(launch, sync, repeats, min_block)[0],
+            time_per_call(recorded.launch, sync, repeats, min_block)[0])
+
+
 # -- one benchmark case -------------------------------------------------------------------------------------
 def build_solver(size: int, precision: str, geometry: str, device_name: str, face_solve: str = "direct"):
     from warpplate.grid import Grid
@@ -445,6 +460,9 @@ def main(argv=None) -> int:
     t_launch, t_read = launch_overhead(wp, device, args.repeats, args.min_block)
     print(f"  overhead    : {t_launch * 1e6:.1f} us per wp.launch (one-thread kernel), {t_read * 1e6:.1f} us per "
           f"host read of the convergence scalar (after a launch)")
+    t_march, t_replay = march_launch_overhead(wp, device, device_name, args.repeats, args.min_block)
+    print(f"  march       : {t_march * 1e6:.1f} us per wp.launch of advance_interior (15 generic arguments), "
+          f"{t_replay * 1e6:.1f} us per replay of it recorded (wp.launch(record_cmd=True))")
     print()
 
     rows, notes = [], []
