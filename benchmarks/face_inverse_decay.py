@@ -2,7 +2,7 @@
 """How fast the traction-free face system's inverse decays away from its diagonal: the premise of condensing a
 wide face's traction-free tail out of the contact search (docs/performance.md, "Next, for wide faces").
 
-The face solve's equations (one face, ``Solver._band``: F_s = body_s + sum_{|d|<=1} dF_s/du_{s+d} u_{s+d} +
+The face solve's equations (one face, ``Solver.face_matrix`` from ``Solver._band``: F_s = body_s + sum_{|d|<=1} dF_s/du_{s+d} u_{s+d} +
 dF_s/dw_{s+d} w_{s+d}, a block-tridiagonal system with 2 x 2 blocks, node by node along the face) are assembled as
 a dense matrix K with every face node traction-free (u = 0 on the axis or mirror; the last node fixed) and
 inverted. For a node i in the face's middle the script prints max over the 2 x 2 block of |(K^-1)_{i, i+m}|
@@ -22,31 +22,20 @@ import sys
 import numpy as np
 
 
-def face_matrix(solver, side: int = 0) -> np.ndarray:
-    """K (2 nx x 2 nx, unknowns ordered u_0, w_0, u_1, w_1, ...) of the face ``side`` from the solver's band."""
-    from warpplate.kernels import surfaces as k
-
-    band = solver._band.numpy()[side].astype(np.float64)
-    nx = band.shape[0]
-    m = np.zeros((2 * nx, 2 * nx))
-    for i in range(nx):
-        for out in (0, 1):
-            for comp in (0, 1):
-                for d in (-1, 0, 1):
-                    if 0 <= i + d < nx:
-                        m[2 * i + out, 2 * (i + d) + comp] = band[i, 6 * out + 3 * comp + d + 1]
-    keep = np.ones(2 * nx, dtype=bool)  # the unknowns the solve moves (``Solver._edge_stencil``'s swept nodes)
-    keep[2 * (nx - 1):] = False  # the last node is fixed
-    keep[0] = False  # u = 0 on the axis / mirror
+def moving(solver) -> np.ndarray:
+    """The unknowns of a face the solve moves (``Solver._edge_stencil``'s swept nodes), in ``face_matrix``'s
+    order: all but u on the axis or mirror, w of the first node unless it is a mirror or the axis, and the
+    fixed last node."""
+    keep = np.ones(2 * solver.grid.nx, dtype=bool)
+    keep[2 * (solver.grid.nx - 1):] = False
+    keep[0] = False
     if not solver._flags[1]:
-        keep[1] = False  # w of the first node fixed too, unless it is a mirror or the axis
-    assert band.shape[1] == k.BAND
-    return m, keep
+        keep[1] = False
+    return keep
 
 
 def decay(solver) -> tuple[np.ndarray, int, int]:
-    m, keep = face_matrix(solver)
-    idx = np.flatnonzero(keep)
+    m, idx = solver.face_matrix(), np.flatnonzero(moving(solver))
     inv = np.zeros_like(m)
     inv[np.ix_(idx, idx)] = np.linalg.inv(m[np.ix_(idx, idx)])
     nx = m.shape[0] // 2

@@ -267,17 +267,9 @@ def test_face_system_is_symmetric_positive_definite(geometry, bottom, symmetric)
     energy's Hessian: -band, assembled over a face's moving (u, w), is symmetric (measured <= 8e-18 relative)
     and positive definite (smallest eigenvalue 0.16 .. 0.36 at 8 cells/H)."""
     s = make_solver(geometry, bottom, symmetric)
-    band = s._band.numpy()
-    nx = s.grid.nx
     _, swept = moving_faces(s)
     for side in range(s.free_faces):
-        k = np.zeros((2 * nx, 2 * nx))
-        for i in range(nx):
-            for out in (0, 1):
-                for comp in (0, 1):
-                    for d in (-1, 0, 1):
-                        if 0 <= i + d < nx:
-                            k[2 * i + out, 2 * (i + d) + comp] = -band[side, i, 6 * out + 3 * comp + d + 1]
+        k = s.face_matrix(side)
         moving = np.repeat(swept[side], 2)
         moving[0] = False  # u of node 0: prescribed (the axis / mirror) or fixed (a full-width grid's edge)
         k = k[np.ix_(moving, moving)]

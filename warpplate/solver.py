@@ -859,6 +859,20 @@ class Solver:
             return (wp.array(stencil.astype(self.np_dtype), dtype=self.dtype),
                     wp.array(band.astype(self.np_dtype), dtype=self.dtype))
 
+    def face_matrix(self, side: int = 0) -> np.ndarray:
+        """The face solve's equations of face ``side`` as a dense matrix (2 nx x 2 nx, unknowns ordered u_0, w_0,
+        u_1, w_1, ...): the face stiffness -dF_s/d(u, w) from the band, for analysis (the solves never assemble
+        it; rows and columns of the nodes they do not move are included)."""
+        band = self._band.numpy()[side].astype(np.float64)
+        nx = band.shape[0]
+        k = np.zeros((2 * nx, 2 * nx))
+        for out in (0, 1):
+            for comp in (0, 1):
+                for d in (-1, 0, 1):
+                    i = np.arange(max(0, -d), nx - max(0, d))
+                    k[2 * i + out, 2 * (i + d) + comp] = -band[i, 6 * out + 3 * comp + d + 1]
+        return k
+
     def displacement(self) -> tuple[np.ndarray, np.ndarray]:
         """(u, w) at the current level as float64 numpy arrays of shape (ny, nx)."""
         return self.state.u.numpy().astype(np.float64), self.state.w.numpy().astype(np.float64)
