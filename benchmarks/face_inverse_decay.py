@@ -2,13 +2,14 @@
 """How fast the traction-free face system's inverse decays away from its diagonal: the premise of condensing a
 wide face's traction-free tail out of the contact search (docs/performance.md, "Next, for wide faces").
 
-The face solve's equations (one face, ``Solver.face_matrix`` from ``Solver._band``: F_s = body_s + sum_{|d|<=1} dF_s/du_{s+d} u_{s+d} +
-dF_s/dw_{s+d} w_{s+d}, a block-tridiagonal system with 2 x 2 blocks, node by node along the face) are assembled as
-a dense matrix K with every face node traction-free (u = 0 on the axis or mirror; the last node fixed) and
-inverted. For a node i in the face's middle the script prints max over the 2 x 2 block of |(K^-1)_{i, i+m}|
-relative to the largest entry of the block at m = 0, for growing m, and the distance at which it falls below
-1e-16 and 1e-8 (float64 and float32 round-off): the margin a condensed tail needs so that it changes the
-direct solve by no more than rounding. Runs on the CPU in seconds.
+The face solve's equations (one face, ``Solver.face_matrix`` from ``Solver._band``: F_s = body_s +
+sum_{|d|<=1} dF_s/du_{s+d} u_{s+d} + dF_s/dw_{s+d} w_{s+d}, a block-tridiagonal system with 2 x 2 blocks, node by
+node along the face) are assembled as a dense matrix K with every face node traction-free (u = 0 on the axis or
+mirror; the last node fixed) and inverted. For a node i in the face's middle the script prints max over the 2 x 2
+block of |(K^-1)_{i, i+m}| relative to the largest entry of the block at m = 0, for growing m, and the distance at
+which it falls below 1e-16 and 1e-8 (float64 and float32 round-off): the half-band a banded product with the
+inverse (or the margin of a window solved alone) needs to agree with the direct solve to rounding. Runs on the
+CPU in seconds.
 
     python benchmarks/face_inverse_decay.py
 """
@@ -23,15 +24,12 @@ import numpy as np
 
 
 def moving(solver) -> np.ndarray:
-    """The unknowns of a face the solve moves (``Solver._edge_stencil``'s swept nodes), in ``face_matrix``'s
-    order: all but u on the axis or mirror, w of the first node unless it is a mirror or the axis, and the
-    fixed last node."""
-    keep = np.ones(2 * solver.grid.nx, dtype=bool)
-    keep[2 * (solver.grid.nx - 1):] = False
-    keep[0] = False
-    if not solver._flags[1]:
-        keep[1] = False
-    return keep
+    """The unknowns of face 0 the solve moves, in ``face_matrix``'s order: those whose relaxation factor in the
+    band is set (``Solver._edge_stencil`` leaves it zero on the fixed nodes and on u at the axis or mirror)."""
+    from warpplate.kernels import surfaces as k
+
+    band = solver._band.numpy()[0]
+    return np.stack([band[:, k.RELAX_U] != 0, band[:, k.RELAX_W] != 0], axis=1).ravel()
 
 
 def decay(solver) -> tuple[np.ndarray, int, int]:
