@@ -31,6 +31,10 @@
 #   bash benchmarks/gpu_session.sh registers the march with a register cap against the compiler's count (its spare-SM
 #                                            test, then bench_step --interior march march@48 march@64 march@80 at
 #                                            2e5, 1.6e7 and 6.4e7 points, --overlap spare)
+#   bash benchmarks/gpu_session.sh interior  the interior kernel: its register caps' spare-SM test, rows per thread
+#                                            against a register cap (interior_rows.py --interior march march@48
+#                                            march@64 at 2e5 and 1.6e7), then the contact step at 1.6e7 as compiled
+#                                            and at 64 registers
 #   bash benchmarks/gpu_session.sh rows      rows per interior thread by grid size (interior_rows.py)
 #   bash benchmarks/gpu_session.sh load      the pressure-load step (bench_step --scene load)
 #   bash benchmarks/gpu_session.sh accuracy  speed against error on the GPU (speed_vs_error: sphere float64 and
@@ -116,6 +120,14 @@ for part in "$@"; do
         --eager-up-to 0 --sizes 2e5 1.6e7 6.4e7 --copy-mib 512 --overlap spare \
         --interior march march@48 march@64 march@80 2>&1 \
         | grep -v "^Module\|^Warp" | tee "$out/bench-contact-registers.log" | tail -30 ;;
+    interior)
+      timeout 150 python3 -m pytest -q -s -p no:cacheprovider tests/test_devices.py -k "leaving_an_sm" 2>&1 \
+        | grep -v "^Module\|^Warp" | tee "$out/devices-interior.log" | tail -8
+      timeout 200 python3 benchmarks/interior_rows.py --device cuda --sizes 2e5 1.6e7 \
+        --interior march march@48 march@64 2>&1 | grep -v "^Module\|^Warp" | tee "$out/interior_rows.log" | tail -16
+      timeout 220 python3 benchmarks/bench_step.py --device cuda --scene contact --repeats 3 --min-block 0.1 \
+        --eager-up-to 0 --sizes 1.6e7 --copy-mib 512 --interior march march@64 2>&1 \
+        | grep -v "^Module\|^Warp" | tee "$out/bench-contact-interior.log" | tail -12 ;;
     pcr-lite)
       timeout 100 python3 -m pytest -q -s -p no:cacheprovider tests/test_devices.py \
         -k "wide_faces or (agree_on_contact and direct)" 2>&1 \

@@ -14,30 +14,33 @@ default is 256; a block of more threads covers more of a row, longer runs of eac
 
     python benchmarks/interior_rows.py --device cuda --sizes 1e4 1e5 2e5 1e6 4e6 1.6e7
     python benchmarks/interior_rows.py --device cuda --sizes 1.6e7 --block-dims 128 256 512
+    python benchmarks/interior_rows.py --device cuda --sizes 2e5 1.6e7 --interior march march@64
 """
 
 from __future__ import annotations
 
 import argparse
 import os
+import re
 import sys
 
 sys.path.insert(0, os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
 
-from benchmarks.bench_step import build_solver, fill_random, fmt_t, time_per_call  # noqa: E402
+from benchmarks.bench_step import (build_solver, fill_random, fmt_t, interior_registers,  # noqa: E402
+                                   time_per_call)
 
 CHOICES = (1, 2, 4, 8, 16, 32)
 LAUNCHES = 10  # launches per timed call (one graph on CUDA)
 
 
 def time_rows(wp, solver, rows: int, repeats: int, min_block: float, block_dim: int = 256) -> float:
-    """Seconds per launch of the interior kernel over the whole interior with ``rows`` rows per thread and
-    ``block_dim`` threads per block."""
+    """Seconds per launch of the interior kernel (``solver``'s: its ``interior_registers``) over the whole interior
+    with ``rows`` rows per thread and ``block_dim`` threads per block."""
     g = solver.grid
     j0, j1, width = 2, g.ny - 2, g.nx - 4
     args = solver._interior_args() + [j0, j1, rows]
     dim = (-(-(j1 - j0) // rows), width)
-    kernel = solver._k_elasto.advance_interior
+    kernel = solver._march()
 
     def launches():
         for _ in range(LAUNCHES):
@@ -63,9 +66,16 @@ def main(argv=None) -> int:
     p.add_argument("--min-block", type=float, default=0.1)
     p.add_argument("--block-dims", nargs="+", type=int, default=[256],
                    help="threads per block to time (default 256, Warp's default and the solver's)")
+    p.add_argument("--interior", nargs="+", default=["march"],
+                   help="march (as compiled) and / or march@R (at most R registers a thread, "
+                        "Solver.interior_registers, 16 <= R <= 255), each timed (column 'interior')")
     a = p.parse_args(argv)
     if any(b < 32 or b > 1024 or b % 32 for b in a.block_dims):
         p.error(f"--block-dims {a.block_dims}: allowed multiples of 32 from 32 to 1024")
+    for name in a.interior:
+        capped = re.fullmatch(r"march@(\d{1,3})", name)
+        if name != "march" and not (capped and 16 <= int(capped[1]) <= 255):
+            p.error(f"--interior {name!r} is out of range: allowed march or march@R with 16 <= R <= 255 registers")
     import warp as wp
 
     from warpplate.solver import interior_rows
@@ -77,7 +87,7 @@ def main(argv=None) -> int:
         return 2
     dev = wp.get_device(a.device)
     print(f"device: {dev.name} ({dev.alias}), warp {wp.config.version}")
-    head = ("| points | nx x ny | precision | block | " + " | ".join(f"R = {r}" for r in CHOICES)
+    head = ("| points | nx x ny | precision | interior | block | " + " | ".join(f"R = {r}" for r in CHOICES)
             + " | best | picked | Mpt/s best |")
     print(head)
     print("|" + " --- |" * (head.count("|") - 1))
@@ -85,7 +95,8 @@ def main(argv=None) -> int:
         for prec in a.precision:
             s = build_solver(int(size), prec, "axisymmetric", a.device)
             fill_random(s)
-            for block in a.block_dims:
+            for interior, block in ((i, b) for i in a.interior for b in a.block_dims):
+                s.interior_registers = interior_registers(interior)
                 times = {}
                 for r in CHOICES:
                     try:
@@ -98,7 +109,7 @@ def main(argv=None) -> int:
                                    if r in times else "-" for r in CHOICES)
                 ratio = f"({times[picked] / times[best]:.2f}x best)" if picked in times else ""
                 rate = f"{(s.grid.ny - 4) * (s.grid.nx - 4) / times[best] / 1e6:.0f}" if best else "-"
-                print(f"| {size:.0e} | {s.grid.nx} x {s.grid.ny} | {prec} | {block} | {cells} | {best} | {picked} "
+                print(f"| {size:.0e} | {s.grid.nx} x {s.grid.ny} | {prec} | {interior} | {block} | {cells} | {best} | {picked} "
                       f"{ratio} | {rate} |", flush=True)
     print("(each cell: time per interior update (threads launched))")
     return 0
