@@ -312,6 +312,14 @@ def run_case(wp, size: int, precision: str, geometry: str, device, device_name: 
         row["step_s"], row["step_cpu_s"], row["step_calls"] = t_step, c_step, calls
         row["sweeps"] = (solver.total_sweeps - sweeps0) / (solver.state.step - steps0)
         row["streams"] = ("2s" if solver.spare_sm else "2") if solver.overlapped() else "1"
+        if device.is_cuda:  # the host's part: the time to issue ISSUED steps without waiting for the device (fewer
+            solver.sync()  # than the log holds, so no read among them); near the step's time: the host is the limit
+            sync()
+            t0 = time.perf_counter()
+            for _ in range(ISSUED):
+                solver.step()
+            row["issue_s"] = (time.perf_counter() - t0) / ISSUED
+            sync()
     except BoundaryNotConverged as exc:
         row["error"] = f"Gauss-Seidel did not converge: {exc}"
         return row
@@ -353,6 +361,9 @@ def run_case(wp, size: int, precision: str, geometry: str, device, device_name: 
         row["error"] = "non-finite values after timing"
     del solver, s
     return row
+
+
+ISSUED = 64  # steps issued back to back for the host's part of a CUDA step (column 'host')
 
 
 def interior_registers(name: str):
@@ -499,7 +510,7 @@ def main(argv=None) -> int:
 
     print()
     head = (f"{'points':>9} {'nx x ny':>13} {'prec':>7} {'solve':>6} {'str':>3} {'intr':>9} | {'interior':>10} {'Mpt/s':>9} {'%bound':>7} | "
-            f"{'step':>10} {'Mpt/s':>9} {'%bound':>7} {'GS/step':>7} {'int/step':>8} {'us/sweep':>8} | {'bound Mpt/s':>11}"
+            f"{'step':>10} {'Mpt/s':>9} {'%bound':>7} {'host':>8} {'GS/step':>7} {'int/step':>8} {'us/sweep':>8} | {'bound Mpt/s':>11}"
             f" | {'eager step':>10} {'graph x':>7}")
     print(head)
     print("-" * len(head))
@@ -513,7 +524,8 @@ def main(argv=None) -> int:
         print(f"{r['points']:>9.2e} {grid:>13} {r['precision']:>7} {r['face_solve']:>6} {r['streams']:>3} {r['interior']:>9} | "
               f"{fmt_t(r['interior_s']):>10} {pi / 1e6:>9.1f} "
               f"{100 * pi / r['bound']:>6.1f}% | {fmt_t(r['step_s']):>10} {ps / 1e6:>9.1f} "
-              f"{100 * ps / r['bound']:>6.1f}% {r['sweeps']:>7.1f} {100 * r['interior_s'] / r['step_s']:>7.1f}% "
+              f"{100 * ps / r['bound']:>6.1f}% {fmt_t(r['issue_s']) if 'issue_s' in r else '':>8} "
+              f"{r['sweeps']:>7.1f} {100 * r['interior_s'] / r['step_s']:>7.1f}% "
               f"{fmt_sweep(r):>8} | "
               f"{r['bound'] / 1e6:>11.1f} | "
               + (f"{fmt_t(r['eager_s']):>10} {r['eager_s'] / r['step_s']:>7.2f}" if "eager_s" in r else f"{'':>10} {'':>7}"))
@@ -523,6 +535,8 @@ def main(argv=None) -> int:
           "device can;")
     print("str: the CUDA streams of the step (2: the interior below row 2 beside the face solve, Solver.overlapped; "
           "2s: in blocks that leave one SM free for it, Solver.spare_sm);")
+    print(f"host (CUDA): the host's time to issue one step (Solver.step() of {ISSUED} steps back to back, not waiting for "
+          "the device): near step, the host sets the pace;")
     print("eager step: the same launches not captured (host loop on the device conditions); graph x = eager / graph;")
     print("Mpt/s = nx*ny point updates per second; %bound = fraction of the copy-bandwidth bound; GS/step = mean "
           "Gauss-Seidel")

@@ -33,8 +33,8 @@
 #                                            2e5, 1.6e7 and 6.4e7 points, --overlap spare)
 #   bash benchmarks/gpu_session.sh interior  the interior kernel: its register caps' spare-SM test, rows per thread
 #                                            against a register cap (interior_rows.py --interior march march@48
-#                                            march@64 at 2e5 and 1.6e7), then the contact step at 1.6e7 as compiled
-#                                            and at 64 registers
+#                                            march@64 at 2e5 and 1.6e7), then the contact step at 1e4, 2e5 and 1.6e7
+#                                            as compiled and at 64 registers (with the host's part of a step)
 #   bash benchmarks/gpu_session.sh rows      rows per interior thread by grid size (interior_rows.py)
 #   bash benchmarks/gpu_session.sh load      the pressure-load step (bench_step --scene load)
 #   bash benchmarks/gpu_session.sh accuracy  speed against error on the GPU (speed_vs_error: sphere float64 and
@@ -126,8 +126,8 @@ for part in "$@"; do
       timeout 200 python3 benchmarks/interior_rows.py --device cuda --sizes 2e5 1.6e7 \
         --interior march march@48 march@64 2>&1 | grep -v "^Module\|^Warp" | tee "$out/interior_rows.log" | tail -16
       timeout 220 python3 benchmarks/bench_step.py --device cuda --scene contact --repeats 3 --min-block 0.1 \
-        --eager-up-to 0 --sizes 1.6e7 --copy-mib 512 --interior march march@64 2>&1 \
-        | grep -v "^Module\|^Warp" | tee "$out/bench-contact-interior.log" | tail -12 ;;
+        --eager-up-to 0 --sizes 1e4 2e5 1.6e7 --copy-mib 512 --interior march march@64 2>&1 \
+        | grep -v "^Module\|^Warp" | tee "$out/bench-contact-interior.log" | tail -16 ;;
     pcr-lite)
       timeout 100 python3 -m pytest -q -s -p no:cacheprovider tests/test_devices.py \
         -k "wide_faces or (agree_on_contact and direct)" 2>&1 \
