@@ -285,10 +285,14 @@ def kernel_profile(wp, solver, steps: int = 20) -> dict[str, float]:
 
 def run_case(wp, size: int, precision: str, geometry: str, device, device_name: str, repeats: int,
              min_block: float, scene: str = "load", eager_up_to: float = 0.0, profile: bool = False,
-             face_solve: str = "direct", overlap: str = "on", interior: str = "march") -> dict:
+             face_solve: str = "direct", overlap: str = "on", interior: str = "march", tail: str = "on") -> dict:
     from warpplate.solver import BoundaryNotConverged
 
+    from warpplate.solver import Solver
+
     t0 = time.perf_counter()
+    TAIL_FROM.setdefault("default", Solver.condense_tail_from)  # (a class attribute: the eager copy gets it too)
+    Solver.condense_tail_from = TAIL_FROM["default"] if tail == "on" else None
     if scene == "contact":
         solver = build_contact_solver(size, precision, geometry, device_name, face_solve=face_solve)
     else:
@@ -300,7 +304,8 @@ def run_case(wp, size: int, precision: str, geometry: str, device, device_name: 
     g = solver.grid
     sync = lambda: wp.synchronize_device(device)  # noqa: E731
     row = {"size": size, "nx": g.nx, "ny": g.ny, "points": g.points, "precision": precision, "setup_s": setup,
-           "error": None, "face_solve": face_solve, "interior": interior}
+           "error": None, "face_solve": face_solve, "interior": interior,
+           "tail": "-" if solver.contact is None or solver.contact.tail() is None else str(solver.contact.tail().chunks)}
 
     # (b) the whole step (timed first, on the freshly filled state; warm-up steps excluded)
     try:
@@ -363,6 +368,7 @@ def run_case(wp, size: int, precision: str, geometry: str, device, device_name: 
     return row
 
 
+TAIL_FROM = {}  # Solver.condense_tail_from as the solver has it (kept at the first case: --tail off sets None)
 ISSUED = 64  # steps issued back to back for the host's part of a CUDA step (column 'host')
 
 
@@ -392,6 +398,10 @@ def parse_args(argv=None):
                    help="the interior update: march (each thread down rows of a column, as compiled: the "
                         "default) or march@R (the same with at most R registers a thread on CUDA, "
                         "Solver.interior_registers, 16 <= R <= 255); several: side by side (column 'intr')")
+    p.add_argument("--tail", nargs="+", choices=("on", "off"), default=["on"],
+                   help="contact: the top face's traction-free tail condensed out of the search where it is long "
+                        "enough (Solver.condense_tail_from, the default: on) or never (off); several: side by side "
+                        "(column 'tail': its chunks, - where not condensed)")
     p.add_argument("--scene", choices=("load", "contact"), default="load",
                    help="load: pressure on a free plate (both faces swept); contact: the full contact step (a flat "
                         "punch pressed into a clamped plate)")
@@ -477,8 +487,8 @@ def main(argv=None) -> int:
     print()
 
     rows, notes = [], []
-    for size, precision, face_solve, overlap, interior in itertools.product(
-            sizes, args.precision, args.face_solve, args.overlap, args.interior):
+    for size, precision, face_solve, overlap, interior, tail in itertools.product(
+            sizes, args.precision, args.face_solve, args.overlap, args.interior, args.tail):
         item = 4 if precision == "float32" else 8
         host_avail = mem_available_bytes()
         if device.is_cpu:
@@ -494,10 +504,10 @@ def main(argv=None) -> int:
             notes.append(f"skipped {size:.0e} {precision}: {why}")
             print(f"  [skip] {size:.0e} {precision}: {why}", flush=True)
             continue
-        print(f"  [run ] {size:.0e} {precision} {face_solve} overlap {overlap} interior {interior} ...", end="",
-              flush=True)
+        print(f"  [run ] {size:.0e} {precision} {face_solve} overlap {overlap} interior {interior} tail {tail} ...",
+              end="", flush=True)
         row = run_case(wp, size, precision, args.geometry, device, device_name, args.repeats, args.min_block,
-                       args.scene, args.eager_up_to, args.profile, face_solve, overlap, interior)
+                       args.scene, args.eager_up_to, args.profile, face_solve, overlap, interior, tail)
         row["bound"] = bandwidth / (BYTES_PER_POINT_VALUES * item)
         row["bound_cpu"] = bandwidth_cpu / (BYTES_PER_POINT_VALUES * item)
         rows.append(row)
@@ -509,7 +519,7 @@ def main(argv=None) -> int:
                   f"{row['step_calls']} calls per block", flush=True)
 
     print()
-    head = (f"{'points':>9} {'nx x ny':>13} {'prec':>7} {'solve':>6} {'str':>3} {'intr':>9} | {'interior':>10} {'Mpt/s':>9} {'%bound':>7} | "
+    head = (f"{'points':>9} {'nx x ny':>13} {'prec':>7} {'solve':>6} {'str':>3} {'intr':>9} {'tail':>4} | {'interior':>10} {'Mpt/s':>9} {'%bound':>7} | "
             f"{'step':>10} {'Mpt/s':>9} {'%bound':>7} {'host':>8} {'GS/step':>7} {'int/step':>8} {'us/sweep':>8} | {'bound Mpt/s':>11}"
             f" | {'eager step':>10} {'graph x':>7}")
     print(head)
@@ -521,7 +531,7 @@ def main(argv=None) -> int:
             continue
         pi = r["points"] / r["interior_s"]
         ps = r["points"] / r["step_s"]
-        print(f"{r['points']:>9.2e} {grid:>13} {r['precision']:>7} {r['face_solve']:>6} {r['streams']:>3} {r['interior']:>9} | "
+        print(f"{r['points']:>9.2e} {grid:>13} {r['precision']:>7} {r['face_solve']:>6} {r['streams']:>3} {r['interior']:>9} {r['tail']:>4} | "
               f"{fmt_t(r['interior_s']):>10} {pi / 1e6:>9.1f} "
               f"{100 * pi / r['bound']:>6.1f}% | {fmt_t(r['step_s']):>10} {ps / 1e6:>9.1f} "
               f"{100 * ps / r['bound']:>6.1f}% {fmt_t(r['issue_s']) if 'issue_s' in r else '':>8} "

@@ -24,6 +24,8 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from . import face_tail as _face_tail
+
 __all__ = ["Contact", "ContactStep", "ContactNotResolved", "peak_tension"]
 
 MAX_TRIALS = 200
@@ -63,6 +65,21 @@ class ContactStep:
     indenter_kinetic: float = 0.0
     work: float = 0.0
     total_energy: float = float("nan")
+
+
+class _DeviceTail:
+    """A ``face_tail.FaceTail``'s arrays on the solver's device, and the work arrays of its solve (y, z)."""
+
+    def __init__(self, solver, tail):
+        wp = solver._wp
+        self.head, self.chunks = tail.head, tail.chunks
+        with wp.ScopedDevice(solver.device):
+            self.coef = wp.array(tail.coef, dtype=wp.float64)
+            self.starts = wp.array(tail.starts.astype(np.int32), dtype=wp.int32)
+            self.chunk_of = wp.array(tail.chunk_of, dtype=wp.int32)
+            self.rinv_t = wp.array(tail.rinv_t, dtype=wp.float64)
+            self.y = wp.zeros((tail.nodes, 2), dtype=wp.float64)
+            self.z = wp.zeros(4 * tail.chunks, dtype=wp.float64)
 
 
 def peak_tension(history) -> tuple:
@@ -113,6 +130,10 @@ class Contact:
             self._clock = wp.zeros(k.STAMPS, dtype=wp.int64)  # a timed search's phase stamps (``timed``)
             self._table = (wp.zeros(1, dtype=wp.float64) if self.drive.impact
                            else s.time_table(self.drive.penetration))
+            self._no_tail_y = wp.zeros((1, 2), dtype=wp.float64)  # (arguments not read without a tail)
+            self._no_chunks = wp.zeros(1, dtype=wp.int32)
+        self._head = _face_tail.tail_start(x, p.observe)  # the condensed tail's first node (``tail``)
+        self._tails = {}  # {face nodes the solve moves: its _DeviceTail}
 
     def stop_at_separation(self, stop: bool = True) -> None:
         """Make the device stop stepping at the step where the indenter leaves the plate."""
@@ -131,12 +152,33 @@ class Contact:
         wp = s._wp
         k = self._k
         dt2_m = s.dt * s.dt / self.drive.mass if self.drive.impact else 0.0
-        s.face_body_force(u, w)
+        tail = self.tail()
+        s.face_body_force(u, w, every=tail is not None)
+        if tail is not None:  # the tail's partitioned solve (``warpplate.face_tail``), over many threads
+            ks = s._k_surf
+            wp.launch(ks.tail_chunks, dim=tail.chunks, inputs=[u, w, s._band, s._body, tail.coef, tail.starts,
+                                                               tail.head, tail.y])
+            wp.launch(ks.tail_interfaces, dim=tail.z.shape[0], inputs=[tail.y, tail.starts, tail.rinv_t, tail.z])
         wp.launch(k.search_contact_kernel(s.direct, self.timed), dim=s._face_threads, block_dim=s._face_threads,
-                  inputs=s.face_solve_args(u, w, close) + [
+                  inputs=s.face_solve_args(u, w, close, tail) + [
                       s._k2, self._in_contact, self._shape, self._ind, self._table, wp.float64(dt2_m),
                       int(self.drive.impact), self._stress, self._gap, self._verdict, self._cnt, self._seen, self._x,
-                      wp.float64(s.problem.observe), wp.float64(self.mirror_factor), self._clock])
+                      wp.float64(s.problem.observe), wp.float64(self.mirror_factor), self._clock,
+                      0 if tail is None else tail.head, self._no_tail_y if tail is None else tail.y,
+                      self._no_chunks if tail is None else tail.chunk_of])
+
+    def tail(self):
+        """The condensed tail of the top face for the step's box (``warpplate.face_tail``: its device arrays), or
+        None where the search solves the whole face: the sweeps, a free bottom (two faces), or fewer than
+        ``Solver.condense_tail_from`` nodes beyond observe and its margin."""
+        s = self.solver
+        m = min(s._box[1], s.grid.nx - 1)
+        if not (s.direct and s.free_faces == 1 and s.condense_tail_from is not None
+                and m - self._head >= max(s.condense_tail_from, 2 * _face_tail.CHUNK_NODES)):
+            return None
+        if m not in self._tails:
+            self._tails[m] = _DeviceTail(s, _face_tail.FaceTail(s._band.numpy()[0].astype(np.float64), self._head, m))
+        return self._tails[m]
 
     # -- results --------------------------------------------------------------------------------------------
     def record(self, rows: np.ndarray) -> None:

@@ -222,6 +222,8 @@ class Solver:
     # 866; at 1e4 and 2e5 the same within the noise: docs/performance.md, "Measured on an H200")
     interior_registers = None  # CUDA: at most this many registers a thread of the march (``march_kernel``); None:
     # the compiler's count (96 / 126, float32 / float64, on sm_90)
+    condense_tail_from = 512  # contact with the direct solve and one free face: from this many traction-free tail
+    # nodes beyond observe on, the tail is condensed out of the search (``warpplate.face_tail``); None: never
 
     def __init__(self, problem: Problem, grid: Grid | None = None, *, _time_step: float | None = None):
         import warp as wp
@@ -260,6 +262,7 @@ class Solver:
         self._spare = {}  # {interior_registers: ``_spare_sm``}
         self._recorded = {}  # the threaded CPU interior's recorded launches (``_cpu_launches``)
         self._views = None  # (``_host_views``)
+        self._no_tail = None  # (``face_solve_args``)
         with wp.ScopedDevice(self.device):
             z = lambda: wp.zeros(self.grid.shape, dtype=dt_)  # noqa: E731
             self.state = State(z(), z(), z(), z())
@@ -407,6 +410,8 @@ class Solver:
                              f"(t_end = {self.problem.t_end})")
         box = self._box = self.active_region(s.step)
         self._row_blocks = self.row_blocks(*box)
+        if self.contact is not None:
+            self.contact.tail()  # (the box's condensed tail set up outside a capture)
         threaded = len(self._row_blocks) > 1
         with wp.ScopedDevice(self.device):
             if threaded:
@@ -668,26 +673,36 @@ class Solver:
         self._wp.launch(self._k_surf.solve_faces_kernel(self.direct), dim=self._face_threads,
                         block_dim=self._face_threads, inputs=self.face_solve_args(u, w, close))
 
-    def face_solve_args(self, u, w, close: int) -> list:
+    def face_solve_args(self, u, w, close: int, tail=None) -> list:
         """The arguments of ``solve_faces``, which ``search_contact`` takes first too: the faces of (u, w), the
         top condition, the band and body forces, the sweep parameters, the control array, what closing the
-        step needs (``close`` = 1: the kernel closes it, ``kernels.control.close_step``), and the stencil with
-        whether the kernel computes the face body itself (``face_body_force``)."""
+        step needs (``close`` = 1: the kernel closes it, ``kernels.control.close_step``), the stencil with
+        whether the kernel computes the face body itself (``face_body_force``), and the condensed tail's
+        coefficients and chunk ends (``tail``, a ``Contact`` tail; or None: arrays that are not read)."""
         axi, mirror = self._flags
+        if tail is None:
+            if self._no_tail is None:
+                with self._wp.ScopedDevice(self.device):
+                    self._no_tail = (self._wp.zeros((1, 1), dtype=self._wp.float64),
+                                     self._wp.zeros(1, dtype=self._wp.float64))
+            coef, z = self._no_tail
+        else:
+            coef, z = tail.coef, tail.z
         return [u, w, self.top_mode, self.top_value, self._band, self._body, self._h, axi, mirror,
                 self.free_faces, self._box[1], self.dtype(self.tolerance), self.max_sweeps, self._ctl,
-                self._running, self._log, self._energy, int(close), self._stencil, int(self._body_here()),
-                self._system]
+                self._running, self._log, self._energy, int(close), self._stencil,
+                int(tail is None and self._body_here()), self._system, coef, z]
 
     def _body_here(self) -> bool:
         """Whether the one-block solve computes the face body force itself (up to FACE_BODY_IN_BLOCK face nodes)."""
         return self.free_faces * self._box[1] <= FACE_BODY_IN_BLOCK
 
-    def face_body_force(self, u, w) -> None:
+    def face_body_force(self, u, w, every: bool = False) -> None:
         """The part of the face forces that the face values do not change (``surfaces.face_body``), for the
-        banded sweeps that follow on the same interior: one launch over wide faces; narrow ones (``_body_here``)
-        get it inside the solve's block, and nothing is launched here."""
-        if not self._body_here():
+        banded sweeps that follow on the same interior: one launch over wide faces (or ``every`` face: a
+        condensed tail's solve needs it before the search); narrow ones (``_body_here``) get it inside the
+        solve's block, and nothing is launched here."""
+        if every or not self._body_here():
             self._wp.launch(self._k_surf.face_body_force, dim=(self.free_faces, self._box[1]),
                             inputs=[u, w, self._stencil, self._flags[1], self._body])
 

@@ -28,7 +28,7 @@ from .control import (BOUNDARY_NOT_CONVERGED, CONTACT_BEYOND_OBSERVE, CONTACT_NO
                       STEP_SWEEPS, SWEEPS, block_sync, close_step, global_ns, sm_clock)
 from .diagnostics import stress_at
 from .elastodynamics import lateral_weight
-from .surfaces import DISPLACEMENT, TRACTION, band_force, face_body_in_block, face_solve
+from .surfaces import DISPLACEMENT, TRACTION, band_force, face_body_in_block, face_solve, tail_value
 
 wp.set_module_options({"enable_backward": False})  # no adjoints: compile the forward kernels only
 
@@ -154,6 +154,8 @@ def search_contact_kernel(direct: bool, timed: bool = False):
         stencil: wp.array2d(dtype=Any),
         body_here: int,
         system: wp.array3d(dtype=Any),
+        tail: wp.array2d(dtype=wp.float64),
+        tail_z: wp.array(dtype=wp.float64),
         k2: Any,
         in_contact: wp.array(dtype=wp.int32),
         shape: wp.array(dtype=Any),
@@ -170,6 +172,9 @@ def search_contact_kernel(direct: bool, timed: bool = False):
         observe: wp.float64,
         mirror_factor: wp.float64,
         clock: wp.array(dtype=wp.int64),
+        head: int,
+        tail_y: wp.array2d(dtype=wp.float64),
+        chunk_of: wp.array(dtype=wp.int32),
     ):
         # The contact part of one step in one block (dim = block_dim; one thread on the CPU), after face_body_force
         # (body_here = 1: the face body computed here first, ``face_body_in_block``).
@@ -185,12 +190,20 @@ def search_contact_kernel(direct: bool, timed: bool = False):
         # nodes and decide: join the penetrating nodes, else release the tensile ones; a new set met before in
         # this step is a cycle (two 20-bit hashes of the members, sums exact in float64). Then the step's log
         # row; the indenter moves on. Thread `lane`
-        # owns nodes lane + k threads. The arguments up to `system` are solve_faces' (close = 1: the kernel also closes
-        # the step, ``close_step``).
+        # owns nodes lane + k threads. The arguments up to `tail_z` are solve_faces' (close = 1: the kernel also
+        # closes the step, ``close_step``). head > 0: the top face from node `head` on is its condensed tail
+        # (``warpplate.face_tail``: tail_chunks and tail_interfaces ran before, into tail_y and tail_z): the
+        # trials solve and test [0, head), and the accepted set's x_{head-1} then gives the tail, whose nodes are
+        # tested after (a penetrating one: a contact beyond observe) and join the summary.
         lane = wp.tid()
         threads = wp.block_dim()
         nx = u.shape[1]
         zero = h.dtype(0.0)
+        closed = int(0)
+        end = nx  # the nodes the trials solve and test
+        if head > 0:
+            closed = 1
+            end = head
         if wp.static(timed):
             stamp(clock, STAMP_NS, lane, global_ns())
             stamp(clock, STAMP_START, lane, sm_clock())
@@ -206,7 +219,7 @@ def search_contact_kernel(direct: bool, timed: bool = False):
             p_new = table[n]
         first = cnt[N_CONTACT] == 0
         i = lane
-        while i < nx:
+        while i < end:
             if first:
                 in_contact[i] = 0
                 if i < nx - 1 and p_new > wp.float64(0.0) and wp.float64(shape[i]) <= p_new:
@@ -237,8 +250,8 @@ def search_contact_kernel(direct: bool, timed: bool = False):
         while searching == 1:
             block_sync()  # the set imposed on all nodes before the solve
             sweeps, failed = wp.static(face_solve(direct))(u, w, top_mode, top_value, band, body, h, axisymmetric,
-                                                           mirror, faces, cols, tolerance, max_sweeps, system, lane,
-                                                           threads)
+                                                           mirror, faces, wp.min(cols, end), tolerance, max_sweeps,
+                                                           system, lane, threads, closed, tail, tail_z)
             if wp.static(timed):
                 stamp_trial(clock, trial, 0, lane, sm_clock())
             total = total + sweeps
@@ -257,7 +270,7 @@ def search_contact_kernel(direct: bool, timed: bool = False):
             sxx_at = int(1 << 30)
             penetrating = int(0)
             i = lane
-            while i < nx:
+            while i < end:
                 stress[i] = zero
                 gap[i] = zero
                 g = zero
@@ -284,7 +297,7 @@ def search_contact_kernel(direct: bool, timed: bool = False):
                     overlap = wp.max(overlap, g)
                     if g > tol_gap:
                         penetrating = penetrating + 1
-                if i < nx - 1:
+                if i < nx - 1 and i < end - closed:  # (node head - 1 after the tail: its stress reads node head)
                     a, b, c, d = stress_at(u, w, 0, i, k2, h, axisymmetric, mirror)
                     if a > sxx:
                         sxx = a
@@ -312,7 +325,7 @@ def search_contact_kernel(direct: bool, timed: bool = False):
             if final == 0 and (reaction[10] > wp.float64(0.0) or tension > tol_stress):
                 tally = vec8d()
                 i = lane
-                while i < nx:
+                while i < end:
                     h1 = node_hash(i, 1)
                     h2 = node_hash(i, 2)
                     v = 0
@@ -376,7 +389,7 @@ def search_contact_kernel(direct: bool, timed: bool = False):
                 action = NONE
                 unresolved = 1
             i = lane
-            while i < nx:  # the move, and the new set imposed
+            while i < end:  # the move, and the new set imposed
                 if action == JOIN and verdict[i] == PENETRATING:
                     in_contact[i] = 1
                 elif action == LEAVE and verdict[i] == TENSILE:
@@ -387,6 +400,52 @@ def search_contact_kernel(direct: bool, timed: bool = False):
             if wp.static(timed):
                 stamp_trial(clock, trial - 1, 3, lane, sm_clock())
         # (the accepted set is the last trial's: its summary is that trial's)
+        beyond = int(0)
+        if closed == 1 and failed == 0:  # the tail from x_{head-1}, then its nodes' part of the summary
+            x0 = wp.float64(u[0, head - 1])
+            x1 = wp.float64(w[0, head - 1])
+            t = lane
+            while t < tail_y.shape[0]:
+                v0, v1 = tail_value(tail, chunk_of, tail_y, tail_z, t, x0, x1)
+                u[0, head + t] = h.dtype(v0)
+                w[0, head + t] = h.dtype(v1)
+                if not (wp.isfinite(v0) and wp.isfinite(v1)):
+                    failed = 1
+                t = t + threads
+            block_sync()
+            big = h.dtype(1.0e30)
+            sxx = -big
+            at = int(1 << 30)
+            over = -big
+            pen = int(0)
+            i = head - 1 + lane
+            while i < nx:
+                if i < nx - 1:
+                    a, b, c, d = stress_at(u, w, 0, i, k2, h, axisymmetric, mirror)
+                    if a > sxx:
+                        sxx = a
+                        at = i
+                if i >= head:
+                    g = -big
+                    if i < nx - 1:
+                        g = h.dtype(p_new - wp.float64(shape[i])) - w[0, i]
+                        over = wp.max(over, g)
+                        if g > tol_gap:
+                            pen = pen + 1
+                    stress[i] = zero
+                    gap[i] = g
+                i = i + threads
+            part = vec12d(wp.float64(0.0), wp.float64(0.0), wp.float64(failed), wp.float64(0.0), wp.float64(-1.0e30),
+                          wp.float64(-1.0e30), wp.float64(over), wp.float64(sxx), wp.float64(0.0), wp.float64(at),
+                          wp.float64(pen), wp.float64(0.0))
+            red = wp.tile_extract(wp.tile_reduce(trial_join, wp.tile(part, preserve_type=True)), 0)
+            failed = int(red[2])
+            overlap = wp.max(overlap, h.dtype(red[6]))
+            if h.dtype(red[7]) > sxx_max:  # (the tail's nodes come after the head's: equal values keep the head's)
+                sxx_max = h.dtype(red[7])
+                sxx_at = int(red[9])
+            if red[10] > wp.float64(0.0):
+                beyond = 1
         if wp.static(timed):
             stamp(clock, STAMP_SUMMARY, lane, sm_clock())
         if lane == 0:
@@ -396,6 +455,9 @@ def search_contact_kernel(direct: bool, timed: bool = False):
                     ctl[ERROR_STEP] = n
                 elif unresolved == 1:
                     ctl[ERROR] = CONTACT_NOT_RESOLVED
+                    ctl[ERROR_STEP] = n
+                elif beyond == 1:  # a tail node penetrates: the contact would reach beyond observe
+                    ctl[ERROR] = CONTACT_BEYOND_OBSERVE
                     ctl[ERROR_STEP] = n
             ctl[SWEEPS] = sweeps
             ctl[STEP_SWEEPS] = ctl[STEP_SWEEPS] + total

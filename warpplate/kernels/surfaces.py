@@ -442,11 +442,15 @@ def known_value(u: wp.array2d(dtype=Any), w: wp.array2d(dtype=Any), top_mode: wp
 @wp.func
 def face_equation(u: wp.array2d(dtype=Any), w: wp.array2d(dtype=Any), top_mode: wp.array(dtype=wp.int32),
                   top_value: wp.array(dtype=Any), band: wp.array3d(dtype=Any), body: wp.array3d(dtype=Any),
-                  h: Any, axisymmetric: int, mirror: int, j: int, side: int, i: int, m: int):
+                  h: Any, axisymmetric: int, mirror: int, j: int, side: int, i: int, m: int, closed: int,
+                  tail: wp.array2d(dtype=wp.float64), tail_z: wp.array(dtype=wp.float64)):
     # face node i's two equations: the band's blocks on the free components,
     #   d_out = -(body_out + f_out) - sum over prescribed neighbour components of band . value
-    # and the identity with the prescribed value for a prescribed row
+    # and the identity with the prescribed value for a prescribed row. closed = 1: the top face's nodes from m on
+    # are its condensed tail (``warpplate.face_tail``), x_m = T_m + S_m x_{m-1}: row m-1 gets C S_m on its own
+    # block and its neighbour's known value is T_m (tail_z[0:2])
     eq = Equation()
+    close_here = closed == 1 and side == 0 and i == m - 1
     fixed_u, fixed_w = prescribed(top_mode, mirror, side, i, m)
     for out in range(2):
         own_fixed = fixed_u
@@ -466,11 +470,17 @@ def face_equation(u: wp.array2d(dtype=Any), w: wp.array2d(dtype=Any), top_mode: 
                     tu, tw = prescribed(top_mode, mirror, side, t, m)
                     for comp in range(2):
                         coef = band[side, i, 6 * out + 3 * comp + d]
+                        if close_here and d == 1:  # (C S_m)[out, comp]
+                            coef = coef + h.dtype(wp.float64(band[side, i, 6 * out + 2]) * tail[0, TAIL_S + comp]
+                                                  + wp.float64(band[side, i, 6 * out + 5]) * tail[0, TAIL_S + 2 + comp])
                         fixed = tu
                         if comp == 1:
                             fixed = tw
                         if fixed:
-                            rhs = rhs - coef * known_value(u, w, top_mode, top_value, mirror, j, side, t, comp, m)
+                            value = known_value(u, w, top_mode, top_value, mirror, j, side, t, comp, m)
+                            if close_here and d == 2:
+                                value = h.dtype(tail_z[comp])
+                            rhs = rhs - coef * value
                         else:
                             eq[4 * d + 2 * out + comp] = wp.float64(coef)
             eq[12 + out] = wp.float64(rhs)
@@ -493,10 +503,14 @@ def solve_face_system(
     system: wp.array3d(dtype=Any),
     lane: int,
     threads: int,
+    closed: int,
+    tail: wp.array2d(dtype=wp.float64),
+    tail_z: wp.array(dtype=wp.float64),
 ):
     # the faces' conditions on their first `cols` nodes solved exactly by the `threads` threads of one block
     # (every thread must call it); the solution written into the face rows of (u, w). Returns 1 if a value
-    # came out not finite, else 0.
+    # came out not finite, else 0. closed = 1: the top face's nodes from `cols` on are its condensed tail
+    # (``face_equation``)
     ny = u.shape[0]
     nx = u.shape[1]
     m = wp.min(cols, nx - 1)
@@ -509,7 +523,7 @@ def solve_face_system(
             side = node / m
             i = node - side * m
             eq = face_equation(u, w, top_mode, top_value, band, body, h, axisymmetric, mirror, side * (ny - 1),
-                               side, i, m)
+                               side, i, m, closed, tail, tail_z)
             for e in range(EQUATION):
                 system[side, i, e] = h.dtype(eq[e])
             node = node + threads
@@ -538,7 +552,7 @@ def solve_face_system(
         eq = Equation()
         if mine and held:
             eq = face_equation(u, w, top_mode, top_value, band, body, h, axisymmetric, mirror, side * (ny - 1),
-                               side, k, m)
+                               side, k, m, closed, tail, tail_z)
         elif mine:
             for e in range(EQUATION):
                 eq[e] = wp.float64(system[side, k, e])
@@ -610,6 +624,116 @@ def solve_face_system(
     return bad
 
 
+# the condensed tail of the top face (``warpplate.face_tail``): coef[t, :] of tail node t = k - head, row-major
+# 2 x 2 blocks: G (0), B'^-1 (4), C (8), V (12), W (16), S (20)
+TAIL_G = wp.constant(0)
+TAIL_BINV = wp.constant(4)
+TAIL_C = wp.constant(8)
+TAIL_V = wp.constant(12)
+TAIL_W = wp.constant(16)
+TAIL_S = wp.constant(20)
+
+
+@wp.func
+def times22(coef: wp.array2d(dtype=wp.float64), t: int, at: int, x0: wp.float64, x1: wp.float64):
+    # the 2 x 2 block of tail node t stored from `at`, times (x0, x1)
+    return (coef[t, at] * x0 + coef[t, at + 1] * x1, coef[t, at + 2] * x0 + coef[t, at + 3] * x1)
+
+
+@wp.kernel
+def tail_chunks(
+    u: wp.array2d(dtype=Any),
+    w: wp.array2d(dtype=Any),
+    band: wp.array3d(dtype=Any),
+    body: wp.array3d(dtype=Any),
+    coef: wp.array2d(dtype=wp.float64),
+    starts: wp.array(dtype=wp.int32),
+    head: int,
+    y: wp.array2d(dtype=wp.float64),
+):
+    # one chunk c of the tail, solved on its own: y = K_c^-1 d_c, d_k = -body_k (the last tail node's coupling to
+    # the fixed node m = head + tail nodes moved in: - C_{m-1} x_m), by its block LU factors:
+    #   forward  r'_k = d_k - G_k r'_{k-1};   back  y_k = B'_k^-1 (r'_k - C_k y_{k+1})
+    c = wp.tid()
+    lo = starts[c]
+    hi = starts[c + 1]
+    last = y.shape[0] - 1
+    r0 = wp.float64(0.0)
+    r1 = wp.float64(0.0)
+    for t in range(lo, hi):
+        k = head + t
+        d0 = -wp.float64(body[0, k, 0])
+        d1 = -wp.float64(body[0, k, 1])
+        if t == last:  # x_m: the fixed node's (zero on the far edge and beyond the active box)
+            um = wp.float64(u[0, k + 1])
+            wm = wp.float64(w[0, k + 1])
+            d0 = d0 - wp.float64(band[0, k, 2]) * um - wp.float64(band[0, k, 5]) * wm
+            d1 = d1 - wp.float64(band[0, k, 8]) * um - wp.float64(band[0, k, 11]) * wm
+        if t > lo:
+            g0, g1 = times22(coef, t, TAIL_G, r0, r1)
+            d0 = d0 - g0
+            d1 = d1 - g1
+        r0 = d0
+        r1 = d1
+        y[t, 0] = r0
+        y[t, 1] = r1
+    x0 = wp.float64(0.0)
+    x1 = wp.float64(0.0)
+    t = hi - 1
+    while t >= lo:
+        r0 = y[t, 0]
+        r1 = y[t, 1]
+        if t < hi - 1:
+            c0, c1 = times22(coef, t, TAIL_C, x0, x1)
+            r0 = r0 - c0
+            r1 = r1 - c1
+        x0, x1 = times22(coef, t, TAIL_BINV, r0, r1)
+        y[t, 0] = x0
+        y[t, 1] = x1
+        t = t - 1
+
+
+@wp.kernel
+def tail_interfaces(
+    y: wp.array2d(dtype=wp.float64),
+    starts: wp.array(dtype=wp.int32),
+    rinv_t: wp.array2d(dtype=wp.float64),
+    z: wp.array(dtype=wp.float64),
+):
+    # z = R^-1 g: the chunks' first and last nodes' values with x_{M-1} = 0, g = y at those nodes
+    # (entry 4 c + 2 e + comp: chunk c, e = 0 first / 1 last, component), one thread an entry of z
+    r = wp.tid()
+    acc = wp.float64(0.0)
+    for q in range(rinv_t.shape[0]):
+        c = q / 4
+        e = (q / 2) % 2
+        t = starts[c]
+        if e == 1:
+            t = starts[c + 1] - 1
+        acc = acc + rinv_t[q, r] * y[t, q % 2]
+    z[r] = acc
+
+
+@wp.func
+def tail_value(coef: wp.array2d(dtype=wp.float64), chunk_of: wp.array(dtype=wp.int32), y: wp.array2d(dtype=wp.float64),
+               z: wp.array(dtype=wp.float64), t: int, x0: wp.float64, x1: wp.float64):
+    # x of tail node t from the partitioned solve and the head's last node (x0, x1):
+    #   x_k = y_k - V_k l_{c-1} - W_k f_{c+1} + S_k x_{M-1}   (l_{-1} = 0, f_P = 0: in T; x_{M-1} in S)
+    c = chunk_of[t]
+    v0 = y[t, 0]
+    v1 = y[t, 1]
+    if c > 0:
+        a0, a1 = times22(coef, t, TAIL_V, z[4 * c - 2], z[4 * c - 1])
+        v0 = v0 - a0
+        v1 = v1 - a1
+    if 4 * c + 4 < z.shape[0]:
+        b0, b1 = times22(coef, t, TAIL_W, z[4 * c + 4], z[4 * c + 5])
+        v0 = v0 - b0
+        v1 = v1 - b1
+    s0, s1 = times22(coef, t, TAIL_S, x0, x1)
+    return v0 + s0, v1 + s1
+
+
 @wp.func
 def face_solve_direct(
     u: wp.array2d(dtype=Any),
@@ -628,12 +752,15 @@ def face_solve_direct(
     system: wp.array3d(dtype=Any),
     lane: int,
     threads: int,
+    closed: int,
+    tail: wp.array2d(dtype=wp.float64),
+    tail_z: wp.array(dtype=wp.float64),
 ):
     # the surface solve of a step by one block, directly (``solve_face_system``): returns (sweeps = 0, failed:
     # a value of this thread's not finite; the caller reduces it over the block with what it reduces next);
     # ``face_solve_sweeps``' signature (tolerance and max_sweeps unused)
     bad = solve_face_system(u, w, top_mode, top_value, band, body, h, axisymmetric, mirror, faces, cols, system,
-                            lane, threads)
+                            lane, threads, closed, tail, tail_z)
     return int(0), bad
 
 
@@ -655,9 +782,13 @@ def face_solve_sweeps(
     system: wp.array3d(dtype=Any),
     lane: int,
     threads: int,
+    closed: int,
+    tail: wp.array2d(dtype=wp.float64),
+    tail_z: wp.array(dtype=wp.float64),
 ):
     # the surface solve of a step by one block, by sweeps to tolerance (``sweep_to_tolerance``): returns (sweeps,
-    # failed, the same in all threads); ``face_solve_direct``'s signature (system unused)
+    # failed, the same in all threads); ``face_solve_direct``'s signature (system and the tail's unused: the sweeps
+    # solve whole faces)
     return sweep_to_tolerance(u, w, top_mode, top_value, band, body, h, axisymmetric, mirror, faces, cols,
                               tolerance, max_sweeps, lane, threads)
 
@@ -695,15 +826,18 @@ def solve_faces_kernel(direct: bool):
         stencil: wp.array2d(dtype=Any),
         body_here: int,
         system: wp.array3d(dtype=Any),
+        tail: wp.array2d(dtype=wp.float64),
+        tail_z: wp.array(dtype=wp.float64),
     ):
         # the whole surface solve in one block (launched with dim = block_dim; one thread on the CPU), after
         # face_body_force (body_here = 1: the body computed here first); its sweeps and a failure counted in ctl;
-        # close = 1: then the step's close (``close_step``)
+        # close = 1: then the step's close (``close_step``); the tail's arrays are not read (whole faces)
         lane = wp.tid()
         if body_here == 1:
             face_body_in_block(u, w, stencil, mirror, body, faces, cols, lane, wp.block_dim())
         sweeps, failed = wp.static(face_solve(direct))(u, w, top_mode, top_value, band, body, h, axisymmetric, mirror,
-                                                       faces, cols, tolerance, max_sweeps, system, lane, wp.block_dim())
+                                                       faces, cols, tolerance, max_sweeps, system, lane, wp.block_dim(),
+                                                       0, tail, tail_z)
         if wp.static(direct):  # (this thread's failure: over the block)
             failed = wp.tile_extract(wp.tile_max(wp.tile(failed)), 0)
         if lane == 0:

@@ -1,0 +1,103 @@
+"""The traction-free tail of the top face condensed out of the contact search (``warpplate.face_tail``).
+
+The condensation is exact algebra (a Schur complement and a partitioned solve), so it must give the whole-face
+solve's answer to rounding: its set-up against a dense solve of the same equations, then whole contact runs
+with and without it (the contact sets step by step, the force, the face's largest sigma_rr, the field).
+"""
+
+import dataclasses
+
+import numpy as np
+import pytest
+
+from warpplate.face_tail import CHUNK_NODES, FaceTail, tail_start
+from warpplate.problem import Material
+from warpplate.scenes import paper_case, run_contact
+from warpplate.solver import Solver
+
+
+def _solver(case="sphere", bottom="clamped", poisson=None, cells=24, t_end=5.0, precision="float64"):
+    p = paper_case(case, bottom, cells_per_h=cells, t_end=t_end, device="cpu", precision=precision)
+    if poisson is not None:
+        p = dataclasses.replace(p, material=Material(poisson=poisson))
+    return p, Solver(p)
+
+
+@pytest.mark.parametrize("case,poisson", [("sphere", None), ("wedge", None), ("cone", 0.45)])
+def test_tail_solve_equals_a_dense_solve(case, poisson):
+    """T + S x_{M-1} from the chunks' factors, their responses and R^-1 against numpy's dense solve of the tail's
+    rows of the face matrix (``Solver.face_matrix``), for random right-hand sides and x_{M-1}."""
+    _, s = _solver(case, poisson=poisson, cells=40)
+    band = s._band.numpy()[0].astype(np.float64)
+    m = s.grid.nx - 1
+    head = 40
+    tail = FaceTail(band, head, m)
+    assert tail.chunks > 3  # (several chunks: the interfaces' system is exercised)
+    k = s.face_matrix(0)  # -dF/dx: the equations band . x = d are -k x = d
+    rows = np.arange(2 * head, 2 * m)
+    rng = np.random.default_rng(7)
+    d = rng.standard_normal((m - head, 2))
+    x_head = rng.standard_normal(2)
+    coupling = -k[np.ix_(rows, np.arange(2 * head - 2, 2 * head))] @ x_head
+    dense = np.linalg.solve(-k[np.ix_(rows, rows)], d.ravel() - coupling).reshape(-1, 2)
+    err = np.abs(tail.solve(d, x_head) - dense).max() / np.abs(dense).max()
+    print(f"{case}: {tail.chunks} chunks over {tail.nodes} nodes, max |tail - dense| / max |dense| = {err:.1e}")
+    assert err < 1e-12
+
+
+def test_short_tails_are_refused():
+    _, s = _solver()
+    band = s._band.numpy()[0].astype(np.float64)
+    with pytest.raises(ValueError, match="too short"):
+        FaceTail(band, 40, 40 + 2 * CHUNK_NODES - 1)
+
+
+def test_tail_starts_past_observe():
+    x = np.arange(10) * 0.25
+    assert tail_start(x, 1.0) == 5 + 2  # nodes 0..4 within observe, then the margin of 2
+
+
+@pytest.mark.parametrize("case,bottom,precision", [("sphere", "clamped", "float64"), ("cone", "halfspace", "float64"),
+                                                   ("wedge", "clamped", "float64"), ("sphere", "clamped", "float32")])
+def test_condensed_contact_equals_the_whole_face(case, bottom, precision, monkeypatch):
+    """The paper's cases on a wide face (the active region's boxes each with their own tail): the same contact
+    sets at every step, the force and the largest sigma_rr to 1e-12 of their largest values in float64 (to the
+    float32 runs' own distance from float64 in float32), and the final field."""
+    import warpplate.solver as solver_module
+
+    monkeypatch.setattr(solver_module, "ACTIVE_MIN_POINTS", 0)  # (the box grows: narrow ones whole, then tails)
+    p, _ = _solver(case, bottom, precision=precision)
+    runs = {}
+    for cond in (None, 2 * CHUNK_NODES):
+        monkeypatch.setattr(Solver, "condense_tail_from", cond)
+        s = Solver(p)
+        runs[cond] = run_contact(p, solver=s)[0], s.displacement(), s
+    (whole, (u0, w0), _), (cond, (u1, w1), s) = runs[None], runs[2 * CHUNK_NODES]
+    tails = s.contact._tails
+    assert len(tails) >= 2 and all(t.chunks >= 2 for t in tails.values())  # (condensed, in chunks, per box)
+    np.testing.assert_array_equal(whole.contact_radius, cond.contact_radius)
+    df = np.abs(cond.force - whole.force).max() / np.abs(whole.force).max()
+    sxx = np.array([h.max_sigma_xx for h in s.contact.history])
+    dsxx = np.abs(sxx - np.array([h.max_sigma_xx for h in runs[None][2].contact.history])).max() / np.abs(sxx).max()
+    dfield = max(np.abs(u1 - u0).max(), np.abs(w1 - w0).max()) / np.abs(w0).max()
+    print(f"{case} {bottom} {precision}: head {s.contact._head} of {s.grid.nx} nodes, {len(tails)} boxes; "
+          f"force {df:.1e}, sigma_rr {dsxx:.1e}, field {dfield:.1e}")
+    tol = 1e-12 if precision == "float64" else 2e-4
+    assert df < tol and dsxx < tol and dfield < tol
+    assert whole.max_tension[1:] == cond.max_tension[1:] or precision == "float32"
+
+
+def test_contact_beyond_observe_is_caught_at_the_same_step(monkeypatch):
+    """A sphere driven past its observed region: the condensed search reports the same error at the same step
+    (the contact reaches the head's nodes beyond observe first)."""
+    from warpplate.contact import ContactNotResolved
+
+    p, _ = _solver("sphere", "clamped", t_end=5.0)
+    p = dataclasses.replace(p, observe=0.5)
+    messages = []
+    for cond in (None, 2 * CHUNK_NODES):
+        monkeypatch.setattr(Solver, "condense_tail_from", cond)
+        with pytest.raises(ContactNotResolved, match="beyond observe") as err:
+            run_contact(p)
+        messages.append(str(err.value))
+    assert messages[0] == messages[1]
