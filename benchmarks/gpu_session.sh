@@ -37,7 +37,7 @@
 #                                            as compiled and at 64 registers (with the host's part of a step)
 #   bash benchmarks/gpu_session.sh tail      the top face's tail condensed out of the search: its GPU test, then the
 #                                            contact step at 1e4, 2e5 and 1.6e7 with the direct solve, tail on and
-#                                            off, and the sweeps (whole faces), side by side
+#                                            off, then the sweeps (whole faces) in float32
 #   bash benchmarks/gpu_session.sh rows      rows per interior thread by grid size (interior_rows.py)
 #   bash benchmarks/gpu_session.sh load      the pressure-load step (bench_step --scene load)
 #   bash benchmarks/gpu_session.sh accuracy  speed against error on the GPU (speed_vs_error: sphere float64 and
@@ -136,7 +136,10 @@ for part in "$@"; do
         | grep -v "^Module\|^Warp" | tee "$out/devices-tail.log" | tail -8
       timeout 330 python3 benchmarks/bench_step.py --device cuda --scene contact --repeats 3 --min-block 0.1 \
         --eager-up-to 0 --sizes 1e4 2e5 1.6e7 --copy-mib 512 --face-solve direct --tail on off 2>&1 \
-        | grep -v "^Module\|^Warp" | tee "$out/bench-contact-tail.log" | tail -16 ;;
+        | grep -v "^Module\|^Warp" | tee "$out/bench-contact-tail.log" | tail -16
+      timeout 150 python3 benchmarks/bench_step.py --device cuda --scene contact --repeats 3 --min-block 0.1 \
+        --eager-up-to 0 --sizes 1e4 2e5 1.6e7 --copy-mib 512 --face-solve sweeps --precision float32 2>&1 \
+        | grep -v "^Module\|^Warp" | tee "$out/bench-contact-tail-sweeps.log" | tail -8 ;;
     pcr-lite)
       timeout 100 python3 -m pytest -q -s -p no:cacheprovider tests/test_devices.py \
         -k "wide_faces or (agree_on_contact and direct)" 2>&1 \
