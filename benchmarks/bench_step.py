@@ -317,6 +317,9 @@ def run_case(wp, size: int, precision: str, geometry: str, device, device_name: 
         row["step_s"], row["step_cpu_s"], row["step_calls"] = t_step, c_step, calls
         row["sweeps"] = (solver.total_sweeps - sweeps0) / (solver.state.step - steps0)
         row["streams"] = ("2s" if solver.spare_sm else "2") if solver.overlapped() else "1"
+        # the same steps as Solver.advance takes them in a run: BATCH at a time (graphs of several steps)
+        t_batch = time_per_call(lambda: solver.advance(BATCH), sync, repeats, min_block)[0]
+        row["batch_s"] = t_batch / BATCH
         if device.is_cuda:  # the host's part: the time to issue ISSUED steps without waiting for the device (fewer
             solver.sync()  # than the log holds, so no read among them); near the step's time: the host is the limit
             sync()
@@ -369,6 +372,7 @@ def run_case(wp, size: int, precision: str, geometry: str, device, device_name: 
 
 
 TAIL_FROM = {}  # Solver.condense_tail_from as the solver has it (kept at the first case: --tail off sets None)
+BATCH = 64  # steps of one Solver.advance call (column 'batch')
 ISSUED = 64  # steps issued back to back for the host's part of a CUDA step (column 'host')
 
 
@@ -520,7 +524,7 @@ def main(argv=None) -> int:
 
     print()
     head = (f"{'points':>9} {'nx x ny':>13} {'prec':>7} {'solve':>6} {'str':>3} {'intr':>9} {'tail':>4} | {'interior':>10} {'Mpt/s':>9} {'%bound':>7} | "
-            f"{'step':>10} {'Mpt/s':>9} {'%bound':>7} {'host':>8} {'GS/step':>7} {'int/step':>8} {'us/sweep':>8} | {'bound Mpt/s':>11}"
+            f"{'step':>10} {'Mpt/s':>9} {'%bound':>7} {'host':>8} {'batch':>8} {'%bound':>7} {'GS/step':>7} {'int/step':>8} {'us/sweep':>8} | {'bound Mpt/s':>11}"
             f" | {'eager step':>10} {'graph x':>7}")
     print(head)
     print("-" * len(head))
@@ -535,6 +539,7 @@ def main(argv=None) -> int:
               f"{fmt_t(r['interior_s']):>10} {pi / 1e6:>9.1f} "
               f"{100 * pi / r['bound']:>6.1f}% | {fmt_t(r['step_s']):>10} {ps / 1e6:>9.1f} "
               f"{100 * ps / r['bound']:>6.1f}% {fmt_t(r['issue_s']) if 'issue_s' in r else '':>8} "
+              f"{fmt_t(r['batch_s']):>8} {100 * r['points'] / r['batch_s'] / r['bound']:>6.1f}% "
               f"{r['sweeps']:>7.1f} {100 * r['interior_s'] / r['step_s']:>7.1f}% "
               f"{fmt_sweep(r):>8} | "
               f"{r['bound'] / 1e6:>11.1f} | "
@@ -547,6 +552,8 @@ def main(argv=None) -> int:
           "2s: in blocks that leave one SM free for it, Solver.spare_sm);")
     print(f"host (CUDA): the host's time to issue one step (Solver.step() of {ISSUED} steps back to back, not waiting for "
           "the device): near step, the host sets the pace;")
+    print(f"batch: the time per step of Solver.advance({BATCH}), as a run takes its steps (graphs of "
+          "several steps where the step is captured);")
     print("eager step: the same launches not captured (host loop on the device conditions); graph x = eager / graph;")
     print("Mpt/s = nx*ny point updates per second; %bound = fraction of the copy-bandwidth bound; GS/step = mean "
           "Gauss-Seidel")

@@ -35,7 +35,8 @@
 #                                            against a register cap (interior_rows.py --interior march march@48
 #                                            march@64 at 2e5 and 1.6e7), then the contact step at 1e4, 2e5 and 1.6e7
 #                                            as compiled and at 64 registers (with the host's part of a step)
-#   bash benchmarks/gpu_session.sh tail      the top face's tail condensed out of the search: its GPU test, then the
+#   bash benchmarks/gpu_session.sh tail      the top face's tail condensed out of the search: its GPU test (and
+#                                            Solver.advance's graphs of several steps), then the
 #                                            contact step at 1e4, 2e5 and 1.6e7 with the direct solve, tail on and
 #                                            off, then the sweeps (whole faces) in float32
 #   bash benchmarks/gpu_session.sh rows      rows per interior thread by grid size (interior_rows.py)
@@ -132,7 +133,7 @@ for part in "$@"; do
         --eager-up-to 0 --sizes 1e4 2e5 1.6e7 --copy-mib 512 --interior march march@64 2>&1 \
         | grep -v "^Module\|^Warp" | tee "$out/bench-contact-interior.log" | tail -16 ;;
     tail)
-      timeout 200 python3 -m pytest -q -s -p no:cacheprovider tests/test_devices.py -k "condensed" 2>&1 \
+      timeout 200 python3 -m pytest -q -s -p no:cacheprovider tests/test_devices.py -k "condensed or advance" 2>&1 \
         | grep -v "^Module\|^Warp" | tee "$out/devices-tail.log" | tail -8
       timeout 330 python3 benchmarks/bench_step.py --device cuda --scene contact --repeats 3 --min-block 0.1 \
         --eager-up-to 0 --sizes 1e4 2e5 1.6e7 --copy-mib 512 --face-solve direct --tail on off 2>&1 \

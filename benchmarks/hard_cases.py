@@ -185,13 +185,14 @@ def impact(problem, stop_at_separation=True):
     """run_contact with the total energy (plate + (1/2) m v^2) recorded after every step."""
     s = Solver(problem)
     energy = []
-    step = s.step
+    advance = s.advance
 
-    def step_and_record():
-        step()
-        energy.append(s.energy()["total"])
+    def advance_and_record(steps):  # one step at a time, each followed by its energy
+        for _ in range(steps):
+            advance(1)
+            energy.append(s.energy()["total"])
 
-    s.step = step_and_record  # this instance only
+    s.advance = advance_and_record  # this instance only
     t0 = time.perf_counter()
     run, summ = run_contact(problem, solver=s, stop_at_separation=stop_at_separation)
     wall = time.perf_counter() - t0

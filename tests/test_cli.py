@@ -175,15 +175,16 @@ def test_ctrl_c_keeps_a_readable_recording_and_csv(tmp_path, monkeypatch):
     from warpplate.output.readback import read_series, read_static
     from warpplate.solver import Solver
 
-    real_step, calls = Solver.step, []
+    real_advance, calls = Solver.advance, []
 
-    def step(self):
-        calls.append(1)
-        if len(calls) == 8:
-            raise KeyboardInterrupt
-        real_step(self)
+    def advance(self, steps):  # (a Ctrl-C as the 8th step starts, whatever the batches)
+        for _ in range(steps):
+            calls.append(1)
+            if len(calls) == 8:
+                raise KeyboardInterrupt
+            real_advance(self, 1)
 
-    monkeypatch.setattr(Solver, "step", step)
+    monkeypatch.setattr(Solver, "advance", advance)
     rec, csv = tmp_path / "run.rrd", tmp_path / "run.csv"
     res = invoke("simulate", *SMALL, "--record", rec, "--csv", csv)
     assert res.exit_code == 130, res.output

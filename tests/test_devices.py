@@ -315,3 +315,26 @@ def test_condensed_tail_on_gpu(precision, tol, monkeypatch):
     dw = np.abs(fields[512][2] - fields[None][2]).max() / np.abs(fields[None][2]).max()
     print(f"flat punch 2e5 {precision}: condensed against whole: force {df:.2e}, w {dw:.2e}")
     assert df < tol and dw < tol
+
+
+@pytest.mark.skipif(not _cuda_available(), reason="no CUDA device here (CI has none; run on a GPU machine)")
+@pytest.mark.parametrize("precision", ["float64", "float32"])
+def test_advance_equals_single_steps_on_gpu(precision, monkeypatch):
+    """``Solver.advance``'s graphs of several steps (two streams, the spare SM, the growing boxes) give the history
+    and field of one graph a step, bit for bit."""
+    import warpplate.solver as solver_module
+    from warpplate.scenes import paper_case
+
+    monkeypatch.setattr(solver_module, "ACTIVE_MIN_POINTS", 0)
+    problem = paper_case("sphere", "free", cells_per_h=24, t_end=10.0, device="cuda", precision=precision)
+    one, many = Solver(problem), Solver(problem)
+    for _ in range(one.n_steps):
+        one.step()
+    many.advance(many.n_steps)
+    one.sync()
+    many.sync()
+    assert max(key[-1] for key in many._graphs) > 1
+    h = lambda s: np.array([(c.force, c.contact_nodes, c.max_sigma_xx) for c in s.contact.history])  # noqa: E731
+    np.testing.assert_array_equal(h(many), h(one))
+    for a, b in zip(many.displacement(), one.displacement()):
+        np.testing.assert_array_equal(a, b)

@@ -90,15 +90,16 @@ def test_failure_removes_partial_files(tmp_path, monkeypatch):
     from warpplate.solver import Solver
 
     problem = paper_case("wedge", "clamped", cells_per_h=10, t_end=1.5, device="cpu")
-    real, calls = Solver.step, []
+    real, calls = Solver.advance, []
 
-    def step(self):
-        calls.append(1)
-        if len(calls) == 5:
-            raise RuntimeError("boom")
-        real(self)
+    def advance(self, steps):  # (a failure as the 5th step starts, whatever the batches)
+        for _ in range(steps):
+            calls.append(1)
+            if len(calls) == 5:
+                raise RuntimeError("boom")
+            real(self, 1)
 
-    monkeypatch.setattr(Solver, "step", step)
+    monkeypatch.setattr(Solver, "advance", advance)
     with pytest.raises(RuntimeError):
         run_with_outputs(problem, record=tmp_path / "w.rrd", csv=tmp_path / "w.csv")
     assert list(tmp_path.iterdir()) == []

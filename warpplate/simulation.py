@@ -163,15 +163,28 @@ class Simulation:
             raise SolutionBlewUp(f"the energy grew to {total / bound:.3g} times {what} {where}; "
                                  f"{_likely_cause(s)}")
 
+    def _steps_to_event(self, n: int, n_steps: int) -> int:
+        """Steps from level n to the next at which something happens: a check, a writer's schedule, the last
+        step (at most LOG_ROWS: the device log's length)."""
+        from .solver import LOG_ROWS
+
+        for j in range(1, min(LOG_ROWS, n_steps - n) + 1):
+            m = n + j
+            if m == n_steps or m % self.check_every == 0 or any(w.schedule(m, False) for w in self.writers):
+                return j
+        return min(LOG_ROWS, n_steps - n)
+
     def run(self) -> RunSummary:
         """Steps to t_end, or until the device stops (a requested stop at separation). The host reads the device
         log only at checks and where a writer fires."""
         s = self.solver
         n_steps = s.n_steps
         t0 = time.perf_counter()
-        first = s.state.step
-        for n in range(first + 1, n_steps + 1):
-            s.step()
+        first = n = s.state.step
+        while n < n_steps:
+            steps = self._steps_to_event(n, n_steps)
+            s.advance(steps)  # (in graphs of several steps where the device captures the step)
+            n += steps
             last = n == n_steps or s.stopped  # (known at once on the CPU, at the next read on CUDA)
             fire = [w for w in self.writers if w.schedule(n, last)]
             if n % self.check_every == 0 or last or fire:

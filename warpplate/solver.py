@@ -21,6 +21,7 @@ ACTIVE_MARGIN_CELLS = 24  # cells beyond c1 t that the active region keeps (the 
 ACTIVE_CHUNKS = 8  # the active region grows in steps of 1/8 of the grid (one captured graph per size)
 ACTIVE_MIN_POINTS = 20000  # below this the captures of the region's sizes cost more than the region saves
 LOG_ROWS = 256  # steps the device log holds between two host reads
+GRAPH_STEPS = (32, 8, 2)  # steps one graph of ``Solver.advance`` holds (the largest that fits is launched)
 FACE_BODY_IN_BLOCK = 1024  # up to this many face nodes the one-block solve computes their body force itself (a
 # few nodes per thread, one kernel fewer); wider faces get a launch of face_body_force over them first
 FACE_BLOCK = 256  # threads of the one block that solves the faces on CUDA (one thread on the CPU; a module is
@@ -400,70 +401,88 @@ class Solver:
 
     def step(self) -> None:
         """One time level (nothing once ``stopped``)."""
+        self.advance(1)
+
+    def advance(self, steps: int) -> None:
+        """``steps`` time levels, as many calls of ``step()`` would do them (fewer if the device stops): where the
+        step is captured, up to GRAPH_STEPS[0] steps go in one graph launch (the steps of a graph share the box
+        of the active region and fit the device log and a tabulated history), so the host's part of a step,
+        the Python and the launch, is paid once for many (``benchmarks/bench_step.py``, column 'batch')."""
         wp = self._wp
         s = self.state
-        if self.stopped:
-            return
         tabled = self._load_factor is not None or (self.contact is not None and not self.contact.drive.impact)
-        if s.step >= self.n_steps and tabled:  # a prescribed history is tabulated to t_end
-            raise ValueError(f"step {s.step + 1} is out of range: allowed up to n_steps = {self.n_steps} "
-                             f"(t_end = {self.problem.t_end})")
-        box = self._box = self.active_region(s.step)
-        self._row_blocks = self.row_blocks(*box)
-        if self.contact is not None:
-            self.contact.tail()  # (the box's condensed tail set up outside a capture)
-        threaded = len(self._row_blocks) > 1
-        with wp.ScopedDevice(self.device):
-            if threaded:
-                self.advance_interior()
-            graphs = None
-            while self.use_graphs and graphs is None:
-                side = self.overlapped(not threaded)
-                key = (box, threaded, self._dt2, self.log_energy, side, self.spare_sm,
-                       self.interior_registers)  # (captured again if dt or the interior's launch was changed)
-                if key not in self._graphs:
-                    try:
-                        self._graphs[key] = self._capture(box, interior=not threaded)
-                    except Exception as err:  # a speed-up only: the eager launches give the same result
-                        import warnings
+        while steps > 0 and not self.stopped:
+            if s.step >= self.n_steps and tabled:  # a prescribed history is tabulated to t_end
+                raise ValueError(f"step {s.step + 1} is out of range: allowed up to n_steps = {self.n_steps} "
+                                 f"(t_end = {self.problem.t_end})")
+            box = self._box = self.active_region(s.step)
+            self._row_blocks = self.row_blocks(*box)
+            if self.contact is not None:
+                self.contact.tail()  # (the box's condensed tail set up outside a capture)
+            threaded = len(self._row_blocks) > 1
+            k = 1
+            if self.use_graphs and not threaded:  # the most steps one graph can take from here
+                room = min(steps, LOG_ROWS - (s.step - self._synced),
+                           self.n_steps - s.step if tabled else steps)
+                k = next((g for g in GRAPH_STEPS if g <= room and self.active_region(s.step + g - 1) == box), 1)
+            with wp.ScopedDevice(self.device):
+                if threaded:
+                    self.advance_interior()
+                graphs = None
+                while self.use_graphs and graphs is None:
+                    side = self.overlapped(not threaded)
+                    key = (box, threaded, self._dt2, self.log_energy, side, self.spare_sm,
+                           self.interior_registers, k)  # (captured again if dt or the interior's launch changed)
+                    if key not in self._graphs:
+                        try:
+                            self._graphs[key] = self._capture(box, interior=not threaded, steps=k)
+                        except Exception as err:  # a speed-up only: the eager launches give the same result
+                            import warnings
 
-                        then = ("capturing it on one stream" if side else "running the same launches eagerly")
-                        warnings.warn(f"warpplate: capturing the step{' on two streams' if side else ''} as a "
-                                      f"graph failed on {self.device} ({type(err).__name__}: {err}); {then}",
-                                      RuntimeWarning, stacklevel=2)
-                        if side:
-                            self.overlap = False
-                            continue
-                        self.use_graphs = False
-                        self._graphs[key] = []
-                graphs = self._graphs[key]
-            if graphs:
-                wp.capture_launch(graphs[s.step % 2])
-            else:
-                wp.capture_if(self._running, self._step_body, box=box, interior=not threaded)
-        s.swap(self.dt)
-        if self.device.is_cpu or not graphs or s.step - self._synced >= LOG_ROWS:
-            self.sync()
+                            then = ("capturing it on one stream" if side else "running the same launches eagerly")
+                            warnings.warn(f"warpplate: capturing the step{' on two streams' if side else ''} as a "
+                                          f"graph failed on {self.device} ({type(err).__name__}: {err}); {then}",
+                                          RuntimeWarning, stacklevel=2)
+                            if side:
+                                self.overlap = False
+                                continue
+                            self.use_graphs = False
+                            self._graphs[key] = []
+                    graphs = self._graphs[key]
+                if graphs:
+                    wp.capture_launch(graphs[s.step % 2])
+                else:
+                    k = 1
+                    wp.capture_if(self._running, self._step_body, box=box, interior=not threaded)
+            s.swap(self.dt, k)
+            steps -= k
+            if self.device.is_cpu or not graphs or s.step - self._synced >= LOG_ROWS:
+                self.sync()
 
-    def _capture(self, box, interior: bool):
-        """The step captured as two graphs, for the two parities of the level arrays; [] if this device cannot
-        capture the step's condition (CUDA conditional nodes need CUDA 12.4)."""
+    def _capture(self, box, interior: bool, steps: int = 1):
+        """The step captured ``steps`` times in a graph, for each parity of the level count at its start
+        (graphs[p] serves a start at level count p mod 2); [] if this device cannot capture the step's condition
+        (CUDA conditional nodes need CUDA 12.4)."""
         wp = self._wp
         if self.device.is_cuda and not wp.is_conditional_graph_supported():
             return []
-        graphs = []
+        graphs = [None, None]
         if self.overlapped(interior) and self.spare_sm:
             self._spare_sm()  # (loads the interior for its block size before the capture)
+        swapped = 0
         try:
             for parity in (0, 1):
+                if self.state.step % 2 != parity:
+                    self.state.swap(self.dt)
+                    swapped += 1
                 with wp.ScopedCapture(device=self.device) as cap:
-                    wp.capture_if(self._running, self._step_body, box=box, interior=interior)
-                graphs.append(cap.graph)
-                self.state.swap(self.dt)
+                    for _ in range(steps):
+                        wp.capture_if(self._running, self._step_body, box=box, interior=interior)
+                        self.state.swap(self.dt)
+                        swapped += 1
+                graphs[parity] = cap.graph
         finally:
-            self.state.swap(self.dt, -len(graphs))
-        if self.state.step % 2:  # graphs[k] serves the step that starts from an even / odd level count
-            graphs.reverse()
+            self.state.swap(self.dt, -swapped)
         return graphs
 
     def overlapped(self, interior: bool = True) -> bool:

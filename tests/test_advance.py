@@ -1,0 +1,48 @@
+"""``Solver.advance``: many steps in graphs of several steps take the same steps as ``step()`` one at a time."""
+
+import numpy as np
+import pytest
+
+from warpplate.scenes import paper_case
+from warpplate.solver import GRAPH_STEPS, LOG_ROWS, Solver
+
+
+def _history(s):
+    return np.array([(h.force, h.contact_nodes, h.max_sigma_xx, h.trials) for h in s.contact.history])
+
+
+@pytest.mark.parametrize("case,bottom", [("sphere", "free"), ("cone", "clamped")])
+def test_advance_equals_single_steps(case, bottom, monkeypatch):
+    """Bit for bit, over the active region's growing boxes (each graph within one box), more steps than the
+    device log holds (the reads between), and to the end of a tabulated history (the cone's prescribed punch)."""
+    import warpplate.solver as solver_module
+
+    monkeypatch.setattr(solver_module, "ACTIVE_MIN_POINTS", 0)
+    problem = paper_case(case, bottom, cells_per_h=24, t_end=10.0, device="cpu")
+    one, many = Solver(problem), Solver(problem)
+    assert one.n_steps > LOG_ROWS
+    for _ in range(one.n_steps):
+        one.step()
+    many.advance(many.n_steps)
+    assert many.state.step == one.state.step == one.n_steps
+    sizes = {key[-1] for key in many._graphs}
+    assert max(sizes) == GRAPH_STEPS[0] and len({key[0] for key in many._graphs}) > 1  # (batches, several boxes)
+    np.testing.assert_array_equal(_history(many), _history(one))
+    for a, b in zip(many.displacement(), one.displacement()):
+        np.testing.assert_array_equal(a, b)
+    if case == "cone":  # a prescribed history ends at t_end, as for step()
+        with pytest.raises(ValueError, match="out of range"):
+            many.advance(1)
+
+
+def test_simulation_fires_writers_at_their_steps():
+    """The run takes its steps in batches between the writers' steps, and each writer still sees its steps."""
+    from warpplate.simulation import FaceMonitor, Simulation
+
+    problem = paper_case("sphere", "clamped", cells_per_h=12, t_end=2.0, device="cpu")
+    s = Solver(problem)
+    faces = FaceMonitor(keep_every=37)
+    summary = Simulation(s, [faces], check_every=1000).run()
+    assert summary.steps == s.n_steps
+    assert faces.kept_steps == [n for n in range(1, s.n_steps + 1) if n % 37 == 0]
+    assert len(s.contact.history) == s.n_steps
