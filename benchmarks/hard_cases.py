@@ -189,6 +189,8 @@ def impact(problem, stop_at_separation=True):
 
     def advance_and_record(steps):  # one step at a time, each followed by its energy
         for _ in range(steps):
+            if s.stopped:
+                break
             advance(1)
             energy.append(s.energy()["total"])
 
