@@ -285,14 +285,16 @@ def kernel_profile(wp, solver, steps: int = 20) -> dict[str, float]:
 
 def run_case(wp, size: int, precision: str, geometry: str, device, device_name: str, repeats: int,
              min_block: float, scene: str = "load", eager_up_to: float = 0.0, profile: bool = False,
-             face_solve: str = "direct", overlap: str = "on", interior: str = "march", tail: str = "on") -> dict:
+             face_solve: str = "direct", overlap: str = "on", interior: str = "march", tail: str = "auto") -> dict:
     from warpplate.solver import BoundaryNotConverged
 
     from warpplate.solver import Solver
 
     t0 = time.perf_counter()
-    TAIL_FROM.setdefault("default", Solver.condense_tail_from)  # (a class attribute: the eager copy gets it too)
-    Solver.condense_tail_from = TAIL_FROM["default"] if tail == "on" else None
+    from warpplate.solver import CONDENSE_TAIL_FROM
+
+    TAIL_FROM.setdefault("auto", Solver.condense_tail_from)  # (a class attribute: the eager copy gets it too)
+    Solver.condense_tail_from = {"auto": TAIL_FROM["auto"], "on": CONDENSE_TAIL_FROM, "off": None}[tail]
     if scene == "contact":
         solver = build_contact_solver(size, precision, geometry, device_name, face_solve=face_solve)
     else:
@@ -371,7 +373,7 @@ def run_case(wp, size: int, precision: str, geometry: str, device, device_name: 
     return row
 
 
-TAIL_FROM = {}  # Solver.condense_tail_from as the solver has it (kept at the first case: --tail off sets None)
+TAIL_FROM = {}  # Solver.condense_tail_from as the solver has it (kept at the first case: --tail on / off change it)
 BATCH = 64  # steps of one Solver.advance call (column 'batch')
 ISSUED = 64  # steps issued back to back for the host's part of a CUDA step (column 'host')
 
@@ -402,10 +404,11 @@ def parse_args(argv=None):
                    help="the interior update: march (each thread down rows of a column, as compiled: the "
                         "default) or march@R (the same with at most R registers a thread on CUDA, "
                         "Solver.interior_registers, 16 <= R <= 255); several: side by side (column 'intr')")
-    p.add_argument("--tail", nargs="+", choices=("on", "off"), default=["on"],
-                   help="contact: the top face's traction-free tail condensed out of the search where it is long "
-                        "enough (Solver.condense_tail_from, the default: on) or never (off); several: side by side "
-                        "(column 'tail': its chunks, - where not condensed)")
+    p.add_argument("--tail", nargs="+", choices=("auto", "on", "off"), default=["auto"],
+                   help="contact: the top face's traction-free tail condensed out of the search as the solver "
+                        "chooses (auto, Solver.condense_tail_from: from CONDENSE_TAIL_FROM nodes on CUDA, never on "
+                        "the CPU), from CONDENSE_TAIL_FROM nodes on either device (on), or never (off); several: "
+                        "side by side (column 'tail': its chunks, - where not condensed)")
     p.add_argument("--scene", choices=("load", "contact"), default="load",
                    help="load: pressure on a free plate (both faces swept); contact: the full contact step (a flat "
                         "punch pressed into a clamped plate)")

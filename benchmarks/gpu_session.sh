@@ -136,7 +136,7 @@ for part in "$@"; do
       timeout 200 python3 -m pytest -q -s -p no:cacheprovider tests/test_devices.py -k "condensed or advance" 2>&1 \
         | grep -v "^Module\|^Warp" | tee "$out/devices-tail.log" | tail -8
       timeout 250 python3 benchmarks/bench_step.py --device cuda --scene contact --repeats 3 --min-block 0.1 \
-        --eager-up-to 0 --sizes 2e5 1.6e7 --copy-mib 512 --face-solve direct --tail on off 2>&1 \
+        --eager-up-to 0 --sizes 2e5 1.6e7 --copy-mib 512 --face-solve direct --tail auto off 2>--face-solve direct --tail on off 2>&11 \
         | grep -v "^Module\|^Warp" | tee "$out/bench-contact-tail.log" | tail -14
       timeout 150 python3 benchmarks/bench_step.py --device cuda --scene contact --repeats 3 --min-block 0.1 \
         --eager-up-to 0 --sizes 1e4 2e5 1.6e7 --copy-mib 512 --face-solve sweeps --precision float32 2>&1 \

@@ -101,3 +101,15 @@ def test_contact_beyond_observe_is_caught_at_the_same_step(monkeypatch):
             run_contact(p)
         messages.append(str(err.value))
     assert messages[0] == messages[1]
+
+
+def test_auto_condenses_on_cuda_only(monkeypatch):
+    """``condense_tail_from = "auto"``: CONDENSE_TAIL_FROM tail nodes on CUDA, never on the CPU (measured slower
+    there); a number applies on either device."""
+    from warpplate.solver import CONDENSE_TAIL_FROM
+
+    _, s = _solver("sphere", "clamped", cells=120, t_end=10.0)
+    assert Solver.condense_tail_from == "auto" and s.grid.nx - 1 - s.contact._head >= CONDENSE_TAIL_FROM
+    assert s.contact.tail() is None
+    monkeypatch.setattr(Solver, "condense_tail_from", CONDENSE_TAIL_FROM)
+    assert s.contact.tail() is not None

@@ -170,11 +170,17 @@ class Contact:
     def tail(self):
         """The condensed tail of the top face for the step's box (``warpplate.face_tail``: its device arrays), or
         None where the search solves the whole face: the sweeps, a free bottom (two faces), or fewer than
-        ``Solver.condense_tail_from`` nodes beyond observe and its margin."""
+        ``Solver.condense_tail_from`` nodes beyond observe and its margin (auto: CONDENSE_TAIL_FROM on CUDA,
+        never on the CPU)."""
+        from .solver import CONDENSE_TAIL_FROM
+
         s = self.solver
         m = min(s._box[1], s.grid.nx - 1)
-        if not (s.direct and s.free_faces == 1 and s.condense_tail_from is not None
-                and m - self._head >= max(s.condense_tail_from, 2 * _face_tail.CHUNK_NODES)):
+        start = s.condense_tail_from
+        if start == "auto":
+            start = CONDENSE_TAIL_FROM if s.device.is_cuda else None
+        if not (s.direct and s.free_faces == 1 and start is not None
+                and m - self._head >= max(start, 2 * _face_tail.CHUNK_NODES)):
             return None
         if m not in self._tails:
             self._tails[m] = _DeviceTail(s, _face_tail.FaceTail(s._band.numpy()[0].astype(np.float64), self._head, m))

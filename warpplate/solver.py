@@ -21,6 +21,7 @@ ACTIVE_MARGIN_CELLS = 24  # cells beyond c1 t that the active region keeps (the 
 ACTIVE_CHUNKS = 8  # the active region grows in steps of 1/8 of the grid (one captured graph per size)
 ACTIVE_MIN_POINTS = 20000  # below this the captures of the region's sizes cost more than the region saves
 LOG_ROWS = 256  # steps the device log holds between two host reads
+CONDENSE_TAIL_FROM = 512  # tail nodes from which ``Solver.condense_tail_from = "auto"`` condenses on CUDA
 GRAPH_STEPS = (32, 8, 2)  # steps one graph of ``Solver.advance`` holds (the largest that fits is launched)
 FACE_BODY_IN_BLOCK = 1024  # up to this many face nodes the one-block solve computes their body force itself (a
 # few nodes per thread, one kernel fewer); wider faces get a launch of face_body_force over them first
@@ -223,8 +224,10 @@ class Solver:
     # 866; at 1e4 and 2e5 the same within the noise: docs/performance.md, "Measured on an H200")
     interior_registers = None  # CUDA: at most this many registers a thread of the march (``march_kernel``); None:
     # the compiler's count (96 / 126, float32 / float64, on sm_90)
-    condense_tail_from = 512  # contact with the direct solve and one free face: from this many traction-free tail
-    # nodes beyond observe on, the tail is condensed out of the search (``warpplate.face_tail``); None: never
+    condense_tail_from = "auto"  # contact with the direct solve and one free face: from this many traction-free
+    # tail nodes beyond observe on, the tail is condensed out of the search (``warpplate.face_tail``); None: never;
+    # auto: CONDENSE_TAIL_FROM on CUDA, never on the CPU (whose one-thread search gains nothing from it: at 1e6
+    # points the CPU step took 12.5 against 11.2 ms, float64, condensed against whole; docs/performance.md)
 
     def __init__(self, problem: Problem, grid: Grid | None = None, *, _time_step: float | None = None):
         import warp as wp
