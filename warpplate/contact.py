@@ -77,8 +77,9 @@ class _DeviceTail:
             self.coef = wp.array(tail.coef, dtype=wp.float64)
             self.starts = wp.array(tail.starts.astype(np.int32), dtype=wp.int32)
             self.chunk_of = wp.array(tail.chunk_of, dtype=wp.int32)
-            self.rinv_t = wp.array(tail.rinv_t, dtype=wp.float64)
+            self.rinv = wp.array(tail.rinv, dtype=wp.float64)
             self.y = wp.zeros((tail.nodes, 2), dtype=wp.float64)
+            self.g = wp.zeros(4 * tail.chunks, dtype=wp.float64)  # y at the chunks' ends (first, last)
             self.z = wp.zeros(4 * tail.chunks, dtype=wp.float64)
 
 
@@ -157,8 +158,9 @@ class Contact:
         if tail is not None:  # the tail's partitioned solve (``warpplate.face_tail``), over many threads
             ks = s._k_surf
             wp.launch(ks.tail_chunks, dim=tail.chunks, inputs=[u, w, s._band, s._body, tail.coef, tail.starts,
-                                                               tail.head, tail.y])
-            wp.launch(ks.tail_interfaces, dim=tail.z.shape[0], inputs=[tail.y, tail.starts, tail.rinv_t, tail.z])
+                                                               tail.head, tail.y, tail.g])
+            wp.launch_tiled(ks.tail_interfaces, dim=[tail.z.shape[0]], inputs=[tail.g, tail.rinv, tail.z],
+                            block_dim=s._k_surf.TAIL_BLOCK if s.device.is_cuda else 1)
         wp.launch(k.search_contact_kernel(s.direct, self.timed), dim=s._face_threads, block_dim=s._face_threads,
                   inputs=s.face_solve_args(u, w, close, tail) + [
                       s._k2, self._in_contact, self._shape, self._ind, self._table, wp.float64(dt2_m),

@@ -55,8 +55,8 @@ def _inv(b: np.ndarray) -> np.ndarray:
 
 class FaceTail:
     """The set-up of the condensed tail [head, m) of the top face: ``coef`` (per tail node, ``COEF`` float64), the
-    chunks (``starts``, P + 1 node offsets from ``head``, and ``chunk_of`` each tail node) and ``rinv_t`` (R^-1
-    transposed, 4P x 4P), from the face band (``Solver._band[0]``, float64) and the widths."""
+    chunks (``starts``, P + 1 node offsets from ``head``, and ``chunk_of`` each tail node) and ``rinv`` (R^-1,
+    4P x 4P), from the face band (``Solver._band[0]``, float64) and the widths."""
 
     def __init__(self, band: np.ndarray, head: int, m: int):
         n = m - head
@@ -116,7 +116,7 @@ class FaceTail:
             ss[lo:hi] = -vv[lo:hi] @ left - ww[lo:hi] @ right
         for at, blocks in ((G, gs), (BINV, binv), (C_, c), (V, vv), (W, ww), (S, ss)):
             coef[:, at:at + 4] = blocks.reshape(n, 4)
-        self.coef, self.rinv_t = coef, np.ascontiguousarray(rinv.T)
+        self.coef, self.rinv = coef, rinv
 
     def chunk_solve(self, lo: int, hi: int, r: np.ndarray) -> np.ndarray:
         """K_c^-1 r for the chunk of tail nodes [lo, hi) (r: one 2-vector or 2 x 2 block a node), from its factors:
@@ -137,7 +137,7 @@ class FaceTail:
         for lo, hi in zip(self.starts[:-1], self.starts[1:]):
             y[lo:hi] = self.chunk_solve(lo, hi, d[lo:hi])
         g = np.concatenate([np.r_[y[lo], y[hi - 1]] for lo, hi in zip(self.starts[:-1], self.starts[1:])])
-        z = self.rinv_t.T @ g
+        z = self.rinv @ g
         vv = self.coef[:, V:V + 4].reshape(-1, 2, 2)
         ww = self.coef[:, W:W + 4].reshape(-1, 2, 2)
         ss = self.coef[:, S:S + 4].reshape(-1, 2, 2)

@@ -650,10 +650,12 @@ def tail_chunks(
     starts: wp.array(dtype=wp.int32),
     head: int,
     y: wp.array2d(dtype=wp.float64),
+    g: wp.array(dtype=wp.float64),
 ):
     # one chunk c of the tail, solved on its own: y = K_c^-1 d_c, d_k = -body_k (the last tail node's coupling to
     # the fixed node m = head + tail nodes moved in: - C_{m-1} x_m), by its block LU factors:
     #   forward  r'_k = d_k - G_k r'_{k-1};   back  y_k = B'_k^-1 (r'_k - C_k y_{k+1})
+    # and its end nodes' values into g[4 c .. 4 c + 3] (first, last: the right-hand side of tail_interfaces)
     c = wp.tid()
     lo = starts[c]
     hi = starts[c + 1]
@@ -690,28 +692,35 @@ def tail_chunks(
         x0, x1 = times22(coef, t, TAIL_BINV, r0, r1)
         y[t, 0] = x0
         y[t, 1] = x1
+        if t == hi - 1:
+            g[4 * c + 2] = x0
+            g[4 * c + 3] = x1
         t = t - 1
+    g[4 * c] = x0
+    g[4 * c + 1] = x1
+
+
+TAIL_BLOCK = 128  # threads of a block of tail_interfaces (one block an entry of z)
 
 
 @wp.kernel
 def tail_interfaces(
-    y: wp.array2d(dtype=wp.float64),
-    starts: wp.array(dtype=wp.int32),
-    rinv_t: wp.array2d(dtype=wp.float64),
+    g: wp.array(dtype=wp.float64),
+    rinv: wp.array2d(dtype=wp.float64),
     z: wp.array(dtype=wp.float64),
 ):
-    # z = R^-1 g: the chunks' first and last nodes' values with x_{M-1} = 0, g = y at those nodes
-    # (entry 4 c + 2 e + comp: chunk c, e = 0 first / 1 last, component), one thread an entry of z
-    r = wp.tid()
+    # z = R^-1 g (launch_tiled, one block an entry r of z: the row's products summed by the block's threads,
+    # then over the block)
+    r, lane = wp.tid()
+    threads = wp.block_dim()
     acc = wp.float64(0.0)
-    for q in range(rinv_t.shape[0]):
-        c = q / 4
-        e = (q / 2) % 2
-        t = starts[c]
-        if e == 1:
-            t = starts[c + 1] - 1
-        acc = acc + rinv_t[q, r] * y[t, q % 2]
-    z[r] = acc
+    q = lane
+    while q < g.shape[0]:
+        acc = acc + rinv[r, q] * g[q]
+        q = q + threads
+    total = wp.tile_extract(wp.tile_sum(wp.tile(acc)), 0)
+    if lane == 0:
+        z[r] = total
 
 
 @wp.func
