@@ -285,7 +285,8 @@ def kernel_profile(wp, solver, steps: int = 20) -> dict[str, float]:
 
 def run_case(wp, size: int, precision: str, geometry: str, device, device_name: str, repeats: int,
              min_block: float, scene: str = "load", eager_up_to: float = 0.0, profile: bool = False,
-             face_solve: str = "direct", overlap: str = "on", interior: str = "march", tail: str = "auto") -> dict:
+             face_solve: str = "direct", overlap: str = "on", interior: str = "march", tail: str = "auto",
+             fork: str = "start") -> dict:
     from warpplate.solver import BoundaryNotConverged
 
     from warpplate.solver import Solver
@@ -302,6 +303,7 @@ def run_case(wp, size: int, precision: str, geometry: str, device, device_name: 
         fill_random(solver)
     solver.overlap, solver.spare_sm = overlap != "off", overlap == "spare"
     solver.interior_registers = interior_registers(interior)
+    solver.fork_at = fork
     setup = time.perf_counter() - t0
     g = solver.grid
     sync = lambda: wp.synchronize_device(device)  # noqa: E731
@@ -338,6 +340,7 @@ def run_case(wp, size: int, precision: str, geometry: str, device, device_name: 
                  if scene == "contact" else build_solver(size, precision, geometry, device_name, face_solve))
         other.overlap, other.spare_sm = overlap != "off", overlap == "spare"
         other.interior_registers = interior_registers(interior)
+        other.fork_at = fork
         if scene != "contact":
             other.use_graphs = False
             fill_random(other)
@@ -404,6 +407,10 @@ def parse_args(argv=None):
                    help="the interior update: march (each thread down rows of a column, as compiled: the "
                         "default) or march@R (the same with at most R registers a thread on CUDA, "
                         "Solver.interior_registers, 16 <= R <= 255); several: side by side (column 'intr')")
+    p.add_argument("--fork", nargs="+", choices=("start", "search"), default=["start"],
+                   help="CUDA, two streams: the second stream forks at the step's start (Solver.fork_at, the "
+                        "default) or just before the one-block search (after the edges, face body and tails); "
+                        "several: side by side (column 'fork')")
     p.add_argument("--tail", nargs="+", choices=("auto", "on", "off"), default=["auto"],
                    help="contact: the top face's traction-free tail condensed out of the search as the solver "
                         "chooses (auto, Solver.condense_tail_from: from CONDENSE_TAIL_FROM nodes on CUDA, never on "
@@ -494,8 +501,8 @@ def main(argv=None) -> int:
     print()
 
     rows, notes = [], []
-    for size, precision, face_solve, overlap, interior, tail in itertools.product(
-            sizes, args.precision, args.face_solve, args.overlap, args.interior, args.tail):
+    for size, precision, face_solve, overlap, interior, tail, fork in itertools.product(
+            sizes, args.precision, args.face_solve, args.overlap, args.interior, args.tail, args.fork):
         item = 4 if precision == "float32" else 8
         host_avail = mem_available_bytes()
         if device.is_cpu:
@@ -511,10 +518,11 @@ def main(argv=None) -> int:
             notes.append(f"skipped {size:.0e} {precision}: {why}")
             print(f"  [skip] {size:.0e} {precision}: {why}", flush=True)
             continue
-        print(f"  [run ] {size:.0e} {precision} {face_solve} overlap {overlap} interior {interior} tail {tail} ...",
-              end="", flush=True)
+        print(f"  [run ] {size:.0e} {precision} {face_solve} overlap {overlap} interior {interior} tail {tail} "
+              f"fork {fork} ...", end="", flush=True)
         row = run_case(wp, size, precision, args.geometry, device, device_name, args.repeats, args.min_block,
-                       args.scene, args.eager_up_to, args.profile, face_solve, overlap, interior, tail)
+                       args.scene, args.eager_up_to, args.profile, face_solve, overlap, interior, tail, fork)
+        row["fork"] = fork
         row["bound"] = bandwidth / (BYTES_PER_POINT_VALUES * item)
         row["bound_cpu"] = bandwidth_cpu / (BYTES_PER_POINT_VALUES * item)
         rows.append(row)
@@ -526,7 +534,7 @@ def main(argv=None) -> int:
                   f"{row['step_calls']} calls per block", flush=True)
 
     print()
-    head = (f"{'points':>9} {'nx x ny':>13} {'prec':>7} {'solve':>6} {'str':>3} {'intr':>9} {'tail':>4} | {'interior':>10} {'Mpt/s':>9} {'%bound':>7} | "
+    head = (f"{'points':>9} {'nx x ny':>13} {'prec':>7} {'solve':>6} {'str':>3} {'intr':>9} {'tail':>4} {'fork':>6} | {'interior':>10} {'Mpt/s':>9} {'%bound':>7} | "
             f"{'step':>10} {'Mpt/s':>9} {'%bound':>7} {'host':>8} {'batch':>8} {'%bound':>7} {'GS/step':>7} {'int/step':>8} {'us/sweep':>8} | {'bound Mpt/s':>11}"
             f" | {'eager step':>10} {'graph x':>7}")
     print(head)
@@ -538,7 +546,7 @@ def main(argv=None) -> int:
             continue
         pi = r["points"] / r["interior_s"]
         ps = r["points"] / r["step_s"]
-        print(f"{r['points']:>9.2e} {grid:>13} {r['precision']:>7} {r['face_solve']:>6} {r['streams']:>3} {r['interior']:>9} {r['tail']:>4} | "
+        print(f"{r['points']:>9.2e} {grid:>13} {r['precision']:>7} {r['face_solve']:>6} {r['streams']:>3} {r['interior']:>9} {r['tail']:>4} {r['fork']:>6} | "
               f"{fmt_t(r['interior_s']):>10} {pi / 1e6:>9.1f} "
               f"{100 * pi / r['bound']:>6.1f}% | {fmt_t(r['step_s']):>10} {ps / 1e6:>9.1f} "
               f"{100 * ps / r['bound']:>6.1f}% {fmt_t(r['issue_s']) if 'issue_s' in r else '':>8} "

@@ -36,9 +36,11 @@
 #                                            march@64 at 2e5 and 1.6e7), then the contact step at 1e4, 2e5 and 1.6e7
 #                                            as compiled and at 64 registers (with the host's part of a step)
 #   bash benchmarks/gpu_session.sh tail      the top face's tail condensed out of the search: its GPU test (and
-#                                            Solver.advance's graphs of several steps), then the
-#                                            contact step at 2e5 and 1.6e7 with the direct solve, tail on and
-#                                            off, then the sweeps (whole faces) in float32 at 1e4, 2e5, 1.6e7
+#                                            Solver.advance's graphs of several steps, the two streams' forks),
+#                                            then the contact step at 2e5 and 1.6e7 with the direct solve, tail
+#                                            auto (on) and off
+#   bash benchmarks/gpu_session.sh tail2     the same with the second stream forked before the search (--fork
+#                                            search), then the sweeps (whole faces) in float32 at 1e4, 2e5, 1.6e7
 #   bash benchmarks/gpu_session.sh rows      rows per interior thread by grid size (interior_rows.py)
 #   bash benchmarks/gpu_session.sh load      the pressure-load step (bench_step --scene load)
 #   bash benchmarks/gpu_session.sh accuracy  speed against error on the GPU (speed_vs_error: sphere float64 and
@@ -133,11 +135,15 @@ for part in "$@"; do
         --eager-up-to 0 --sizes 1e4 2e5 1.6e7 --copy-mib 512 --interior march march@64 2>&1 \
         | grep -v "^Module\|^Warp" | tee "$out/bench-contact-interior.log" | tail -16 ;;
     tail)
-      timeout 200 python3 -m pytest -q -s -p no:cacheprovider tests/test_devices.py -k "condensed or advance" 2>&1 \
-        | grep -v "^Module\|^Warp" | tee "$out/devices-tail.log" | tail -8
+      timeout 200 python3 -m pytest -q -s -p no:cacheprovider tests/test_devices.py \
+        -k "condensed or advance or overlapped" 2>&1 | grep -v "^Module\|^Warp" | tee "$out/devices-tail.log" | tail -8
       timeout 250 python3 benchmarks/bench_step.py --device cuda --scene contact --repeats 3 --min-block 0.1 \
-        --eager-up-to 0 --sizes 2e5 1.6e7 --copy-mib 512 --face-solve direct --tail auto off 2>--face-solve direct --tail on off 2>&11 \
-        | grep -v "^Module\|^Warp" | tee "$out/bench-contact-tail.log" | tail -14
+        --eager-up-to 0 --sizes 2e5 1.6e7 --copy-mib 512 --face-solve direct --tail auto off 2>&1 \
+        | grep -v "^Module\|^Warp" | tee "$out/bench-contact-tail.log" | tail -14 ;;
+    tail2)
+      timeout 150 python3 benchmarks/bench_step.py --device cuda --scene contact --repeats 3 --min-block 0.1 \
+        --eager-up-to 0 --sizes 2e5 1.6e7 --copy-mib 512 --face-solve direct --fork search 2>&1 \
+        | grep -v "^Module\|^Warp" | tee "$out/bench-contact-tail-fork.log" | tail -8
       timeout 150 python3 benchmarks/bench_step.py --device cuda --scene contact --repeats 3 --min-block 0.1 \
         --eager-up-to 0 --sizes 1e4 2e5 1.6e7 --copy-mib 512 --face-solve sweeps --precision float32 2>&1 \
         | grep -v "^Module\|^Warp" | tee "$out/bench-contact-tail-sweeps.log" | tail -8 ;;

@@ -117,18 +117,19 @@ def test_overlapped_step_equals_one_stream_step_on_gpu(precision, graphs):
 
     problem = paper_case("sphere", "free", cells_per_h=16, t_end=3.0, device="cuda", precision=precision)
     runs, fields = [], []
-    for overlap in (True, False):
+    for overlap, fork_at in ((True, "start"), (True, "search"), (False, "start")):  # (fork_at: Solver.fork_at)
         s = Solver(problem)
-        s.use_graphs, s.overlap = graphs, overlap
+        s.use_graphs, s.overlap, s.fork_at = graphs, overlap, fork_at
         runs.append(run_contact(problem, solver=s)[0])
         assert s.overlapped() == overlap and s.use_graphs == graphs and s.overlap == overlap  # no fallback
         if graphs:
-            assert any(g for k, g in s._graphs.items() if k[-1] == overlap)
+            assert any(g for k, g in s._graphs.items() if k[4] == overlap)  # (key[4]: the step's two streams)
         fields.append(s.displacement())
-    for name in ("force", "sweeps", "trials", "contact_radius"):
-        np.testing.assert_array_equal(getattr(runs[0], name), getattr(runs[1], name))
-    np.testing.assert_array_equal(fields[0][0], fields[1][0])
-    np.testing.assert_array_equal(fields[0][1], fields[1][1])
+    for other in (1, 2):
+        for name in ("force", "sweeps", "trials", "contact_radius"):
+            np.testing.assert_array_equal(getattr(runs[0], name), getattr(runs[other], name))
+        np.testing.assert_array_equal(fields[0][0], fields[other][0])
+        np.testing.assert_array_equal(fields[0][1], fields[other][1])
 
 
 @pytest.mark.skipif(not _cuda_available(), reason="no CUDA device here (CI has none; run on a GPU machine)")
@@ -284,21 +285,22 @@ def test_condensed_tail_on_gpu(precision, tol, monkeypatch):
     from warpplate.scenes import paper_case, run_contact
 
     monkeypatch.setattr(solver_module, "ACTIVE_MIN_POINTS", 0)
-    runs = {}
-    for device, cond in (("cpu", 32), ("cuda", 32), ("cuda", None)):
-        monkeypatch.setattr(Solver, "condense_tail_from", cond)
-        p = paper_case("sphere", "clamped", cells_per_h=24, t_end=5.0, device=device, precision=precision)
-        p = dataclasses.replace(p, numerics=dataclasses.replace(p.numerics, face_solve="direct"))
-        s = Solver(p)
-        runs[device, cond] = run_contact(p, solver=s)[0]
-        if cond:
-            assert s.contact._tails
-    ref = runs["cpu", 32]
-    for key in (("cuda", 32), ("cuda", None)):
-        np.testing.assert_array_equal(runs[key].contact_radius, ref.contact_radius)
-        df = np.abs(runs[key].force - ref.force).max() / np.abs(ref.force).max()
-        print(f"sphere {precision}: force {key} against the CPU's condensed: {df:.2e}")
-        assert df < tol
+    for bottom in ("clamped", "free"):  # (free: the bottom face condensed whole)
+        runs = {}
+        for device, cond in (("cpu", 32), ("cuda", 32), ("cuda", None)):
+            monkeypatch.setattr(Solver, "condense_tail_from", cond)
+            p = paper_case("sphere", bottom, cells_per_h=24, t_end=5.0, device=device, precision=precision)
+            p = dataclasses.replace(p, numerics=dataclasses.replace(p.numerics, face_solve="direct"))
+            s = Solver(p)
+            runs[device, cond] = run_contact(p, solver=s)[0]
+            if cond:
+                assert s.contact._tails
+        ref = runs["cpu", 32]
+        for key in (("cuda", 32), ("cuda", None)):
+            np.testing.assert_array_equal(runs[key].contact_radius, ref.contact_radius)
+            df = np.abs(runs[key].force - ref.force).max() / np.abs(ref.force).max()
+            print(f"sphere {bottom} {precision}: force {key} against the CPU's condensed: {df:.2e}")
+            assert df < tol
     from benchmarks.bench_step import build_contact_solver
 
     fields = {}

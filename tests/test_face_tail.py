@@ -23,25 +23,34 @@ def _solver(case="sphere", bottom="clamped", poisson=None, cells=24, t_end=5.0, 
     return p, Solver(p)
 
 
-@pytest.mark.parametrize("case,poisson", [("sphere", None), ("wedge", None), ("cone", 0.45)])
-def test_tail_solve_equals_a_dense_solve(case, poisson):
+@pytest.mark.parametrize("case,poisson,head", [("sphere", None, 40), ("wedge", None, 40), ("cone", 0.45, 40),
+                                               ("sphere", None, 0), ("wedge", None, 0)])
+def test_tail_solve_equals_a_dense_solve(case, poisson, head):
     """T + S x_{M-1} from the chunks' factors, their responses and R^-1 against numpy's dense solve of the tail's
-    rows of the face matrix (``Solver.face_matrix``), for random right-hand sides and x_{M-1}."""
-    _, s = _solver(case, poisson=poisson, cells=40)
-    band = s._band.numpy()[0].astype(np.float64)
+    rows of the face matrix (``Solver.face_matrix``), for random right-hand sides and x_{M-1}; head = 0: a whole
+    free bottom, node 0's u (the axis' / mirror's) held at 0."""
+    _, s = _solver(case, "free" if head == 0 else "clamped", poisson=poisson, cells=40)
+    side = 1 if head == 0 else 0
+    band = s._band.numpy()[side].astype(np.float64)
     m = s.grid.nx - 1
-    head = 40
-    tail = FaceTail(band, head, m)
+    tail = FaceTail(band, head, m, fixed=(True, False) if head == 0 else (False, False))
     assert tail.chunks > 3  # (several chunks: the interfaces' system is exercised)
-    k = s.face_matrix(0)  # -dF/dx: the equations band . x = d are -k x = d
-    rows = np.arange(2 * head, 2 * m)
+    k = s.face_matrix(side)  # -dF/dx: the equations band . x = d are -k x = d
     rng = np.random.default_rng(7)
     d = rng.standard_normal((m - head, 2))
     x_head = rng.standard_normal(2)
-    coupling = -k[np.ix_(rows, np.arange(2 * head - 2, 2 * head))] @ x_head
-    dense = np.linalg.solve(-k[np.ix_(rows, rows)], d.ravel() - coupling).reshape(-1, 2)
+    if head == 0:  # u_0 = 0: its row and column out
+        rows = np.arange(1, 2 * m)
+        dense = np.zeros((m, 2))
+        dense.ravel()[1:] = np.linalg.solve(-k[np.ix_(rows, rows)], d.ravel()[1:])
+        x_head = np.zeros(2)
+    else:
+        rows = np.arange(2 * head, 2 * m)
+        coupling = -k[np.ix_(rows, np.arange(2 * head - 2, 2 * head))] @ x_head
+        dense = np.linalg.solve(-k[np.ix_(rows, rows)], d.ravel() - coupling).reshape(-1, 2)
     err = np.abs(tail.solve(d, x_head) - dense).max() / np.abs(dense).max()
-    print(f"{case}: {tail.chunks} chunks over {tail.nodes} nodes, max |tail - dense| / max |dense| = {err:.1e}")
+    print(f"{case} head {head}: {tail.chunks} chunks over {tail.nodes} nodes, max |tail - dense| / max |dense| = "
+          f"{err:.1e}")
     assert err < 1e-12
 
 
@@ -58,7 +67,8 @@ def test_tail_starts_past_observe():
 
 
 @pytest.mark.parametrize("case,bottom,precision", [("sphere", "clamped", "float64"), ("cone", "halfspace", "float64"),
-                                                   ("wedge", "clamped", "float64"), ("sphere", "clamped", "float32")])
+                                                   ("wedge", "clamped", "float64"), ("sphere", "clamped", "float32"),
+                                                   ("sphere", "free", "float64"), ("wedge", "free", "float64")])
 def test_condensed_contact_equals_the_whole_face(case, bottom, precision, monkeypatch):
     """The paper's cases on a wide face (the active region's boxes each with their own tail): the same contact
     sets at every step, the force and the largest sigma_rr to 1e-12 of their largest values in float64 (to the
@@ -75,6 +85,7 @@ def test_condensed_contact_equals_the_whole_face(case, bottom, precision, monkey
     (whole, (u0, w0), _), (cond, (u1, w1), s) = runs[None], runs[2 * CHUNK_NODES]
     tails = s.contact._tails
     assert len(tails) >= 2 and all(t.chunks >= 2 for t in tails.values())  # (condensed, in chunks, per box)
+    assert all((t.bottom is not None) == (bottom == "free") for t in tails.values())
     np.testing.assert_array_equal(whole.contact_radius, cond.contact_radius)
     df = np.abs(cond.force - whole.force).max() / np.abs(whole.force).max()
     sxx = np.array([h.max_sigma_xx for h in s.contact.history])

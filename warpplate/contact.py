@@ -73,6 +73,7 @@ class _DeviceTail:
     def __init__(self, solver, tail):
         wp = solver._wp
         self.head, self.chunks = tail.head, tail.chunks
+        self.bottom = None  # (the top's: a free bottom condensed whole, ``Contact.tail``)
         with wp.ScopedDevice(solver.device):
             self.coef = wp.array(tail.coef, dtype=wp.float64)
             self.starts = wp.array(tail.starts.astype(np.int32), dtype=wp.int32)
@@ -143,24 +144,32 @@ class Contact:
         self._cnt.assign(cnt)
 
     # -- one time level (launches only) ---------------------------------------------------------------------
-    def search(self, u, w, close: int) -> None:
+    def search(self, u, w, close: int, before=None) -> None:
         """Find the contact at the new level (u, w hold the interior at level n+1) and advance the indenter: the
         body's part of the face forces (``Solver.face_body_force``), then one launch of one block
         (``kernels.contact.search_contact``): the rigid body's prediction, the first trial set, the whole
         contact-edge iteration with its surface solves, the summary and the log row (``close`` = 1: and the
-        step's close)."""
+        step's close; ``before``: called just before that launch)."""
         s = self.solver
         wp = s._wp
         k = self._k
         dt2_m = s.dt * s.dt / self.drive.mass if self.drive.impact else 0.0
         tail = self.tail()
         s.face_body_force(u, w, every=tail is not None)
-        if tail is not None:  # the tail's partitioned solve (``warpplate.face_tail``), over many threads
-            ks = s._k_surf
-            wp.launch(ks.tail_chunks, dim=tail.chunks, inputs=[u, w, s._band, s._body, tail.coef, tail.starts,
-                                                               tail.head, tail.y, tail.g])
-            wp.launch_tiled(ks.tail_interfaces, dim=[tail.z.shape[0]], inputs=[tail.g, tail.rinv, tail.z],
-                            block_dim=s._k_surf.TAIL_BLOCK if s.device.is_cuda else 1)
+        if tail is not None:  # the tails' partitioned solves (``warpplate.face_tail``), over many threads; a free
+            ks = s._k_surf  # bottom, whole, is then written (the search solves the top face's head only)
+            for side, t in enumerate((tail, tail.bottom)):
+                if t is None:
+                    continue
+                wp.launch(ks.tail_chunks, dim=t.chunks, inputs=[u, w, s._band, s._body, t.coef, t.starts, t.head,
+                                                                side, t.y, t.g])
+                wp.launch_tiled(ks.tail_interfaces, dim=[t.z.shape[0]], inputs=[t.g, t.rinv, t.z],
+                                block_dim=ks.TAIL_BLOCK if s.device.is_cuda else 1)
+            if tail.bottom is not None:
+                b = tail.bottom
+                wp.launch(ks.tail_write, dim=b.y.shape[0], inputs=[u, w, b.coef, b.chunk_of, b.y, b.z, 1, s._ctl])
+        if before is not None:
+            before()
         wp.launch(k.search_contact_kernel(s.direct, self.timed), dim=s._face_threads, block_dim=s._face_threads,
                   inputs=s.face_solve_args(u, w, close, tail) + [
                       s._k2, self._in_contact, self._shape, self._ind, self._table, wp.float64(dt2_m),
@@ -171,9 +180,9 @@ class Contact:
 
     def tail(self):
         """The condensed tail of the top face for the step's box (``warpplate.face_tail``: its device arrays), or
-        None where the search solves the whole face: the sweeps, a free bottom (two faces), or fewer than
-        ``Solver.condense_tail_from`` nodes beyond observe and its margin (auto: CONDENSE_TAIL_FROM on CUDA,
-        never on the CPU)."""
+        None where the search solves the whole face: the sweeps, or fewer than ``Solver.condense_tail_from``
+        nodes beyond observe and its margin (auto: CONDENSE_TAIL_FROM on CUDA, never on the CPU). Its ``bottom``:
+        a free bottom face condensed whole (or None), which the search then leaves out."""
         from .solver import CONDENSE_TAIL_FROM
 
         s = self.solver
@@ -181,11 +190,14 @@ class Contact:
         start = s.condense_tail_from
         if start == "auto":
             start = CONDENSE_TAIL_FROM if s.device.is_cuda else None
-        if not (s.direct and s.free_faces == 1 and start is not None
-                and m - self._head >= max(start, 2 * _face_tail.CHUNK_NODES)):
+        if not (s.direct and start is not None and m - self._head >= max(start, 2 * _face_tail.CHUNK_NODES)):
             return None
         if m not in self._tails:
-            self._tails[m] = _DeviceTail(s, _face_tail.FaceTail(s._band.numpy()[0].astype(np.float64), self._head, m))
+            band = s._band.numpy().astype(np.float64)
+            top = _DeviceTail(s, _face_tail.FaceTail(band[0], self._head, m))
+            if s.free_faces == 2:  # u prescribed at node 0 (the axis / mirror), w too on a full-width grid
+                top.bottom = _DeviceTail(s, _face_tail.FaceTail(band[1], 0, m, fixed=(True, not s.grid.mirror)))
+            self._tails[m] = top
         return self._tails[m]
 
     # -- results --------------------------------------------------------------------------------------------

@@ -41,7 +41,8 @@ MAX_CHUNKS = 256  # chunks of the partitioned solve at most (R^-1 is (4 P)^2 flo
 CHUNK_NODES = 16  # nodes a chunk at least (fewer chunks on short tails)
 # layout of FaceTail.coef[t, :]: the factors of the chunk's block LU, its responses and S, each a row-major 2 x 2
 G, BINV, C_, V, W, S = 0, 4, 8, 12, 16, 20
-COEF = 24
+MASK = 24  # then the right-hand side's factor for u and w (0 for a prescribed component, whose value is 0)
+COEF = 26
 
 
 def tail_start(x: np.ndarray, observe: float) -> int:
@@ -54,14 +55,16 @@ def _inv(b: np.ndarray) -> np.ndarray:
 
 
 class FaceTail:
-    """The set-up of the condensed tail [head, m) of the top face: ``coef`` (per tail node, ``COEF`` float64), the
+    """The set-up of the condensed tail [head, m) of a face: ``coef`` (per tail node, ``COEF`` float64), the
     chunks (``starts``, P + 1 node offsets from ``head``, and ``chunk_of`` each tail node) and ``rinv`` (R^-1,
-    4P x 4P), from the face band (``Solver._band[0]``, float64) and the widths."""
+    4P x 4P), from the face's band (``Solver._band[side]``, float64) and the widths. ``head`` = 0: the whole face
+    (a free bottom, which no contact touches: T is its solution, S = 0), with ``fixed`` = the components of node
+    0 that are prescribed (the axis' or mirror's u; both on a full-width grid's fixed first node), held at 0."""
 
-    def __init__(self, band: np.ndarray, head: int, m: int):
+    def __init__(self, band: np.ndarray, head: int, m: int, fixed: tuple = (False, False)):
         n = m - head
-        if head < 2 or n < 2 * CHUNK_NODES:
-            raise ValueError(f"tail [{head}, {m}) is too short to condense: allowed head >= 2 and at least "
+        if head == 1 or n < 2 * CHUNK_NODES:
+            raise ValueError(f"tail [{head}, {m}) is too short to condense: allowed head = 0 or >= 2 and at least "
                              f"{2 * CHUNK_NODES} nodes")
         self.head, self.m, self.nodes = head, m, n
         p = self.chunks = max(1, min(MAX_CHUNKS, n // CHUNK_NODES))
@@ -73,6 +76,14 @@ class FaceTail:
                                   for o in (0, 1)], -2)
         a, b, c = blk(0), blk(1), blk(2)
         c[-1] = 0.0
+        mask = np.ones((n, 2))
+        if head == 0:  # node 0 has no left neighbour; a prescribed component: an identity row, its column dropped
+            a[0] = 0.0
+            for comp in (0, 1):
+                if fixed[comp]:
+                    b[0][comp, :], b[0][:, comp], c[0][comp, :], a[1][:, comp] = 0.0, 0.0, 0.0, 0.0
+                    b[0][comp, comp] = 1.0
+                    mask[0, comp] = 0.0
         self.a_head = a[0].copy()  # A_M: the coupling to x_{M-1}
         coef = np.zeros((n, COEF))
         gs = np.zeros((n, 2, 2))
@@ -116,6 +127,7 @@ class FaceTail:
             ss[lo:hi] = -vv[lo:hi] @ left - ww[lo:hi] @ right
         for at, blocks in ((G, gs), (BINV, binv), (C_, c), (V, vv), (W, ww), (S, ss)):
             coef[:, at:at + 4] = blocks.reshape(n, 4)
+        coef[:, MASK:MASK + 2] = mask
         self.coef, self.rinv = coef, rinv
 
     def chunk_solve(self, lo: int, hi: int, r: np.ndarray) -> np.ndarray:
@@ -133,6 +145,7 @@ class FaceTail:
         """The tail's x (n x 2) for right-hand sides d (n x 2, the fixed node's coupling included) and x_{M-1}:
         the device's partitioned solve done in numpy (for the tests)."""
         p = self.chunks
+        d = d * self.coef[:, MASK:MASK + 2]
         y = np.zeros_like(d, dtype=np.float64)
         for lo, hi in zip(self.starts[:-1], self.starts[1:]):
             y[lo:hi] = self.chunk_solve(lo, hi, d[lo:hi])

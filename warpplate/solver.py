@@ -222,12 +222,15 @@ class Solver:
     spare_sm = True  # CUDA, overlapped steps: the interior leaves an SM free for the one-block kernel (``_spare_sm``;
     # on an H200 the contact step at 1.6e7 points, float32, direct solve: 482 against 628 us, float64 864 against
     # 866; at 1e4 and 2e5 the same within the noise: docs/performance.md, "Measured on an H200")
+    fork_at = "start"  # CUDA, overlapped steps: where the second stream forks: at the step's start, or at the
+    # "search" (after the edges, the face body and the condensed tails' kernels, which then run on the whole device
+    # and not on the SM the interior leaves free)
     interior_registers = None  # CUDA: at most this many registers a thread of the march (``march_kernel``); None:
     # the compiler's count (96 / 126, float32 / float64, on sm_90)
-    condense_tail_from = "auto"  # contact with the direct solve and one free face: from this many traction-free
-    # tail nodes beyond observe on, the tail is condensed out of the search (``warpplate.face_tail``); None: never;
-    # auto: CONDENSE_TAIL_FROM on CUDA, never on the CPU (whose one-thread search gains nothing from it: at 1e6
-    # points the CPU step took 12.5 against 11.2 ms, float64, condensed against whole; docs/performance.md)
+    condense_tail_from = "auto"  # contact with the direct solve: from this many traction-free nodes beyond observe
+    # on, the top face's tail is condensed out of the search, and a free bottom whole (``warpplate.face_tail``);
+    # None: never; auto: CONDENSE_TAIL_FROM on CUDA, never on the CPU (whose one-thread search gains nothing: at
+    # 1e6 points 11.14 against 11.17 ms a step, float64, condensed against whole; docs/performance.md)
 
     def __init__(self, problem: Problem, grid: Grid | None = None, *, _time_step: float | None = None):
         import warp as wp
@@ -435,7 +438,7 @@ class Solver:
                 while self.use_graphs and graphs is None:
                     side = self.overlapped(not threaded)
                     key = (box, threaded, self._dt2, self.log_energy, side, self.spare_sm,
-                           self.interior_registers, k)  # (captured again if dt or the interior's launch changed)
+                           self.interior_registers, self.fork_at, k)  # (captured again if dt or the interior's launch changed)
                     if key not in self._graphs:
                         try:
                             self._graphs[key] = self._capture(box, interior=not threaded, steps=k)
@@ -506,19 +509,23 @@ class Solver:
         s = self.state
         ctl = self._k_ctl
         side = self.overlapped(interior)
-        if side:  # the rows below row 2 need nothing of this step (level n, and their own nodes of n-1): they wait
-            fork = self._fork_point()  # for its start only, but are issued after the face solve, so that the
-        if interior:  # solve's block is dispatched first
-            self.advance_interior(side)
+        forks = []
+        fork_here = lambda: forks.append(self._fork_point())  # noqa: E731
+        if side and self.fork_at == "start":  # the rows below row 2 need nothing of this step (level n, and their
+            fork_here()  # own nodes of n-1): they wait for its start only (or, fork_at = "search", for the
+        if interior:  # kernels before the one-block search: those then have the whole device), but are issued
+            self.advance_interior(side)  # after the face solve, so that the solve's block is dispatched first
         if self._load_factor is not None:
             wp.launch(ctl.load_at_step, dim=self.grid.nx,
                       inputs=[self.top_value, self._profile, self._load_factor, self._ctl])
         close = int(not self.log_energy)  # the one-block kernel closes the step, unless the energies come after
+        late = fork_here if side and self.fork_at == "search" else None
         if self.contact is not None:
-            self.contact.search(s.u_prev, s.w_prev, close)
+            self.contact.search(s.u_prev, s.w_prev, close, before=late)
         else:
-            self.surface_solve(s.u_prev, s.w_prev, close)
+            self.surface_solve(s.u_prev, s.w_prev, close, before=late)
         if side:
+            fork = forks[0]
             j0, j1 = self._row_blocks[0]
             self._launch_rows(self._interior_args(), j0 + 1, j1, self._interior_width(box[1]),
                               self._fork_side(fork))
@@ -686,12 +693,15 @@ class Solver:
         """The step's stream waits for the second one (the end of an ``overlapped`` step)."""
         self._wp.wait_stream(self._side_stream())
 
-    def surface_solve(self, u, w, close: int = 0) -> None:
+    def surface_solve(self, u, w, close: int = 0, before=None) -> None:
         """Red-black Gauss-Seidel sweeps of the surface conditions on (u, w) until the largest change is at most
         ``tolerance`` times the largest surface displacement: the body's part of the face forces, then all sweeps
         in one launch of one block (``solve_faces``), its sweeps and a failure counted in the control array
-        (``close`` = 1: the last of a step's launches, which closes the step)."""
+        (``close`` = 1: the last of a step's launches, which closes the step; ``before``: called just before
+        that launch)."""
         self.face_body_force(u, w)
+        if before is not None:
+            before()
         self._wp.launch(self._k_surf.solve_faces_kernel(self.direct), dim=self._face_threads,
                         block_dim=self._face_threads, inputs=self.face_solve_args(u, w, close))
 
@@ -700,7 +710,8 @@ class Solver:
         top condition, the band and body forces, the sweep parameters, the control array, what closing the
         step needs (``close`` = 1: the kernel closes it, ``kernels.control.close_step``), the stencil with
         whether the kernel computes the face body itself (``face_body_force``), and the condensed tail's
-        coefficients and chunk ends (``tail``, a ``Contact`` tail; or None: arrays that are not read)."""
+        coefficients and chunk ends (``tail``, a ``Contact`` tail, with which the kernel solves the top face
+        only: a free bottom is condensed whole; or None: arrays that are not read)."""
         axi, mirror = self._flags
         if tail is None:
             if self._no_tail is None:
@@ -711,8 +722,8 @@ class Solver:
         else:
             coef, z = tail.coef, tail.z
         return [u, w, self.top_mode, self.top_value, self._band, self._body, self._h, axi, mirror,
-                self.free_faces, self._box[1], self.dtype(self.tolerance), self.max_sweeps, self._ctl,
-                self._running, self._log, self._energy, int(close), self._stencil,
+                self.free_faces if tail is None else 1, self._box[1], self.dtype(self.tolerance), self.max_sweeps,
+                self._ctl, self._running, self._log, self._energy, int(close), self._stencil,
                 int(tail is None and self._body_here()), self._system, coef, z]
 
     def _body_here(self) -> bool:

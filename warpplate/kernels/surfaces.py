@@ -624,14 +624,15 @@ def solve_face_system(
     return bad
 
 
-# the condensed tail of the top face (``warpplate.face_tail``): coef[t, :] of tail node t = k - head, row-major
-# 2 x 2 blocks: G (0), B'^-1 (4), C (8), V (12), W (16), S (20)
+# the condensed tail of a face (``warpplate.face_tail``): coef[t, :] of tail node t = k - head, row-major
+# 2 x 2 blocks: G (0), B'^-1 (4), C (8), V (12), W (16), S (20), then the right-hand side's factors (24, 25)
 TAIL_G = wp.constant(0)
 TAIL_BINV = wp.constant(4)
 TAIL_C = wp.constant(8)
 TAIL_V = wp.constant(12)
 TAIL_W = wp.constant(16)
 TAIL_S = wp.constant(20)
+TAIL_MASK = wp.constant(24)
 
 
 @wp.func
@@ -649,6 +650,7 @@ def tail_chunks(
     coef: wp.array2d(dtype=wp.float64),
     starts: wp.array(dtype=wp.int32),
     head: int,
+    side: int,
     y: wp.array2d(dtype=wp.float64),
     g: wp.array(dtype=wp.float64),
 ):
@@ -660,17 +662,18 @@ def tail_chunks(
     lo = starts[c]
     hi = starts[c + 1]
     last = y.shape[0] - 1
+    j = face_row(side, u.shape[0])
     r0 = wp.float64(0.0)
     r1 = wp.float64(0.0)
     for t in range(lo, hi):
         k = head + t
-        d0 = -wp.float64(body[0, k, 0])
-        d1 = -wp.float64(body[0, k, 1])
+        d0 = -wp.float64(body[side, k, 0]) * coef[t, TAIL_MASK]
+        d1 = -wp.float64(body[side, k, 1]) * coef[t, TAIL_MASK + 1]
         if t == last:  # x_m: the fixed node's (zero on the far edge and beyond the active box)
-            um = wp.float64(u[0, k + 1])
-            wm = wp.float64(w[0, k + 1])
-            d0 = d0 - wp.float64(band[0, k, 2]) * um - wp.float64(band[0, k, 5]) * wm
-            d1 = d1 - wp.float64(band[0, k, 8]) * um - wp.float64(band[0, k, 11]) * wm
+            um = wp.float64(u[j, k + 1])
+            wm = wp.float64(w[j, k + 1])
+            d0 = d0 - wp.float64(band[side, k, 2]) * um - wp.float64(band[side, k, 5]) * wm
+            d1 = d1 - wp.float64(band[side, k, 8]) * um - wp.float64(band[side, k, 11]) * wm
         if t > lo:
             g0, g1 = times22(coef, t, TAIL_G, r0, r1)
             d0 = d0 - g0
@@ -741,6 +744,29 @@ def tail_value(coef: wp.array2d(dtype=wp.float64), chunk_of: wp.array(dtype=wp.i
         v1 = v1 - b1
     s0, s1 = times22(coef, t, TAIL_S, x0, x1)
     return v0 + s0, v1 + s1
+
+
+@wp.kernel
+def tail_write(
+    u: wp.array2d(dtype=Any),
+    w: wp.array2d(dtype=Any),
+    coef: wp.array2d(dtype=wp.float64),
+    chunk_of: wp.array(dtype=wp.int32),
+    y: wp.array2d(dtype=wp.float64),
+    z: wp.array(dtype=wp.float64),
+    side: int,
+    ctl: wp.array(dtype=wp.int32),
+):
+    # a whole condensed face (a free bottom, head = 0): its solution T written, a thread a node; a value not
+    # finite is the step's solve failure
+    t = wp.tid()
+    x0, x1 = tail_value(coef, chunk_of, y, z, t, wp.float64(0.0), wp.float64(0.0))
+    j = face_row(side, u.shape[0])
+    u[j, t] = u.dtype(x0)
+    w[j, t] = w.dtype(x1)
+    if not (wp.isfinite(x0) and wp.isfinite(x1)) and ctl[ERROR] == 0:
+        ctl[ERROR] = BOUNDARY_NOT_CONVERGED
+        ctl[ERROR_STEP] = ctl[STEP] + 1
 
 
 @wp.func
