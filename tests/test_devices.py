@@ -275,7 +275,8 @@ def test_interior_leaving_an_sm_free_equals_every_sm_on_gpu(precision, registers
 
 @pytest.mark.skipif(not _cuda_available(), reason="no CUDA device here (CI has none; run on a GPU machine)")
 @pytest.mark.parametrize("precision,tol", [("float64", 1e-11), ("float32", 2e-4)])
-def test_condensed_tail_on_gpu(precision, tol, monkeypatch):
+@pytest.mark.parametrize("face_solve", ["direct", "sweeps"])
+def test_condensed_tail_on_gpu(precision, tol, face_solve, monkeypatch):
     """The top face's tail condensed out of the search (``warpplate.face_tail``) on the GPU: the same contact
     sets and force as on the CPU, and as the GPU's whole-face search; then a wide face (the contact benchmark's
     flat punch at 2e5 points, 40+ chunks) against its whole-face search."""
@@ -290,7 +291,7 @@ def test_condensed_tail_on_gpu(precision, tol, monkeypatch):
         for device, cond in (("cpu", 32), ("cuda", 32), ("cuda", None)):
             monkeypatch.setattr(Solver, "condense_tail_from", cond)
             p = paper_case("sphere", bottom, cells_per_h=24, t_end=5.0, device=device, precision=precision)
-            p = dataclasses.replace(p, numerics=dataclasses.replace(p.numerics, face_solve="direct"))
+            p = dataclasses.replace(p, numerics=dataclasses.replace(p.numerics, face_solve=face_solve))
             s = Solver(p)
             runs[device, cond] = run_contact(p, solver=s)[0]
             if cond:
@@ -299,14 +300,14 @@ def test_condensed_tail_on_gpu(precision, tol, monkeypatch):
         for key in (("cuda", 32), ("cuda", None)):
             np.testing.assert_array_equal(runs[key].contact_radius, ref.contact_radius)
             df = np.abs(runs[key].force - ref.force).max() / np.abs(ref.force).max()
-            print(f"sphere {bottom} {precision}: force {key} against the CPU's condensed: {df:.2e}")
-            assert df < tol
+            print(f"sphere {bottom} {precision} {face_solve}: force {key} against the CPU's condensed: {df:.2e}")
+            assert df < (tol if face_solve == "direct" else max(tol, 1e-9))  # (the sweeps: to their tolerance)
     from benchmarks.bench_step import build_contact_solver
 
     fields = {}
     for cond in (512, None):
         monkeypatch.setattr(Solver, "condense_tail_from", cond)
-        s = build_contact_solver(2e5, precision, "axisymmetric", "cuda", face_solve="direct")
+        s = build_contact_solver(2e5, precision, "axisymmetric", "cuda", face_solve=face_solve)
         for _ in range(300):
             s.step()
         s.sync()
@@ -315,8 +316,8 @@ def test_condensed_tail_on_gpu(precision, tol, monkeypatch):
             assert s.contact.tail() is not None and s.contact.tail().chunks > 40
     df = np.abs(fields[512][0] - fields[None][0]).max() / np.abs(fields[None][0]).max()
     dw = np.abs(fields[512][2] - fields[None][2]).max() / np.abs(fields[None][2]).max()
-    print(f"flat punch 2e5 {precision}: condensed against whole: force {df:.2e}, w {dw:.2e}")
-    assert df < tol and dw < tol
+    print(f"flat punch 2e5 {precision} {face_solve}: condensed against whole: force {df:.2e}, w {dw:.2e}")
+    assert df < max(tol, 1e-9) and dw < max(tol, 1e-9)
 
 
 @pytest.mark.skipif(not _cuda_available(), reason="no CUDA device here (CI has none; run on a GPU machine)")

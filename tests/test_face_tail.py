@@ -70,13 +70,26 @@ def test_tail_starts_past_observe():
                                                    ("wedge", "clamped", "float64"), ("sphere", "clamped", "float32"),
                                                    ("sphere", "free", "float64"), ("wedge", "free", "float64")])
 def test_condensed_contact_equals_the_whole_face(case, bottom, precision, monkeypatch):
-    """The paper's cases on a wide face (the active region's boxes each with their own tail): the same contact
-    sets at every step, the force and the largest sigma_rr to 1e-12 of their largest values in float64 (to the
-    float32 runs' own distance from float64 in float32), and the final field."""
+    """The paper's cases on a wide face (the active region's boxes each with their own tail), the direct solve:
+    the same contact sets at every step, the force and the largest sigma_rr to 1e-12 of their largest values in
+    float64 (to the float32 runs' own distance from float64 in float32), and the final field."""
+    _condensed_against_whole(case, bottom, precision, "direct", monkeypatch)
+
+
+@pytest.mark.parametrize("case,bottom", [("sphere", "clamped"), ("wedge", "free")])
+def test_condensed_sweeps_equal_the_whole_face(case, bottom, monkeypatch):
+    """The sweeps over the head, its last node closed by the tail (``relax_face_node``), against the whole
+    face's sweeps: the same contact sets, and the answer within the sweeps' tolerance (1e-12 of the face
+    displacement a step, in float64)."""
+    _condensed_against_whole(case, bottom, "float64", "sweeps", monkeypatch, tol=1e-9)
+
+
+def _condensed_against_whole(case, bottom, precision, face_solve, monkeypatch, tol=None):
     import warpplate.solver as solver_module
 
     monkeypatch.setattr(solver_module, "ACTIVE_MIN_POINTS", 0)  # (the box grows: narrow ones whole, then tails)
     p, _ = _solver(case, bottom, precision=precision)
+    p = dataclasses.replace(p, numerics=dataclasses.replace(p.numerics, face_solve=face_solve))
     runs = {}
     for cond in (None, 2 * CHUNK_NODES):
         monkeypatch.setattr(Solver, "condense_tail_from", cond)
@@ -91,11 +104,11 @@ def test_condensed_contact_equals_the_whole_face(case, bottom, precision, monkey
     sxx = np.array([h.max_sigma_xx for h in s.contact.history])
     dsxx = np.abs(sxx - np.array([h.max_sigma_xx for h in runs[None][2].contact.history])).max() / np.abs(sxx).max()
     dfield = max(np.abs(u1 - u0).max(), np.abs(w1 - w0).max()) / np.abs(w0).max()
-    print(f"{case} {bottom} {precision}: head {s.contact._head} of {s.grid.nx} nodes, {len(tails)} boxes; "
-          f"force {df:.1e}, sigma_rr {dsxx:.1e}, field {dfield:.1e}")
-    tol = 1e-12 if precision == "float64" else 2e-4
+    print(f"{case} {bottom} {precision} {face_solve}: head {s.contact._head} of {s.grid.nx} nodes, {len(tails)} "
+          f"boxes; force {df:.1e}, sigma_rr {dsxx:.1e}, field {dfield:.1e}")
+    tol = tol or (1e-12 if precision == "float64" else 2e-4)
     assert df < tol and dsxx < tol and dfield < tol
-    assert whole.max_tension[1:] == cond.max_tension[1:] or precision == "float32"
+    assert whole.max_tension[1:] == cond.max_tension[1:] or precision == "float32" or face_solve == "sweeps"
 
 
 def test_contact_beyond_observe_is_caught_at_the_same_step(monkeypatch):

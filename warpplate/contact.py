@@ -180,8 +180,8 @@ class Contact:
 
     def tail(self):
         """The condensed tail of the top face for the step's box (``warpplate.face_tail``: its device arrays), or
-        None where the search solves the whole face: the sweeps, or fewer than ``Solver.condense_tail_from``
-        nodes beyond observe and its margin (auto: CONDENSE_TAIL_FROM on CUDA, never on the CPU). Its ``bottom``:
+        None where the search solves the whole face: fewer than ``Solver.condense_tail_from`` nodes beyond
+        observe and its margin (auto: CONDENSE_TAIL_FROM on CUDA, never on the CPU). Its ``bottom``:
         a free bottom face condensed whole (or None), which the search then leaves out."""
         from .solver import CONDENSE_TAIL_FROM
 
@@ -190,7 +190,7 @@ class Contact:
         start = s.condense_tail_from
         if start == "auto":
             start = CONDENSE_TAIL_FROM if s.device.is_cuda else None
-        if not (s.direct and start is not None and m - self._head >= max(start, 2 * _face_tail.CHUNK_NODES)):
+        if not (start is not None and m - self._head >= max(start, 2 * _face_tail.CHUNK_NODES)):
             return None
         if m not in self._tails:
             band = s._band.numpy().astype(np.float64)

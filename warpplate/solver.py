@@ -227,7 +227,7 @@ class Solver:
     # and not on the SM the interior leaves free)
     interior_registers = None  # CUDA: at most this many registers a thread of the march (``march_kernel``); None:
     # the compiler's count (96 / 126, float32 / float64, on sm_90)
-    condense_tail_from = "auto"  # contact with the direct solve: from this many traction-free nodes beyond observe
+    condense_tail_from = "auto"  # contact (either face solve): from this many traction-free nodes beyond observe
     # on, the top face's tail is condensed out of the search, and a free bottom whole (``warpplate.face_tail``);
     # None: never; auto: CONDENSE_TAIL_FROM on CUDA, never on the CPU (whose one-thread search gains nothing: at
     # 1e6 points 11.14 against 11.17 ms a step, float64, condensed against whole; docs/performance.md)

@@ -218,6 +218,9 @@ def search_contact_kernel(direct: bool, timed: bool = False):
         else:
             p_new = table[n]
         first = cnt[N_CONTACT] == 0
+        if closed == 1 and lane == 0:  # the head's next node holds T (read by the sweeps; the direct solve's
+            u[0, head] = h.dtype(tail_z[0])  # closure reads tail_z)
+            w[0, head] = h.dtype(tail_z[1])
         i = lane
         while i < end:
             if first:

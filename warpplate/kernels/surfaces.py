@@ -132,11 +132,15 @@ def relax_face_node(
     axisymmetric: int,
     side: int,
     i: int,
+    last: int,
+    tail: wp.array2d(dtype=wp.float64),
 ):
     # one Gauss-Seidel update of face node i (side 0 = top, 1 = free bottom): u_s <- u_s + omega (F_s + f_s) / K_ss
-    # (K_ss = -dF_s/du_s; omega / K_ss set up in the band, RELAX_U and RELAX_W), u first, then w with F_w corrected for the new u_s. Loads only: returns the new
-    # (u_s, w_s), the largest change (infinite if not finite) and the largest displacement of the node; the
-    # caller stores them, so that the loads of the next node of the colour can be issued before
+    # (K_ss = -dF_s/du_s; omega / K_ss set up in the band, RELAX_U and RELAX_W), u first, then w with F_w corrected
+    # for the new u_s. Loads only: returns the new (u_s, w_s), the largest change (infinite if not finite) and the
+    # largest displacement of the node; the caller stores them, so that the loads of the next node of the colour
+    # can be issued before. i = last (a top node): the head's last node before a condensed tail, whose next node
+    # holds T and whose own block gains C S (``face_equation``): F += C S x_i, K_ss -= (C S)_ss
     ny = u.shape[0]
     j = face_row(side, ny)
     u_old = u[j, i]
@@ -151,13 +155,26 @@ def relax_face_node(
         else:
             w_self = top_value[i]
     fu, fw = band_force(u, w, band, side, j, i, w_self)
+    relax_u = band[side, i, RELAX_U]
+    relax_w = band[side, i, RELAX_W]
+    w_u = band[side, i, W_U]
+    if side == 0 and i == last:  # (C S)[out, comp] = C[out, 0] S[0, comp] + C[out, 1] S[1, comp]
+        cs_uu = h.dtype(wp.float64(band[0, i, 2]) * tail[0, TAIL_S] + wp.float64(band[0, i, 5]) * tail[0, TAIL_S + 2])
+        cs_uw = h.dtype(wp.float64(band[0, i, 2]) * tail[0, TAIL_S + 1] + wp.float64(band[0, i, 5]) * tail[0, TAIL_S + 3])
+        cs_wu = h.dtype(wp.float64(band[0, i, 8]) * tail[0, TAIL_S] + wp.float64(band[0, i, 11]) * tail[0, TAIL_S + 2])
+        cs_ww = h.dtype(wp.float64(band[0, i, 8]) * tail[0, TAIL_S + 1] + wp.float64(band[0, i, 11]) * tail[0, TAIL_S + 3])
+        fu = fu + cs_uu * u_old + cs_uw * w_self
+        fw = fw + cs_wu * u_old + cs_ww * w_self
+        relax_u = relax_u * band[0, i, U_U] / (band[0, i, U_U] + cs_uu)  # (omega = relax K_ss)
+        relax_w = relax_w * band[0, i, W_W] / (band[0, i, W_W] + cs_ww)
+        w_u = w_u + cs_wu
     u_new = u_old
     if i > 0:
-        u_new = u_old - (body[side, i, 0] + fu) * band[side, i, RELAX_U]
+        u_new = u_old - (body[side, i, 0] + fu) * relax_u
     w_new = w_self
     if mode == TRACTION:
-        f = body[side, i, 1] + fw + band[side, i, W_U] * (u_new - u_old) + load
-        w_new = w_old - f * band[side, i, RELAX_W]
+        f = body[side, i, 1] + fw + w_u * (u_new - u_old) + load
+        w_new = w_old - f * relax_w
     change = wp.max(wp.abs(u_new - u_old), wp.abs(w_new - w_old))
     if not wp.isfinite(change):
         change = h.dtype(wp.inf)
@@ -198,16 +215,22 @@ def sweep_to_tolerance(
     max_sweeps: int,
     lane: int,
     threads: int,
+    closed: int,
+    tail: wp.array2d(dtype=wp.float64),
 ):
     # red-black sweeps of the first `cols` nodes of the free faces by the `threads` threads of one block until
     # the largest change of a sweep is <= tolerance x the largest face displacement; fails after max_sweeps (or a
     # change that is not finite). A block reduction closes each colour, so that the next colour sees all of its
     # updates: colour 0's reduces the largest displacement (colour 0's new values, colour 1's of the sweep
     # before: they differ from this sweep's by at most the change the check allows), colour 1's the sweep's
-    # largest change. Returns (sweeps, failed); every thread of the block must call it.
+    # largest change. Returns (sweeps, failed); every thread of the block must call it. closed = 1: the top
+    # face's nodes from `cols` on are its condensed tail (``relax_face_node``; the check is over [0, cols))
     ny = u.shape[0]
     nx = u.shape[1]
     zero = h.dtype(0.0)
+    last = int(-1)
+    if closed == 1:
+        last = cols - 1
     sweeps = int(0)
     going = int(1)
     failed = int(0)
@@ -243,10 +266,10 @@ def sweep_to_tolerance(
                 sb = zero
                 if go:
                     ua, wa, da, sa = relax_face_node(u, w, top_mode, top_value, band, body, h, axisymmetric,
-                                                     side, i)
+                                                     side, i, last, tail)
                 if go_b:
                     ub, wb, db, sb = relax_face_node(u, w, top_mode, top_value, band, body, h, axisymmetric,
-                                                     side_b, i_b)
+                                                     side_b, i_b, last, tail)
                 if go:
                     j = face_row(side, ny)
                     u[j, i] = ua
@@ -822,10 +845,10 @@ def face_solve_sweeps(
     tail_z: wp.array(dtype=wp.float64),
 ):
     # the surface solve of a step by one block, by sweeps to tolerance (``sweep_to_tolerance``): returns (sweeps,
-    # failed, the same in all threads); ``face_solve_direct``'s signature (system and the tail's unused: the sweeps
-    # solve whole faces)
+    # failed, the same in all threads); ``face_solve_direct``'s signature (system and tail_z unused: the tail's
+    # T at the head's next node is in the face row, ``search_contact``)
     return sweep_to_tolerance(u, w, top_mode, top_value, band, body, h, axisymmetric, mirror, faces, cols,
-                              tolerance, max_sweeps, lane, threads)
+                              tolerance, max_sweeps, lane, threads, closed, tail)
 
 
 def face_solve(direct: bool):
