@@ -42,6 +42,7 @@
 #   bash benchmarks/gpu_session.sh final     the least for the condensed tail and Solver.advance in one call: their GPU
 #                                            tests (and the two streams' forks), then the contact step with the
 #                                            default solves at 1e4, 2e5 and 1.6e7, tail auto (on) and off
+#   bash benchmarks/gpu_session.sh final-lite the same tests, the contact step at 1e4 and 1.6e7 only
 #   bash benchmarks/gpu_session.sh tail2     the same with the second stream forked before the search (--fork
 #                                            search), then the sweeps (whole faces) in float32 at 1e4, 2e5, 1.6e7
 #   bash benchmarks/gpu_session.sh rows      rows per interior thread by grid size (interior_rows.py)
@@ -149,6 +150,12 @@ for part in "$@"; do
       timeout 300 python3 benchmarks/bench_step.py --device cuda --scene contact --repeats 3 --min-block 0.1 \
         --eager-up-to 0 --sizes 1e4 2e5 1.6e7 --copy-mib 512 --tail auto off 2>&1 \
         | grep -v "^Module\|^Warp" | tee "$out/bench-contact-final.log" | tail -16 ;;
+    final-lite)
+      timeout 220 python3 -m pytest -q -s -p no:cacheprovider tests/test_devices.py \
+        -k "condensed or advance or overlapped" 2>&1 | grep -v "^Module\|^Warp" | tee "$out/devices-final.log" | tail -8
+      timeout 200 python3 benchmarks/bench_step.py --device cuda --scene contact --repeats 3 --min-block 0.1 \
+        --eager-up-to 0 --sizes 1e4 1.6e7 --copy-mib 512 --tail auto off 2>&1 \
+        | grep -v "^Module\|^Warp" | tee "$out/bench-contact-final.log" | tail -12 ;;
     tail2)
       timeout 150 python3 benchmarks/bench_step.py --device cuda --scene contact --repeats 3 --min-block 0.1 \
         --eager-up-to 0 --sizes 2e5 1.6e7 --copy-mib 512 --face-solve direct --fork search 2>&1 \
