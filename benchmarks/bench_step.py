@@ -286,16 +286,17 @@ def kernel_profile(wp, solver, steps: int = 20) -> dict[str, float]:
 def run_case(wp, size: int, precision: str, geometry: str, device, device_name: str, repeats: int,
              min_block: float, scene: str = "load", eager_up_to: float = 0.0, profile: bool = False,
              face_solve: str = "direct", overlap: str = "on", interior: str = "march", tail: str = "auto",
-             fork: str = "start") -> dict:
+             fork: str = "start", graph_steps: str = "auto") -> dict:
     from warpplate.solver import BoundaryNotConverged
 
     from warpplate.solver import Solver
 
     t0 = time.perf_counter()
-    from warpplate.solver import CONDENSE_TAIL_FROM
+    from warpplate.solver import CONDENSE_TAIL_FROM, GRAPH_STEPS
 
     TAIL_FROM.setdefault("auto", Solver.condense_tail_from)  # (a class attribute: the eager copy gets it too)
     Solver.condense_tail_from = {"auto": TAIL_FROM["auto"], "on": CONDENSE_TAIL_FROM, "off": None}[tail]
+    Solver.steps_per_graph = "auto" if graph_steps == "auto" else GRAPH_STEPS
     if scene == "contact":
         solver = build_contact_solver(size, precision, geometry, device_name, face_solve=face_solve)
     else:
@@ -413,9 +414,13 @@ def parse_args(argv=None):
                         "several: side by side (column 'fork')")
     p.add_argument("--tail", nargs="+", choices=("auto", "on", "off"), default=["auto"],
                    help="contact: the top face's traction-free tail condensed out of the search as the solver "
-                        "chooses (auto, Solver.condense_tail_from: from CONDENSE_TAIL_FROM nodes on CUDA, never on "
-                        "the CPU), from CONDENSE_TAIL_FROM nodes on either device (on), or never (off); several: "
-                        "side by side (column 'tail': its chunks, - where not condensed)")
+                        "chooses (auto: Solver.condense_tail_from, for now never), from CONDENSE_TAIL_FROM nodes on "
+                        "(on), or never (off); several: side by side (column 'tail': its chunks, - where not "
+                        "condensed)")
+    p.add_argument("--graph-steps", choices=("auto", "many"), default="auto",
+                   help="the steps a graph of Solver.advance (column 'batch') may hold: as the solver chooses "
+                        "(auto: Solver.steps_per_graph, GRAPH_STEPS on the CPU, one on CUDA for now) or GRAPH_STEPS "
+                        "on either device (many)")
     p.add_argument("--scene", choices=("load", "contact"), default="load",
                    help="load: pressure on a free plate (both faces swept); contact: the full contact step (a flat "
                         "punch pressed into a clamped plate)")
@@ -521,7 +526,8 @@ def main(argv=None) -> int:
         print(f"  [run ] {size:.0e} {precision} {face_solve} overlap {overlap} interior {interior} tail {tail} "
               f"fork {fork} ...", end="", flush=True)
         row = run_case(wp, size, precision, args.geometry, device, device_name, args.repeats, args.min_block,
-                       args.scene, args.eager_up_to, args.profile, face_solve, overlap, interior, tail, fork)
+                       args.scene, args.eager_up_to, args.profile, face_solve, overlap, interior, tail, fork,
+                       args.graph_steps)
         row["fork"] = fork
         row["bound"] = bandwidth / (BYTES_PER_POINT_VALUES * item)
         row["bound_cpu"] = bandwidth_cpu / (BYTES_PER_POINT_VALUES * item)

@@ -329,6 +329,7 @@ def test_advance_equals_single_steps_on_gpu(precision, monkeypatch):
     from warpplate.scenes import paper_case
 
     monkeypatch.setattr(solver_module, "ACTIVE_MIN_POINTS", 0)
+    monkeypatch.setattr(Solver, "steps_per_graph", solver_module.GRAPH_STEPS)  # (on CUDA one step a graph for now)
     problem = paper_case("sphere", "free", cells_per_h=24, t_end=10.0, device="cuda", precision=precision)
     one, many = Solver(problem), Solver(problem)
     for _ in range(one.n_steps):

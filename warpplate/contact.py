@@ -181,15 +181,11 @@ class Contact:
     def tail(self):
         """The condensed tail of the top face for the step's box (``warpplate.face_tail``: its device arrays), or
         None where the search solves the whole face: fewer than ``Solver.condense_tail_from`` nodes beyond
-        observe and its margin (auto: CONDENSE_TAIL_FROM on CUDA, never on the CPU). Its ``bottom``:
+        observe and its margin (None: never, the default for now). Its ``bottom``:
         a free bottom face condensed whole (or None), which the search then leaves out."""
-        from .solver import CONDENSE_TAIL_FROM
-
         s = self.solver
         m = min(s._box[1], s.grid.nx - 1)
         start = s.condense_tail_from
-        if start == "auto":
-            start = CONDENSE_TAIL_FROM if s.device.is_cuda else None
         if not (start is not None and m - self._head >= max(start, 2 * _face_tail.CHUNK_NODES)):
             return None
         if m not in self._tails:

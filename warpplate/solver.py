@@ -21,7 +21,7 @@ ACTIVE_MARGIN_CELLS = 24  # cells beyond c1 t that the active region keeps (the 
 ACTIVE_CHUNKS = 8  # the active region grows in steps of 1/8 of the grid (one captured graph per size)
 ACTIVE_MIN_POINTS = 20000  # below this the captures of the region's sizes cost more than the region saves
 LOG_ROWS = 256  # steps the device log holds between two host reads
-CONDENSE_TAIL_FROM = 512  # tail nodes from which ``Solver.condense_tail_from = "auto"`` condenses on CUDA
+CONDENSE_TAIL_FROM = 512  # tail nodes from which the tail is meant to be condensed on CUDA (``condense_tail_from``)
 GRAPH_STEPS = (32, 8, 2)  # steps one graph of ``Solver.advance`` holds (the largest that fits is launched)
 FACE_BODY_IN_BLOCK = 1024  # up to this many face nodes the one-block solve computes their body force itself (a
 # few nodes per thread, one kernel fewer); wider faces get a launch of face_body_force over them first
@@ -227,10 +227,15 @@ class Solver:
     # and not on the SM the interior leaves free)
     interior_registers = None  # CUDA: at most this many registers a thread of the march (``march_kernel``); None:
     # the compiler's count (96 / 126, float32 / float64, on sm_90)
-    condense_tail_from = "auto"  # contact (either face solve): from this many traction-free nodes beyond observe
-    # on, the top face's tail is condensed out of the search, and a free bottom whole (``warpplate.face_tail``);
-    # None: never; auto: CONDENSE_TAIL_FROM on CUDA, never on the CPU (whose one-thread search gains nothing: at
-    # 1e6 points 11.14 against 11.17 ms a step, float64, condensed against whole; docs/performance.md)
+    condense_tail_from = None  # contact (either face solve): from this many traction-free nodes beyond observe on,
+    # the top face's tail is condensed out of the search, and a free bottom whole (``warpplate.face_tail``); None:
+    # never, the default for now: on the CPU its one-thread search gains nothing (at 1e6 points 11.14 against
+    # 11.17 ms a step, float64, condensed against whole; docs/performance.md), and on CUDA, where it is meant to
+    # pay (from CONDENSE_TAIL_FROM nodes), it has not yet run on a GPU (tests/test_devices.py::
+    # test_condensed_tail_on_gpu; ``benchmarks/gpu_session.sh final``)
+    steps_per_graph = "auto"  # ``advance``: the steps one graph may hold (the largest that fits is launched); auto:
+    # GRAPH_STEPS on the CPU, one step a graph on CUDA until test_advance_equals_single_steps_on_gpu has run on a
+    # GPU
 
     def __init__(self, problem: Problem, grid: Grid | None = None, *, _time_step: float | None = None):
         import warp as wp
@@ -411,7 +416,7 @@ class Solver:
 
     def advance(self, steps: int) -> None:
         """``steps`` time levels, as many calls of ``step()`` would do them (fewer if the device stops): where the
-        step is captured, up to GRAPH_STEPS[0] steps go in one graph launch (the steps of a graph share the box
+        step is captured, up to ``steps_per_graph`` (GRAPH_STEPS[0] on the CPU) steps go in one graph launch (the steps of a graph share the box
         of the active region and fit the device log and a tabulated history), so the host's part of a step,
         the Python and the launch, is paid once for many (``benchmarks/bench_step.py``, column 'batch')."""
         wp = self._wp
@@ -430,7 +435,10 @@ class Solver:
             if self.use_graphs and not threaded:  # the most steps one graph can take from here
                 room = min(steps, LOG_ROWS - (s.step - self._synced),
                            self.n_steps - s.step if tabled else steps)
-                k = next((g for g in GRAPH_STEPS if g <= room and self.active_region(s.step + g - 1) == box), 1)
+                sizes = self.steps_per_graph
+                if sizes == "auto":
+                    sizes = GRAPH_STEPS if self.device.is_cpu else (1,)
+                k = next((g for g in sizes if g <= room and self.active_region(s.step + g - 1) == box), 1)
             with wp.ScopedDevice(self.device):
                 if threaded:
                     self.advance_interior()
