@@ -229,8 +229,8 @@ class Solver:
     # the compiler's count (96 / 126, float32 / float64, on sm_90)
     condense_tail_from = None  # contact (either face solve): from this many traction-free nodes beyond observe on,
     # the top face's tail is condensed out of the search, and a free bottom whole (``warpplate.face_tail``); None:
-    # never, the default for now: on the CPU its one-thread search gains nothing (at 1e6 points 11.14 against
-    # 11.17 ms a step, float64, condensed against whole; docs/performance.md), and on CUDA, where it is meant to
+    # never, the default for now: on the CPU its one-thread search gains nothing (at 1e6 points 11.74 against
+    # 11.71 ms a step, float64, condensed against whole; docs/performance.md), and on CUDA, where it is meant to
     # pay (from CONDENSE_TAIL_FROM nodes), it has not yet run on a GPU (tests/test_devices.py::
     # test_condensed_tail_on_gpu; ``benchmarks/gpu_session.sh final``)
     steps_per_graph = "auto"  # ``advance``: the steps one graph may hold (the largest that fits is launched); auto:
