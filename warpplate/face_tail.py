@@ -1,4 +1,4 @@
-"""The traction-free tail of the top face, condensed out of the contact search.
+"""The traction-free tail of the top face (and a free bottom face whole), condensed out of the contact search.
 
 Beyond the observed region (x > observe, where a contact is an error) and a margin, the top face is
 traction-free whatever the trial contact set, so its equations (``kernels.surfaces``: the block-tridiagonal
@@ -23,10 +23,11 @@ outside neighbours x_{a-1} (the previous chunk's last node; x_{M-1} = 0 for T) a
 the fixed node m for the last chunk, whose value is in d). Written for the chunks' end nodes, that is a linear
 system R z = g on z = (first, last node of each chunk), g = y at those nodes, whose matrix is fixed: its inverse
 is set up here, and z = R^-1 g is one parallel product. Then T_k = y_k - V_k l_{c-1} - W_k f_{c+1} (l, f: the
-chunk ends' values in z), and T_M = f_0. All of it in float64.
+chunk ends' values in z), and T_M = f_0. All of it in float64. A free bottom, which no contact touches, is
+condensed whole the same way (head 0, S = 0: T is its solution).
 
-Everything here is set-up (numpy); the step's work is ``kernels.surfaces.tail_chunks`` and ``tail_interfaces``
-and the tail's write in ``kernels.contact.search_contact``.
+Everything here is set-up (numpy); the step's work is ``kernels.surfaces.tail_chunks``, ``tail_interfaces`` and
+``tail_write`` (the bottom), and the top tail's write in ``kernels.contact.search_contact``.
 """
 
 from __future__ import annotations
@@ -48,10 +49,6 @@ COEF = 26
 def tail_start(x: np.ndarray, observe: float) -> int:
     """M: the first node of the tail, TAIL_MARGIN nodes past the last node with x <= observe."""
     return int(np.searchsorted(x, observe, side="right")) + TAIL_MARGIN
-
-
-def _inv(b: np.ndarray) -> np.ndarray:
-    return np.linalg.inv(b)
 
 
 class FaceTail:
@@ -89,10 +86,10 @@ class FaceTail:
         gs = np.zeros((n, 2, 2))
         binv = np.zeros((n, 2, 2))
         for lo, hi in zip(self.starts[:-1], self.starts[1:]):  # block LU of each chunk: B'_k = B_k - G_k C_{k-1}
-            binv[lo] = _inv(b[lo])
+            binv[lo] = np.linalg.inv(b[lo])
             for t in range(lo + 1, hi):
                 gs[t] = a[t] @ binv[t - 1]
-                binv[t] = _inv(b[t] - gs[t] @ c[t - 1])
+                binv[t] = np.linalg.inv(b[t] - gs[t] @ c[t - 1])
         self._gs, self._binv, self._c = gs, binv, c
         vv = np.zeros((n, 2, 2))
         ww = np.zeros((n, 2, 2))
