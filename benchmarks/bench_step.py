@@ -287,30 +287,30 @@ def run_case(wp, size: int, precision: str, geometry: str, device, device_name: 
              min_block: float, scene: str = "load", eager_up_to: float = 0.0, profile: bool = False,
              face_solve: str = "direct", overlap: str = "on", interior: str = "march", tail: str = "auto",
              fork: str = "start", graph_steps: str = "auto") -> dict:
-    from warpplate.solver import BoundaryNotConverged
+    from warpplate.solver import CONDENSE_TAIL_FROM, GRAPH_STEPS, BoundaryNotConverged
 
-    from warpplate.solver import Solver
+    def configure(s):  # the case's choices, on the solver before its first step
+        s.overlap, s.spare_sm = overlap != "off", overlap == "spare"
+        s.interior_registers = interior_registers(interior)
+        s.fork_at = fork
+        s.condense_tail_from = {"auto": s.condense_tail_from, "on": CONDENSE_TAIL_FROM, "off": None}[tail]
+        if graph_steps == "many":
+            s.steps_per_graph = GRAPH_STEPS
 
     t0 = time.perf_counter()
-    from warpplate.solver import CONDENSE_TAIL_FROM, GRAPH_STEPS
-
-    TAIL_FROM.setdefault("auto", Solver.condense_tail_from)  # (a class attribute: the eager copy gets it too)
-    Solver.condense_tail_from = {"auto": TAIL_FROM["auto"], "on": CONDENSE_TAIL_FROM, "off": None}[tail]
-    Solver.steps_per_graph = "auto" if graph_steps == "auto" else GRAPH_STEPS
     if scene == "contact":
         solver = build_contact_solver(size, precision, geometry, device_name, face_solve=face_solve)
     else:
         solver = build_solver(size, precision, geometry, device_name, face_solve)
         fill_random(solver)
-    solver.overlap, solver.spare_sm = overlap != "off", overlap == "spare"
-    solver.interior_registers = interior_registers(interior)
-    solver.fork_at = fork
+    configure(solver)
     setup = time.perf_counter() - t0
     g = solver.grid
     sync = lambda: wp.synchronize_device(device)  # noqa: E731
+    condensed = solver.contact.tail() if solver.contact is not None else None
     row = {"size": size, "nx": g.nx, "ny": g.ny, "points": g.points, "precision": precision, "setup_s": setup,
            "error": None, "face_solve": face_solve, "interior": interior,
-           "tail": "-" if solver.contact is None or solver.contact.tail() is None else str(solver.contact.tail().chunks)}
+           "tail": "-" if condensed is None else str(condensed.chunks)}
 
     # (b) the whole step (timed first, on the freshly filled state; warm-up steps excluded)
     try:
@@ -339,9 +339,7 @@ def run_case(wp, size: int, precision: str, geometry: str, device, device_name: 
     if size <= eager_up_to:  # the same step with the same launches, not captured (a host loop on the conditions)
         other = (build_contact_solver(size, precision, geometry, device_name, graphs=False, face_solve=face_solve)
                  if scene == "contact" else build_solver(size, precision, geometry, device_name, face_solve))
-        other.overlap, other.spare_sm = overlap != "off", overlap == "spare"
-        other.interior_registers = interior_registers(interior)
-        other.fork_at = fork
+        configure(other)
         if scene != "contact":
             other.use_graphs = False
             fill_random(other)
@@ -377,7 +375,6 @@ def run_case(wp, size: int, precision: str, geometry: str, device, device_name: 
     return row
 
 
-TAIL_FROM = {}  # Solver.condense_tail_from as the solver has it (kept at the first case: --tail on / off change it)
 BATCH = 64  # steps of one Solver.advance call (column 'batch')
 ISSUED = 64  # steps issued back to back for the host's part of a CUDA step (column 'host')
 

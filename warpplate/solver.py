@@ -274,13 +274,13 @@ class Solver:
         self._spare = {}  # {interior_registers: ``_spare_sm``}
         self._recorded = {}  # the threaded CPU interior's recorded launches (``_cpu_launches``)
         self._views = None  # (``_host_views``)
-        self._no_tail = None  # (``face_solve_args``)
         with wp.ScopedDevice(self.device):
             z = lambda: wp.zeros(self.grid.shape, dtype=dt_)  # noqa: E731
             self.state = State(z(), z(), z(), z())
             self.top_mode = wp.zeros(self.grid.nx, dtype=wp.int32)
             self.top_value = wp.zeros(self.grid.nx, dtype=dt_)
             self._energy = wp.zeros(3, dtype=wp.float64)
+            self._no_tail = (wp.zeros((1, 1), dtype=wp.float64), wp.zeros(1, dtype=wp.float64))  # (not read)
             self._ctl = wp.zeros(self._k_ctl.CTL_SIZE, dtype=wp.int32)
             self._running = wp.ones(1, dtype=wp.int32)
             self._log = wp.zeros((LOG_ROWS, self._k_ctl.LOG_COLUMNS), dtype=wp.float64)
@@ -416,9 +416,10 @@ class Solver:
 
     def advance(self, steps: int) -> None:
         """``steps`` time levels, as many calls of ``step()`` would do them (fewer if the device stops): where the
-        step is captured, up to ``steps_per_graph`` (GRAPH_STEPS[0] on the CPU) steps go in one graph launch (the steps of a graph share the box
-        of the active region and fit the device log and a tabulated history), so the host's part of a step,
-        the Python and the launch, is paid once for many (``benchmarks/bench_step.py``, column 'batch')."""
+        step is captured, up to ``steps_per_graph`` (GRAPH_STEPS[0] on the CPU) steps go in one graph launch (the
+        steps of a graph share the box of the active region and fit the device log and a tabulated history), so
+        the host's part of a step, the Python and the launch, is paid once for many (``benchmarks/bench_step.py``,
+        column 'batch')."""
         wp = self._wp
         s = self.state
         tabled = self._load_factor is not None or (self.contact is not None and not self.contact.drive.impact)
@@ -445,8 +446,8 @@ class Solver:
                 graphs = None
                 while self.use_graphs and graphs is None:
                     side = self.overlapped(not threaded)
-                    key = (box, threaded, self._dt2, self.log_energy, side, self.spare_sm,
-                           self.interior_registers, self.fork_at, k)  # (captured again if dt or the interior's launch changed)
+                    key = (box, threaded, self._dt2, self.log_energy, side, self.spare_sm,  # (captured again if dt
+                           self.interior_registers, self.fork_at, k)  # or the interior's launch changed)
                     if key not in self._graphs:
                         try:
                             self._graphs[key] = self._capture(box, interior=not threaded, steps=k)
@@ -517,26 +518,23 @@ class Solver:
         s = self.state
         ctl = self._k_ctl
         side = self.overlapped(interior)
-        forks = []
-        fork_here = lambda: forks.append(self._fork_point())  # noqa: E731
         if side and self.fork_at == "start":  # the rows below row 2 need nothing of this step (level n, and their
-            fork_here()  # own nodes of n-1): they wait for its start only (or, fork_at = "search", for the
+            self._fork_point()  # own nodes of n-1): they wait for its start only (or, fork_at = "search", for the
         if interior:  # kernels before the one-block search: those then have the whole device), but are issued
             self.advance_interior(side)  # after the face solve, so that the solve's block is dispatched first
         if self._load_factor is not None:
             wp.launch(ctl.load_at_step, dim=self.grid.nx,
                       inputs=[self.top_value, self._profile, self._load_factor, self._ctl])
         close = int(not self.log_energy)  # the one-block kernel closes the step, unless the energies come after
-        late = fork_here if side and self.fork_at == "search" else None
+        late = self._fork_point if side and self.fork_at == "search" else None
         if self.contact is not None:
             self.contact.search(s.u_prev, s.w_prev, close, before=late)
         else:
             self.surface_solve(s.u_prev, s.w_prev, close, before=late)
         if side:
-            fork = forks[0]
             j0, j1 = self._row_blocks[0]
             self._launch_rows(self._interior_args(), j0 + 1, j1, self._interior_width(box[1]),
-                              self._fork_side(fork))
+                              self._fork_side(self._fork))
             self._join_side()
         if self.log_energy:  # the energy between the new level (in u_prev) and level n
             self._launch_energy(s.u_prev, s.w_prev, s.u, s.w)
@@ -686,7 +684,7 @@ class Solver:
         return self._side
 
     def _fork_point(self):
-        """An event on the step's stream: where the second stream of an ``overlapped`` step starts."""
+        """Record ``_fork`` on the step's stream: where the second stream of an ``overlapped`` step starts."""
         if self._fork is None:
             self._fork = self._wp.Event(self.device)
         return self._wp.record_event(self._fork)
@@ -721,14 +719,7 @@ class Solver:
         coefficients and chunk ends (``tail``, a ``Contact`` tail, with which the kernel solves the top face
         only: a free bottom is condensed whole; or None: arrays that are not read)."""
         axi, mirror = self._flags
-        if tail is None:
-            if self._no_tail is None:
-                with self._wp.ScopedDevice(self.device):
-                    self._no_tail = (self._wp.zeros((1, 1), dtype=self._wp.float64),
-                                     self._wp.zeros(1, dtype=self._wp.float64))
-            coef, z = self._no_tail
-        else:
-            coef, z = tail.coef, tail.z
+        coef, z = self._no_tail if tail is None else (tail.coef, tail.z)
         return [u, w, self.top_mode, self.top_value, self._band, self._body, self._h, axi, mirror,
                 self.free_faces if tail is None else 1, self._box[1], self.dtype(self.tolerance), self.max_sweeps,
                 self._ctl, self._running, self._log, self._energy, int(close), self._stencil,

@@ -69,6 +69,25 @@ RELAX_U = wp.constant(12)  # omega / (dF_u/du_i) (zero where u_i is not swept)
 RELAX_W = wp.constant(13)  # omega / (dF_w/dw_i)
 
 
+# the condensed tail of a face (``warpplate.face_tail``): coef[t, :] of tail node t = k - head, row-major
+# 2 x 2 blocks: G (0), B'^-1 (4), C (8), V (12), W (16), S (20), then the right-hand side's factors (24, 25)
+TAIL_G = wp.constant(0)
+TAIL_BINV = wp.constant(4)
+TAIL_C = wp.constant(8)
+TAIL_V = wp.constant(12)
+TAIL_W = wp.constant(16)
+TAIL_S = wp.constant(20)
+TAIL_MASK = wp.constant(24)
+
+
+@wp.func
+def tail_closure(band: wp.array3d(dtype=Any), tail: wp.array2d(dtype=wp.float64), i: int, out: int, comp: int):
+    # (C S)[out, comp] of the top face's node i before a condensed tail: C = the band's block toward node i + 1,
+    # S = the tail's first node's response to node i (``warpplate.face_tail``)
+    return band.dtype(wp.float64(band[0, i, 6 * out + 2]) * tail[0, TAIL_S + comp]
+                      + wp.float64(band[0, i, 6 * out + 5]) * tail[0, TAIL_S + 2 + comp])
+
+
 @wp.func
 def band_force(u: wp.array2d(dtype=Any), w: wp.array2d(dtype=Any), band: wp.array3d(dtype=Any), side: int, j: int,
                i: int, w_self: Any):
@@ -158,11 +177,11 @@ def relax_face_node(
     relax_u = band[side, i, RELAX_U]
     relax_w = band[side, i, RELAX_W]
     w_u = band[side, i, W_U]
-    if side == 0 and i == last:  # (C S)[out, comp] = C[out, 0] S[0, comp] + C[out, 1] S[1, comp]
-        cs_uu = h.dtype(wp.float64(band[0, i, 2]) * tail[0, TAIL_S] + wp.float64(band[0, i, 5]) * tail[0, TAIL_S + 2])
-        cs_uw = h.dtype(wp.float64(band[0, i, 2]) * tail[0, TAIL_S + 1] + wp.float64(band[0, i, 5]) * tail[0, TAIL_S + 3])
-        cs_wu = h.dtype(wp.float64(band[0, i, 8]) * tail[0, TAIL_S] + wp.float64(band[0, i, 11]) * tail[0, TAIL_S + 2])
-        cs_ww = h.dtype(wp.float64(band[0, i, 8]) * tail[0, TAIL_S + 1] + wp.float64(band[0, i, 11]) * tail[0, TAIL_S + 3])
+    if side == 0 and i == last:
+        cs_uu = tail_closure(band, tail, i, 0, 0)
+        cs_uw = tail_closure(band, tail, i, 0, 1)
+        cs_wu = tail_closure(band, tail, i, 1, 0)
+        cs_ww = tail_closure(band, tail, i, 1, 1)
         fu = fu + cs_uu * u_old + cs_uw * w_self
         fw = fw + cs_wu * u_old + cs_ww * w_self
         relax_u = relax_u * band[0, i, U_U] / (band[0, i, U_U] + cs_uu)  # (omega = relax K_ss)
@@ -493,9 +512,8 @@ def face_equation(u: wp.array2d(dtype=Any), w: wp.array2d(dtype=Any), top_mode: 
                     tu, tw = prescribed(top_mode, mirror, side, t, m)
                     for comp in range(2):
                         coef = band[side, i, 6 * out + 3 * comp + d]
-                        if close_here and d == 1:  # (C S_m)[out, comp]
-                            coef = coef + h.dtype(wp.float64(band[side, i, 6 * out + 2]) * tail[0, TAIL_S + comp]
-                                                  + wp.float64(band[side, i, 6 * out + 5]) * tail[0, TAIL_S + 2 + comp])
+                        if close_here and d == 1:
+                            coef = coef + tail_closure(band, tail, i, out, comp)
                         fixed = tu
                         if comp == 1:
                             fixed = tw
@@ -645,17 +663,6 @@ def solve_face_system(
             node = node + threads
         block_sync()
     return bad
-
-
-# the condensed tail of a face (``warpplate.face_tail``): coef[t, :] of tail node t = k - head, row-major
-# 2 x 2 blocks: G (0), B'^-1 (4), C (8), V (12), W (16), S (20), then the right-hand side's factors (24, 25)
-TAIL_G = wp.constant(0)
-TAIL_BINV = wp.constant(4)
-TAIL_C = wp.constant(8)
-TAIL_V = wp.constant(12)
-TAIL_W = wp.constant(16)
-TAIL_S = wp.constant(20)
-TAIL_MASK = wp.constant(24)
 
 
 @wp.func
