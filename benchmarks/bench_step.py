@@ -396,11 +396,11 @@ def parse_args(argv=None):
     p.add_argument("--geometry", choices=("plane", "axisymmetric"), default="axisymmetric")
     p.add_argument("--face-solve", nargs="+", choices=("direct", "sweeps"), default=["direct"],
                    help="the surface solve(s) to time, side by side (default direct)")
-    p.add_argument("--overlap", nargs="+", choices=("on", "spare", "off"), default=["on"],
-                   help="on: the interior below row 2 on a second CUDA stream beside the face solve "
-                        "(Solver.overlap, the default); spare: the same with the interior leaving one SM free for "
-                        "the face solve (Solver.spare_sm); off: one stream; several: side by side (column 'str', "
-                        "the streams the step used, 2s for spare; always 1 on the CPU)")
+    p.add_argument("--overlap", nargs="+", choices=("on", "spare", "off"), default=["spare"],
+                   help="spare: the interior below row 2 on a second CUDA stream beside the face solve, in blocks "
+                        "that leave one SM free for it (Solver.overlap and Solver.spare_sm, the solver's default); "
+                        "on: the same over every SM (spare_sm off); off: one stream; several: side by side "
+                        "(column 'str', the streams the step used, 2s for spare; always 1 on the CPU)")
     p.add_argument("--interior", nargs="+", default=["march"],
                    help="the interior update: march (each thread down rows of a column, as compiled: the "
                         "default) or march@R (the same with at most R registers a thread on CUDA, "

@@ -39,10 +39,10 @@
 #                                            Solver.advance's graphs of several steps, the two streams' forks),
 #                                            then the contact step at 2e5 and 1.6e7 with the direct solve, tail
 #                                            on and off
-#   bash benchmarks/gpu_session.sh final     the least for the condensed tail and Solver.advance in one call: their GPU
-#                                            tests (and the two streams' forks), then the contact step with the
-#                                            default solves at 1e4, 2e5 and 1.6e7, tail on and off, --graph-steps many
-#   bash benchmarks/gpu_session.sh final-lite the same tests, the contact step at 1e4 and 1.6e7 only
+#   bash benchmarks/gpu_session.sh final-tests  the condensed tail's and Solver.advance's GPU tests (and the two
+#                                            streams' forks)
+#   bash benchmarks/gpu_session.sh final-bench  then the contact step with both face solves at 1e4, 2e5 and 1.6e7,
+#                                            tail on and off, --graph-steps many (one call each: a call is 10 min)
 #   bash benchmarks/gpu_session.sh tail2     the same with the second stream forked before the search (--fork
 #                                            search), then the sweeps (whole faces) in float32 at 1e4, 2e5, 1.6e7
 #   bash benchmarks/gpu_session.sh rows      rows per interior thread by grid size (interior_rows.py)
@@ -144,18 +144,13 @@ for part in "$@"; do
       timeout 250 python3 benchmarks/bench_step.py --device cuda --scene contact --repeats 3 --min-block 0.1 \
         --eager-up-to 0 --sizes 2e5 1.6e7 --copy-mib 512 --face-solve direct --tail on off 2>&1 \
         | grep -v "^Module\|^Warp" | tee "$out/bench-contact-tail.log" | tail -14 ;;
-    final)
+    final-tests)
       timeout 220 python3 -m pytest -q -s -p no:cacheprovider tests/test_devices.py \
-        -k "condensed or advance or overlapped" 2>&1 | grep -v "^Module\|^Warp" | tee "$out/devices-final.log" | tail -8
-      timeout 300 python3 benchmarks/bench_step.py --device cuda --scene contact --repeats 3 --min-block 0.1 \
-        --eager-up-to 0 --sizes 1e4 2e5 1.6e7 --copy-mib 512 --tail on off --graph-steps many 2>&1 \
-        | grep -v "^Module\|^Warp" | tee "$out/bench-contact-final.log" | tail -16 ;;
-    final-lite)
-      timeout 220 python3 -m pytest -q -s -p no:cacheprovider tests/test_devices.py \
-        -k "condensed or advance or overlapped" 2>&1 | grep -v "^Module\|^Warp" | tee "$out/devices-final.log" | tail -8
-      timeout 200 python3 benchmarks/bench_step.py --device cuda --scene contact --repeats 3 --min-block 0.1 \
-        --eager-up-to 0 --sizes 1e4 1.6e7 --copy-mib 512 --tail on off --graph-steps many 2>&1 \
-        | grep -v "^Module\|^Warp" | tee "$out/bench-contact-final.log" | tail -12 ;;
+        -k "condensed or advance or overlapped" 2>&1 | grep -v "^Module\|^Warp" | tee "$out/devices-final.log" | tail -8 ;;
+    final-bench)
+      timeout 330 python3 benchmarks/bench_step.py --device cuda --scene contact --repeats 3 --min-block 0.1 \
+        --eager-up-to 0 --sizes 1e4 2e5 1.6e7 --copy-mib 512 --face-solve direct sweeps --tail on off \
+        --graph-steps many 2>&1 | grep -v "^Module\|^Warp" | tee "$out/bench-contact-final.log" | tail -30 ;;
     tail2)
       timeout 150 python3 benchmarks/bench_step.py --device cuda --scene contact --repeats 3 --min-block 0.1 \
         --eager-up-to 0 --sizes 2e5 1.6e7 --copy-mib 512 --face-solve direct --tail on --fork search 2>&1 \
