@@ -43,6 +43,8 @@
 #                                            streams' forks)
 #   bash benchmarks/gpu_session.sh final-bench  then the contact step with both face solves at 1e4, 2e5 and 1.6e7,
 #                                            tail on and off, --graph-steps many (one call each: a call is 10 min)
+#   bash benchmarks/gpu_session.sh anatomy  the captured contact step taken apart (step_anatomy.py: with and without
+#                                            its conditional node, the search, edges, interior, an empty node alone)
 #   bash benchmarks/gpu_session.sh tail2     the same with the second stream forked before the search (--fork
 #                                            search), then the sweeps (whole faces) in float32 at 1e4, 2e5, 1.6e7
 #   bash benchmarks/gpu_session.sh rows      rows per interior thread by grid size (interior_rows.py)
@@ -151,6 +153,9 @@ for part in "$@"; do
       timeout 330 python3 benchmarks/bench_step.py --device cuda --scene contact --repeats 3 --min-block 0.1 \
         --eager-up-to 0 --sizes 1e4 2e5 1.6e7 --copy-mib 512 --face-solve direct sweeps --tail on off \
         --graph-steps many 2>&1 | grep -v "^Module\|^Warp" | tee "$out/bench-contact-final.log" | tail -30 ;;
+    anatomy)
+      timeout 240 python3 benchmarks/step_anatomy.py --device cuda --sizes 1e4 2e5 1.6e7 2>&1 \
+        | grep -v "^Module\|^Warp" | tee "$out/step-anatomy.log" | tail -12 ;;
     tail2)
       timeout 150 python3 benchmarks/bench_step.py --device cuda --scene contact --repeats 3 --min-block 0.1 \
         --eager-up-to 0 --sizes 2e5 1.6e7 --copy-mib 512 --face-solve direct --tail on --fork search 2>&1 \

@@ -1,0 +1,130 @@
+#!/usr/bin/env python
+"""Where a captured contact step's device time goes: the step's graph taken apart.
+
+For the benchmark's contact step (``bench_step.build_contact_solver``: a flat punch pressed into a clamped plate,
+the solver's defaults) this captures graphs of ``--steps`` (32) copies of each of
+
+    step          the step as ``Solver`` captures it: each copy inside its conditional node (``wp.capture_if``
+                  on the device's running flag), the second stream forked and joined as the solver does
+    unconditional the same launches without the conditional node
+    search        the contact search alone (``Contact.search``: the face body, the tails if condensed, the
+                  one-block search), one stream
+    edges         the edge kernel alone (``Solver._launch_edges``, with row 2)
+    interior      the whole grid's update alone, one stream (``Solver.advance_interior``: the edge kernel and the
+                  interior's)
+    empty         a one-thread kernel that does nothing (a graph node's own cost)
+
+and replays each; the figure is the median over ``--repeats`` blocks of the device time per copy (a block of
+replays, the device synchronised at both ends). step - unconditional is what the conditional node costs a step;
+step - max(search + edges, interior) what the streams' fork and join and the gaps between nodes cost.
+
+    python benchmarks/step_anatomy.py --device cuda --sizes 1e4 2e5 1.6e7
+"""
+
+from __future__ import annotations
+
+import argparse
+import os
+import statistics
+import sys
+import time
+
+import warp as wp
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from bench_step import build_contact_solver  # noqa: E402
+
+
+@wp.kernel
+def nothing(x: wp.array(dtype=wp.int32)):
+    x[0] = x[0]
+
+
+def capture(solver, body, copies: int, swap: bool):
+    """A graph of ``copies`` calls of ``body`` (the state's levels swapped after each where ``swap``)."""
+    swapped = 0
+    try:
+        with wp.ScopedDevice(solver.device), wp.ScopedCapture(device=solver.device) as cap:
+            for _ in range(copies):
+                body()
+                if swap:
+                    solver.state.swap(solver.dt)
+                    swapped += 1
+    finally:
+        solver.state.swap(solver.dt, -swapped)
+    return cap.graph
+
+
+def per_copy(graph, copies: int, device, repeats: int, min_block: float) -> float:
+    """Median over ``repeats`` blocks of the device seconds per copy of a replayed graph."""
+    def block(n):
+        wp.synchronize_device(device)
+        t0 = time.perf_counter()
+        for _ in range(n):
+            wp.capture_launch(graph)
+        wp.synchronize_device(device)
+        return time.perf_counter() - t0
+
+    n = 1
+    while block(n) < 0.25 * min_block and n < 1 << 16:
+        n *= 2
+    n = max(3, int(n * min_block / max(block(n), 1e-9)))
+    return statistics.median(block(n) / (n * copies) for _ in range(repeats))
+
+
+def anatomy(size: float, precision: str, device_name: str, copies: int, repeats: int, min_block: float) -> dict:
+    solver = build_contact_solver(size, precision, "axisymmetric", device_name, face_solve="auto")
+    for _ in range(4):
+        solver.step()
+    solver.sync()
+    s = solver.state
+    box = solver._box
+    side = solver.overlapped(True)
+    if side and solver.spare_sm:
+        solver._spare_sm()
+    close = int(not solver.log_energy)
+    rows, cols = box
+    width = solver._interior_width(cols)
+    flag = wp.zeros(1, dtype=wp.int32, device=solver.device)
+    parts = {
+        "step": (lambda: wp.capture_if(solver._running, solver._step_body, box=box, interior=True), True),
+        "unconditional": (lambda: solver._step_body(box, interior=True), True),
+        "search": (lambda: solver.contact.search(s.u_prev, s.w_prev, close), True),
+        "edges": (lambda: solver._launch_edges(rows, cols, width if side else 0), True),
+        "interior": (lambda: solver.advance_interior(False), True),
+        "empty": (lambda: wp.launch(nothing, dim=1, inputs=[flag]), False),
+    }
+    out = {"nx": solver.grid.nx, "ny": solver.grid.ny, "solve": solver.face_solve, "streams": 2 if side else 1}
+    for name, (body, swap) in parts.items():
+        graph = capture(solver, body, copies, swap)
+        out[name] = per_copy(graph, copies, solver.device, repeats, min_block)
+    return out
+
+
+def main(argv=None) -> None:
+    p = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
+    p.add_argument("--device", default="cuda")
+    p.add_argument("--sizes", nargs="+", type=float, default=[1e4, 2e5, 1.6e7])
+    p.add_argument("--precision", nargs="+", choices=("float32", "float64"), default=["float32", "float64"])
+    p.add_argument("--steps", type=int, default=32, help="copies of each part in a graph (default 32)")
+    p.add_argument("--repeats", type=int, default=3)
+    p.add_argument("--min-block", type=float, default=0.1)
+    a = p.parse_args(argv)
+    if a.steps < 1:
+        p.error(f"--steps {a.steps} is out of range: allowed >= 1")
+    wp.config.quiet = True
+    wp.init()
+    device = wp.get_device(a.device)
+    print(f"step anatomy: {device.name} ({device}), "
+          f"warp {wp.config.version}; graphs of {a.steps} copies, median of {a.repeats} blocks; us a copy")
+    names = ("step", "unconditional", "search", "edges", "interior", "empty")
+    print(f"{'points':>9} {'nx x ny':>11} {'prec':>8} {'solve':>7} str | " + " ".join(f"{n:>13}" for n in names))
+    for size in a.sizes:
+        for precision in a.precision:
+            r = anatomy(size, precision, a.device, a.steps, a.repeats, a.min_block)
+            print(f"{size:9.2e} {r['nx']:>5}x{r['ny']:<5} {precision:>8} {r['solve']:>7} {r['streams']:>3} | "
+                  + " ".join(f"{r[n] * 1e6:13.2f}" for n in names), flush=True)
+
+
+if __name__ == "__main__":
+    main()
