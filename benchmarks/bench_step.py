@@ -285,17 +285,17 @@ def kernel_profile(wp, solver, steps: int = 20) -> dict[str, float]:
 
 def run_case(wp, size: int, precision: str, geometry: str, device, device_name: str, repeats: int,
              min_block: float, scene: str = "load", eager_up_to: float = 0.0, profile: bool = False,
-             face_solve: str = "direct", overlap: str = "on", interior: str = "march", tail: str = "auto",
-             fork: str = "start", graph_steps: str = "auto") -> dict:
+             face_solve: str = "direct", overlap: str = "spare", interior: str = "march", tail: str = "auto",
+             fork: str = "auto", graph_steps: str = "auto") -> dict:
     from warpplate.solver import CONDENSE_TAIL_FROM, GRAPH_STEPS, BoundaryNotConverged
 
     def configure(s):  # the case's choices, on the solver before its first step
         s.overlap, s.spare_sm = overlap != "off", overlap == "spare"
         s.interior_registers = interior_registers(interior)
-        s.fork_at = fork
+        if fork != "auto":
+            s.fork_at = fork
         s.condense_tail_from = {"auto": s.condense_tail_from, "on": CONDENSE_TAIL_FROM, "off": None}[tail]
-        if graph_steps == "many":
-            s.steps_per_graph = GRAPH_STEPS
+        s.steps_per_graph = {"auto": s.steps_per_graph, "many": GRAPH_STEPS, "one": (1,)}[graph_steps]
 
     t0 = time.perf_counter()
     if scene == "contact":
@@ -310,7 +310,8 @@ def run_case(wp, size: int, precision: str, geometry: str, device, device_name: 
     condensed = solver.contact.tail() if solver.contact is not None else None
     row = {"size": size, "nx": g.nx, "ny": g.ny, "points": g.points, "precision": precision, "setup_s": setup,
            "error": None, "face_solve": face_solve, "interior": interior,
-           "tail": "-" if condensed is None else str(condensed.chunks)}
+           "tail": "-" if condensed is None else str(condensed.chunks),
+           "fork": solver.fork_at if solver.overlapped() else "-"}
 
     # (b) the whole step (timed first, on the freshly filled state; warm-up steps excluded)
     try:
@@ -405,19 +406,21 @@ def parse_args(argv=None):
                    help="the interior update: march (each thread down rows of a column, as compiled: the "
                         "default) or march@R (the same with at most R registers a thread on CUDA, "
                         "Solver.interior_registers, 16 <= R <= 255); several: side by side (column 'intr')")
-    p.add_argument("--fork", nargs="+", choices=("start", "search"), default=["start"],
-                   help="CUDA, two streams: the second stream forks at the step's start (Solver.fork_at, the "
-                        "default) or just before the one-block search (after the edges, face body and tails); "
+    p.add_argument("--fork", nargs="+", choices=("auto", "start", "search"), default=["auto"],
+                   help="CUDA, two streams: where the second stream forks (Solver.fork_at): as the solver chooses "
+                        "(auto: at the search from FORK_AT_SEARCH_FROM grid points, else at the start), at the step's "
+                        "start, or just before the one-block search (after the edges, face body and tails); "
                         "several: side by side (column 'fork')")
     p.add_argument("--tail", nargs="+", choices=("auto", "on", "off"), default=["auto"],
                    help="contact: the top face's traction-free tail condensed out of the search as the solver "
-                        "chooses (auto: Solver.condense_tail_from, for now never), from CONDENSE_TAIL_FROM nodes on "
-                        "(on), or never (off); several: side by side (column 'tail': its chunks, - where not "
-                        "condensed)")
-    p.add_argument("--graph-steps", choices=("auto", "many"), default="auto",
+                        "chooses (auto: Solver.condense_tail_from: on CUDA from CONDENSE_TAIL_FROM tail nodes, from "
+                        "CONDENSE_TAIL_FROM_FLOAT32_SWEEPS with the float32 sweeps; never on the CPU), from "
+                        "CONDENSE_TAIL_FROM nodes on (on), or never (off); several: side by side (column 'tail': "
+                        "its chunks, - where not condensed)")
+    p.add_argument("--graph-steps", choices=("auto", "many", "one"), default="auto",
                    help="the steps a graph of Solver.advance (column 'batch') may hold: as the solver chooses "
-                        "(auto: Solver.steps_per_graph, GRAPH_STEPS on the CPU, one on CUDA for now) or GRAPH_STEPS "
-                        "on either device (many)")
+                        "(auto: Solver.steps_per_graph, GRAPH_STEPS), GRAPH_STEPS (many), or one step a graph "
+                        "(one)")
     p.add_argument("--scene", choices=("load", "contact"), default="load",
                    help="load: pressure on a free plate (both faces swept); contact: the full contact step (a flat "
                         "punch pressed into a clamped plate)")
@@ -525,7 +528,6 @@ def main(argv=None) -> int:
         row = run_case(wp, size, precision, args.geometry, device, device_name, args.repeats, args.min_block,
                        args.scene, args.eager_up_to, args.profile, face_solve, overlap, interior, tail, fork,
                        args.graph_steps)
-        row["fork"] = fork
         row["bound"] = bandwidth / (BYTES_PER_POINT_VALUES * item)
         row["bound_cpu"] = bandwidth_cpu / (BYTES_PER_POINT_VALUES * item)
         rows.append(row)

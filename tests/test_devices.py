@@ -237,7 +237,8 @@ def test_cpu_and_gpu_agree_on_wide_faces(scene):
 @pytest.mark.parametrize("registers", [None, 64])
 def test_interior_leaving_an_sm_free_equals_every_sm_on_gpu(precision, registers):
     """An overlapped step whose interior runs in the blocks of ``Solver._spare_sm`` (one per SM but one, a
-    grid-stride loop; a grid of 200 cells/H and 4000 columns, more interior threads than those blocks hold)
+    grid-stride loop; a grid of 200 cells/H and 8000 columns, more interior threads than those blocks hold, also
+    the 131 blocks of 1024 threads that a cap of 64 registers gives on an H100 or H200)
     gives the same contact history and field bit for bit as the interior over every SM and as one stream; the
     march as compiled and with a register cap (``Solver.interior_registers``), each against the march as
     compiled on one stream."""
@@ -249,7 +250,7 @@ def test_interior_leaving_an_sm_free_equals_every_sm_on_gpu(precision, registers
     num = Numerics(cells_per_h=200, device="cuda", precision=precision)
     p = Problem(plate=Plate(bottom="clamped"), indenter=Indenter(shape="flat", radius=0.5),
                 drive=Drive(velocity=0.01), t_end=0.5, observe=0.8, numerics=num)
-    g = dataclasses.replace(Grid.for_problem(p), nx=4000, reason="interior over more threads than one wave")
+    g = dataclasses.replace(Grid.for_problem(p), nx=8000, reason="interior over more threads than one wave")
     results = []
     for overlap, spare, regs in ((True, True, registers), (True, False, registers), (False, False, registers),
                                  (False, False, None)):
@@ -329,7 +330,7 @@ def test_advance_equals_single_steps_on_gpu(precision, monkeypatch):
     from warpplate.scenes import paper_case
 
     monkeypatch.setattr(solver_module, "ACTIVE_MIN_POINTS", 0)
-    monkeypatch.setattr(Solver, "steps_per_graph", solver_module.GRAPH_STEPS)  # (on CUDA one step a graph for now)
+    monkeypatch.setattr(Solver, "steps_per_graph", solver_module.GRAPH_STEPS)  # (the default, made sure of)
     problem = paper_case("sphere", "free", cells_per_h=24, t_end=10.0, device="cuda", precision=precision)
     one, many = Solver(problem), Solver(problem)
     for _ in range(one.n_steps):

@@ -127,13 +127,13 @@ def test_contact_beyond_observe_is_caught_at_the_same_step(monkeypatch):
     assert messages[0] == messages[1]
 
 
-def test_the_default_does_not_condense(monkeypatch):
-    """``condense_tail_from = None`` (the default for now: no gain on the CPU, not yet run on a GPU); a number of
-    tail nodes condenses on either device."""
+def test_the_cpu_default_does_not_condense():
+    """On the CPU ``condense_tail_from`` (auto) resolves to None, never (its one-thread search gains nothing); a
+    number of tail nodes condenses on either device."""
     from warpplate.solver import CONDENSE_TAIL_FROM
 
     _, s = _solver("sphere", "clamped", cells=120, t_end=10.0)
-    assert Solver.condense_tail_from is None and s.grid.nx - 1 - s.contact._head >= CONDENSE_TAIL_FROM
+    assert s.condense_tail_from is None and s.grid.nx - 1 - s.contact._head >= CONDENSE_TAIL_FROM
     assert s.contact.tail() is None
-    monkeypatch.setattr(Solver, "condense_tail_from", CONDENSE_TAIL_FROM)
+    s.condense_tail_from = CONDENSE_TAIL_FROM
     assert s.contact.tail() is not None

@@ -21,7 +21,10 @@ ACTIVE_MARGIN_CELLS = 24  # cells beyond c1 t that the active region keeps (the 
 ACTIVE_CHUNKS = 8  # the active region grows in steps of 1/8 of the grid (one captured graph per size)
 ACTIVE_MIN_POINTS = 20000  # below this the captures of the region's sizes cost more than the region saves
 LOG_ROWS = 256  # steps the device log holds between two host reads
-CONDENSE_TAIL_FROM = 512  # tail nodes from which the tail is meant to be condensed on CUDA (``condense_tail_from``)
+CONDENSE_TAIL_FROM = 512  # CUDA: tail nodes from which the top face's tail is condensed (``condense_tail_for``) ...
+CONDENSE_TAIL_FROM_FLOAT32_SWEEPS = 4096  # ... and with the float32 sweeps (few sweeps a step, so a whole face
+# costs less, and the tails' kernels pay only on longer faces)
+FORK_AT_SEARCH_FROM = 100_000  # CUDA: grid points from which the second stream forks just before the search
 GRAPH_STEPS = (32, 8, 2)  # steps one graph of ``Solver.advance`` holds (the largest that fits is launched)
 FACE_BODY_IN_BLOCK = 1024  # up to this many face nodes the one-block solve computes their body force itself (a
 # few nodes per thread, one kernel fewer); wider faces get a launch of face_body_force over them first
@@ -59,6 +62,29 @@ def face_solve_for(face_solve: str, cuda: bool, precision: str) -> str:
     if face_solve != "auto":
         return face_solve
     return "sweeps" if cuda and precision == "float32" else "direct"
+
+
+def condense_tail_for(cuda: bool, face_solve: str, precision: str) -> int | None:
+    """``Solver.condense_tail_from`` for ``auto``: never on the CPU (its one-thread search solves in O(nx) already:
+    at 1e6 points 11.74 against 11.71 ms a step, float64, condensed against whole); on CUDA from
+    CONDENSE_TAIL_FROM tail nodes, from CONDENSE_TAIL_FROM_FLOAT32_SWEEPS with the float32 sweeps (the contact
+    step on an H200, condensed against whole, the second stream forked before the search: float64 direct 80.5
+    against 89.1 us at 2e5 points (666 tail nodes), 114 against 158 us at 1e6, 259 against 344 us at 4e6; float32
+    sweeps 76.4 against 53.3 us at 2e5, 89.2 against 73.6 at 1e6, 185 against 183 at 4e6 (2997 tail nodes), 1.12
+    against 1.18 ms at 6.4e7: docs/performance.md, "The condensed tail, the fork and several steps a graph
+    on an H200")."""
+    if not cuda:
+        return None
+    return CONDENSE_TAIL_FROM_FLOAT32_SWEEPS if face_solve == "sweeps" and precision == "float32" else CONDENSE_TAIL_FROM
+
+
+def fork_at_for(cuda: bool, points: int) -> str:
+    """``Solver.fork_at`` for ``auto``: where the second stream forks. Just before the search from
+    FORK_AT_SEARCH_FROM grid points on CUDA (the kernels before it then have the whole device: on an H200 the
+    contact step at 1.6e7 points, float64 direct, 508 against 678 us, float32 sweeps 345 against 442 us; at 1e6
+    and 4e6 4-18% faster, at 2e5 within 6% either way), else at the step's start (at 1e4 points 1.2-2.4 us
+    faster: 42.6 against 43.9 us, float32 direct)."""
+    return "search" if cuda and points >= FORK_AT_SEARCH_FROM else "start"
 
 
 def _cpu_pool():
@@ -222,20 +248,15 @@ class Solver:
     spare_sm = True  # CUDA, overlapped steps: the interior leaves an SM free for the one-block kernel (``_spare_sm``;
     # on an H200 the contact step at 1.6e7 points, float32, direct solve: 482 against 628 us, float64 864 against
     # 866; at 1e4 and 2e5 the same within the noise: docs/performance.md, "Measured on an H200")
-    fork_at = "start"  # CUDA, overlapped steps: where the second stream forks: at the step's start, or at the
+    fork_at = "auto"  # CUDA, overlapped steps: where the second stream forks: at the step's "start", or at the
     # "search" (after the edges, the face body and the condensed tails' kernels, which then run on the whole device
-    # and not on the SM the interior leaves free)
+    # and not on the SM the interior leaves free); auto: ``fork_at_for``
     interior_registers = None  # CUDA: at most this many registers a thread of the march (``march_kernel``); None:
     # the compiler's count (96 / 126, float32 / float64, on sm_90)
-    condense_tail_from = None  # contact (either face solve): from this many traction-free nodes beyond observe on,
+    condense_tail_from = "auto"  # contact (either face solve): from this many traction-free nodes beyond observe on,
     # the top face's tail is condensed out of the search, and a free bottom whole (``warpplate.face_tail``); None:
-    # never, the default for now: on the CPU its one-thread search gains nothing (at 1e6 points 11.74 against
-    # 11.71 ms a step, float64, condensed against whole; docs/performance.md), and on CUDA, where it is meant to
-    # pay (from CONDENSE_TAIL_FROM nodes), it has not yet run on a GPU (tests/test_devices.py::
-    # test_condensed_tail_on_gpu; ``benchmarks/gpu_session.sh final``)
-    steps_per_graph = "auto"  # ``advance``: the steps one graph may hold (the largest that fits is launched); auto:
-    # GRAPH_STEPS on the CPU, one step a graph on CUDA until test_advance_equals_single_steps_on_gpu has run on a
-    # GPU
+    # never; auto: ``condense_tail_for``
+    steps_per_graph = GRAPH_STEPS  # ``advance``: the steps one graph may hold (the largest that fits is launched)
 
     def __init__(self, problem: Problem, grid: Grid | None = None, *, _time_step: float | None = None):
         import warp as wp
@@ -290,6 +311,10 @@ class Solver:
             self._stencil, self._band = self._edge_stencil()
             self._body = wp.zeros((self.free_faces, self.grid.nx, 2), dtype=dt_)
             self.face_solve = face_solve_for(num.face_solve, self.device.is_cuda, num.precision)
+            if self.condense_tail_from == "auto":
+                self.condense_tail_from = condense_tail_for(self.device.is_cuda, self.face_solve, num.precision)
+            if self.fork_at == "auto":
+                self.fork_at = fork_at_for(self.device.is_cuda, self.grid.points)
             self.direct = self.face_solve == "direct"
             # the direct solve's equations, one row per face (``surfaces.solve_face_system``)
             self._system = wp.zeros((self.free_faces, self.grid.nx if self.direct else 1,
@@ -416,7 +441,7 @@ class Solver:
 
     def advance(self, steps: int) -> None:
         """``steps`` time levels, as many calls of ``step()`` would do them (fewer if the device stops): where the
-        step is captured, up to ``steps_per_graph`` (GRAPH_STEPS[0] on the CPU) steps go in one graph launch (the
+        step is captured, up to ``steps_per_graph`` (GRAPH_STEPS[0]) steps go in one graph launch (the
         steps of a graph share the box of the active region and fit the device log and a tabulated history), so
         the host's part of a step, the Python and the launch, is paid once for many (``benchmarks/bench_step.py``,
         column 'batch')."""
@@ -436,10 +461,7 @@ class Solver:
             if self.use_graphs and not threaded:  # the most steps one graph can take from here
                 room = min(steps, LOG_ROWS - (s.step - self._synced),
                            self.n_steps - s.step if tabled else steps)
-                sizes = self.steps_per_graph
-                if sizes == "auto":
-                    sizes = GRAPH_STEPS if self.device.is_cpu else (1,)
-                k = next((g for g in sizes if g <= room and self.active_region(s.step + g - 1) == box), 1)
+                k = next((g for g in self.steps_per_graph if g <= room and self.active_region(s.step + g - 1) == box), 1)
             with wp.ScopedDevice(self.device):
                 if threaded:
                     self.advance_interior()
