@@ -209,7 +209,7 @@ class WarpUpdate:
 
     def __init__(self, u, w, u_prev, w_prev, k2: float, h: float, dt2: float, axisymmetric: bool):
         wp, device = _warp_cpu()
-        from warpplate.kernels import elastodynamics
+        from warpplate.kernels import control, elastodynamics
 
         self.wp, self.device, self.kernel = wp, device, elastodynamics.advance_interior
         dt = {np.dtype(np.float32): wp.float32, np.dtype(np.float64): wp.float64}[u.dtype]
@@ -220,9 +220,19 @@ class WarpUpdate:
         self.values = dict(u=self.u, w=self.w, u_prev=self.u_prev, w_prev=self.w_prev, k2=dt(k2), h=dt(h),
                            dt2=dt(dt2), axisymmetric=int(axisymmetric),
                            # no absorbing layer (the Solver's values without Problem.absorbing: beyond the grid)
-                           layer_i=1 << 30, layer_j=1 << 30, layer_cells=dt(1.0), layer_gamma=dt(0.0))
+                           layer_i=1 << 30, layer_j=1 << 30, layer_cells=dt(1.0), layer_gamma=dt(0.0),
+                           # the go slot of a launch outside a step (``kernels.control``: always 1)
+                           ctl=self._always(wp, device), slot=control.ALWAYS)
         self._pool = None
         self._blocks = None
+
+    @staticmethod
+    def _always(wp, device):
+        from warpplate.kernels import control
+
+        ctl = np.zeros(control.CTL_SIZE, dtype=np.int32)
+        ctl[control.ALWAYS] = 1
+        return wp.array(ctl, dtype=wp.int32, device=device)
 
     def launch(self, j0: int = 2, j1: int | None = None) -> None:
         j1 = self.shape[0] - 2 if j1 is None else j1

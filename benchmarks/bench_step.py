@@ -182,7 +182,7 @@ def march_launch_overhead(wp, device, device_name: str, repeats: int, min_block:
     threaded interior, which replays recorded launches: ``Solver._cpu_launches``)."""
     solver = build_contact_solver(1e4, "float32", "axisymmetric", device_name)
     sync = lambda: wp.synchronize_device(device)  # noqa: E731
-    args = solver._interior_args() + [2, 3, 1]
+    args = solver._interior_args() + [2, 3, 1, solver._ctl, solver._slot]
     kernel = solver._k_elasto.advance_interior
     launch = lambda: wp.launch(kernel, dim=[1, 1], inputs=args, device=device)  # noqa: E731
     launch()

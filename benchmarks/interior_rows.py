@@ -38,7 +38,7 @@ def time_rows(wp, solver, rows: int, repeats: int, min_block: float, block_dim: 
     with ``rows`` rows per thread and ``block_dim`` threads per block."""
     g = solver.grid
     j0, j1, width = 2, g.ny - 2, g.nx - 4
-    args = solver._interior_args() + [j0, j1, rows]
+    args = solver._interior_args() + [j0, j1, rows, solver._ctl, solver._slot]
     dim = (-(-(j1 - j0) // rows), width)
     kernel = solver._march()
 

@@ -112,7 +112,7 @@ def instantiate() -> None:
             s.face_profiles()
             # these faces are narrow (their body force inside the solve's block): the wide faces' kernel too
             wp.launch(s._k_surf.face_body_force, dim=(s.free_faces, s.grid.nx), device=s.device,
-                      inputs=[s.state.u, s.state.w, s._stencil, s._flags[1], s._body])
+                      inputs=[s.state.u, s.state.w, s._stencil, s._flags[1], s._body, s._ctl, s._slot])
         p = lamb_problem(cells_per_h=10, precision=precision, device="cpu")
         s = Solver(dataclasses.replace(p, numerics=dataclasses.replace(p.numerics, face_solve=face_solve)))
         for _ in range(3):

@@ -4,9 +4,10 @@
 For the benchmark's contact step (``bench_step.build_contact_solver``: a flat punch pressed into a clamped plate,
 the solver's defaults) this captures graphs of ``--steps`` (32) copies of each of
 
-    step          the step as ``Solver`` captures it: each copy inside its conditional node (``wp.capture_if``
-                  on the device's running flag), the second stream forked and joined as the solver does
-    unconditional the same launches without the conditional node
+    step          the step as ``Solver`` captures it (the second stream forked and joined as the solver does;
+                  its kernels skip a step after the device stopped, ``kernels.control``)
+    conditional   the same inside a conditional node (``wp.capture_if`` on the device's running flag), as the
+                  step was captured before the go slots
     search        the contact search alone (``Contact.search``: the face body, the tails if condensed, the
                   one-block search), one stream
     edges         the edge kernel alone (``Solver._launch_edges``, with row 2)
@@ -15,7 +16,7 @@ the solver's defaults) this captures graphs of ``--steps`` (32) copies of each o
     empty         a one-thread kernel that does nothing (a graph node's own cost)
 
 and replays each; the figure is the median over ``--repeats`` blocks of the device time per copy (a block of
-replays, the device synchronised at both ends). step - unconditional is what the conditional node costs a step;
+replays, the device synchronised at both ends). conditional - step is what a conditional node a step would cost;
 step - max(search + edges, interior) what the streams' fork and join and the gaps between nodes cost.
 
     python benchmarks/step_anatomy.py --device cuda --sizes 1e4 2e5 1.6e7
@@ -87,14 +88,16 @@ def anatomy(size: float, precision: str, device_name: str, copies: int, repeats:
     width = solver._interior_width(cols)
     flag = wp.zeros(1, dtype=wp.int32, device=solver.device)
     parts = {
-        "step": (lambda: wp.capture_if(solver._running, solver._step_body, box=box, interior=True), True),
-        "unconditional": (lambda: solver._step_body(box, interior=True), True),
+        "step": (lambda: solver._step_body(box, interior=True), True),
+        "conditional": (lambda: wp.capture_if(solver._running, solver._step_body, box=box, interior=True), True),
         "search": (lambda: solver.contact.search(s.u_prev, s.w_prev, close), True),
         "edges": (lambda: solver._launch_edges(rows, cols, width if side else 0), True),
         "interior": (lambda: solver.advance_interior(False), True),
         "empty": (lambda: wp.launch(nothing, dim=1, inputs=[flag]), False),
     }
-    out = {"nx": solver.grid.nx, "ny": solver.grid.ny, "solve": solver.face_solve, "streams": 2 if side else 1}
+    tail = solver.contact.tail()
+    out = {"nx": solver.grid.nx, "ny": solver.grid.ny, "solve": solver.face_solve, "streams": 2 if side else 1,
+           "fork": solver.fork_at if side else "-", "tail": "-" if tail is None else str(tail.chunks)}
     for name, (body, swap) in parts.items():
         graph = capture(solver, body, copies, swap)
         out[name] = per_copy(graph, copies, solver.device, repeats, min_block)
@@ -117,12 +120,14 @@ def main(argv=None) -> None:
     device = wp.get_device(a.device)
     print(f"step anatomy: {device.name} ({device}), "
           f"warp {wp.config.version}; graphs of {a.steps} copies, median of {a.repeats} blocks; us a copy")
-    names = ("step", "unconditional", "search", "edges", "interior", "empty")
-    print(f"{'points':>9} {'nx x ny':>11} {'prec':>8} {'solve':>7} str | " + " ".join(f"{n:>13}" for n in names))
+    names = ("step", "conditional", "search", "edges", "interior", "empty")
+    print(f"{'points':>9} {'nx x ny':>11} {'prec':>8} {'solve':>7} str   fork tail | "
+          + " ".join(f"{n:>13}" for n in names))
     for size in a.sizes:
         for precision in a.precision:
             r = anatomy(size, precision, a.device, a.steps, a.repeats, a.min_block)
-            print(f"{size:9.2e} {r['nx']:>5}x{r['ny']:<5} {precision:>8} {r['solve']:>7} {r['streams']:>3} | "
+            print(f"{size:9.2e} {r['nx']:>5}x{r['ny']:<5} {precision:>8} {r['solve']:>7} {r['streams']:>3} "
+                  f"{r['fork']:>6} {r['tail']:>4} | "
                   + " ".join(f"{r[n] * 1e6:13.2f}" for n in names), flush=True)
 
 

@@ -46,3 +46,39 @@ def test_simulation_fires_writers_at_their_steps():
     assert summary.steps == s.n_steps
     assert faces.kept_steps == [n for n in range(1, s.n_steps + 1) if n % 37 == 0]
     assert len(s.contact.history) == s.n_steps
+
+
+@pytest.mark.parametrize("stop", ["separation", "error"])
+def test_a_stop_inside_a_graph_skips_its_later_steps(stop):
+    """A device stop (the requested stop at separation; a contact beyond observe, an error) inside a graph of
+    several steps: the graph's later steps do nothing (``kernels.control``'s go slots), so the run ends at the
+    same step, with the same field and history, as one step a call."""
+    import dataclasses
+
+    from warpplate.contact import ContactNotResolved
+
+    problem = paper_case("sphere", "clamped", cells_per_h=10, t_end=40.0, device="cpu")
+    if stop == "error":
+        problem = dataclasses.replace(problem, observe=0.4)
+    runs = []
+    for batched in (False, True):
+        s = Solver(problem)
+        s.contact.stop_at_separation()
+        error = None
+        try:
+            if batched:
+                s.advance(s.n_steps)
+            else:
+                while s.state.step < s.n_steps and not s.stopped:
+                    s.step()
+        except ContactNotResolved as err:
+            error = str(err)
+        s.sync() if error is None else None
+        runs.append((s, error))
+    (one, e1), (many, e2) = runs
+    assert one.stopped and many.stopped and e1 == e2 and (e1 is not None) == (stop == "error")
+    assert 0 < one.state.step < one.n_steps and one.state.step % GRAPH_STEPS[0] != 0  # (inside a graph of 32)
+    assert many.state.step == one.state.step and int(many._ctl.numpy()[many._k_ctl.STEP]) == one.state.step
+    np.testing.assert_array_equal(_history(many), _history(one))
+    for a, b in zip(many.displacement(), one.displacement()):
+        np.testing.assert_array_equal(a, b)

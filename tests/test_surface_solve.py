@@ -64,7 +64,7 @@ def test_banded_force_is_the_force(geometry, bottom, symmetric):
     w1[rows] = dw[rows]
     a0, b0, a1, b1 = (to_device(s, x) for x in (u0, w0, u1, w1))
     wp.launch(s._k_surf.face_body_force, dim=(s.free_faces, s.grid.nx), device=s.device,
-              inputs=[a0, b0, s._stencil, s._flags[1], s._body])
+              inputs=[a0, b0, s._stencil, s._flags[1], s._body, s._ctl, s._slot])
     body = s._body.numpy()
     band = s._band.numpy()
     fu, fw = s.face_force(a1, b1)

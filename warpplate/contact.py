@@ -162,12 +162,13 @@ class Contact:
                 if t is None:
                     continue
                 wp.launch(ks.tail_chunks, dim=t.chunks, inputs=[u, w, s._band, s._body, t.coef, t.starts, t.head,
-                                                                side, t.y, t.g])
-                wp.launch_tiled(ks.tail_interfaces, dim=[t.z.shape[0]], inputs=[t.g, t.rinv, t.z],
+                                                                side, t.y, t.g, s._ctl, s._slot])
+                wp.launch_tiled(ks.tail_interfaces, dim=[t.z.shape[0]], inputs=[t.g, t.rinv, t.z, s._ctl, s._slot],
                                 block_dim=ks.TAIL_BLOCK if s.device.is_cuda else 1)
             if tail.bottom is not None:
                 b = tail.bottom
-                wp.launch(ks.tail_write, dim=b.y.shape[0], inputs=[u, w, b.coef, b.chunk_of, b.y, b.z, 1, s._ctl])
+                wp.launch(ks.tail_write, dim=b.y.shape[0], inputs=[u, w, b.coef, b.chunk_of, b.y, b.z, 1, s._ctl,
+                                                                      s._slot])
         if before is not None:
             before()
         wp.launch(k.search_contact_kernel(s.direct, self.timed), dim=s._face_threads, block_dim=s._face_threads,

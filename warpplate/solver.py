@@ -302,7 +302,8 @@ class Solver:
             self.top_value = wp.zeros(self.grid.nx, dtype=dt_)
             self._energy = wp.zeros(3, dtype=wp.float64)
             self._no_tail = (wp.zeros((1, 1), dtype=wp.float64), wp.zeros(1, dtype=wp.float64))  # (not read)
-            self._ctl = wp.zeros(self._k_ctl.CTL_SIZE, dtype=wp.int32)
+            self._ctl = wp.array(self._ctl_start(), dtype=wp.int32)
+            self._slot = self._k_ctl.ALWAYS  # the go slot of the launches being issued (``_step_body``: the step's)
             self._running = wp.ones(1, dtype=wp.int32)
             self._log = wp.zeros((LOG_ROWS, self._k_ctl.LOG_COLUMNS), dtype=wp.float64)
             self._profile = self._load_factor = None
@@ -490,7 +491,7 @@ class Solver:
                     wp.capture_launch(graphs[s.step % 2])
                 else:
                     k = 1
-                    wp.capture_if(self._running, self._step_body, box=box, interior=not threaded)
+                    self._step_body(box, interior=not threaded)  # (its kernels skip it if the device stopped)
             s.swap(self.dt, k)
             steps -= k
             if self.device.is_cpu or not graphs or s.step - self._synced >= LOG_ROWS:
@@ -514,7 +515,7 @@ class Solver:
                     swapped += 1
                 with wp.ScopedCapture(device=self.device) as cap:
                     for _ in range(steps):
-                        wp.capture_if(self._running, self._step_body, box=box, interior=interior)
+                        self._step_body(box, interior=interior)
                         self.state.swap(self.dt)
                         swapped += 1
                 graphs[parity] = cap.graph
@@ -536,6 +537,15 @@ class Solver:
                 and len(self._row_blocks) == 1 and self._row_blocks[0][1] - self._row_blocks[0][0] > 1)
 
     def _step_body(self, box, interior: bool = True) -> None:
+        """The step's launches, each with the go slot of the step's level parity (``kernels.control``: a step
+        after the device stopped does nothing, with no conditional node around it)."""
+        self._slot = self._k_ctl.GO + self.state.step % 2
+        try:
+            self._step_launches(box, interior)
+        finally:
+            self._slot = self._k_ctl.ALWAYS
+
+    def _step_launches(self, box, interior: bool) -> None:
         wp = self._wp
         s = self.state
         ctl = self._k_ctl
@@ -546,7 +556,7 @@ class Solver:
             self.advance_interior(side)  # after the face solve, so that the solve's block is dispatched first
         if self._load_factor is not None:
             wp.launch(ctl.load_at_step, dim=self.grid.nx,
-                      inputs=[self.top_value, self._profile, self._load_factor, self._ctl])
+                      inputs=[self.top_value, self._profile, self._load_factor, self._ctl, self._slot])
         close = int(not self.log_energy)  # the one-block kernel closes the step, unless the energies come after
         late = self._fork_point if side and self.fork_at == "search" else None
         if self.contact is not None:
@@ -560,7 +570,8 @@ class Solver:
             self._join_side()
         if self.log_energy:  # the energy between the new level (in u_prev) and level n
             self._launch_energy(s.u_prev, s.w_prev, s.u, s.w)
-            wp.launch(ctl.finish_step, dim=1, inputs=[self._ctl, self._running, self._log, self._energy, 1])
+            wp.launch(ctl.finish_step, dim=1, inputs=[self._ctl, self._running, self._log, self._energy, 1,
+                                                     self._slot])
 
     def _interior_args(self) -> list:
         s = self.state
@@ -609,7 +620,8 @@ class Solver:
         if not self.far_field:
             return []
         s, g = self.state, self.grid
-        return [self._wp.launch(self._k_elasto.far_field_edge, dim=n, inputs=[s.u_prev, s.w_prev, side],
+        return [self._wp.launch(self._k_elasto.far_field_edge, dim=n,
+                                inputs=[s.u_prev, s.w_prev, side, self._ctl, self._slot],
                                 device=self.device, record_cmd=record) for side, n in ((0, g.ny - 1), (1, g.nx))]
 
     def _interior_width(self, cols: int) -> int:
@@ -623,7 +635,7 @@ class Solver:
         these generic kernels costs ~70 us (their argument types inferred and packed each time), which a step
         paid per launch, in part under the GIL."""
         s = self.state
-        key = (id(s.u), rows, cols, width, tuple(blocks), float(self._dt2), self.interior_registers)
+        key = (id(s.u), rows, cols, width, tuple(blocks), float(self._dt2), self.interior_registers, self._slot)
         if key not in self._recorded:
             if len(self._recorded) >= 4 * ACTIVE_CHUNKS:  # (boxes of a grown active region are not used again)
                 self._recorded.clear()
@@ -642,7 +654,8 @@ class Solver:
             return self._wp.launch(self._k_elasto.advance_edges, dim=edges + row_two,
                                    inputs=[s.u, s.w, s.u_prev, s.w_prev, self._stencil, self._dt2, self._flags[1],
                                            self._bottom_free, *self._layer, rows, cols, edges, self._k2, self._h,
-                                           self._flags[0]], device=self.device, record_cmd=record)
+                                           self._flags[0], self._ctl, self._slot], device=self.device,
+                                   record_cmd=record)
         return None
 
     def _edge_nodes(self, rows: int, cols: int) -> int:
@@ -667,7 +680,7 @@ class Solver:
                 block_dim, max_blocks = spare_dim, spare_blocks
         self.interior_blocks = (block_dim, max_blocks)  # the last launch's (block size, cap; 0: none)
         with wp.ScopedDevice(self.device):
-            return wp.launch(self._march(), dim=dim, inputs=args + [j0, j1, rows], stream=stream,
+            return wp.launch(self._march(), dim=dim, inputs=args + [j0, j1, rows, self._ctl, self._slot], stream=stream,
                              block_dim=block_dim, max_blocks=max_blocks, record_cmd=record)
 
     def _spare_sm(self) -> tuple[int, int]:
@@ -684,7 +697,7 @@ class Solver:
             wp = self._wp
             self._spare[key] = (INTERIOR_BLOCK, 0)
             kernel = self._march()
-            overload = kernel.add_overload(kernel.infer_argument_types(self._interior_args() + [0, 0, 1]))
+            overload = kernel.add_overload(kernel.infer_argument_types(self._interior_args() + [0, 0, 1, self._ctl, 0]))
             regs = wp.get_cuda_kernel_properties(overload, self.device, INTERIOR_BLOCK)["register_count"]
             for block_dim in (1024, 512, 256):
                 if resident_blocks(regs, block_dim, self.device.arch) == 1:
@@ -744,7 +757,7 @@ class Solver:
         coef, z = self._no_tail if tail is None else (tail.coef, tail.z)
         return [u, w, self.top_mode, self.top_value, self._band, self._body, self._h, axi, mirror,
                 self.free_faces if tail is None else 1, self._box[1], self.dtype(self.tolerance), self.max_sweeps,
-                self._ctl, self._running, self._log, self._energy, int(close), self._stencil,
+                self._ctl, self._running, self._log, self._energy, int(close), self._slot, self._stencil,
                 int(tail is None and self._body_here()), self._system, coef, z]
 
     def _body_here(self) -> bool:
@@ -758,7 +771,7 @@ class Solver:
         solve's block, and nothing is launched here."""
         if every or not self._body_here():
             self._wp.launch(self._k_surf.face_body_force, dim=(self.free_faces, self._box[1]),
-                            inputs=[u, w, self._stencil, self._flags[1], self._body])
+                            inputs=[u, w, self._stencil, self._flags[1], self._body, self._ctl, self._slot])
 
     def solve_surfaces(self, u, w) -> int:
         """The surface solve on its own, run now (not part of a step): returns the sweeps used, raises
@@ -769,7 +782,7 @@ class Solver:
             ctl = self._ctl.numpy()
         c = self._k_ctl
         if ctl[c.ERROR] == c.BOUNDARY_NOT_CONVERGED:
-            self._ctl.zero_()
+            self._ctl.assign(self._ctl_start())
             raise BoundaryNotConverged(self._boundary_message(int(ctl[c.STEP]) + 1))
         ctl[c.STEP_SWEEPS] = 0  # not a step's sweeps
         self._ctl.assign(ctl)
@@ -806,6 +819,13 @@ class Solver:
             from .contact import ContactNotResolved
 
             raise ContactNotResolved(self.contact.error_message(error, at))
+
+    def _ctl_start(self) -> np.ndarray:
+        """The control array as a run starts: counters and error zero, every go slot 1."""
+        c = self._k_ctl
+        ctl = np.zeros(c.CTL_SIZE, dtype=np.int32)
+        ctl[[c.GO, c.GO + 1, c.ALWAYS]] = 1
+        return ctl
 
     def _host_views(self):
         """(ctl, log, running) as the host reads them: on the CPU numpy views of the same memory, made once (the

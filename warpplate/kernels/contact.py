@@ -25,7 +25,7 @@ import warp as wp
 from .control import (BOUNDARY_NOT_CONVERGED, CONTACT_BEYOND_OBSERVE, CONTACT_NOT_RESOLVED, ERROR, ERROR_STEP,
                       LOG_FORCE, LOG_INNER, LOG_NODES, LOG_OUTCOME, LOG_OVERLAP, LOG_PENETRATION, LOG_PREVIOUS,
                       LOG_RELEASED, LOG_SXX, LOG_SXX_NODE, LOG_TENSION, LOG_TRIALS, LOG_WORK, LOG_ZONES, STEP,
-                      STEP_SWEEPS, SWEEPS, block_sync, close_step, global_ns, sm_clock)
+                      STEP_SWEEPS, SWEEPS, block_sync, close_step, global_ns, pass_on_skip, skipped, sm_clock)
 from .diagnostics import stress_at
 from .elastodynamics import lateral_weight
 from .surfaces import DISPLACEMENT, TRACTION, band_force, face_body_in_block, face_solve, tail_value
@@ -151,6 +151,7 @@ def search_contact_kernel(direct: bool, timed: bool = False):
         log: wp.array2d(dtype=wp.float64),
         energy: wp.array(dtype=wp.float64),
         close: int,
+        slot: int,
         stencil: wp.array2d(dtype=Any),
         body_here: int,
         system: wp.array3d(dtype=Any),
@@ -196,6 +197,10 @@ def search_contact_kernel(direct: bool, timed: bool = False):
         # trials solve and test [0, head), and the accepted set's x_{head-1} then gives the tail, whose nodes are
         # tested after (a penetrating one: a contact beyond observe) and join the summary.
         lane = wp.tid()
+        if skipped(ctl, slot):  # a step after the device stopped
+            if lane == 0 and close == 1:
+                pass_on_skip(ctl, slot)
+            return
         threads = wp.block_dim()
         nx = u.shape[1]
         zero = h.dtype(0.0)
@@ -496,7 +501,7 @@ def search_contact_kernel(direct: bool, timed: bool = False):
             ind[FORCE] = f_total
             cnt[N_CONTACT] = outer
             if close == 1:
-                close_step(ctl, running, log, energy, 0)
+                close_step(ctl, running, log, energy, 0, slot)
         if wp.static(timed):
             stamp(clock, STAMP_END, lane, sm_clock())
             stamp(clock, STAMP_NS + 1, lane, global_ns())

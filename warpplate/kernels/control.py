@@ -3,7 +3,11 @@
 With these the whole step (interior, surface sweeps to tolerance, contact-edge search, force, indenter ODE) is a
 fixed sequence of launches with no host read inside, so it can be captured once as a graph (CUDA, or Warp's CPU
 graphs) and replayed; the iterative parts (the sweeps, the contact-edge iteration) loop inside one-block kernels,
-and a step runs only while ``running`` (a ``wp.capture_if`` condition) is set.
+and a step runs only while the device has not stopped: each kernel of a step reads the step's go slot (``GO`` + the
+parity of its level count, a launch constant of the captured step) and returns at once if it is 0 (``skipped``);
+the kernel that closes a step sets the other slot, the next step's, to ``running`` (0 once stopped), and the
+closer of a skipped step sets it to 0. So a graph of several steps needs no conditional node, and the kernels of
+a step never see a flag that the same step changes (its interior runs beside the closing kernel).
 
 ``ctl`` (int32) slots, and the error codes a step can stop with (the host turns them into exceptions):
 """
@@ -19,7 +23,9 @@ SWEEPS = wp.constant(1)  # sweeps of the current surface solve
 STEP_SWEEPS = wp.constant(2)  # sweeps of the current step, all contact trials
 ERROR = wp.constant(3)  # 0, or the first error code
 ERROR_STEP = wp.constant(4)  # the step that raised it
-CTL_SIZE = 5
+GO = wp.constant(5)  # GO + p, p = the level count's parity: whether a step of that parity runs (1) or is skipped
+ALWAYS = wp.constant(7)  # a slot that stays 1: the go slot of launches outside a step (diagnostics, a lone solve)
+CTL_SIZE = 8
 
 BOUNDARY_NOT_CONVERGED = wp.constant(1)
 CONTACT_NOT_RESOLVED = wp.constant(2)
@@ -45,6 +51,19 @@ LOG_STRAIN = wp.constant(15)  # plate strain energy (1/2) u^{n+1}.K u^n
 LOG_WORK = wp.constant(16)  # work done on the plate by the indenter so far
 LOG_RELEASED = wp.constant(17)  # contact nodes released in tension during this step's search
 LOG_COLUMNS = 18
+
+
+@wp.func
+def skipped(ctl: wp.array(dtype=wp.int32), slot: int):
+    # a kernel of a step after the device stopped: it does nothing
+    return ctl[slot] == 0
+
+
+@wp.func
+def pass_on_skip(ctl: wp.array(dtype=wp.int32), slot: int):
+    # the closer of a skipped step (one thread): the next step is skipped too
+    if slot != ALWAYS:
+        ctl[GO + GO + 1 - slot] = 0
 
 
 @wp.func_native("WP_TILE_SYNC();")
@@ -82,7 +101,7 @@ def global_ns() -> wp.int64:
 
 @wp.func
 def close_step(ctl: wp.array(dtype=wp.int32), running: wp.array(dtype=wp.int32), log: wp.array2d(dtype=wp.float64),
-               energy: wp.array(dtype=wp.float64), logged: int):
+               energy: wp.array(dtype=wp.float64), logged: int, slot: int):
     # close the step (one thread): its row of the log (with the plate's energies if they were computed), the step
     # counter (the step's sweep count starts again from zero); an error stops all further steps
     n = ctl[STEP] + 1
@@ -99,13 +118,18 @@ def close_step(ctl: wp.array(dtype=wp.int32), running: wp.array(dtype=wp.int32),
     ctl[STEP] = n
     if ctl[ERROR] != 0:
         running[0] = 0
+    if slot != ALWAYS:
+        ctl[GO + GO + 1 - slot] = running[0]  # the next step's go
 
 
 @wp.kernel
 def finish_step(ctl: wp.array(dtype=wp.int32), running: wp.array(dtype=wp.int32), log: wp.array2d(dtype=wp.float64),
-                energy: wp.array(dtype=wp.float64), logged: int):
+                energy: wp.array(dtype=wp.float64), logged: int, slot: int):
     # the step's close after its energies (otherwise the step's one-block kernel closes it)
-    close_step(ctl, running, log, energy, logged)
+    if skipped(ctl, slot):
+        pass_on_skip(ctl, slot)
+        return
+    close_step(ctl, running, log, energy, logged, slot)
 
 
 @wp.kernel
@@ -114,7 +138,10 @@ def load_at_step(
     profile: wp.array(dtype=Any),
     factor: wp.array(dtype=wp.float64),
     ctl: wp.array(dtype=wp.int32),
+    slot: int,
 ):
     # prescribed normal stress at the new level: factor[n + 1] * profile
+    if skipped(ctl, slot):
+        return
     i = wp.tid()
     top_value[i] = profile.dtype(factor[ctl[STEP] + 1]) * profile[i]

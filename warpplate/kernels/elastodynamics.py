@@ -26,6 +26,8 @@ from typing import Any
 
 import warp as wp
 
+from .control import skipped
+
 wp.set_module_options({"enable_backward": False})  # no adjoints: compile the forward kernels only
 
 
@@ -400,12 +402,16 @@ def advance_interior(
     first_row: int,
     last_row: int,
     rows: int,
+    ctl: wp.array(dtype=wp.int32),
+    slot: int,
 ):
     # the interior nodes (2 <= j <= ny-3, 2 <= i <= nx-3) of rows [first_row, last_row), level n-1 -> n+1 in place
     # (u, w: level n; u_prev, w_prev: level n-1 in, n+1 out), launched over (ceil((last_row - first_row) /
     # rows), columns - 2) from column 2: each thread marches down `rows` rows of its column
     # keeping the 3 x 3 neighbourhood of level n in registers (three new values of u and of w per node). Each
     # node reads level n around it and only its own level n-1, so blocks of rows are independent.
+    if skipped(ctl, slot):  # (a step after the device stopped)
+        return
     jb, ib = wp.tid()
     ny = u.shape[0]
     i = 2 + ib
@@ -563,11 +569,15 @@ def advance_edges(
     k2: Any,
     h: Any,
     axisymmetric: int,
+    ctl: wp.array(dtype=wp.int32),
+    slot: int,
 ):
     # the `edges` nodes of the box rows x cols that advance_interior does not update (``edge_node``): a = F / m
     # from the probed 3 x 3 stencil of the general force (faces, axis, edges); the massless faces get an
     # extrapolated first guess. Threads from `edges` on: row 2 from column 2 (``interior_node``; a two-stream
     # step, Solver.overlapped, whose face stress reads row 2)
+    if skipped(ctl, slot):
+        return
     ny = u.shape[0]
     nx = u.shape[1]
     k = wp.tid()
@@ -617,13 +627,16 @@ def edge_force(
 
 
 @wp.kernel
-def far_field_edge(u_new: wp.array2d(dtype=Any), w_new: wp.array2d(dtype=Any), side: int):
+def far_field_edge(u_new: wp.array2d(dtype=Any), w_new: wp.array2d(dtype=Any), side: int,
+                   ctl: wp.array(dtype=wp.int32), slot: int):
     # Outer edges of an axisymmetric half-space ended by an absorbing layer, instead of fixed ones: the static
     # field of a surface load decays like Boussinesq's, u and w homogeneous of degree -1 in (r, z), so
     # f(P) = lam f(lam P) exactly, with lam P on the first grid line inside (linear interpolation along it),
     # at level n+1 after the interior update. side 0: the right edge r = (nx-1) h (nodes j < ny-1), lam P on
     # column nx-2; side 1 (after side 0: the corner reads the right edge): the bottom z = (ny-1) h, lam P on
     # row ny-2 (u = 0 stays on the axis)
+    if skipped(ctl, slot):
+        return
     k = wp.tid()
     ny = u_new.shape[0]
     nx = u_new.shape[1]

@@ -44,7 +44,8 @@ from typing import Any
 
 import warp as wp
 
-from .control import BOUNDARY_NOT_CONVERGED, ERROR, ERROR_STEP, STEP, STEP_SWEEPS, SWEEPS, block_sync, close_step
+from .control import (BOUNDARY_NOT_CONVERGED, ERROR, ERROR_STEP, STEP, STEP_SWEEPS, SWEEPS, block_sync, close_step,
+                      pass_on_skip, skipped)
 from .elastodynamics import edge_index, lateral_weight, stencil_row
 
 wp.set_module_options({"enable_backward": False})  # no adjoints: compile the forward kernels only
@@ -133,8 +134,12 @@ def face_body_force(
     stencil: wp.array2d(dtype=Any),
     mirror: int,
     body: wp.array3d(dtype=Any),
+    ctl: wp.array(dtype=wp.int32),
+    slot: int,
 ):
     # face_body over (faces, columns), before a solve of wide faces (narrow ones: inside the solve's block)
+    if skipped(ctl, slot):
+        return
     side, i = wp.tid()
     face_body(u, w, stencil, mirror, body, side, i)
 
@@ -683,11 +688,15 @@ def tail_chunks(
     side: int,
     y: wp.array2d(dtype=wp.float64),
     g: wp.array(dtype=wp.float64),
+    ctl: wp.array(dtype=wp.int32),
+    slot: int,
 ):
     # one chunk c of the tail, solved on its own: y = K_c^-1 d_c, d_k = -body_k (the last tail node's coupling to
     # the fixed node m = head + tail nodes moved in: - C_{m-1} x_m), by its block LU factors:
     #   forward  r'_k = d_k - G_k r'_{k-1};   back  y_k = B'_k^-1 (r'_k - C_k y_{k+1})
     # and its end nodes' values into g[4 c .. 4 c + 3] (first, last: the right-hand side of tail_interfaces)
+    if skipped(ctl, slot):
+        return
     c = wp.tid()
     lo = starts[c]
     hi = starts[c + 1]
@@ -741,9 +750,13 @@ def tail_interfaces(
     g: wp.array(dtype=wp.float64),
     rinv: wp.array2d(dtype=wp.float64),
     z: wp.array(dtype=wp.float64),
+    ctl: wp.array(dtype=wp.int32),
+    slot: int,
 ):
     # z = R^-1 g (launch_tiled, one block an entry r of z: the row's products summed by the block's threads,
     # then over the block)
+    if skipped(ctl, slot):  # (the whole block alike)
+        return
     r, lane = wp.tid()
     threads = wp.block_dim()
     acc = wp.float64(0.0)
@@ -786,9 +799,12 @@ def tail_write(
     z: wp.array(dtype=wp.float64),
     side: int,
     ctl: wp.array(dtype=wp.int32),
+    slot: int,
 ):
     # a whole condensed face (a free bottom, head = 0): its solution T written, a thread a node; a value not
     # finite is the step's solve failure
+    if skipped(ctl, slot):
+        return
     t = wp.tid()
     x0, x1 = tail_value(coef, chunk_of, y, z, t, wp.float64(0.0), wp.float64(0.0))
     j = face_row(side, u.shape[0])
@@ -888,6 +904,7 @@ def solve_faces_kernel(direct: bool):
         log: wp.array2d(dtype=wp.float64),
         energy: wp.array(dtype=wp.float64),
         close: int,
+        slot: int,
         stencil: wp.array2d(dtype=Any),
         body_here: int,
         system: wp.array3d(dtype=Any),
@@ -896,8 +913,13 @@ def solve_faces_kernel(direct: bool):
     ):
         # the whole surface solve in one block (launched with dim = block_dim; one thread on the CPU), after
         # face_body_force (body_here = 1: the body computed here first); its sweeps and a failure counted in ctl;
-        # close = 1: then the step's close (``close_step``); the tail's arrays are not read (whole faces)
+        # close = 1: then the step's close (``close_step``); the tail's arrays are not read (whole faces); a step
+        # after the device stopped does nothing (``skipped``)
         lane = wp.tid()
+        if skipped(ctl, slot):
+            if lane == 0 and close == 1:
+                pass_on_skip(ctl, slot)
+            return
         if body_here == 1:
             face_body_in_block(u, w, stencil, mirror, body, faces, cols, lane, wp.block_dim())
         sweeps, failed = wp.static(face_solve(direct))(u, w, top_mode, top_value, band, body, h, axisymmetric, mirror,
@@ -912,6 +934,6 @@ def solve_faces_kernel(direct: bool):
                 ctl[ERROR] = BOUNDARY_NOT_CONVERGED
                 ctl[ERROR_STEP] = ctl[STEP] + 1
             if close == 1:
-                close_step(ctl, running, log, energy, 0)
+                close_step(ctl, running, log, energy, 0, slot)
 
     return solve_faces
