@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 
 from warpplate.problem import Material, Numerics, Plate, PressureLoad, Problem
-from warpplate.scenes import paper_case, run_contact
+from warpplate.scenes import paper_case
 from warpplate.solver import Solver
 
 

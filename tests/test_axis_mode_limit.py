@@ -13,9 +13,6 @@ does not cover the growth with depth: at dt = dt_limit the axis mode grows (meas
 iteration) and pass since dt_limit covers the axis mode.
 """
 
-
-import pytest
-
 from benchmarks import one_step_eigen as ose
 
 

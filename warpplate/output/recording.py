@@ -26,7 +26,6 @@ Import of rerun happens here, so a run without a recording never loads it.
 
 from __future__ import annotations
 
-import math
 import uuid
 from pathlib import Path
 
@@ -145,7 +144,7 @@ class RecordingWriter:
     def _empty_buffers(self):
         b = {k: [] for k in ("step", "time", "surface", "indenter")}
         b.update({k: [] for k in PROFILES})
-        b.update({f"field_step": [], "field_time": []})
+        b.update({"field_step": [], "field_time": []})
         b.update({f"field_{k}": [] for k in FIELDS})
         b.update({f"scale_{k}": [] for k in FIELDS})
         return b

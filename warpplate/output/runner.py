@@ -7,8 +7,6 @@ import time
 from dataclasses import dataclass, field
 from pathlib import Path
 
-import numpy as np
-
 from .table import write_history_csv
 
 __all__ = ["RunResult", "run_with_outputs"]
