@@ -48,6 +48,8 @@
 #   bash benchmarks/gpu_session.sh go       the step without a conditional node (the go slots of kernels/control.py):
 #                                            step_anatomy, the contact step at 1e4, 2e5, 1.6e7 (both solves), then
 #                                            the GPU tests of the step's graphs (overlapped, advance, captured, condensed)
+#   bash benchmarks/gpu_session.sh go-lite  less of it: the two streams' and advance's GPU tests and the stop inside a
+#                                            graph on the GPU, then step_anatomy at 1e4 and 1.6e7
 #   bash benchmarks/gpu_session.sh tail2     the same with the second stream forked before the search (--fork
 #                                            search), then the sweeps (whole faces) in float32 at 1e4, 2e5, 1.6e7
 #   bash benchmarks/gpu_session.sh rows      rows per interior thread by grid size (interior_rows.py)
@@ -166,8 +168,14 @@ for part in "$@"; do
         --eager-up-to 0 --sizes 1e4 2e5 1.6e7 --copy-mib 512 --face-solve direct sweeps 2>&1 \
         | grep -v "^Module\|^Warp" | tee "$out/bench-contact-go.log" | grep "^ [0-9]"
       timeout 260 python3 -m pytest -q -p no:cacheprovider tests/test_devices.py -rA \
-        -k "overlapped or advance or captured or condensed" 2>&1 | grep -v "^Module\|^Warp" \
+        -k "overlapped or advance or captured or condensed" tests/test_advance.py 2>&1 | grep -v "^Module\|^Warp" \
         | tee "$out/devices-go.log" | tail -14 ;;
+    go-lite)
+      timeout 170 python3 -m pytest -q -p no:cacheprovider tests/test_devices.py tests/test_advance.py -rA \
+        -k "overlapped or advance_equals_single_steps_on_gpu or (stop and cuda)" 2>&1 | grep -v "^Module\|^Warp" \
+        | tee "$out/devices-go.log" | tail -12
+      timeout 100 python3 benchmarks/step_anatomy.py --device cuda --sizes 1e4 1.6e7 2>&1 \
+        | grep -v "^Module\|^Warp" | tee "$out/step-anatomy-go.log" | tail -6 ;;
     tail2)
       timeout 150 python3 benchmarks/bench_step.py --device cuda --scene contact --repeats 3 --min-block 0.1 \
         --eager-up-to 0 --sizes 2e5 1.6e7 --copy-mib 512 --face-solve direct --tail on --fork search 2>&1 \

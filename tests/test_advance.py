@@ -48,8 +48,16 @@ def test_simulation_fires_writers_at_their_steps():
     assert len(s.contact.history) == s.n_steps
 
 
+def _cuda_available() -> bool:
+    import warp as wp
+
+    return wp.is_cuda_available()
+
+
+@pytest.mark.parametrize("device", ["cpu", pytest.param("cuda", marks=pytest.mark.skipif(
+    not _cuda_available(), reason="no CUDA device here (CI has none; run on a GPU machine)"))])
 @pytest.mark.parametrize("stop", ["separation", "error"])
-def test_a_stop_inside_a_graph_skips_its_later_steps(stop):
+def test_a_stop_inside_a_graph_skips_its_later_steps(stop, device):
     """A device stop (the requested stop at separation; a contact beyond observe, an error) inside a graph of
     several steps: the graph's later steps do nothing (``kernels.control``'s go slots), so the run ends at the
     same step, with the same field and history, as one step a call."""
@@ -57,7 +65,7 @@ def test_a_stop_inside_a_graph_skips_its_later_steps(stop):
 
     from warpplate.contact import ContactNotResolved
 
-    problem = paper_case("sphere", "clamped", cells_per_h=10, t_end=40.0, device="cpu")
+    problem = paper_case("sphere", "clamped", cells_per_h=10, t_end=40.0, device=device)
     if stop == "error":
         problem = dataclasses.replace(problem, observe=0.4)
     runs = []
