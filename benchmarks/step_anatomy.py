@@ -4,10 +4,10 @@
 For the benchmark's contact step (``bench_step.build_contact_solver``: a flat punch pressed into a clamped plate,
 the solver's defaults) this captures graphs of ``--steps`` (32) copies of each of
 
-    step          the step as ``Solver`` captures it (the second stream forked and joined as the solver does;
-                  its kernels skip a step after the device stopped, ``kernels.control``)
-    conditional   the same inside a conditional node (``wp.capture_if`` on the device's running flag), as the
-                  step was captured before the go slots
+    go            the step's launches (the second stream forked and joined as the solver does), with nothing
+                  around them: its kernels' go slots alone skip a step after the device stopped (``kernels.control``)
+    conditional   the same, each copy inside a conditional node (``wp.capture_if`` on the device's running flag),
+                  as ``Solver.conditional_steps`` captures it (the CUDA default for now)
     search        the contact search alone (``Contact.search``: the face body, the tails if condensed, the
                   one-block search), one stream
     edges         the edge kernel alone (``Solver._launch_edges``, with row 2)
@@ -16,8 +16,8 @@ the solver's defaults) this captures graphs of ``--steps`` (32) copies of each o
     empty         a one-thread kernel that does nothing (a graph node's own cost)
 
 and replays each; the figure is the median over ``--repeats`` blocks of the device time per copy (a block of
-replays, the device synchronised at both ends). conditional - step is what a conditional node a step would cost;
-step - max(search + edges, interior) what the streams' fork and join and the gaps between nodes cost.
+replays, the device synchronised at both ends). conditional - go is what the conditional node costs a step;
+go - max(search + edges, interior) what the streams' fork and join and the gaps between nodes cost.
 
     python benchmarks/step_anatomy.py --device cuda --sizes 1e4 2e5 1.6e7
 """
@@ -88,7 +88,7 @@ def anatomy(size: float, precision: str, device_name: str, copies: int, repeats:
     width = solver._interior_width(cols)
     flag = wp.zeros(1, dtype=wp.int32, device=solver.device)
     parts = {
-        "step": (lambda: solver._step_body(box, interior=True), True),
+        "go": (lambda: solver._step_body(box, interior=True), True),
         "conditional": (lambda: wp.capture_if(solver._running, solver._step_body, box=box, interior=True), True),
         "search": (lambda: solver.contact.search(s.u_prev, s.w_prev, close), True),
         "edges": (lambda: solver._launch_edges(rows, cols, width if side else 0), True),
@@ -120,7 +120,7 @@ def main(argv=None) -> None:
     device = wp.get_device(a.device)
     print(f"step anatomy: {device.name} ({device}), "
           f"warp {wp.config.version}; graphs of {a.steps} copies, median of {a.repeats} blocks; us a copy")
-    names = ("step", "conditional", "search", "edges", "interior", "empty")
+    names = ("go", "conditional", "search", "edges", "interior", "empty")
     print(f"{'points':>9} {'nx x ny':>11} {'prec':>8} {'solve':>7} str   fork tail | "
           + " ".join(f"{n:>13}" for n in names))
     for size in a.sizes:

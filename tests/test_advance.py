@@ -59,8 +59,9 @@ def _cuda_available() -> bool:
 @pytest.mark.parametrize("stop", ["separation", "error"])
 def test_a_stop_inside_a_graph_skips_its_later_steps(stop, device):
     """A device stop (the requested stop at separation; a contact beyond observe, an error) inside a graph of
-    several steps: the graph's later steps do nothing (``kernels.control``'s go slots), so the run ends at the
-    same step, with the same field and history, as one step a call."""
+    several steps: the graph's later steps do nothing (``kernels.control``'s go slots, with and without each
+    step's conditional node, ``Solver.conditional_steps``), so the run ends at the same step, with the same field
+    and history, as one step a call."""
     import dataclasses
 
     from warpplate.contact import ContactNotResolved
@@ -69,8 +70,10 @@ def test_a_stop_inside_a_graph_skips_its_later_steps(stop, device):
     if stop == "error":
         problem = dataclasses.replace(problem, observe=0.4)
     runs = []
-    for batched in (False, True):
+    for batched, flip in ((False, False), (True, False), (True, True)):
         s = Solver(problem)
+        if flip:
+            s.conditional_steps = not s.conditional_steps
         s.contact.stop_at_separation()
         error = None
         try:
@@ -83,10 +86,13 @@ def test_a_stop_inside_a_graph_skips_its_later_steps(stop, device):
             error = str(err)
         s.sync() if error is None else None
         runs.append((s, error))
-    (one, e1), (many, e2) = runs
-    assert one.stopped and many.stopped and e1 == e2 and (e1 is not None) == (stop == "error")
+    (one, e1), *batched = runs
+    assert one.stopped and (e1 is not None) == (stop == "error")
     assert 0 < one.state.step < one.n_steps and one.state.step % GRAPH_STEPS[0] != 0  # (inside a graph of 32)
-    assert many.state.step == one.state.step and int(many._ctl.numpy()[many._k_ctl.STEP]) == one.state.step
-    np.testing.assert_array_equal(_history(many), _history(one))
-    for a, b in zip(many.displacement(), one.displacement()):
-        np.testing.assert_array_equal(a, b)
+    for many, e2 in batched:
+        assert many.stopped and e2 == e1
+        assert max(key[-1] for key in many._graphs) == GRAPH_STEPS[0]
+        assert many.state.step == one.state.step and int(many._ctl.numpy()[many._k_ctl.STEP]) == one.state.step
+        np.testing.assert_array_equal(_history(many), _history(one))
+        for a, b in zip(many.displacement(), one.displacement()):
+            np.testing.assert_array_equal(a, b)

@@ -257,6 +257,9 @@ class Solver:
     # the top face's tail is condensed out of the search, and a free bottom whole (``warpplate.face_tail``); None:
     # never; auto: ``condense_tail_for``
     steps_per_graph = GRAPH_STEPS  # ``advance``: the steps one graph may hold (the largest that fits is launched)
+    conditional_steps = "auto"  # each step inside a conditional node (``wp.capture_if`` on the running flag) as
+    # well as its kernels' go slots (``kernels.control``), which alone suffice; auto: on CUDA, where the step
+    # without it has not yet run on a GPU (docs/performance.md, "The step without a conditional node"), else not
 
     def __init__(self, problem: Problem, grid: Grid | None = None, *, _time_step: float | None = None):
         import warp as wp
@@ -316,6 +319,8 @@ class Solver:
                 self.condense_tail_from = condense_tail_for(self.device.is_cuda, self.face_solve, num.precision)
             if self.fork_at == "auto":
                 self.fork_at = fork_at_for(self.device.is_cuda, self.grid.points)
+            if self.conditional_steps == "auto":
+                self.conditional_steps = self.device.is_cuda
             self.direct = self.face_solve == "direct"
             # the direct solve's equations, one row per face (``surfaces.solve_face_system``)
             self._system = wp.zeros((self.free_faces, self.grid.nx if self.direct else 1,
@@ -470,7 +475,7 @@ class Solver:
                 while self.use_graphs and graphs is None:
                     side = self.overlapped(not threaded)
                     key = (box, threaded, self._dt2, self.log_energy, side, self.spare_sm,  # (captured again if dt
-                           self.interior_registers, self.fork_at, k)  # or the interior's launch changed)
+                           self.interior_registers, self.fork_at, self.conditional_steps, k)  # or the interior's launch changed)
                     if key not in self._graphs:
                         try:
                             self._graphs[key] = self._capture(box, interior=not threaded, steps=k)
@@ -491,7 +496,7 @@ class Solver:
                     wp.capture_launch(graphs[s.step % 2])
                 else:
                     k = 1
-                    self._step_body(box, interior=not threaded)  # (its kernels skip it if the device stopped)
+                    self._one_step(box, interior=not threaded)
             s.swap(self.dt, k)
             steps -= k
             if self.device.is_cpu or not graphs or s.step - self._synced >= LOG_ROWS:
@@ -515,7 +520,7 @@ class Solver:
                     swapped += 1
                 with wp.ScopedCapture(device=self.device) as cap:
                     for _ in range(steps):
-                        self._step_body(box, interior=interior)
+                        self._one_step(box, interior=interior)
                         self.state.swap(self.dt)
                         swapped += 1
                 graphs[parity] = cap.graph
@@ -535,6 +540,13 @@ class Solver:
         return (self.overlap and interior and self._two_streams and not self.far_field
                 and self._interior_width(self._box[1]) > 0
                 and len(self._row_blocks) == 1 and self._row_blocks[0][1] - self._row_blocks[0][0] > 1)
+
+    def _one_step(self, box, interior: bool) -> None:
+        """One step's launches as captured or run: inside a conditional node with ``conditional_steps``."""
+        if self.conditional_steps:
+            self._wp.capture_if(self._running, self._step_body, box=box, interior=interior)
+        else:
+            self._step_body(box, interior)
 
     def _step_body(self, box, interior: bool = True) -> None:
         """The step's launches, each with the go slot of the step's level parity (``kernels.control``: a step
