@@ -222,17 +222,9 @@ class WarpUpdate:
                            # no absorbing layer (the Solver's values without Problem.absorbing: beyond the grid)
                            layer_i=1 << 30, layer_j=1 << 30, layer_cells=dt(1.0), layer_gamma=dt(0.0),
                            # the go slot of a launch outside a step (``kernels.control``: always 1)
-                           ctl=self._always(wp, device), slot=control.ALWAYS)
+                           ctl=wp.ones(control.CTL_SIZE, dtype=wp.int32, device=device), slot=control.ALWAYS)
         self._pool = None
         self._blocks = None
-
-    @staticmethod
-    def _always(wp, device):
-        from warpplate.kernels import control
-
-        ctl = np.zeros(control.CTL_SIZE, dtype=np.int32)
-        ctl[control.ALWAYS] = 1
-        return wp.array(ctl, dtype=wp.int32, device=device)
 
     def launch(self, j0: int = 2, j1: int | None = None) -> None:
         j1 = self.shape[0] - 2 if j1 is None else j1

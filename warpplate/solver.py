@@ -75,7 +75,8 @@ def condense_tail_for(cuda: bool, face_solve: str, precision: str) -> int | None
     on an H200")."""
     if not cuda:
         return None
-    return CONDENSE_TAIL_FROM_FLOAT32_SWEEPS if face_solve == "sweeps" and precision == "float32" else CONDENSE_TAIL_FROM
+    float32_sweeps = face_solve == "sweeps" and precision == "float32"
+    return CONDENSE_TAIL_FROM_FLOAT32_SWEEPS if float32_sweeps else CONDENSE_TAIL_FROM
 
 
 def fork_at_for(cuda: bool, points: int) -> str:
@@ -467,7 +468,8 @@ class Solver:
             if self.use_graphs and not threaded:  # the most steps one graph can take from here
                 room = min(steps, LOG_ROWS - (s.step - self._synced),
                            self.n_steps - s.step if tabled else steps)
-                k = next((g for g in self.steps_per_graph if g <= room and self.active_region(s.step + g - 1) == box), 1)
+                k = next((g for g in self.steps_per_graph
+                          if g <= room and self.active_region(s.step + g - 1) == box), 1)
             with wp.ScopedDevice(self.device):
                 if threaded:
                     self.advance_interior()
@@ -475,7 +477,7 @@ class Solver:
                 while self.use_graphs and graphs is None:
                     side = self.overlapped(not threaded)
                     key = (box, threaded, self._dt2, self.log_energy, side, self.spare_sm,  # (captured again if dt
-                           self.interior_registers, self.fork_at, self.conditional_steps, k)  # or the interior's launch changed)
+                           self.interior_registers, self.fork_at, self.conditional_steps, k)  # or the launches changed)
                     if key not in self._graphs:
                         try:
                             self._graphs[key] = self._capture(box, interior=not threaded, steps=k)
@@ -692,8 +694,8 @@ class Solver:
                 block_dim, max_blocks = spare_dim, spare_blocks
         self.interior_blocks = (block_dim, max_blocks)  # the last launch's (block size, cap; 0: none)
         with wp.ScopedDevice(self.device):
-            return wp.launch(self._march(), dim=dim, inputs=args + [j0, j1, rows, self._ctl, self._slot], stream=stream,
-                             block_dim=block_dim, max_blocks=max_blocks, record_cmd=record)
+            return wp.launch(self._march(), dim=dim, inputs=args + [j0, j1, rows, self._ctl, self._slot],
+                             stream=stream, block_dim=block_dim, max_blocks=max_blocks, record_cmd=record)
 
     def _spare_sm(self) -> tuple[int, int]:
         """(threads per block, blocks) of an interior launch that leaves one SM free, or (256, 0) where none
@@ -709,7 +711,8 @@ class Solver:
             wp = self._wp
             self._spare[key] = (INTERIOR_BLOCK, 0)
             kernel = self._march()
-            overload = kernel.add_overload(kernel.infer_argument_types(self._interior_args() + [0, 0, 1, self._ctl, 0]))
+            args = self._interior_args() + [0, 0, 1, self._ctl, 0]
+            overload = kernel.add_overload(kernel.infer_argument_types(args))
             regs = wp.get_cuda_kernel_properties(overload, self.device, INTERIOR_BLOCK)["register_count"]
             for block_dim in (1024, 512, 256):
                 if resident_blocks(regs, block_dim, self.device.arch) == 1:

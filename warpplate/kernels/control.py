@@ -60,10 +60,16 @@ def skipped(ctl: wp.array(dtype=wp.int32), slot: int):
 
 
 @wp.func
+def set_next_go(ctl: wp.array(dtype=wp.int32), slot: int, go: int):
+    # the closer of a step (one thread): the next step's go slot (the other parity's; none outside a step)
+    if slot != ALWAYS:
+        ctl[GO + GO + 1 - slot] = go
+
+
+@wp.func
 def pass_on_skip(ctl: wp.array(dtype=wp.int32), slot: int):
     # the closer of a skipped step (one thread): the next step is skipped too
-    if slot != ALWAYS:
-        ctl[GO + GO + 1 - slot] = 0
+    set_next_go(ctl, slot, 0)
 
 
 @wp.func_native("WP_TILE_SYNC();")
@@ -118,8 +124,7 @@ def close_step(ctl: wp.array(dtype=wp.int32), running: wp.array(dtype=wp.int32),
     ctl[STEP] = n
     if ctl[ERROR] != 0:
         running[0] = 0
-    if slot != ALWAYS:
-        ctl[GO + GO + 1 - slot] = running[0]  # the next step's go
+    set_next_go(ctl, slot, running[0])
 
 
 @wp.kernel
