@@ -56,6 +56,12 @@
 #   bash benchmarks/gpu_session.sh load      the pressure-load step (bench_step --scene load)
 #   bash benchmarks/gpu_session.sh accuracy  speed against error on the GPU (speed_vs_error: sphere float64 and
 #                                            float32 against an 80 cells/H reference, cone against the exact solution)
+#   bash benchmarks/gpu_session.sh tests4   every GPU test (tests/test_devices.py, the CUDA cases of tests/test_advance.py),
+#                                            the step without its conditional node the default
+#   bash benchmarks/gpu_session.sh rows4    rows per interior thread against a register cap (interior_rows.py --interior
+#                                            march march@48 march@64 at 2e5, 1.6e7, 6.4e7)
+#   bash benchmarks/gpu_session.sh bench4   the contact step, the solver's defaults, at 1e4 .. 6.4e7, the march as
+#                                            compiled and at 64 registers
 # (on the GPU host, warp importable: benchmarks/gpu_site.sh packs it into two upload parts; each part fits one 10-minute device call; .baseline is made here before the
 #  call, mkdir .baseline && git archive COMMIT warpplate benchmarks | tar -x -C .baseline, and named in the call's
 #  carry where it is git-ignored, e.g. by .git/info/exclude)
@@ -214,6 +220,16 @@ for part in "$@"; do
       done
       timeout 200 python3 benchmarks/speed_vs_error.py --device cuda --case cone --bottom halfspace --exact \
         --cells 10 14 20 28 40 56 80 --repeats 3 2>&1 | grep -v "^Module\|^Warp" | tee "$out/speed_cone.log" | tail -12 ;;
+    tests4)
+      timeout 560 python3 -m pytest -q -p no:cacheprovider tests/test_devices.py tests/test_advance.py -rA 2>&1 \
+        | grep -v "^Module\|^Warp" | tee "$out/devices-tests4.log" | tail -60 ;;
+    rows4)
+      timeout 300 python3 benchmarks/interior_rows.py --device cuda --sizes 2e5 1.6e7 6.4e7 \
+        --interior march march@48 march@64 2>&1 | grep -v "^Module\|^Warp" | tee "$out/interior-rows4.log" | tail -24 ;;
+    bench4)
+      timeout 560 python3 benchmarks/bench_step.py --device cuda --scene contact --repeats 3 --min-block 0.1 \
+        --eager-up-to 0 --sizes 1e4 2e5 1e6 1.6e7 6.4e7 --copy-mib 512 --interior march march@64 2>&1 \
+        | grep -v "^Module\|^Warp" | tee "$out/bench-contact-bench4.log" | tail -30 ;;
     *) echo "unknown part $part"; exit 2 ;;
   esac
   echo "== $part done in $(( $(date +%s) - start )) s"

@@ -7,9 +7,12 @@ the solver's defaults) this captures graphs of ``--steps`` (32) copies of each o
     go            the step's launches (the second stream forked and joined as the solver does), with nothing
                   around them: its kernels' go slots alone skip a step after the device stopped (``kernels.control``)
     conditional   the same, each copy inside a conditional node (``wp.capture_if`` on the device's running flag),
-                  as ``Solver.conditional_steps`` captures it (the CUDA default for now)
+                  as ``Solver.conditional_steps = True`` captures it
     search        the contact search alone (``Contact.search``: the face body, the tails if condensed, the
                   one-block search), one stream
+    body          what of it comes before the one-block search (``Contact.face_body``: the face body's kernel on
+                  wide faces, the condensed tails' solves); on a step forked at the search, edges + body is what
+                  runs before the fork
     edges         the edge kernel alone (``Solver._launch_edges``, with row 2)
     interior      the whole grid's update alone, one stream (``Solver.advance_interior``: the edge kernel and the
                   interior's)
@@ -17,7 +20,8 @@ the solver's defaults) this captures graphs of ``--steps`` (32) copies of each o
 
 and replays each; the figure is the median over ``--repeats`` blocks of the device time per copy (a block of
 replays, the device synchronised at both ends). conditional - go is what the conditional node costs a step;
-go - max(search + edges, interior) what the streams' fork and join and the gaps between nodes cost.
+go - max(search + edges, interior) what the streams' fork and join and the gaps between nodes cost (forked at
+the search: go - edges - body - max(search - body, interior)).
 
     python benchmarks/step_anatomy.py --device cuda --sizes 1e4 2e5 1.6e7
 """
@@ -91,6 +95,7 @@ def anatomy(size: float, precision: str, device_name: str, copies: int, repeats:
         "go": (lambda: solver._step_body(box, interior=True), True),
         "conditional": (lambda: wp.capture_if(solver._running, solver._step_body, box=box, interior=True), True),
         "search": (lambda: solver.contact.search(s.u_prev, s.w_prev, close), True),
+        "body": (lambda: solver.contact.face_body(s.u_prev, s.w_prev), True),
         "edges": (lambda: solver._launch_edges(rows, cols, width if side else 0), True),
         "interior": (lambda: solver.advance_interior(False), True),
         "empty": (lambda: wp.launch(nothing, dim=1, inputs=[flag]), False),
@@ -120,7 +125,7 @@ def main(argv=None) -> None:
     device = wp.get_device(a.device)
     print(f"step anatomy: {device.name} ({device}), "
           f"warp {wp.config.version}; graphs of {a.steps} copies, median of {a.repeats} blocks; us a copy")
-    names = ("go", "conditional", "search", "edges", "interior", "empty")
+    names = ("go", "conditional", "search", "body", "edges", "interior", "empty")
     print(f"{'points':>9} {'nx x ny':>11} {'prec':>8} {'solve':>7} str   fork tail | "
           + " ".join(f"{n:>13}" for n in names))
     for size in a.sizes:

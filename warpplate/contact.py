@@ -146,7 +146,7 @@ class Contact:
     # -- one time level (launches only) ---------------------------------------------------------------------
     def search(self, u, w, close: int, before=None) -> None:
         """Find the contact at the new level (u, w hold the interior at level n+1) and advance the indenter: the
-        body's part of the face forces (``Solver.face_body_force``), then one launch of one block
+        body's part of the face forces and the condensed tails (``face_body``), then one launch of one block
         (``kernels.contact.search_contact``): the rigid body's prediction, the first trial set, the whole
         contact-edge iteration with its surface solves, the summary and the log row (``close`` = 1: and the
         step's close; ``before``: called just before that launch)."""
@@ -154,10 +154,28 @@ class Contact:
         wp = s._wp
         k = self._k
         dt2_m = s.dt * s.dt / self.drive.mass if self.drive.impact else 0.0
+        tail = self.face_body(u, w)
+        if before is not None:
+            before()
+        wp.launch(k.search_contact_kernel(s.direct, self.timed), dim=s._face_threads, block_dim=s._face_threads,
+                  inputs=s.face_solve_args(u, w, close, tail) + [
+                      s._k2, self._in_contact, self._shape, self._ind, self._table, wp.float64(dt2_m),
+                      int(self.drive.impact), self._stress, self._gap, self._verdict, self._cnt, self._seen, self._x,
+                      wp.float64(s.problem.observe), wp.float64(self.mirror_factor), self._clock,
+                      0 if tail is None else tail.head, self._no_tail_y if tail is None else tail.y,
+                      self._no_chunks if tail is None else tail.chunk_of])
+
+    def face_body(self, u, w):
+        """The launches before the one-block search: the body's part of the face forces
+        (``Solver.face_body_force``) and, where the top face's tail is condensed, the tails' partitioned solves
+        (``warpplate.face_tail``, over many threads; a free bottom, whole, is then written: the search solves the
+        top face's head only). Returns the tail (``tail``)."""
+        s = self.solver
+        wp = s._wp
         tail = self.tail()
         s.face_body_force(u, w, every=tail is not None)
-        if tail is not None:  # the tails' partitioned solves (``warpplate.face_tail``), over many threads; a free
-            ks = s._k_surf  # bottom, whole, is then written (the search solves the top face's head only)
+        if tail is not None:
+            ks = s._k_surf
             for side, t in enumerate((tail, tail.bottom)):
                 if t is None:
                     continue
@@ -169,20 +187,12 @@ class Contact:
                 b = tail.bottom
                 wp.launch(ks.tail_write, dim=b.y.shape[0], inputs=[u, w, b.coef, b.chunk_of, b.y, b.z, 1, s._ctl,
                                                                       s._slot])
-        if before is not None:
-            before()
-        wp.launch(k.search_contact_kernel(s.direct, self.timed), dim=s._face_threads, block_dim=s._face_threads,
-                  inputs=s.face_solve_args(u, w, close, tail) + [
-                      s._k2, self._in_contact, self._shape, self._ind, self._table, wp.float64(dt2_m),
-                      int(self.drive.impact), self._stress, self._gap, self._verdict, self._cnt, self._seen, self._x,
-                      wp.float64(s.problem.observe), wp.float64(self.mirror_factor), self._clock,
-                      0 if tail is None else tail.head, self._no_tail_y if tail is None else tail.y,
-                      self._no_chunks if tail is None else tail.chunk_of])
+        return tail
 
     def tail(self):
         """The condensed tail of the top face for the step's box (``warpplate.face_tail``: its device arrays), or
         None where the search solves the whole face: fewer than ``Solver.condense_tail_from`` nodes beyond
-        observe and its margin (None: never, the default for now). Its ``bottom``:
+        observe and its margin (None: never). Its ``bottom``:
         a free bottom face condensed whole (or None), which the search then leaves out."""
         s = self.solver
         m = min(s._box[1], s.grid.nx - 1)

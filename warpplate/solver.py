@@ -258,9 +258,9 @@ class Solver:
     # the top face's tail is condensed out of the search, and a free bottom whole (``warpplate.face_tail``); None:
     # never; auto: ``condense_tail_for``
     steps_per_graph = GRAPH_STEPS  # ``advance``: the steps one graph may hold (the largest that fits is launched)
-    conditional_steps = "auto"  # each step inside a conditional node (``wp.capture_if`` on the running flag) as
-    # well as its kernels' go slots (``kernels.control``), which alone suffice; auto: on CUDA, where the step
-    # without it has not yet run on a GPU (docs/performance.md, "The step without a conditional node"), else not
+    conditional_steps = False  # each step inside a conditional node (``wp.capture_if`` on the running flag) as
+    # well as its kernels' go slots (``kernels.control``), which alone suffice (docs/performance.md, "The step
+    # without a conditional node")
 
     def __init__(self, problem: Problem, grid: Grid | None = None, *, _time_step: float | None = None):
         import warp as wp
@@ -320,8 +320,6 @@ class Solver:
                 self.condense_tail_from = condense_tail_for(self.device.is_cuda, self.face_solve, num.precision)
             if self.fork_at == "auto":
                 self.fork_at = fork_at_for(self.device.is_cuda, self.grid.points)
-            if self.conditional_steps == "auto":
-                self.conditional_steps = self.device.is_cuda
             self.direct = self.face_solve == "direct"
             # the direct solve's equations, one row per face (``surfaces.solve_face_system``)
             self._system = wp.zeros((self.free_faces, self.grid.nx if self.direct else 1,
