@@ -58,6 +58,7 @@
 #                                            float32 against an 80 cells/H reference, cone against the exact solution)
 #   bash benchmarks/gpu_session.sh tests4   every GPU test (tests/test_devices.py, the CUDA cases of tests/test_advance.py),
 #                                            the step without its conditional node the default
+#   bash benchmarks/gpu_session.sh anatomy4 step_anatomy at 1e4, 2e5, 1.6e7, then at 1.6e7 in .baseline (the tree before)
 #   bash benchmarks/gpu_session.sh rows4    rows per interior thread against a register cap (interior_rows.py --interior
 #                                            march march@48 march@64 at 2e5, 1.6e7, 6.4e7)
 #   bash benchmarks/gpu_session.sh bench4   the contact step, the solver's defaults, at 1e4 .. 6.4e7, the march as
@@ -221,8 +222,13 @@ for part in "$@"; do
       timeout 200 python3 benchmarks/speed_vs_error.py --device cuda --case cone --bottom halfspace --exact \
         --cells 10 14 20 28 40 56 80 --repeats 3 2>&1 | grep -v "^Module\|^Warp" | tee "$out/speed_cone.log" | tail -12 ;;
     tests4)
-      timeout 560 python3 -m pytest -q -p no:cacheprovider tests/test_devices.py tests/test_advance.py -rA 2>&1 \
+      timeout 500 python3 -m pytest -q -p no:cacheprovider tests/test_devices.py tests/test_advance.py -rA 2>&1 \
         | grep -v "^Module\|^Warp" | tee "$out/devices-tests4.log" | tail -60 ;;
+    anatomy4)
+      timeout 200 python3 benchmarks/step_anatomy.py --device cuda --sizes 1e4 2e5 1.6e7 2>&1 \
+        | grep -v "^Module\|^Warp" | tee "$out/step-anatomy4.log" | tail -9
+      (cd "$here/.baseline" && PYTHONPATH=${PYTHONPATH:-}:$PWD timeout 120 python3 benchmarks/step_anatomy.py \
+        --device cuda --sizes 1.6e7 2>&1) | grep -v "^Module\|^Warp" | tee "$out/step-anatomy4-baseline.log" | tail -4 ;;
     rows4)
       timeout 300 python3 benchmarks/interior_rows.py --device cuda --sizes 2e5 1.6e7 6.4e7 \
         --interior march march@48 march@64 2>&1 | grep -v "^Module\|^Warp" | tee "$out/interior-rows4.log" | tail -24 ;;

@@ -79,6 +79,10 @@ TAIL_V = wp.constant(12)
 TAIL_W = wp.constant(16)
 TAIL_S = wp.constant(20)
 TAIL_MASK = wp.constant(24)
+TAIL_AHEAD = wp.constant(4)  # tail nodes a thread of tail_chunks loads at once (each pass is a recurrence along
+# its chunk: a node's loads do not depend on it, so a group of them is in flight together)
+TailGroup = wp.types.vector(length=4, dtype=wp.float64)  # a value of each node of such a group
+TailBlocks = wp.types.matrix(shape=(4, 4), dtype=wp.float64)  # a 2 x 2 block (row-major) of each node of it
 
 
 @wp.func
@@ -694,7 +698,9 @@ def tail_chunks(
     # one chunk c of the tail, solved on its own: y = K_c^-1 d_c, d_k = -body_k (the last tail node's coupling to
     # the fixed node m = head + tail nodes moved in: - C_{m-1} x_m), by its block LU factors:
     #   forward  r'_k = d_k - G_k r'_{k-1};   back  y_k = B'_k^-1 (r'_k - C_k y_{k+1})
-    # and its end nodes' values into g[4 c .. 4 c + 3] (first, last: the right-hand side of tail_interfaces)
+    # and its end nodes' values into g[4 c .. 4 c + 3] (first, last: the right-hand side of tail_interfaces).
+    # Both passes go TAIL_AHEAD nodes at a time: the group's loads first (they do not depend on the recurrence),
+    # then its nodes in order, so that a group waits for memory once, not once a node
     if skipped(ctl, slot):
         return
     c = wp.tid()
@@ -704,40 +710,68 @@ def tail_chunks(
     j = face_row(side, u.shape[0])
     r0 = wp.float64(0.0)
     r1 = wp.float64(0.0)
-    for t in range(lo, hi):
-        k = head + t
-        d0 = -wp.float64(body[side, k, 0]) * coef[t, TAIL_MASK]
-        d1 = -wp.float64(body[side, k, 1]) * coef[t, TAIL_MASK + 1]
-        if t == last:  # x_m: the fixed node's (zero on the far edge and beyond the active box)
-            um = wp.float64(u[j, k + 1])
-            wm = wp.float64(w[j, k + 1])
-            d0 = d0 - wp.float64(band[side, k, 2]) * um - wp.float64(band[side, k, 5]) * wm
-            d1 = d1 - wp.float64(band[side, k, 8]) * um - wp.float64(band[side, k, 11]) * wm
-        if t > lo:
-            g0, g1 = times22(coef, t, TAIL_G, r0, r1)
-            d0 = d0 - g0
-            d1 = d1 - g1
-        r0 = d0
-        r1 = d1
-        y[t, 0] = r0
-        y[t, 1] = r1
+    t0 = lo
+    while t0 < hi:
+        d0s = TailGroup()
+        d1s = TailGroup()
+        gs = TailBlocks()
+        for q in range(TAIL_AHEAD):
+            t = wp.min(t0 + q, hi - 1)  # (past the chunk: its last node again, not used)
+            k = head + t
+            d0s[q] = -wp.float64(body[side, k, 0]) * coef[t, TAIL_MASK]
+            d1s[q] = -wp.float64(body[side, k, 1]) * coef[t, TAIL_MASK + 1]
+            for e in range(4):
+                gs[q, e] = coef[t, TAIL_G + e]
+        for q in range(TAIL_AHEAD):
+            t = t0 + q
+            if t < hi:
+                d0 = d0s[q]
+                d1 = d1s[q]
+                if t == last:  # x_m: the fixed node's (zero on the far edge and beyond the active box)
+                    k = head + t
+                    um = wp.float64(u[j, k + 1])
+                    wm = wp.float64(w[j, k + 1])
+                    d0 = d0 - wp.float64(band[side, k, 2]) * um - wp.float64(band[side, k, 5]) * wm
+                    d1 = d1 - wp.float64(band[side, k, 8]) * um - wp.float64(band[side, k, 11]) * wm
+                if t > lo:
+                    d0 = d0 - (gs[q, 0] * r0 + gs[q, 1] * r1)
+                    d1 = d1 - (gs[q, 2] * r0 + gs[q, 3] * r1)
+                r0 = d0
+                r1 = d1
+                y[t, 0] = r0
+                y[t, 1] = r1
+        t0 = t0 + TAIL_AHEAD
     x0 = wp.float64(0.0)
     x1 = wp.float64(0.0)
-    t = hi - 1
-    while t >= lo:
-        r0 = y[t, 0]
-        r1 = y[t, 1]
-        if t < hi - 1:
-            c0, c1 = times22(coef, t, TAIL_C, x0, x1)
-            r0 = r0 - c0
-            r1 = r1 - c1
-        x0, x1 = times22(coef, t, TAIL_BINV, r0, r1)
-        y[t, 0] = x0
-        y[t, 1] = x1
-        if t == hi - 1:
-            g[4 * c + 2] = x0
-            g[4 * c + 3] = x1
-        t = t - 1
+    t0 = hi - 1
+    while t0 >= lo:
+        r0s = TailGroup()
+        r1s = TailGroup()
+        cs = TailBlocks()
+        bs = TailBlocks()
+        for q in range(TAIL_AHEAD):
+            t = wp.max(t0 - q, lo)
+            r0s[q] = y[t, 0]
+            r1s[q] = y[t, 1]
+            for e in range(4):
+                cs[q, e] = coef[t, TAIL_C + e]
+                bs[q, e] = coef[t, TAIL_BINV + e]
+        for q in range(TAIL_AHEAD):
+            t = t0 - q
+            if t >= lo:
+                r0 = r0s[q]
+                r1 = r1s[q]
+                if t < hi - 1:
+                    r0 = r0 - (cs[q, 0] * x0 + cs[q, 1] * x1)
+                    r1 = r1 - (cs[q, 2] * x0 + cs[q, 3] * x1)
+                x0 = bs[q, 0] * r0 + bs[q, 1] * r1
+                x1 = bs[q, 2] * r0 + bs[q, 3] * r1
+                y[t, 0] = x0
+                y[t, 1] = x1
+                if t == hi - 1:
+                    g[4 * c + 2] = x0
+                    g[4 * c + 3] = x1
+        t0 = t0 - TAIL_AHEAD
     g[4 * c] = x0
     g[4 * c + 1] = x1
 
