@@ -59,6 +59,7 @@
 #   bash benchmarks/gpu_session.sh tests4   every GPU test (tests/test_devices.py, the CUDA cases of tests/test_advance.py),
 #                                            the step without its conditional node the default
 #   bash benchmarks/gpu_session.sh anatomy4 step_anatomy at 1e4, 2e5, 1.6e7, then at 1.6e7 in .baseline (the tree before)
+#   bash benchmarks/gpu_session.sh phases4  the search phase by phase at 1e4 and 2e5, and the block primitives (a PCR level too)
 #   bash benchmarks/gpu_session.sh rows4    rows per interior thread against a register cap (interior_rows.py --interior
 #                                            march march@48 march@64 at 2e5, 1.6e7, 6.4e7)
 #   bash benchmarks/gpu_session.sh bench4   the contact step, the solver's defaults, at 1e4 .. 6.4e7, the march as
@@ -229,6 +230,9 @@ for part in "$@"; do
         | grep -v "^Module\|^Warp" | tee "$out/step-anatomy4.log" | tail -9
       (cd "$here/.baseline" && PYTHONPATH=${PYTHONPATH:-}:$PWD timeout 120 python3 benchmarks/step_anatomy.py \
         --device cuda --sizes 1.6e7 2>&1) | grep -v "^Module\|^Warp" | tee "$out/step-anatomy4-baseline.log" | tail -4 ;;
+    phases4)
+      timeout 200 python3 benchmarks/search_phases.py --device cuda --sizes 1e4 2e5 --steps 30 2>&1 \
+        | grep -v "^Module\|^Warp" | tee "$out/search-phases4.log" | tail -20 ;;
     rows4)
       timeout 300 python3 benchmarks/interior_rows.py --device cuda --sizes 2e5 1.6e7 6.4e7 \
         --interior march march@48 march@64 2>&1 | grep -v "^Module\|^Warp" | tee "$out/interior-rows4.log" | tail -24 ;;

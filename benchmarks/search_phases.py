@@ -15,7 +15,8 @@ summed), the median trials per step, and the kernel's whole duration from the st
 ns from the global timer): a barrier (``block_sync``), a scalar block maximum (``tile_max``, as a colour's
 check), a trial's vec12d reduction (``trial_join``), a round trip through global memory (store, barrier,
 load a neighbour's value: a reduction level of the direct solve or a colour pass with its data in memory), and
-the same through a shared-memory tile (``tile_scatter_masked`` with its barrier, then a neighbour's element).
+the same through a shared-memory tile (``tile_scatter_masked`` with its barrier, then a neighbour's element),
+and a level of the direct solve's parallel cyclic reduction on held equations (float64 and float32).
 
 On the CPU the stamps are zero; the script is for CUDA (``--device cuda``).
 
@@ -29,6 +30,7 @@ from __future__ import annotations
 import argparse
 import os
 import sys
+from typing import Any
 
 import numpy as np
 
@@ -39,6 +41,7 @@ import warp as wp  # noqa: E402
 from warpplate.kernels.contact import (STAMP_BODY, STAMP_END, STAMP_NS, STAMP_SET, STAMP_START,  # noqa: E402
                                        STAMP_SUMMARY, TIMED_TRIALS, TRIAL_STAMPS, trial_join, vec12d)
 from warpplate.kernels.control import block_sync, global_ns, sm_clock  # noqa: E402
+from warpplate.kernels.surfaces import PCR_SLOTS, Equation, reduce_stored  # noqa: E402
 
 PRIMITIVE_THREADS = 256
 PHASES = ("face body", "set", "solve", "(a),(b)", "tally", "move", "summary", "log row")
@@ -163,6 +166,41 @@ def loop_shared(loops: int, clock: wp.array(dtype=wp.int64), sink: wp.array(dtyp
         sink[0] = x
 
 
+@wp.kernel
+def loop_pcr(loops: int, clock: wp.array(dtype=wp.int64), sink: wp.array(dtype=wp.float64), h: Any):
+    # a level of the direct solve's parallel cyclic reduction on held equations (``surfaces.solve_face_system``):
+    # both neighbours' equations read from the shared buffer, eliminated (``reduce_stored``, in h's precision),
+    # the result scattered with its barrier; diagonally dominant blocks, so that the values stay finite
+    lane = wp.tid()
+    n = wp.block_dim()
+    pcr = wp.tile_empty(shape=(2, PCR_SLOTS), dtype=Equation, storage="shared")
+    eq = Equation()
+    for e in range(4):
+        eq[e] = wp.float64(0.1)
+        eq[8 + e] = wp.float64(0.1)
+    eq[4] = wp.float64(4.0) + wp.float64(lane) * wp.float64(1.0e-3)
+    eq[7] = wp.float64(4.0)
+    eq[12] = wp.float64(1.0)
+    eq[13] = wp.float64(1.0)
+    wp.tile_scatter_masked(pcr, 0, lane, eq, True)
+    src = int(0)
+    t0 = sm_clock()
+    g0 = global_ns()
+    for _ in range(loops):
+        lo = eq
+        hi = eq
+        if lane >= 1:
+            lo = pcr[src, lane - 1]
+        if lane + 1 < n:
+            hi = pcr[src, lane + 1]
+        eq = reduce_stored(eq, lo, lane >= 1, hi, lane + 1 < n, h)
+        wp.tile_scatter_masked(pcr, 1 - src, lane, eq, True)
+        src = 1 - src
+    loop_end(lane, clock, t0, g0)
+    if lane == 0:
+        sink[0] = eq[12]
+
+
 def primitives(device, loops: int) -> list[tuple[str, float, float]]:
     clock = wp.zeros(2, dtype=wp.int64, device=device)
     sink = wp.zeros(2 * PRIMITIVE_THREADS + 1, dtype=wp.float64, device=device)
@@ -171,7 +209,9 @@ def primitives(device, loops: int) -> list[tuple[str, float, float]]:
                                 ("scalar block max (tile_max)", loop_max, [sink]),
                                 ("a trial's reduction (trial_join)", loop_trial, [sink]),
                                 ("global store, barrier, load", loop_global, [sink]),
-                                ("shared scatter (barrier), load", loop_shared, [sink])):
+                                ("shared scatter (barrier), load", loop_shared, [sink]),
+                                ("a PCR level, float64 (reduce_stored)", loop_pcr, [sink, wp.float64(0.005)]),
+                                ("a PCR level, float32 (reduce_stored)", loop_pcr, [sink, wp.float32(0.005)])):
         cycles, ns = [], []
         for rep in range(6):
             wp.launch(kernel, dim=PRIMITIVE_THREADS, block_dim=PRIMITIVE_THREADS, inputs=[loops, clock] + extra,
