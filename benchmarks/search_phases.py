@@ -256,7 +256,7 @@ def main(argv=None) -> int:
                 del s
     print(f"\nblock primitives, one block of {PRIMITIVE_THREADS} threads, {args.loops} iterations, median of 5:")
     for name, cyc, ns in primitives(device, args.loops):
-        print(f"  {name:<34} {cyc:8.1f} cycles {ns:8.1f} ns")
+        print(f"  {name:<40} {cyc:8.1f} cycles {ns:8.1f} ns")
     return 0
 
 
