@@ -58,6 +58,8 @@
 #                                            float32 against an 80 cells/H reference, cone against the exact solution)
 #   bash benchmarks/gpu_session.sh tests4   every GPU test (tests/test_devices.py, the CUDA cases of tests/test_advance.py),
 #                                            the step without its conditional node the default
+#   bash benchmarks/gpu_session.sh key4     less of tests4: the GPU tests of the step's graphs, streams, register caps, condensed
+#                                            tail, advance and CPU-against-GPU contact, and the stop inside a graph on the GPU
 #   bash benchmarks/gpu_session.sh anatomy4 step_anatomy at 1e4, 2e5, 1.6e7, then at 1.6e7 in .baseline (the tree before)
 #   bash benchmarks/gpu_session.sh phases4  the search phase by phase at 1e4 and 2e5, and the block primitives (a PCR level too)
 #   bash benchmarks/gpu_session.sh rows4    rows per interior thread against a register cap (interior_rows.py --interior
@@ -225,6 +227,12 @@ for part in "$@"; do
     tests4)
       timeout 500 python3 -m pytest -q -p no:cacheprovider tests/test_devices.py tests/test_advance.py -rA 2>&1 \
         | grep -v "^Module\|^Warp" | tee "$out/devices-tests4.log" | tail -60 ;;
+    key4)
+      timeout 420 python3 -m pytest -q -p no:cacheprovider tests/test_devices.py -rA \
+        -k "captured or overlapped or leaving_an_sm or condensed or advance or agree_on_contact" 2>&1 \
+        | grep -v "^Module\|^Warp" | tee "$out/devices-key4.log" | tail -40
+      timeout 120 python3 -m pytest -q -p no:cacheprovider tests/test_advance.py -rA -k "stop and cuda" 2>&1 \
+        | grep -v "^Module\|^Warp" | tee "$out/advance-key4.log" | tail -8 ;;
     anatomy4)
       timeout 200 python3 benchmarks/step_anatomy.py --device cuda --sizes 1e4 2e5 1.6e7 2>&1 \
         | grep -v "^Module\|^Warp" | tee "$out/step-anatomy4.log" | tail -9
