@@ -131,7 +131,7 @@ def search_contact_kernel(direct: bool, timed: bool = False):
     """``search_contact`` built for one face solve (direct or the sweeps); ``timed``: with the phase stamps
     (``clock``; untimed, the argument is not touched)."""
 
-    @wp.kernel(module="unique")
+    @wp.kernel(module="unique", enable_backward=False)
     def search_contact(
         u: wp.array2d(dtype=Any),
         w: wp.array2d(dtype=Any),

@@ -484,7 +484,7 @@ advance_interior = wp.kernel(_march)
 def march_kernel(max_registers: int):
     """``advance_interior`` with at most ``max_registers`` registers a thread on CUDA (``__maxnreg__``; the compiler
     spills what does not fit): more threads resident an SM, so more loads in flight (ignored on the CPU)."""
-    return wp.kernel(_march, module="unique", cuda_max_registers=max_registers)
+    return wp.kernel(_march, module="unique", enable_backward=False, cuda_max_registers=max_registers)
 
 
 @wp.func

@@ -918,7 +918,7 @@ def face_solve(direct: bool):
 def solve_faces_kernel(direct: bool):
     """``solve_faces`` built for one face solve (direct or the sweeps)."""
 
-    @wp.kernel(module="unique")
+    @wp.kernel(module="unique", enable_backward=False)
     def solve_faces(
         u: wp.array2d(dtype=Any),
         w: wp.array2d(dtype=Any),
