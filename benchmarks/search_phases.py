@@ -187,13 +187,7 @@ def loop_pcr(loops: int, clock: wp.array(dtype=wp.int64), sink: wp.array(dtype=w
     t0 = sm_clock()
     g0 = global_ns()
     for _ in range(loops):
-        lo = eq
-        hi = eq
-        if lane >= 1:
-            lo = pcr[src, lane - 1]
-        if lane + 1 < n:
-            hi = pcr[src, lane + 1]
-        eq = reduce_stored(eq, lo, lane >= 1, hi, lane + 1 < n, h)
+        eq = reduce_stored(eq, pcr, src, lane - 1, lane >= 1, lane + 1, lane + 1 < n, h)
         wp.tile_scatter_masked(pcr, 1 - src, lane, eq, True)
         src = 1 - src
     loop_end(lane, clock, t0, g0)

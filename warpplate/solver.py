@@ -756,7 +756,7 @@ class Solver:
         self.face_body_force(u, w)
         if before is not None:
             before()
-        self._wp.launch(self._k_surf.solve_faces_kernel(self.direct), dim=self._face_threads,
+        self._wp.launch(self._k_surf.solve_faces_kernel(self.direct, self.held()), dim=self._face_threads,
                         block_dim=self._face_threads, inputs=self.face_solve_args(u, w, close))
 
     def face_solve_args(self, u, w, close: int, tail=None) -> list:
@@ -772,6 +772,17 @@ class Solver:
                 self.free_faces if tail is None else 1, self._box[1], self.dtype(self.tolerance), self.max_sweeps,
                 self._ctl, self._running, self._log, self._energy, int(close), self._slot, self._stencil,
                 int(tail is None and self._body_here()), self._system, coef, z]
+
+    def held(self, tail=None) -> bool:
+        """Whether the direct solve's faces (the top face's head, where its tail is condensed: ``tail``) have at
+        most one equation a thread of the one-block kernel: it is then built with ``surfaces.solve_held_system``
+        only (each thread sets its equation in registers, no cyclic reduction, no ``system``); never with one
+        thread a block (the CPU)."""
+        m = min(self._box[1], self.grid.nx - 1)
+        faces = self.free_faces
+        if tail is not None:
+            m, faces = min(m, tail.head), 1
+        return self.direct and m > 1 and faces * m <= min(self._face_threads, int(self._k_surf.PCR_SLOTS))
 
     def _body_here(self) -> bool:
         """Whether the one-block solve computes the face body force itself (up to FACE_BODY_IN_BLOCK face nodes)."""

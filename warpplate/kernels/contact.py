@@ -127,9 +127,10 @@ def stamp_trial(clock: wp.array(dtype=wp.int64), trial: int, k: int, lane: int, 
 
 
 @functools.cache
-def search_contact_kernel(direct: bool, timed: bool = False):
-    """``search_contact`` built for one face solve (direct or the sweeps); ``timed``: with the phase stamps
-    (``clock``; untimed, the argument is not touched)."""
+def search_contact_kernel(direct: bool, timed: bool = False, held: bool = False):
+    """``search_contact`` built for one face solve (``surfaces.face_solve``: the sweeps, direct, or direct on
+    faces whose equations all have a thread, ``held``); ``timed``: with the phase stamps (``clock``; untimed,
+    the argument is not touched)."""
 
     @wp.kernel(module="unique", enable_backward=False)
     def search_contact(
@@ -257,9 +258,10 @@ def search_contact_kernel(direct: bool, timed: bool = False):
             stamp(clock, STAMP_SET, lane, sm_clock())
         while searching == 1:
             block_sync()  # the set imposed on all nodes before the solve
-            sweeps, failed = wp.static(face_solve(direct))(u, w, top_mode, top_value, band, body, h, axisymmetric,
-                                                           mirror, faces, wp.min(cols, end), tolerance, max_sweeps,
-                                                           system, lane, threads, closed, tail, tail_z)
+            sweeps, failed = wp.static(face_solve(direct, held))(u, w, top_mode, top_value, band, body, h,
+                                                                 axisymmetric, mirror, faces, wp.min(cols, end),
+                                                                 tolerance, max_sweeps, system, lane, threads,
+                                                                 closed, tail, tail_z)
             if wp.static(timed):
                 stamp_trial(clock, trial, 0, lane, sm_clock())
             total = total + sweeps

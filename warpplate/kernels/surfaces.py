@@ -445,8 +445,10 @@ def with_block(eq: Equation, at: int, x0: Any, x1: Any, x2: Any, x3: Any):
 
 
 @wp.func
-def reduce_stored(eq: Equation, lo: Equation, has_lo: bool, hi: Equation, has_hi: bool, h: Any):
-    # ``reduce_equation`` on held equations: eq with its neighbours lo (k - s) and hi (k + s) eliminated
+def reduce_stored(eq: Equation, pcr: Any, src: int, lo: int, has_lo: bool, hi: int, has_hi: bool, h: Any):
+    # ``reduce_equation`` on a held equation: eq with its neighbours (k - s, k + s) eliminated, their equations
+    # read from the shared buffer's half `src` at slots lo and hi, each just before it is folded in (so that
+    # one neighbour's equation at a time takes registers)
     out = Equation()  # (no neighbour k - s: A = 0; none at k + s: C = 0)
     b0 = h.dtype(eq[4])
     b1 = h.dtype(eq[5])
@@ -455,10 +457,10 @@ def reduce_stored(eq: Equation, lo: Equation, has_lo: bool, hi: Equation, has_hi
     d0 = h.dtype(eq[12])
     d1 = h.dtype(eq[13])
     if has_lo:
-        a0, a1, a2, a3, b0, b1, b2, b3, d0, d1 = fold_stored(eq, lo, 0, b0, b1, b2, b3, d0, d1)
+        a0, a1, a2, a3, b0, b1, b2, b3, d0, d1 = fold_stored(eq, pcr[src, lo], 0, b0, b1, b2, b3, d0, d1)
         out = with_block(out, 0, a0, a1, a2, a3)
     if has_hi:
-        c0, c1, c2, c3, b0, b1, b2, b3, d0, d1 = fold_stored(eq, hi, 8, b0, b1, b2, b3, d0, d1)
+        c0, c1, c2, c3, b0, b1, b2, b3, d0, d1 = fold_stored(eq, pcr[src, hi], 8, b0, b1, b2, b3, d0, d1)
         out = with_block(out, 8, c0, c1, c2, c3)
     out = with_block(out, 4, b0, b1, b2, b3)
     out[12] = wp.float64(d0)
@@ -538,6 +540,38 @@ def face_equation(u: wp.array2d(dtype=Any), w: wp.array2d(dtype=Any), top_mode: 
 
 
 @wp.func
+def parallel_reduction(eq: Equation, mine: bool, lane: int, k: int, base: int, m: int, h: Any):
+    # parallel cyclic reduction on the equations at the multiples k of base (faces * left <= the slots): thread
+    # `lane` holds its equation `eq` (``mine``) in registers, all of them reduced at each stride t through the
+    # block's shared buffer (two halves, ping-pong: a level reads one and writes the other, its barrier in the
+    # write), until each stands alone; returns it (every thread must call this)
+    pcr = wp.tile_empty(shape=(2, PCR_SLOTS), dtype=Equation, storage="shared")
+    wp.tile_scatter_masked(pcr, 0, lane, eq, mine)
+    src = int(0)
+    t = base
+    while t < m:
+        if mine:
+            step = t / base
+            eq = reduce_stored(eq, pcr, src, lane - step, k >= t, lane + step, k + t < m, h)
+        wp.tile_scatter_masked(pcr, 1 - src, lane, eq, mine)
+        src = 1 - src
+        t = 2 * t
+    return eq
+
+
+@wp.func
+def store_alone(u: wp.array2d(dtype=Any), w: wp.array2d(dtype=Any), eq: Equation, j: int, k: int, h: Any):
+    # an equation that stands alone (B x = d) solved into face node k of row j; 1 if the value is not finite
+    x0, x1 = solve22(h.dtype(eq[4]), h.dtype(eq[5]), h.dtype(eq[6]), h.dtype(eq[7]), h.dtype(eq[12]),
+                     h.dtype(eq[13]))
+    u[j, k] = x0
+    w[j, k] = x1
+    if not (wp.isfinite(x0) and wp.isfinite(x1)):
+        return 1
+    return 0
+
+
+@wp.func
 def solve_face_system(
     u: wp.array2d(dtype=Any),
     w: wp.array2d(dtype=Any),
@@ -560,75 +594,48 @@ def solve_face_system(
     # the faces' conditions on their first `cols` nodes solved exactly by the `threads` threads of one block
     # (every thread must call it); the solution written into the face rows of (u, w). Returns 1 if a value
     # came out not finite, else 0. closed = 1: the top face's nodes from `cols` on are its condensed tail
-    # (``face_equation``)
+    # (``face_equation``). The equations go through `system`: cyclic reduction while more remain than
+    # threads, then ``parallel_reduction``, then back-substitution (faces whose equations all fit the block:
+    # ``solve_held_system``, with no `system`)
     ny = u.shape[0]
     nx = u.shape[1]
     m = wp.min(cols, nx - 1)
     slots = wp.min(threads, PCR_SLOTS)
-    held = m > 1 and faces * m <= slots  # every equation held by a thread from the start: no CR, no `system`
+    node = lane
+    while node < faces * m:
+        side = node / m
+        i = node - side * m
+        eq = face_equation(u, w, top_mode, top_value, band, body, h, axisymmetric, mirror, side * (ny - 1),
+                           side, i, m, closed, tail, tail_z)
+        for e in range(EQUATION):
+            system[side, i, e] = h.dtype(eq[e])
+        node = node + threads
+    block_sync()
+    # CR: reduce the multiples of 2s while more equations remain than PCR slots (and more than one a face)
     s = int(1)
-    if not held:
+    while faces * ((m + s - 1) / s) > slots and s < m:
+        half = (m + 2 * s - 1) / (2 * s)  # multiples of 2s below m
         node = lane
-        while node < faces * m:
-            side = node / m
-            i = node - side * m
-            eq = face_equation(u, w, top_mode, top_value, band, body, h, axisymmetric, mirror, side * (ny - 1),
-                               side, i, m, closed, tail, tail_z)
-            for e in range(EQUATION):
-                system[side, i, e] = h.dtype(eq[e])
+        while node < faces * half:
+            side = node / half
+            reduce_equation(system, side, side, 2 * s * (node - side * half), s, m)
             node = node + threads
         block_sync()
-        # CR: reduce the multiples of 2s while more equations remain than PCR slots (and more than one a face)
-        while faces * ((m + s - 1) / s) > slots and s < m:
-            half = (m + 2 * s - 1) / (2 * s)  # multiples of 2s below m
-            node = lane
-            while node < faces * half:
-                side = node / half
-                reduce_equation(system, side, side, 2 * s * (node - side * half), s, m)
-                node = node + threads
-            block_sync()
-            s = 2 * s
+        s = 2 * s
     base = s
-    # PCR on the multiples of base (faces * left <= the slots): thread `lane` holds equation k = base (node -
-    # side left), all of them reduced at each stride t through the block's shared buffer (two halves, ping-pong:
-    # a level reads one and writes the other, its barrier in the write), until each stands alone
     left = (m + base - 1) / base
     bad = int(0)
     if base < m:
-        pcr = wp.tile_empty(shape=(2, PCR_SLOTS), dtype=Equation, storage="shared")
         mine = lane < faces * left
         side = lane / left
         k = base * (lane - side * left)
         eq = Equation()
-        if mine and held:
-            eq = face_equation(u, w, top_mode, top_value, band, body, h, axisymmetric, mirror, side * (ny - 1),
-                               side, k, m, closed, tail, tail_z)
-        elif mine:
+        if mine:
             for e in range(EQUATION):
                 eq[e] = wp.float64(system[side, k, e])
-        wp.tile_scatter_masked(pcr, 0, lane, eq, mine)
-        src = int(0)
-        t = base
-        while t < m:
-            if mine:
-                lo = eq
-                hi = eq
-                if k >= t:
-                    lo = pcr[src, lane - t / base]
-                if k + t < m:
-                    hi = pcr[src, lane + t / base]
-                eq = reduce_stored(eq, lo, k >= t, hi, k + t < m, h)
-            wp.tile_scatter_masked(pcr, 1 - src, lane, eq, mine)
-            src = 1 - src
-            t = 2 * t
+        eq = parallel_reduction(eq, mine, lane, k, base, m, h)
         if mine:
-            x0, x1 = solve22(h.dtype(eq[4]), h.dtype(eq[5]), h.dtype(eq[6]), h.dtype(eq[7]), h.dtype(eq[12]),
-                             h.dtype(eq[13]))
-            j = side * (ny - 1)
-            u[j, k] = x0
-            w[j, k] = x1
-            if not (wp.isfinite(x0) and wp.isfinite(x1)):
-                bad = 1
+            bad = store_alone(u, w, eq, side * (ny - 1), k, h)
     else:  # one equation a face left (few threads): solve them
         node = lane
         while node < faces * left:
@@ -671,6 +678,50 @@ def solve_face_system(
                 bad = 1
             node = node + threads
         block_sync()
+    return bad
+
+
+@wp.func
+def solve_held_system(
+    u: wp.array2d(dtype=Any),
+    w: wp.array2d(dtype=Any),
+    top_mode: wp.array(dtype=wp.int32),
+    top_value: wp.array(dtype=Any),
+    band: wp.array3d(dtype=Any),
+    body: wp.array3d(dtype=Any),
+    h: Any,
+    axisymmetric: int,
+    mirror: int,
+    faces: int,
+    cols: int,
+    lane: int,
+    threads: int,
+    closed: int,
+    tail: wp.array2d(dtype=wp.float64),
+    tail_z: wp.array(dtype=wp.float64),
+):
+    # ``solve_face_system`` where every equation of the faces has a thread (faces * m <= the slots, m > 1: the
+    # kernel is built for such faces, ``solver.Solver.held``): each thread sets its node's equation straight
+    # into registers (``face_equation``) for ``parallel_reduction``, with no cyclic reduction and no `system`,
+    # whose code is then not in the kernel (its registers, and their spills, not taken). Faces that do not fit
+    # return 1 (the solve failed) rather than a wrong solution
+    ny = u.shape[0]
+    nx = u.shape[1]
+    m = wp.min(cols, nx - 1)
+    if m < 2 or faces * m > wp.min(threads, PCR_SLOTS):  # (the same in every thread)
+        return 1
+    mine = lane < faces * m
+    side = lane / m
+    k = lane - side * m
+    eq = Equation()
+    if mine:
+        eq = face_equation(u, w, top_mode, top_value, band, body, h, axisymmetric, mirror, side * (ny - 1),
+                           side, k, m, closed, tail, tail_z)
+    eq = parallel_reduction(eq, mine, lane, k, 1, m, h)
+    bad = int(0)
+    if mine:
+        bad = store_alone(u, w, eq, side * (ny - 1), k, h)
+    block_sync()
     return bad
 
 
@@ -880,6 +931,34 @@ def face_solve_direct(
 
 
 @wp.func
+def face_solve_held(
+    u: wp.array2d(dtype=Any),
+    w: wp.array2d(dtype=Any),
+    top_mode: wp.array(dtype=wp.int32),
+    top_value: wp.array(dtype=Any),
+    band: wp.array3d(dtype=Any),
+    body: wp.array3d(dtype=Any),
+    h: Any,
+    axisymmetric: int,
+    mirror: int,
+    faces: int,
+    cols: int,
+    tolerance: Any,
+    max_sweeps: int,
+    system: wp.array3d(dtype=Any),
+    lane: int,
+    threads: int,
+    closed: int,
+    tail: wp.array2d(dtype=wp.float64),
+    tail_z: wp.array(dtype=wp.float64),
+):
+    # ``face_solve_direct`` on faces whose equations all have a thread (``solve_held_system``; system unused)
+    bad = solve_held_system(u, w, top_mode, top_value, band, body, h, axisymmetric, mirror, faces, cols, lane,
+                            threads, closed, tail, tail_z)
+    return int(0), bad
+
+
+@wp.func
 def face_solve_sweeps(
     u: wp.array2d(dtype=Any),
     w: wp.array2d(dtype=Any),
@@ -908,15 +987,18 @@ def face_solve_sweeps(
                               tolerance, max_sweeps, lane, threads, closed, tail)
 
 
-def face_solve(direct: bool):
-    """The one-block face solve of a kernel built for it (``wp.static``: the other is not compiled in, so that
-    it costs no registers)."""
-    return face_solve_direct if direct else face_solve_sweeps
+def face_solve(direct: bool, held: bool = False):
+    """The one-block face solve of a kernel built for it (``wp.static``: the others are not compiled in, so that
+    they cost no registers): the sweeps, the direct solve, or (``held``) the direct solve of faces whose
+    equations all have a thread of the block (``solve_held_system``)."""
+    if not direct:
+        return face_solve_sweeps
+    return face_solve_held if held else face_solve_direct
 
 
 @functools.cache
-def solve_faces_kernel(direct: bool):
-    """``solve_faces`` built for one face solve (direct or the sweeps)."""
+def solve_faces_kernel(direct: bool, held: bool = False):
+    """``solve_faces`` built for one face solve (``face_solve``: the sweeps, direct, direct on held faces)."""
 
     @wp.kernel(module="unique", enable_backward=False)
     def solve_faces(
@@ -956,9 +1038,10 @@ def solve_faces_kernel(direct: bool):
             return
         if body_here == 1:
             face_body_in_block(u, w, stencil, mirror, body, faces, cols, lane, wp.block_dim())
-        sweeps, failed = wp.static(face_solve(direct))(u, w, top_mode, top_value, band, body, h, axisymmetric, mirror,
-                                                       faces, cols, tolerance, max_sweeps, system, lane, wp.block_dim(),
-                                                       0, tail, tail_z)
+        sweeps, failed = wp.static(face_solve(direct, held))(u, w, top_mode, top_value, band, body, h,
+                                                             axisymmetric, mirror, faces, cols, tolerance,
+                                                             max_sweeps, system, lane, wp.block_dim(), 0, tail,
+                                                             tail_z)
         if wp.static(direct):  # (this thread's failure: over the block)
             failed = wp.tile_extract(wp.tile_max(wp.tile(failed)), 0)
         if lane == 0:
