@@ -60,7 +60,7 @@
 #                                            the step without its conditional node the default
 #   bash benchmarks/gpu_session.sh key4     less of tests4: the GPU tests of the step's graphs, streams, register caps, condensed
 #                                            tail, advance and CPU-against-GPU contact, and the stop inside a graph on the GPU
-#   bash benchmarks/gpu_session.sh anatomy4 step_anatomy at 1e4, 2e5, 1.6e7, then at 1.6e7 in .baseline (the tree before)
+#   bash benchmarks/gpu_session.sh anatomy4 step_anatomy at 1e4, 2e5, 1.6e7, then at 1e4 and 1.6e7 in .baseline (the tree before)
 #   bash benchmarks/gpu_session.sh phases4  the search phase by phase at 1e4 and 2e5, and the block primitives (a PCR level too)
 #   bash benchmarks/gpu_session.sh rows4    rows per interior thread against a register cap (interior_rows.py --interior
 #                                            march march@48 march@64 at 2e5, 1.6e7, 6.4e7)
@@ -237,7 +237,7 @@ for part in "$@"; do
       timeout 200 python3 benchmarks/step_anatomy.py --device cuda --sizes 1e4 2e5 1.6e7 2>&1 \
         | grep -v "^Module\|^Warp" | tee "$out/step-anatomy4.log" | tail -9
       (cd "$here/.baseline" && PYTHONPATH=${PYTHONPATH:-}:$PWD timeout 120 python3 benchmarks/step_anatomy.py \
-        --device cuda --sizes 1.6e7 2>&1) | grep -v "^Module\|^Warp" | tee "$out/step-anatomy4-baseline.log" | tail -4 ;;
+        --device cuda --sizes 1e4 1.6e7 2>&1) | grep -v "^Module\|^Warp" | tee "$out/step-anatomy4-baseline.log" | tail -6 ;;
     phases4)
       timeout 200 python3 benchmarks/search_phases.py --device cuda --sizes 1e4 2e5 --steps 30 2>&1 \
         | grep -v "^Module\|^Warp" | tee "$out/search-phases4.log" | tail -20 ;;
