@@ -113,6 +113,18 @@ def instantiate() -> None:
             # these faces are narrow (their body force inside the solve's block): the wide faces' kernel too
             wp.launch(s._k_surf.face_body_force, dim=(s.free_faces, s.grid.nx), device=s.device,
                       inputs=[s.state.u, s.state.w, s._stencil, s._flags[1], s._body, s._ctl, s._slot])
+        # the direct solve of faces whose equations all have a thread (Solver.held): a block of 256 cooperative
+        # CPU threads, as on CUDA
+        p = paper_case("sphere", "clamped", cells_per_h=10, t_end=0.3, precision=precision, device="cpu")
+        s = Solver(dataclasses.replace(p, numerics=dataclasses.replace(p.numerics, face_solve="direct")))
+        blocks, wp.config.enable_cpu_blocks = wp.config.enable_cpu_blocks, True
+        s._face_threads = 256
+        assert s.held()
+        for _ in range(2):
+            s.step()
+        s.solve_surfaces(s.state.u, s.state.w)
+        s.sync()
+        wp.config.enable_cpu_blocks = blocks
         p = lamb_problem(cells_per_h=10, precision=precision, device="cpu")
         s = Solver(dataclasses.replace(p, numerics=dataclasses.replace(p.numerics, face_solve=face_solve)))
         for _ in range(3):
@@ -143,9 +155,10 @@ def main(argv=None) -> int:
     units = [(m.__name__.rsplit(".", 1)[1], m, lambda name, m=m: getattr(m, name), "")
              for m in (elastodynamics, surfaces, control, diagnostics)]  # (contact's kernel: from its factory)
     for short, factory in (("surfaces", surfaces.solve_faces_kernel), ("contact", contact.search_contact_kernel)):
-        for direct in (True, False):  # the one-block kernels, built for each face solve in a module of their own
-            k = factory(direct)
-            units.append((short, k.module, lambda name, k=k: k, " (direct)" if direct else " (sweeps)"))
+        for direct, held in ((True, True), (True, False), (False, False)):  # the one-block kernels, built for each
+            k = factory(direct, held=held)  # face solve in a module of their own
+            label = " (held)" if held else " (direct)" if direct else " (sweeps)"
+            units.append((short, k.module, lambda name, k=k: k, label))
     for cap in MARCH_CAPS:
         k = elastodynamics.march_kernel(cap)
         units.append(("elastodynamics", k.module, lambda name, k=k: k, f" (<= {cap})"))

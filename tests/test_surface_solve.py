@@ -162,6 +162,44 @@ def test_direct_solve_satisfies_the_surface_conditions(geometry, bottom, symmetr
     assert_surface_conditions(s, before, after, top, 1e-13)
 
 
+@pytest.mark.parametrize("precision", ["float64", "float32"])
+def test_held_faces_solve_as_the_general_kernel(precision, monkeypatch):
+    """Faces whose equations all have a thread of the block get a kernel of their own (``Solver.held``: each
+    thread sets its equation in registers, no cyclic reduction, no ``system``). ``held`` says so exactly up to
+    the block's threads (a free plate's two faces of m moving nodes need 2 m); the general kernel on the same
+    faces (its equations through ``system``, in the field's precision) gives the same solution, float64 bit for
+    bit; and the held kernel given faces that do not fit reports a failed solve instead of a wrong one."""
+    from warpplate.solver import BoundaryNotConverged
+
+    def solver():
+        p = lamb_problem("axisymmetric", cells_per_h=16, t_end=0.5, observe=1.0, device="cpu", precision=precision)
+        return Solver(dataclasses.replace(p, plate=dataclasses.replace(p.plate, bottom="free")))
+
+    s = solver()
+    m = min(s._box[1], s.grid.nx - 1)
+    assert s.free_faces == 2 and m > 8
+    for threads, fits in ((1, False), (2 * m - 1, False), (2 * m, True), (256, True), (512, True)):
+        s._face_threads = threads
+        assert s.held() == fits
+    results = []
+    for held in (True, False):
+        s = solver()
+        monkeypatch.setattr(Solver, "held", lambda self, tail=None, h=held: h)
+        before, after, top, sweeps = solve_random_faces(s, threads=2 * m)
+        if precision == "float64":  # (float32: a prescribed value comes out within an ulp, not exactly)
+            assert_surface_conditions(s, before, after, top, 1e-13)
+        results.append([a.numpy() for a in after])
+    for a, b in zip(*results):
+        if precision == "float64":
+            np.testing.assert_array_equal(a, b)
+        else:
+            np.testing.assert_allclose(a, b, rtol=0, atol=1e-5 * np.abs(b).max())
+    s = solver()
+    monkeypatch.setattr(Solver, "held", lambda self, tail=None: True)
+    with pytest.raises(BoundaryNotConverged):
+        solve_random_faces(s, threads=2 * m - 1)
+
+
 def solvers_with_face_threads(problem, counts=(1, 64)):
     """Solvers of ``problem`` whose one-block kernels run with each of ``counts`` threads per block, the CPU
     running several as cooperative fibers (``wp.config.enable_cpu_blocks``, on while each is used)."""
