@@ -125,6 +125,19 @@ def instantiate() -> None:
         s.solve_surfaces(s.state.u, s.state.w)
         s.sync()
         wp.config.enable_cpu_blocks = blocks
+        # the search of a top face whose tail is condensed (from 32 tail nodes, the whole grid from the start),
+        # each solve, the direct one also on a held head
+        for face_solve, threads in (("direct", 1), ("sweeps", 1), ("direct", 256)):
+            p = paper_case("sphere", "clamped", cells_per_h=20, t_end=3.0, precision=precision, device="cpu")
+            s = Solver(dataclasses.replace(p, numerics=dataclasses.replace(p.numerics, face_solve=face_solve)))
+            s.condense_tail_from, s.use_active_region = 32, False
+            blocks, wp.config.enable_cpu_blocks = wp.config.enable_cpu_blocks, threads > 1
+            s._face_threads = threads
+            for _ in range(2):
+                s.step()
+            s.sync()
+            wp.config.enable_cpu_blocks = blocks
+            assert s.contact.tail() is not None and s.held(s.contact.tail()) == (threads > 1)
         p = lamb_problem(cells_per_h=10, precision=precision, device="cpu")
         s = Solver(dataclasses.replace(p, numerics=dataclasses.replace(p.numerics, face_solve=face_solve)))
         for _ in range(3):
@@ -159,6 +172,9 @@ def main(argv=None) -> int:
             k = factory(direct, held=held)  # face solve in a module of their own
             label = " (held)" if held else " (direct)" if direct else " (sweeps)"
             units.append((short, k.module, lambda name, k=k: k, label))
+            if short == "contact":  # and the search for a condensed tail
+                k = factory(direct, held=held, condensed=True)
+                units.append((short, k.module, lambda name, k=k: k, label[:-1] + ", tail)"))
     for cap in MARCH_CAPS:
         k = elastodynamics.march_kernel(cap)
         units.append(("elastodynamics", k.module, lambda name, k=k: k, f" (<= {cap})"))

@@ -108,6 +108,7 @@ def _condensed_against_whole(case, bottom, precision, face_solve, monkeypatch, t
           f"boxes; force {df:.1e}, sigma_rr {dsxx:.1e}, field {dfield:.1e}")
     tol = tol or (1e-12 if precision == "float64" else 2e-4)
     assert df < tol and dsxx < tol and dfield < tol
+    assert dfield > 0  # the condensed search ran (bit for bit the whole face's answer: it did not)
     assert whole.max_tension[1:] == cond.max_tension[1:] or precision == "float32" or face_solve == "sweeps"
 
 

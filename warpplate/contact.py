@@ -157,8 +157,8 @@ class Contact:
         tail = self.face_body(u, w)
         if before is not None:
             before()
-        wp.launch(k.search_contact_kernel(s.direct, self.timed, s.held(tail)), dim=s._face_threads,
-                  block_dim=s._face_threads,
+        kernel = k.search_contact_kernel(s.direct, self.timed, s.held(tail), condensed=tail is not None)
+        wp.launch(kernel, dim=s._face_threads, block_dim=s._face_threads,
                   inputs=s.face_solve_args(u, w, close, tail) + [
                       s._k2, self._in_contact, self._shape, self._ind, self._table, wp.float64(dt2_m),
                       int(self.drive.impact), self._stress, self._gap, self._verdict, self._cnt, self._seen, self._x,

@@ -127,10 +127,11 @@ def stamp_trial(clock: wp.array(dtype=wp.int64), trial: int, k: int, lane: int, 
 
 
 @functools.cache
-def search_contact_kernel(direct: bool, timed: bool = False, held: bool = False):
+def search_contact_kernel(direct: bool, timed: bool = False, held: bool = False, condensed: bool = False):
     """``search_contact`` built for one face solve (``surfaces.face_solve``: the sweeps, direct, or direct on
-    faces whose equations all have a thread, ``held``); ``timed``: with the phase stamps (``clock``; untimed,
-    the argument is not touched)."""
+    faces whose equations all have a thread, ``held``), and for a top face whose tail is ``condensed`` or not
+    (without, the tail's code is not in the kernel: its registers and their spills); ``timed``: with the phase
+    stamps (``clock``; untimed, the argument is not touched)."""
 
     @wp.kernel(module="unique", enable_backward=False)
     def search_contact(
@@ -207,9 +208,10 @@ def search_contact_kernel(direct: bool, timed: bool = False, held: bool = False)
         zero = h.dtype(0.0)
         closed = int(0)
         end = nx  # the nodes the trials solve and test
-        if head > 0:
-            closed = 1
-            end = head
+        if wp.static(condensed):  # (else closed stays 0, and the tail's code is not compiled in)
+            if head > 0:
+                closed = 1
+                end = head
         if wp.static(timed):
             stamp(clock, STAMP_NS, lane, global_ns())
             stamp(clock, STAMP_START, lane, sm_clock())
