@@ -113,31 +113,6 @@ def instantiate() -> None:
             # these faces are narrow (their body force inside the solve's block): the wide faces' kernel too
             wp.launch(s._k_surf.face_body_force, dim=(s.free_faces, s.grid.nx), device=s.device,
                       inputs=[s.state.u, s.state.w, s._stencil, s._flags[1], s._body, s._ctl, s._slot])
-        # the direct solve of faces whose equations all have a thread (Solver.held): a block of 256 cooperative
-        # CPU threads, as on CUDA
-        p = paper_case("sphere", "clamped", cells_per_h=10, t_end=0.3, precision=precision, device="cpu")
-        s = Solver(dataclasses.replace(p, numerics=dataclasses.replace(p.numerics, face_solve="direct")))
-        blocks, wp.config.enable_cpu_blocks = wp.config.enable_cpu_blocks, True
-        s._face_threads = 256
-        assert s.held()
-        for _ in range(2):
-            s.step()
-        s.solve_surfaces(s.state.u, s.state.w)
-        s.sync()
-        wp.config.enable_cpu_blocks = blocks
-        # the search of a top face whose tail is condensed (from 32 tail nodes, the whole grid from the start),
-        # each solve, the direct one also on a held head
-        for face_solve, threads in (("direct", 1), ("sweeps", 1), ("direct", 256)):
-            p = paper_case("sphere", "clamped", cells_per_h=20, t_end=3.0, precision=precision, device="cpu")
-            s = Solver(dataclasses.replace(p, numerics=dataclasses.replace(p.numerics, face_solve=face_solve)))
-            s.condense_tail_from, s.use_active_region = 32, False
-            blocks, wp.config.enable_cpu_blocks = wp.config.enable_cpu_blocks, threads > 1
-            s._face_threads = threads
-            for _ in range(2):
-                s.step()
-            s.sync()
-            wp.config.enable_cpu_blocks = blocks
-            assert s.contact.tail() is not None and s.held(s.contact.tail()) == (threads > 1)
         p = lamb_problem(cells_per_h=10, precision=precision, device="cpu")
         s = Solver(dataclasses.replace(p, numerics=dataclasses.replace(p.numerics, face_solve=face_solve)))
         for _ in range(3):
@@ -145,6 +120,24 @@ def instantiate() -> None:
         for cap in MARCH_CAPS:  # the march with a register cap (Solver.interior_registers)
             s.interior_registers = cap
             s.advance_interior()
+
+    for precision in ("float32", "float64"):
+        # the search of a top face whose tail is condensed (from 32 tail nodes, the whole grid from the start),
+        # each solve, the direct one also on a held head (a block of 256 cooperative CPU threads, as on CUDA,
+        # which makes the direct solve's kernels for held faces)
+        for face_solve, threads, tail in (("direct", 1, 32), ("sweeps", 1, 32), ("direct", 256, 32),
+                                          ("direct", 256, None)):
+            p = paper_case("sphere", "clamped", cells_per_h=20, t_end=3.0, precision=precision, device="cpu")
+            s = Solver(dataclasses.replace(p, numerics=dataclasses.replace(p.numerics, face_solve=face_solve)))
+            s.condense_tail_from, s.use_active_region = tail, False
+            blocks, wp.config.enable_cpu_blocks = wp.config.enable_cpu_blocks, threads > 1
+            s._face_threads = threads
+            for _ in range(2):
+                s.step()
+            s.solve_surfaces(s.state.u, s.state.w)
+            s.sync()
+            wp.config.enable_cpu_blocks = blocks
+            assert s.held(s.contact.tail()) == (threads > 1) and (s.contact.tail() is None) == (tail is None)
 
 
 def main(argv=None) -> int:
@@ -179,7 +172,11 @@ def main(argv=None) -> int:
         k = elastodynamics.march_kernel(cap)
         units.append(("elastodynamics", k.module, lambda name, k=k: k, f" (<= {cap})"))
     for short, module, kernel_named, suffix in units:
-        paths = wp.compile_aot_module(module, arch=args.arch, use_ptx=False)
+        try:
+            paths = wp.compile_aot_module(module, arch=args.arch, use_ptx=False)
+        except RuntimeError as err:  # (a kernel the scenes above did not instantiate: say so, go on)
+            print(f"{short:<15} {suffix.strip():<24} not instantiated ({str(err)[:60]})")
+            continue
         regs, spills = {}, {}
         for path in paths:
             regs.update(cubin_registers(str(path)))
