@@ -60,6 +60,8 @@
 #                                            the step without its conditional node the default
 #   bash benchmarks/gpu_session.sh key4     less of tests4: the GPU tests of the step's graphs, streams, register caps, condensed
 #                                            tail, advance and CPU-against-GPU contact, and the stop inside a graph on the GPU
+#   bash benchmarks/gpu_session.sh mini4    the least of key4 (for a short lease): advance's graphs, the stop inside a graph,
+#                                            the condensed tail and the contact scenes, CPU against GPU
 #   bash benchmarks/gpu_session.sh anatomy4 step_anatomy at 1e4, 2e5, 1.6e7, then at 1e4 and 1.6e7 in .baseline (the tree before)
 #   bash benchmarks/gpu_session.sh phases4  the search phase by phase at 1e4 and 2e5, and the block primitives (a PCR level too)
 #   bash benchmarks/gpu_session.sh rows4    rows per interior thread against a register cap (interior_rows.py --interior
@@ -233,6 +235,10 @@ for part in "$@"; do
         | grep -v "^Module\|^Warp" | tee "$out/devices-key4.log" | tail -40
       timeout 120 python3 -m pytest -q -p no:cacheprovider tests/test_advance.py -rA -k "stop and cuda" 2>&1 \
         | grep -v "^Module\|^Warp" | tee "$out/advance-key4.log" | tail -8 ;;
+    mini4)
+      timeout 330 python3 -m pytest -q -p no:cacheprovider tests/test_devices.py tests/test_advance.py -rA \
+        -k "advance_equals or condensed or agree_on_contact or (stop and cuda)" 2>&1 \
+        | grep -v "^Module\|^Warp" | tee "$out/devices-mini4.log" | tail -30 ;;
     anatomy4)
       timeout 200 python3 benchmarks/step_anatomy.py --device cuda --sizes 1e4 2e5 1.6e7 2>&1 \
         | grep -v "^Module\|^Warp" | tee "$out/step-anatomy4.log" | tail -9
