@@ -27,7 +27,7 @@ import numpy as np
 from warpplate.grid import Grid
 from warpplate.problem import Drive, Indenter, Material, Numerics, Plate, Problem
 from warpplate.scenes import lamb_problem, paper_case, run_contact, run_lamb
-from warpplate.solver import BoundaryNotConverged, Solver, face_relaxation, stable_time_step
+from warpplate.solver import Solver, face_relaxation, stable_time_step
 
 DEVICE = "cpu"
 
@@ -199,7 +199,6 @@ def impact(problem, stop_at_separation=True):
     run, summ = run_contact(problem, solver=s, stop_at_separation=stop_at_separation)
     wall = time.perf_counter() - t0
     m = problem.drive.mass
-    V = problem.drive.velocity
     total = np.array(energy) + (0.5 * m * run.velocity**2 if m else 0.0)
     return run, summ, total, wall
 
