@@ -36,7 +36,9 @@ parallel cyclic reduction (PCR) then reduces all of them at each stride until ea
 each thread holding one equation and reading its neighbours' from a buffer in the block's shared memory (two
 halves, ping-pong); back-substitution solves the eliminated ones level by level,
 x_k = B_k^-1 (d_k - A_k x_{k-s} - C_k x_{k+s}). Work ~ 2 m reductions, 2 log2(m / threads) + log2(threads)
-levels, each closed by a barrier. ``system[side, i, :]`` holds A, B, C (row-major 2 x 2) and d for CR.
+levels, each closed by a barrier. ``system[side, i, :]`` holds A, B, C (row-major 2 x 2) and d for CR. Faces
+whose equations all have a thread (``solve_held_system``, a kernel of its own) need no CR: each thread sets its
+equation in registers and PCR solves them.
 """
 
 import functools
