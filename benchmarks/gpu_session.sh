@@ -62,7 +62,8 @@
 #                                            tail, advance and CPU-against-GPU contact, and the stop inside a graph on the GPU
 #   bash benchmarks/gpu_session.sh mini4    the least of key4 (for a short lease): advance's graphs, the stop inside a graph,
 #                                            the condensed tail and the contact scenes, CPU against GPU
-#   bash benchmarks/gpu_session.sh anatomy4 step_anatomy at 1e4, 2e5, 1.6e7, then at 1e4 and 1.6e7 in .baseline (the tree before)
+#   bash benchmarks/gpu_session.sh anatomy4 step_anatomy at 1e4, 2e5, 1.6e7, then at 1e4 and 1.6e7 in .baseline (the tree before,
+#                                            e.g. a981800: the fourth session's changes side by side)
 #   bash benchmarks/gpu_session.sh phases4  the search phase by phase at 1e4 and 2e5, and the block primitives (a PCR level too)
 #   bash benchmarks/gpu_session.sh rows4    rows per interior thread against a register cap (interior_rows.py --interior
 #                                            march march@48 march@64 at 2e5, 1.6e7, 6.4e7)
