@@ -253,7 +253,7 @@ class Solver:
     # "search" (after the edges, the face body and the condensed tails' kernels, which then run on the whole device
     # and not on the SM the interior leaves free); auto: ``fork_at_for``
     interior_registers = None  # CUDA: at most this many registers a thread of the march (``march_kernel``); None:
-    # the compiler's count (96 / 126, float32 / float64, on sm_90)
+    # the compiler's count (102 / 126, float32 / float64, on sm_90: benchmarks/kernel_registers.py)
     condense_tail_from = "auto"  # contact (either face solve): from this many traction-free nodes beyond observe on,
     # the top face's tail is condensed out of the search, and a free bottom whole (``warpplate.face_tail``); None:
     # never; auto: ``condense_tail_for``
