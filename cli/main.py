@@ -490,9 +490,7 @@ def summary_lines(result) -> list[str]:
     h = result.history
     lines = []
     if h:
-        force = np.array([c.force for c in h])
-        radius = np.array([c.contact_radius for c in h])
-        t = np.array([c.time for c in h])
+        force, radius, t = h.column("force"), h.column("contact_radius"), h.column("time")
         k = int(np.argmin(force))  # compression is negative: the peak is the most negative force
         lines.append(f"peak force P = {force[k]:.5g} at c1 t/H = {t[k]:.4g}")
         j = int(np.argmax(radius))
@@ -503,18 +501,18 @@ def summary_lines(result) -> list[str]:
                      f"c1 t/H = {tt:.4g}")
     else:
         lines.append("no tensile radial surface stress")
+    gone = []
     if h:
-        trials = np.array([c.trials for c in h])
-        released = np.array([c.released for c in h])
-        chatter = sum(c.outcome == "chatter" for c in h)
-        rings = sum(c.zones > 1 or c.inner_radius > 0 for c in h)
+        trials, released, outcome = h.column("trials"), h.column("released"), h.column("outcome")
+        chatter = int(np.sum(outcome == "chatter"))
+        rings = int(np.sum((h.column("zones") > 1) | (h.column("inner_radius") > 0)))
         lines.append(f"contact-edge iteration: trials per step mean {trials.mean():.2f}, max {trials.max()}; "
                      f"{int((released > 0).sum())} steps released {int(released.sum())} contact nodes in tension; "
                      f"{rings} steps with a ring or several zones; {chatter} chatter steps")
-    gone = [c for c in h if c.outcome == "separated"]
-    if gone:
+        gone = np.nonzero(outcome == "separated")[0]
+    if len(gone):
         v0 = result.solver.problem.drive.velocity
-        lines.append(f"indenter separated at c1 t/H = {gone[0].time:.4g}; rebound velocity dp/dt = "
+        lines.append(f"indenter separated at c1 t/H = {h[int(gone[0])].time:.4g}; rebound velocity dp/dt = "
                      f"{h[-1].velocity:.4g} c1 (restitution {-h[-1].velocity / v0:.3f})")
     elif result.solver.problem.drive.impact:
         lines.append("the indenter did not separate before the end of the run")

@@ -34,13 +34,13 @@ class ResolutionChoice:
     pilot_seconds: float
 
     def a_posteriori(self, run) -> float:
-        """The error estimate of a run at ``cells_per_h`` (a ContactRun, or a list of ContactStep) from its
+        """The error estimate of a run at ``cells_per_h`` (a ContactRun, or a ContactHistory) from its
         difference with the finer pilot."""
         n1, n2 = self.pilots[1], self.cells_per_h
         if n2 == n1:
             return self.predicted_error
         if not hasattr(run, "force"):
-            run = _History(np.array([c.time for c in run]), np.array([c.force for c in run]))
+            run = _History(run.column("time"), run.column("force"))
         d = force_difference(self.pilot_history, run)
         return d / abs(1.0 / n1 - 1.0 / n2) / n2
 

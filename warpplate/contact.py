@@ -20,13 +20,14 @@ here and captured with the rest of the step.
 
 from __future__ import annotations
 
-from dataclasses import dataclass, field
+from collections.abc import Sequence
+from dataclasses import dataclass, field, fields
 
 import numpy as np
 
 from . import face_tail as _face_tail
 
-__all__ = ["Contact", "ContactStep", "ContactNotResolved", "peak_tension"]
+__all__ = ["Contact", "ContactHistory", "ContactStep", "ContactNotResolved", "peak_tension"]
 
 MAX_TRIALS = 200
 
@@ -84,11 +85,67 @@ class _DeviceTail:
             self.z = wp.zeros(4 * tail.chunks, dtype=wp.float64)
 
 
+class ContactHistory(Sequence):
+    """The steps of a contact run, kept as columns: ``history[k]`` is step k + 1 as a :class:`ContactStep`,
+    ``column(name)`` one of its fields over every step (a read-only numpy array). ``Contact.record`` appends a
+    block of the device log at a time, with numpy: no Python object per step until one is asked for."""
+
+    FIELDS = tuple(f.name for f in fields(ContactStep))
+
+    def __init__(self):
+        self._n = 0
+        self._data: dict[str, np.ndarray] = {}
+
+    def extend(self, block: dict[str, np.ndarray]) -> None:
+        """Append the steps of ``block`` (every field, arrays of one length)."""
+        m = len(block["step"])
+        if not self._data:
+            self._data = {name: np.empty(max(m, 256), dtype=np.asarray(block[name]).dtype) for name in self.FIELDS}
+        for name in self.FIELDS:
+            a = self._data[name]
+            if self._n + m > len(a):  # (capacity doubled: appending is amortised O(m))
+                grown = np.empty(max(2 * len(a), self._n + m), dtype=a.dtype)
+                grown[:self._n] = a[:self._n]
+                self._data[name] = a = grown
+            a[self._n:self._n + m] = block[name]
+        self._n += m
+
+    def column(self, name: str) -> np.ndarray:
+        """Field ``name`` of ContactStep over every step."""
+        if name not in self.FIELDS:
+            raise KeyError(f"no column {name!r}: allowed {', '.join(self.FIELDS)}")
+        if not self._n:
+            return np.empty(0)
+        view = self._data[name][:self._n]
+        view.flags.writeable = False
+        return view
+
+    def __len__(self) -> int:
+        return self._n
+
+    def __getitem__(self, k):
+        if isinstance(k, slice):
+            return [self[i] for i in range(*k.indices(self._n))]
+        i = k + self._n if k < 0 else k
+        if not 0 <= i < self._n:
+            raise IndexError(f"step index {k} out of range for a history of {self._n} steps")
+        return ContactStep(*(self._data[name][i].item() for name in self.FIELDS))
+
+    def __iter__(self):
+        columns = [self._data[name][:self._n].tolist() for name in self.FIELDS] if self._n else []
+        return (ContactStep(*values) for values in zip(*columns))
+
+
 def peak_tension(history) -> tuple:
-    """The largest tensile sigma_xx (sigma_rr) on the face over the steps of ``history``: (value, x, t)."""
-    if not history:
+    """The largest tensile sigma_xx (sigma_rr) on the face over the steps of ``history`` (a ContactHistory, or a
+    list of ContactStep): (value, x, t), the first step of the largest."""
+    if not len(history):
         return (-np.inf, 0.0, 0.0)
-    best = max(history, key=lambda h: h.max_sigma_xx)
+    if isinstance(history, ContactHistory):
+        k = int(np.argmax(history.column("max_sigma_xx")))
+        best = history[k]
+    else:
+        best = max(history, key=lambda h: h.max_sigma_xx)
     return (best.max_sigma_xx, best.max_sigma_xx_at, best.time)
 
 
@@ -101,14 +158,16 @@ class Contact:
     ``p``, ``p_prev`` and ``force`` and ``separated`` are those of the last step read."""
 
     solver: object
-    history: list = field(default_factory=list)
+    history: ContactHistory = field(default_factory=ContactHistory)
 
     def __post_init__(self):
         s = self.solver
         wp = s._wp
         from .kernels import contact as kernels
+        from .kernels import control
 
         self._k = k = kernels
+        self._k_ctl = control
         p = s.problem
         self.indenter, self.drive = p.indenter, p.drive
         x = self._x_host = s.grid.x  # (the nodes' abscissae, for ``record``)
@@ -211,32 +270,35 @@ class Contact:
     # -- results --------------------------------------------------------------------------------------------
     def record(self, rows: np.ndarray) -> None:
         """Append the steps of the solver's log ``rows`` (kernels.control columns) to ``history``."""
-        from .kernels import control as c
-
+        c = self._k_ctl
         s = self.solver
         x, h, dt, mf = self._x_host, s.grid.h, s.dt, self.mirror_factor
         mass = self.drive.mass if self.drive.impact else 0.0
-        for r in rows.tolist():  # (Python floats: one conversion for the block)
-            n, k = int(r[c.LOG_STEP]), int(r[c.LOG_NODES])
-            v = (r[c.LOG_PENETRATION] - r[c.LOG_PREVIOUS]) / dt
-            kin, strain = mf * r[c.LOG_KINETIC], mf * r[c.LOG_STRAIN]
-            outcome = self._k.OUTCOMES[int(r[c.LOG_OUTCOME])]
-            sxx_node = min(int(r[c.LOG_SXX_NODE]), s.grid.nx - 2)
-            self.history.append(ContactStep(
-                step=n, time=n * dt, penetration=r[c.LOG_PENETRATION],
-                velocity=v, force=r[c.LOG_FORCE],
-                contact_radius=max(k - 0.5, 0.0) * h, contact_nodes=k, trials=int(r[c.LOG_TRIALS]),
-                sweeps=int(r[c.LOG_SWEEPS]), outcome=outcome, tension=r[c.LOG_TENSION] if k > 0 else 0.0,
-                zones=int(r[c.LOG_ZONES]), inner_radius=float(x[int(r[c.LOG_INNER])]) if k > 0 else 0.0,
-                overlap=r[c.LOG_OVERLAP], max_sigma_xx=r[c.LOG_SXX],
-                max_sigma_xx_at=float(x[sxx_node]), plate_kinetic=kin, plate_strain=strain,
-                indenter_kinetic=0.5 * mass * v * v, work=r[c.LOG_WORK], released=int(r[c.LOG_RELEASED]),
-                total_energy=kin + strain + 0.5 * mass * v * v))
-            self.separated = self.separated or outcome == "separated"
-        if len(rows):
-            last = rows[-1]
-            self.p, self.p_prev, self.force = (float(last[c.LOG_PENETRATION]), float(last[c.LOG_PREVIOUS]),
-                                               float(last[c.LOG_FORCE]))
+        r = np.asarray(rows, dtype=np.float64).reshape(-1, c.LOG_COLUMNS)
+        if not len(r):
+            return
+        col = lambda k: r[:, k]  # noqa: E731
+        count = lambda k: r[:, k].astype(np.int64)  # noqa: E731
+        n, k = count(c.LOG_STEP), count(c.LOG_NODES)
+        touching = k > 0
+        v = (col(c.LOG_PENETRATION) - col(c.LOG_PREVIOUS)) / dt
+        kin, strain = mf * col(c.LOG_KINETIC), mf * col(c.LOG_STRAIN)
+        outcome = np.asarray(self._k.OUTCOMES)[count(c.LOG_OUTCOME)]
+        inner = np.where(touching, count(c.LOG_INNER), 0)
+        sxx_node = np.minimum(count(c.LOG_SXX_NODE), s.grid.nx - 2)
+        indenter_kinetic = 0.5 * mass * v * v
+        self.history.extend(dict(
+            step=n, time=n * dt, penetration=col(c.LOG_PENETRATION), velocity=v, force=col(c.LOG_FORCE),
+            contact_radius=np.maximum(k - 0.5, 0.0) * h, contact_nodes=k, trials=count(c.LOG_TRIALS),
+            sweeps=count(c.LOG_SWEEPS), outcome=outcome, tension=np.where(touching, col(c.LOG_TENSION), 0.0),
+            zones=count(c.LOG_ZONES), inner_radius=np.where(touching, x[inner], 0.0), overlap=col(c.LOG_OVERLAP),
+            max_sigma_xx=col(c.LOG_SXX), max_sigma_xx_at=x[sxx_node], released=count(c.LOG_RELEASED),
+            plate_kinetic=kin, plate_strain=strain, indenter_kinetic=indenter_kinetic, work=col(c.LOG_WORK),
+            total_energy=kin + strain + indenter_kinetic))
+        self.separated = self.separated or bool(np.any(outcome == "separated"))
+        last = r[-1]
+        self.p, self.p_prev, self.force = (float(last[c.LOG_PENETRATION]), float(last[c.LOG_PREVIOUS]),
+                                           float(last[c.LOG_FORCE]))
 
     def error_message(self, error: int, step: int) -> str:
         from .kernels import control as c

@@ -101,15 +101,10 @@ def run_contact(problem: Problem, profile_times=(), profile_every: int | None = 
     faces = FaceMonitor(keep_steps=wanted, keep_every=profile_every)
     summary = Simulation(solver, [faces], stop_at_separation=stop_at_separation).run()
     h = solver.contact.history
+    series = ("time", "penetration", "velocity", "force", "contact_radius", "trials", "sweeps", "outcome", "tension",
+              "overlap", "zones", "inner_radius", "released")
     run = ContactRun(
-        problem=problem, x=solver.grid.x.copy(),
-        time=np.array([c.time for c in h]), penetration=np.array([c.penetration for c in h]),
-        velocity=np.array([c.velocity for c in h]), force=np.array([c.force for c in h]),
-        contact_radius=np.array([c.contact_radius for c in h]), trials=np.array([c.trials for c in h]),
-        sweeps=np.array([c.sweeps for c in h]), outcome=np.array([c.outcome for c in h]),
-        tension=np.array([c.tension for c in h]), overlap=np.array([c.overlap for c in h]),
-        zones=np.array([c.zones for c in h]), inner_radius=np.array([c.inner_radius for c in h]),
-        released=np.array([c.released for c in h]),
+        problem=problem, x=solver.grid.x.copy(), **{name: h.column(name).copy() for name in series},
         profile_steps=np.array(faces.kept_steps, dtype=int), profiles={k: np.array(v) for k, v in faces.kept.items()},
         max_tension=peak_tension(h),
     )

@@ -829,7 +829,7 @@ class Solver:
         if done > self._synced:
             log = self._log.numpy() if log is None else log
             rows = log[(np.arange(self._synced, done)) % LOG_ROWS]
-            self.sweeps.extend(int(r) for r in rows[:, c.LOG_SWEEPS])
+            self.sweeps.extend(rows[:, c.LOG_SWEEPS].astype(np.int64).tolist())
             if self.contact is not None:
                 self.contact.record(rows)
             self._synced = done

@@ -166,32 +166,30 @@ class RecordingWriter:
         """Send everything buffered (the contact history since the last flush, the sampled profiles)."""
         rr = self._rr
         rec = self.rec
-        hist = self.solver.contact.history[self._sent:]
-        if hist:
-            steps = np.array([h.step for h in hist], dtype=np.int64)
-            times = np.array([h.time for h in hist], dtype=np.float64)
+        history = self.solver.contact.history
+        if len(history) > self._sent:
+            hist = lambda name: history.column(name)[self._sent:]  # noqa: E731
+            steps = hist("step").astype(np.int64)
+            times = hist("time").astype(np.float64)
             idx = [rr.TimeColumn("step", sequence=steps), rr.TimeColumn("time", duration=times)]
-            cols = {
-                "force": ("contact/force", [h.force for h in hist]),
-                "radius": ("contact/radius", [h.contact_radius for h in hist]),
-                "penetration": ("indenter/penetration", [h.penetration for h in hist]),
-                "velocity": ("indenter/velocity", [h.velocity for h in hist]),
-            }
-            if np.isfinite(hist[-1].total_energy):  # the solver logs energy: every step
-                cols["plate_kinetic"] = ("energy/plate_kinetic", [h.plate_kinetic for h in hist])
-                cols["plate_strain"] = ("energy/plate_strain", [h.plate_strain for h in hist])
-                cols["total"] = ("energy/total", [h.total_energy for h in hist])
+            cols = {"force": ("contact/force", "force"), "radius": ("contact/radius", "contact_radius"),
+                    "penetration": ("indenter/penetration", "penetration"),
+                    "velocity": ("indenter/velocity", "velocity")}
+            if np.isfinite(history[-1].total_energy):  # the solver logs energy: every step
+                cols["plate_kinetic"] = ("energy/plate_kinetic", "plate_kinetic")
+                cols["plate_strain"] = ("energy/plate_strain", "plate_strain")
+                cols["total"] = ("energy/total", "total_energy")
                 if self.impact:
-                    cols["indenter_kinetic"] = ("energy/indenter_kinetic", [h.indenter_kinetic for h in hist])
+                    cols["indenter_kinetic"] = ("energy/indenter_kinetic", "indenter_kinetic")
                 else:
-                    cols["work"] = ("energy/work", [h.work for h in hist])
-            for key, (entity, vals) in cols.items():
-                a = np.asarray(vals, dtype=np.float64)
+                    cols["work"] = ("energy/work", "work")
+            for key, (entity, name) in cols.items():
+                a = hist(name).astype(np.float64)
                 rec.send_columns(entity, indexes=idx, columns=rr.Scalars.columns(scalars=a))
                 self.logged[key].extend(a.tolist())
             self.logged["step"].extend(steps.tolist())
             self.logged["time"].extend(times.tolist())
-            self._sent += len(hist)
+            self._sent = len(history)
         b = self._buf
         m = len(b["step"])
         if m:

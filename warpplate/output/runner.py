@@ -19,7 +19,7 @@ class RunResult:
 
     status: str
     solver: object
-    history: list
+    history: object  # warpplate.contact.ContactHistory (a sequence of ContactStep)
     summary: object | None  # warpplate.simulation.RunSummary (None when interrupted)
     wall_seconds: float
     max_tension: tuple
@@ -68,7 +68,7 @@ def run_with_outputs(problem, *, record: str | Path | None = None, csv: str | Pa
         wall = time.perf_counter() - t0
         if status == "interrupted":
             solver.sync()  # the steps the device finished before the interrupt
-        history = list(solver.contact.history)
+        history = solver.contact.history
         rec_path = csv_path = None
         if writer is not None:
             rec_path = writer.close("completed" if status == "completed"
