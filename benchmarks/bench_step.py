@@ -294,7 +294,10 @@ def run_case(wp, size: int, precision: str, geometry: str, device, device_name: 
         s.interior_registers = interior_registers(interior)
         if fork != "auto":
             s.fork_at = fork
-        s.condense_tail_from = {"auto": s.condense_tail_from, "on": CONDENSE_TAIL_FROM, "off": None}[tail]
+        name, _, chunk = tail.partition("@")
+        s.condense_tail_from = {"auto": s.condense_tail_from, "on": CONDENSE_TAIL_FROM, "off": None}[name]
+        if chunk:
+            s.tail_chunk_nodes = int(chunk)
         s.steps_per_graph = {"auto": s.steps_per_graph, "many": GRAPH_STEPS, "one": (1,)}[graph_steps]
 
     t0 = time.perf_counter()
@@ -411,12 +414,13 @@ def parse_args(argv=None):
                         "(auto: at the search from FORK_AT_SEARCH_FROM grid points, else at the start), at the step's "
                         "start, or just before the one-block search (after the edges, face body and tails); "
                         "several: side by side (column 'fork')")
-    p.add_argument("--tail", nargs="+", choices=("auto", "on", "off"), default=["auto"],
+    p.add_argument("--tail", nargs="+", default=["auto"],
                    help="contact: the top face's traction-free tail condensed out of the search as the solver "
                         "chooses (auto: Solver.condense_tail_from: on CUDA from CONDENSE_TAIL_FROM tail nodes, from "
                         "CONDENSE_TAIL_FROM_FLOAT32_SWEEPS with the float32 sweeps; never on the CPU), from "
-                        "CONDENSE_TAIL_FROM nodes on (on), or never (off); several: side by side (column 'tail': "
-                        "its chunks, - where not condensed)")
+                        "CONDENSE_TAIL_FROM nodes on (on), or never (off); on@N: on, in chunks of at least N nodes "
+                        "(Solver.tail_chunk_nodes, 2 <= N; default face_tail.CHUNK_NODES); several: side by side "
+                        "(column 'tail': its chunks, - where not condensed)")
     p.add_argument("--graph-steps", choices=("auto", "many", "one"), default="auto",
                    help="the steps a graph of Solver.advance (column 'batch') may hold: as the solver chooses "
                         "(auto: Solver.steps_per_graph, GRAPH_STEPS), GRAPH_STEPS (many), or one step a graph "
@@ -437,6 +441,10 @@ def parse_args(argv=None):
         p.error("--repeats must be >= 1")
     if a.copy_mib is not None and a.copy_mib < 256:
         p.error("--copy-mib must be >= 256")
+    for name in a.tail:
+        chunked = re.fullmatch(r"on@(\d{1,5})", name)
+        if name not in ("auto", "on", "off") and not (chunked and int(chunked[1]) >= 2):
+            p.error(f"--tail {name!r} is out of range: allowed auto, on, off or on@N with N >= 2 nodes a chunk")
     for name in a.interior:
         capped = re.fullmatch(r"march@(\d{1,3})", name)
         if name != "march" and not (capped and 16 <= int(capped[1]) <= 255):

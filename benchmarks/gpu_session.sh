@@ -69,6 +69,13 @@
 #                                            march march@48 march@64 at 2e5, 1.6e7, 6.4e7)
 #   bash benchmarks/gpu_session.sh bench4   the contact step, the solver's defaults, at 1e4 .. 6.4e7, the march as
 #                                            compiled and at 64 registers
+#   bash benchmarks/gpu_session.sh tests5   the GPU tests of the direct solve (its PCR on equations divided through by
+#                                            their diagonal blocks, in the field's precision): CPU against GPU, wide faces,
+#                                            the condensed tail (then, with the fifth session's history, advance's graphs)
+#   bash benchmarks/gpu_session.sh measure5 the search phase by phase and its primitives at 1e4 and 2e5, step_anatomy at
+#                                            1e4, 2e5, 1.6e7 here and at 1e4, 2e5 in .baseline (e.g. 88a79d7)
+#   bash benchmarks/gpu_session.sh bench5   the contact step at 1e4 and 2e5, both solves, here and in .baseline side by
+#                                            side, then at 2e5 with the tail condensed in chunks of 16, 8 and 4 nodes
 # (on the GPU host, warp importable: benchmarks/gpu_site.sh packs it into two upload parts; each part fits one 10-minute device call; .baseline is made here before the
 #  call, mkdir .baseline && git archive COMMIT warpplate benchmarks | tar -x -C .baseline, and named in the call's
 #  carry where it is git-ignored, e.g. by .git/info/exclude)
@@ -113,7 +120,7 @@ for part in "$@"; do
       timeout 220 python3 -m pytest -q -s -p no:cacheprovider tests/test_devices.py -k "agree and not random" \
         2>&1 | grep -v "^Module\|^Warp" | tee "$out/devices-solves.log" | tail -8 ;;
     baseline-solves)
-      (cd "$here/.baseline" && PYTHONPATH=${PYTHONPATH:-}:$PWD timeout 170 python3 benchmarks/bench_step.py --device cuda \
+      (cd "$here/.baseline" && PYTHONPATH=$PWD:${PYTHONPATH:-} timeout 170 python3 benchmarks/bench_step.py --device cuda \
         --scene contact --repeats 3 --min-block 0.1 --eager-up-to 0 --sizes 1e4 1.6e7 --copy-mib 512 \
         --face-solve direct sweeps 2>&1) | grep -v "^Module\|^Warp" | tee "$out/bench-contact-solves-baseline.log" | tail -16 ;;
     pcr)
@@ -121,7 +128,7 @@ for part in "$@"; do
         -k "wide_faces or (agree_on_contact and direct) or direct_solve_and_sweeps" 2>&1 \
         | grep -v "^Module\|^Warp" | tee "$out/devices-pcr.log" | tail -8
       for tree in "$here" "$here/.baseline"; do
-        (cd "$tree" && PYTHONPATH=${PYTHONPATH:-}:$PWD timeout 160 python3 benchmarks/bench_step.py --device cuda \
+        (cd "$tree" && PYTHONPATH=$PWD:${PYTHONPATH:-} timeout 160 python3 benchmarks/bench_step.py --device cuda \
           --scene contact --repeats 3 --min-block 0.1 --eager-up-to 0 --sizes 1e4 1.6e7 --copy-mib 512 \
           --face-solve direct sweeps 2>&1) | grep -v "^Module\|^Warp" \
           | tee "$out/bench-contact-solves-$(basename "$tree").log" | tail -14
@@ -202,14 +209,14 @@ for part in "$@"; do
         | grep -v "^Module\|^Warp" | tee "$out/devices-pcr.log" | tail -8
       sizes="1e4 1.6e7"
       for tree in "$here" "$here/.baseline"; do
-        (cd "$tree" && PYTHONPATH=${PYTHONPATH:-}:$PWD timeout 150 python3 benchmarks/bench_step.py --device cuda \
+        (cd "$tree" && PYTHONPATH=$PWD:${PYTHONPATH:-} timeout 150 python3 benchmarks/bench_step.py --device cuda \
           --scene contact --repeats 3 --min-block 0.1 --eager-up-to 0 --sizes $sizes --copy-mib 512 \
           --face-solve direct sweeps 2>&1) | grep -v "^Module\|^Warp" \
           | tee "$out/bench-contact-solves-$(basename "$tree").log" | tail -14
         sizes="1e4"
       done ;;
     baseline)
-      (cd "$here/.baseline" && PYTHONPATH=${PYTHONPATH:-}:$PWD timeout 300 python3 benchmarks/bench_step.py --device cuda \
+      (cd "$here/.baseline" && PYTHONPATH=$PWD:${PYTHONPATH:-} timeout 300 python3 benchmarks/bench_step.py --device cuda \
         --scene contact --repeats 3 --min-block 0.1 --eager-up-to 0 --sizes 1e4 2e5 1.6e7 --copy-mib 512 2>&1) \
         | grep -v "^Module\|^Warp" | tee "$out/bench_contact_baseline.log" | tail -30 ;;
     rows)
@@ -243,7 +250,7 @@ for part in "$@"; do
     anatomy4)
       timeout 200 python3 benchmarks/step_anatomy.py --device cuda --sizes 1e4 2e5 1.6e7 2>&1 \
         | grep -v "^Module\|^Warp" | tee "$out/step-anatomy4.log" | tail -9
-      (cd "$here/.baseline" && PYTHONPATH=${PYTHONPATH:-}:$PWD timeout 120 python3 benchmarks/step_anatomy.py \
+      (cd "$here/.baseline" && PYTHONPATH=$PWD:${PYTHONPATH:-} timeout 120 python3 benchmarks/step_anatomy.py \
         --device cuda --sizes 1e4 1.6e7 2>&1) | grep -v "^Module\|^Warp" | tee "$out/step-anatomy4-baseline.log" | tail -6 ;;
     phases4)
       timeout 200 python3 benchmarks/search_phases.py --device cuda --sizes 1e4 2e5 --steps 30 2>&1 \
@@ -255,6 +262,28 @@ for part in "$@"; do
       timeout 560 python3 benchmarks/bench_step.py --device cuda --scene contact --repeats 3 --min-block 0.1 \
         --eager-up-to 0 --sizes 1e4 2e5 1e6 1.6e7 6.4e7 --copy-mib 512 --interior march march@64 2>&1 \
         | grep -v "^Module\|^Warp" | tee "$out/bench-contact-bench4.log" | tail -30 ;;
+    tests5)
+      timeout 300 python3 -m pytest -q -p no:cacheprovider tests/test_devices.py -rA \
+        -k "agree_on_contact or wide_faces or direct_solve_and_sweeps or condensed or advance_equals" 2>&1 \
+        | grep -v "^Module\|^Warp" | tee "$out/devices-tests5.log" | tail -30 ;;
+    measure5)
+      timeout 100 python3 benchmarks/search_phases.py --device cuda --sizes 1e4 2e5 --steps 30 2>&1 \
+        | grep -v "^Module\|^Warp" | tee "$out/search-phases5.log" | tail -20
+      timeout 120 python3 benchmarks/step_anatomy.py --device cuda --sizes 1e4 2e5 1.6e7 2>&1 \
+        | grep -v "^Module\|^Warp" | tee "$out/step-anatomy5.log" | tail -9
+      (cd "$here/.baseline" && PYTHONPATH=$PWD:${PYTHONPATH:-} timeout 90 python3 benchmarks/step_anatomy.py \
+        --device cuda --sizes 1e4 2e5 2>&1) | grep -v "^Module\|^Warp" | tee "$out/step-anatomy5-baseline.log" | tail -6 ;;
+    bench5)
+      for tree in "$here" "$here/.baseline"; do
+        tag=$([ "$tree" = "$here" ] && echo here || echo baseline)
+        (cd "$tree" && PYTHONPATH=$PWD:${PYTHONPATH:-} timeout 150 python3 benchmarks/bench_step.py --device cuda \
+          --scene contact --repeats 3 --min-block 0.1 --eager-up-to 0 --sizes 1e4 2e5 --copy-mib 256 \
+          --face-solve direct sweeps 2>&1) | grep -v "^Module\|^Warp" | tee "$out/bench-contact5-$tag.log" \
+          | grep -E "^ +[0-9]"
+      done
+      timeout 150 python3 benchmarks/bench_step.py --device cuda --scene contact --repeats 3 --min-block 0.1 \
+        --eager-up-to 0 --sizes 2e5 --copy-mib 256 --tail on on@8 on@4 2>&1 | grep -v "^Module\|^Warp" \
+        | tee "$out/bench-contact5-chunks.log" | grep -E "^ +[0-9]" ;;
     *) echo "unknown part $part"; exit 2 ;;
   esac
   echo "== $part done in $(( $(date +%s) - start )) s"

@@ -41,7 +41,7 @@ import warp as wp  # noqa: E402
 from warpplate.kernels.contact import (STAMP_BODY, STAMP_END, STAMP_NS, STAMP_SET, STAMP_START,  # noqa: E402
                                        STAMP_SUMMARY, TIMED_TRIALS, TRIAL_STAMPS, trial_join, vec12d)
 from warpplate.kernels.control import block_sync, global_ns, sm_clock  # noqa: E402
-from warpplate.kernels.surfaces import PCR_SLOTS, Equation, reduce_stored  # noqa: E402
+from warpplate.kernels.surfaces import PCR_SLOTS, Equation, normalized, reduce_reduced  # noqa: E402
 
 PRIMITIVE_THREADS = 256
 PHASES = ("face body", "set", "solve", "(a),(b)", "tally", "move", "summary", "log row")
@@ -168,12 +168,11 @@ def loop_shared(loops: int, clock: wp.array(dtype=wp.int64), sink: wp.array(dtyp
 
 @wp.kernel
 def loop_pcr(loops: int, clock: wp.array(dtype=wp.int64), sink: wp.array(dtype=wp.float64), h: Any):
-    # a level of the direct solve's parallel cyclic reduction on held equations (``surfaces.solve_face_system``):
-    # both neighbours' equations read from the shared buffer, eliminated (``reduce_stored``, in h's precision),
+    # a level of the direct solve's parallel cyclic reduction on held equations (``surfaces.parallel_reduction``):
+    # both neighbours' equations read from the shared buffer, eliminated (``reduce_reduced``, in h's precision),
     # the result scattered with its barrier; diagonally dominant blocks, so that the values stay finite
     lane = wp.tid()
     n = wp.block_dim()
-    pcr = wp.tile_empty(shape=(2, PCR_SLOTS), dtype=Equation, storage="shared")
     eq = Equation()
     for e in range(4):
         eq[e] = wp.float64(0.1)
@@ -182,17 +181,19 @@ def loop_pcr(loops: int, clock: wp.array(dtype=wp.int64), sink: wp.array(dtype=w
     eq[7] = wp.float64(4.0)
     eq[12] = wp.float64(1.0)
     eq[13] = wp.float64(1.0)
-    wp.tile_scatter_masked(pcr, 0, lane, eq, True)
+    q = normalized(eq, h)
+    pcr = wp.tile_empty(shape=(2, PCR_SLOTS), dtype=type(q), storage="shared")
+    wp.tile_scatter_masked(pcr, 0, lane, q, True)
     src = int(0)
     t0 = sm_clock()
     g0 = global_ns()
     for _ in range(loops):
-        eq = reduce_stored(eq, pcr, src, lane - 1, lane >= 1, lane + 1, lane + 1 < n, h)
-        wp.tile_scatter_masked(pcr, 1 - src, lane, eq, True)
+        q = reduce_reduced(q, pcr, src, lane - 1, lane >= 1, lane + 1, lane + 1 < n)
+        wp.tile_scatter_masked(pcr, 1 - src, lane, q, True)
         src = 1 - src
     loop_end(lane, clock, t0, g0)
     if lane == 0:
-        sink[0] = eq[12]
+        sink[0] = wp.float64(q[8])
 
 
 def primitives(device, loops: int) -> list[tuple[str, float, float]]:
@@ -204,8 +205,8 @@ def primitives(device, loops: int) -> list[tuple[str, float, float]]:
                                 ("a trial's reduction (trial_join)", loop_trial, [sink]),
                                 ("global store, barrier, load", loop_global, [sink]),
                                 ("shared scatter (barrier), load", loop_shared, [sink]),
-                                ("a PCR level, float64 (reduce_stored)", loop_pcr, [sink, wp.float64(0.005)]),
-                                ("a PCR level, float32 (reduce_stored)", loop_pcr, [sink, wp.float32(0.005)])):
+                                ("a PCR level, float64 (reduce_reduced)", loop_pcr, [sink, wp.float64(0.005)]),
+                                ("a PCR level, float32 (reduce_reduced)", loop_pcr, [sink, wp.float32(0.005)])):
         cycles, ns = [], []
         for rep in range(6):
             wp.launch(kernel, dim=PRIMITIVE_THREADS, block_dim=PRIMITIVE_THREADS, inputs=[loops, clock] + extra,

@@ -36,6 +36,7 @@ import time
 
 import warp as wp
 
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), os.pardir))  # (this tree's warpplate)
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 from bench_step import build_contact_solver  # noqa: E402
 

@@ -23,18 +23,20 @@ def _solver(case="sphere", bottom="clamped", poisson=None, cells=24, t_end=5.0, 
     return p, Solver(p)
 
 
-@pytest.mark.parametrize("case,poisson,head", [("sphere", None, 40), ("wedge", None, 40), ("cone", 0.45, 40),
-                                               ("sphere", None, 0), ("wedge", None, 0)])
-def test_tail_solve_equals_a_dense_solve(case, poisson, head):
+@pytest.mark.parametrize("case,poisson,head,chunk", [("sphere", None, 40, CHUNK_NODES), ("wedge", None, 40, CHUNK_NODES),
+                                                     ("cone", 0.45, 40, CHUNK_NODES), ("sphere", None, 0, CHUNK_NODES),
+                                                     ("wedge", None, 0, CHUNK_NODES), ("sphere", None, 40, 4),
+                                                     ("wedge", None, 0, 3)])
+def test_tail_solve_equals_a_dense_solve(case, poisson, head, chunk):
     """T + S x_{M-1} from the chunks' factors, their responses and R^-1 against numpy's dense solve of the tail's
     rows of the face matrix (``Solver.face_matrix``), for random right-hand sides and x_{M-1}; head = 0: a whole
-    free bottom, node 0's u (the axis' / mirror's) held at 0."""
+    free bottom, node 0's u (the axis' / mirror's) held at 0; in chunks of at least ``chunk`` nodes."""
     _, s = _solver(case, "free" if head == 0 else "clamped", poisson=poisson, cells=40)
     side = 1 if head == 0 else 0
     band = s._band.numpy()[side].astype(np.float64)
     m = s.grid.nx - 1
-    tail = FaceTail(band, head, m, fixed=(True, False) if head == 0 else (False, False))
-    assert tail.chunks > 3  # (several chunks: the interfaces' system is exercised)
+    tail = FaceTail(band, head, m, fixed=(True, False) if head == 0 else (False, False), chunk_nodes=chunk)
+    assert tail.chunks > 3 and tail.chunks == min(256, tail.nodes // chunk)  # (the interfaces' system exercised)
     k = s.face_matrix(side)  # -dF/dx: the equations band . x = d are -k x = d
     rng = np.random.default_rng(7)
     d = rng.standard_normal((m - head, 2))
@@ -59,6 +61,8 @@ def test_short_tails_are_refused():
     band = s._band.numpy()[0].astype(np.float64)
     with pytest.raises(ValueError, match="too short"):
         FaceTail(band, 40, 40 + 2 * CHUNK_NODES - 1)
+    with pytest.raises(ValueError, match="chunk_nodes = 1 is out of range"):
+        FaceTail(band, 40, 80, chunk_nodes=1)
 
 
 def test_tail_starts_past_observe():

@@ -194,7 +194,7 @@ class Contact:
             self._no_tail_y = wp.zeros((1, 2), dtype=wp.float64)  # (arguments not read without a tail)
             self._no_chunks = wp.zeros(1, dtype=wp.int32)
         self._head = _face_tail.tail_start(x, p.observe)  # the condensed tail's first node (``tail``)
-        self._tails = {}  # {face nodes the solve moves: its _DeviceTail}
+        self._tails = {}  # {(face nodes the solve moves, chunk nodes): its _DeviceTail}
 
     def stop_at_separation(self, stop: bool = True) -> None:
         """Make the device stop stepping at the step where the indenter leaves the plate."""
@@ -257,15 +257,17 @@ class Contact:
         s = self.solver
         m = min(s._box[1], s.grid.nx - 1)
         start = s.condense_tail_from
-        if not (start is not None and m - self._head >= max(start, 2 * _face_tail.CHUNK_NODES)):
+        chunk = s.tail_chunk_nodes
+        if not (start is not None and m - self._head >= max(start, 2 * chunk)):
             return None
-        if m not in self._tails:
+        if (m, chunk) not in self._tails:
             band = s._band.numpy().astype(np.float64)
-            top = _DeviceTail(s, _face_tail.FaceTail(band[0], self._head, m))
+            top = _DeviceTail(s, _face_tail.FaceTail(band[0], self._head, m, chunk_nodes=chunk))
             if s.free_faces == 2:  # u prescribed at node 0 (the axis / mirror), w too on a full-width grid
-                top.bottom = _DeviceTail(s, _face_tail.FaceTail(band[1], 0, m, fixed=(True, not s.grid.mirror)))
-            self._tails[m] = top
-        return self._tails[m]
+                top.bottom = _DeviceTail(s, _face_tail.FaceTail(band[1], 0, m, fixed=(True, not s.grid.mirror),
+                                                                chunk_nodes=chunk))
+            self._tails[m, chunk] = top
+        return self._tails[m, chunk]
 
     # -- results --------------------------------------------------------------------------------------------
     def record(self, rows: np.ndarray) -> None:

@@ -54,18 +54,21 @@ def tail_start(x: np.ndarray, observe: float) -> int:
 class FaceTail:
     """The set-up of the condensed tail [head, m) of a face: ``coef`` (per tail node, ``COEF`` float64), the
     chunks (``starts``, P + 1 node offsets from ``head``, and ``chunk_of`` each tail node) and ``rinv`` (R^-1,
-    4P x 4P), from the face's band (``Solver._band[side]``, float64) and the widths. ``head`` = 0: the whole face
+    4P x 4P; P: as many chunks of at least ``chunk_nodes`` nodes as fit, at most MAX_CHUNKS), from the face's band (``Solver._band[side]``, float64) and the widths. ``head`` = 0: the whole face
     (a free bottom, which no contact touches: T is its solution, S = 0), with ``fixed`` = the components of node
     0 that are prescribed (the axis' or mirror's u; both on a full-width grid's fixed first node), held at 0."""
 
-    def __init__(self, band: np.ndarray, head: int, m: int, fixed: tuple = (False, False)):
+    def __init__(self, band: np.ndarray, head: int, m: int, fixed: tuple = (False, False),
+                 chunk_nodes: int = CHUNK_NODES):
         n = m - head
-        if head == 1 or n < 2 * CHUNK_NODES:
+        if chunk_nodes < 2:
+            raise ValueError(f"chunk_nodes = {chunk_nodes} is out of range: allowed >= 2")
+        if head == 1 or n < 2 * chunk_nodes:
             raise ValueError(f"tail [{head}, {m}) is too short to condense: allowed head = 0 or >= 2 and at least "
-                             f"{2 * CHUNK_NODES} nodes")
+                             f"{2 * chunk_nodes} nodes")
         self.head, self.m, self.nodes = head, m, n
-        p = self.chunks = max(1, min(MAX_CHUNKS, n // CHUNK_NODES))
-        self.starts = (np.arange(p + 1) * n) // p  # chunk c: tail nodes [starts[c], starts[c+1]), 16+ nodes each
+        p = self.chunks = max(1, min(MAX_CHUNKS, n // chunk_nodes))
+        self.starts = (np.arange(p + 1) * n) // p  # chunk c: tail nodes [starts[c], starts[c+1]), chunk_nodes+ each
         self.chunk_of = np.repeat(np.arange(p), np.diff(self.starts)).astype(np.int32)
         # the tail's blocks (the coupling to the fixed node m removed: its value is in d)
         k = np.arange(head, m)

@@ -9,6 +9,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from .device import numpy_dtype, resident_blocks, select_device, warp_dtype
+from .face_tail import CHUNK_NODES
 from .grid import Grid
 from .problem import Problem
 
@@ -257,6 +258,7 @@ class Solver:
     condense_tail_from = "auto"  # contact (either face solve): from this many traction-free nodes beyond observe on,
     # the top face's tail is condensed out of the search, and a free bottom whole (``warpplate.face_tail``); None:
     # never; auto: ``condense_tail_for``
+    tail_chunk_nodes = CHUNK_NODES  # nodes a chunk of a condensed tail's partitioned solve at least (``face_tail``)
     steps_per_graph = GRAPH_STEPS  # ``advance``: the steps one graph may hold (the largest that fits is launched)
     conditional_steps = False  # each step inside a conditional node (``wp.capture_if`` on the running flag) as
     # well as its kernels' go slots (``kernels.control``), which alone suffice (docs/performance.md, "The step

@@ -414,59 +414,112 @@ def reduce_equation(system: wp.array3d(dtype=Any), src: int, dst: int, k: int, s
 
 PCR_SLOTS = wp.constant(256)  # equations the shared buffer of parallel cyclic reduction holds (the CUDA block's
 # threads, ``solver.FACE_BLOCK``)
-Equation = wp.types.vector(length=14, dtype=wp.float64)  # one equation, A B C d as in ``system``, in that buffer
-# (float64 whatever the field's precision: a float32 value is stored and read back exactly)
+Equation = wp.types.vector(length=14, dtype=wp.float64)  # one equation, A B C d as in ``system`` (float64 whatever
+# the field's precision: a float32 value is stored and read back exactly)
+# one equation of the parallel cyclic reduction divided through by its diagonal block, in the field's precision:
+#   x_k + A x_{k-t} + C x_{k+t} = d     A (0-3), C (4-7), d (8, 9)
+Reduced32 = wp.types.vector(length=10, dtype=wp.float32)
+Reduced64 = wp.types.vector(length=10, dtype=wp.float64)
 
 
 @wp.func
-def fold_stored(eq: Equation, n: Equation, toward: int, b0: Any, b1: Any, b2: Any, b3: Any, d0: Any, d1: Any):
-    # ``fold_neighbour`` with both equations held (eq: k's, n: its neighbour's), in the field's precision
-    e0, e1, e2, e3 = eliminator(type(b0)(eq[toward]), type(b0)(eq[toward + 1]), type(b0)(eq[toward + 2]),
-                                type(b0)(eq[toward + 3]), type(b0)(n[4]), type(b0)(n[5]), type(b0)(n[6]),
-                                type(b0)(n[7]))
-    c0, c1, c2, c3 = product22(e0, e1, e2, e3, type(b0)(n[toward]), type(b0)(n[toward + 1]),
-                               type(b0)(n[toward + 2]), type(b0)(n[toward + 3]))
-    back = 8 - toward
-    q0, q1, q2, q3 = product22(e0, e1, e2, e3, type(b0)(n[back]), type(b0)(n[back + 1]), type(b0)(n[back + 2]),
-                               type(b0)(n[back + 3]))
-    dn0 = type(b0)(n[12])
-    dn1 = type(b0)(n[13])
-    return (c0, c1, c2, c3, b0 + q0, b1 + q1, b2 + q2, b3 + q3, d0 + e0 * dn0 + e1 * dn1,
-            d1 + e2 * dn0 + e3 * dn1)
+def reduced_like(h: wp.float32):
+    return Reduced32()
 
 
 @wp.func
-def with_block(eq: Equation, at: int, x0: Any, x1: Any, x2: Any, x3: Any):
-    # eq with the 2 x 2 block stored from entry `at` (0: A, 4: B, 8: C) set to [x0 x1; x2 x3]
-    out = eq
-    out[at] = wp.float64(x0)
-    out[at + 1] = wp.float64(x1)
-    out[at + 2] = wp.float64(x2)
-    out[at + 3] = wp.float64(x3)
-    return out
+def reduced_like(h: wp.float64):
+    return Reduced64()
 
 
 @wp.func
-def reduce_stored(eq: Equation, pcr: Any, src: int, lo: int, has_lo: bool, hi: int, has_hi: bool, h: Any):
-    # ``reduce_equation`` on a held equation: eq with its neighbours (k - s, k + s) eliminated, their equations
-    # read from the shared buffer's half `src` at slots lo and hi, each just before it is folded in (so that
-    # one neighbour's equation at a time takes registers)
-    out = Equation()  # (no neighbour k - s: A = 0; none at k + s: C = 0)
+def inverse22(b0: Any, b1: Any, b2: Any, b3: Any):
+    # [b0 b1; b2 b3]^-1, each entry divided by the determinant (so that a prescribed row, [0 1] or [1 0], stays
+    # exact through the reduction: its value comes out bit for bit)
+    det = b0 * b3 - b1 * b2
+    return b3 / det, -b1 / det, -b2 / det, b0 / det
+
+
+@wp.func
+def normalized(eq: Equation, h: Any):
+    # A x_{k-t} + B x_k + C x_{k+t} = d divided through by B: (B^-1 A, B^-1 C, B^-1 d), in h's precision
     b0 = h.dtype(eq[4])
     b1 = h.dtype(eq[5])
     b2 = h.dtype(eq[6])
     b3 = h.dtype(eq[7])
+    i0, i1, i2, i3 = inverse22(b0, b1, b2, b3)
+    q = reduced_like(h)
+    for at in range(2):  # A, then C
+        e = 8 * at
+        p0, p1, p2, p3 = product22(i0, i1, i2, i3, h.dtype(eq[e]), h.dtype(eq[e + 1]), h.dtype(eq[e + 2]),
+                                   h.dtype(eq[e + 3]))
+        q[4 * at] = p0
+        q[4 * at + 1] = p1
+        q[4 * at + 2] = p2
+        q[4 * at + 3] = p3
     d0 = h.dtype(eq[12])
     d1 = h.dtype(eq[13])
+    q[8] = i0 * d0 + i1 * d1
+    q[9] = i2 * d0 + i3 * d1
+    return q
+
+
+@wp.func
+def reduce_reduced(q: Any, pcr: Any, src: int, lo: int, has_lo: bool, hi: int, has_hi: bool):
+    # a level of parallel cyclic reduction on held equations: q, x_k + A x_{k-t} + C x_{k+t} = d, with its
+    # neighbours' (read from the shared buffer's half `src`, slots lo and hi, each just before it is folded in)
+    #   x_{k-t} + A_l x_{k-2t} + C_l x_k = d_l,   x_{k+t} + A_h x_k + C_h x_{k+2t} = d_h
+    # substituted: M x_k - A A_l x_{k-2t} - C C_h x_{k+2t} = d - A d_l - C d_h, M = I - A C_l - C A_h, then
+    # divided through by M (no neighbour k - t: A = 0; none at k + t: C = 0)
+    zero = type(q[0])(0.0)
+    m0 = type(q[0])(1.0)
+    m1 = zero
+    m2 = zero
+    m3 = m0
+    a0 = zero
+    a1 = zero
+    a2 = zero
+    a3 = zero
+    c0 = zero
+    c1 = zero
+    c2 = zero
+    c3 = zero
+    r0 = q[8]
+    r1 = q[9]
     if has_lo:
-        a0, a1, a2, a3, b0, b1, b2, b3, d0, d1 = fold_stored(eq, pcr[src, lo], 0, b0, b1, b2, b3, d0, d1)
-        out = with_block(out, 0, a0, a1, a2, a3)
+        n = pcr[src, lo]
+        p0, p1, p2, p3 = product22(q[0], q[1], q[2], q[3], n[4], n[5], n[6], n[7])
+        m0 = m0 - p0
+        m1 = m1 - p1
+        m2 = m2 - p2
+        m3 = m3 - p3
+        a0, a1, a2, a3 = product22(-q[0], -q[1], -q[2], -q[3], n[0], n[1], n[2], n[3])
+        r0 = r0 - q[0] * n[8] - q[1] * n[9]
+        r1 = r1 - q[2] * n[8] - q[3] * n[9]
     if has_hi:
-        c0, c1, c2, c3, b0, b1, b2, b3, d0, d1 = fold_stored(eq, pcr[src, hi], 8, b0, b1, b2, b3, d0, d1)
-        out = with_block(out, 8, c0, c1, c2, c3)
-    out = with_block(out, 4, b0, b1, b2, b3)
-    out[12] = wp.float64(d0)
-    out[13] = wp.float64(d1)
+        n = pcr[src, hi]
+        p0, p1, p2, p3 = product22(q[4], q[5], q[6], q[7], n[0], n[1], n[2], n[3])
+        m0 = m0 - p0
+        m1 = m1 - p1
+        m2 = m2 - p2
+        m3 = m3 - p3
+        c0, c1, c2, c3 = product22(-q[4], -q[5], -q[6], -q[7], n[4], n[5], n[6], n[7])
+        r0 = r0 - q[4] * n[8] - q[5] * n[9]
+        r1 = r1 - q[6] * n[8] - q[7] * n[9]
+    i0, i1, i2, i3 = inverse22(m0, m1, m2, m3)
+    x0, x1, x2, x3 = product22(i0, i1, i2, i3, a0, a1, a2, a3)
+    y0, y1, y2, y3 = product22(i0, i1, i2, i3, c0, c1, c2, c3)
+    out = q
+    out[0] = x0
+    out[1] = x1
+    out[2] = x2
+    out[3] = x3
+    out[4] = y0
+    out[5] = y1
+    out[6] = y2
+    out[7] = y3
+    out[8] = i0 * r0 + i1 * r1
+    out[9] = i2 * r0 + i3 * r1
     return out
 
 
@@ -544,28 +597,30 @@ def face_equation(u: wp.array2d(dtype=Any), w: wp.array2d(dtype=Any), top_mode: 
 @wp.func
 def parallel_reduction(eq: Equation, mine: bool, lane: int, k: int, base: int, m: int, h: Any):
     # parallel cyclic reduction on the equations at the multiples k of base (faces * left <= the slots): thread
-    # `lane` holds its equation `eq` (``mine``) in registers, all of them reduced at each stride t through the
-    # block's shared buffer (two halves, ping-pong: a level reads one and writes the other, its barrier in the
-    # write), until each stands alone; returns it (every thread must call this)
-    pcr = wp.tile_empty(shape=(2, PCR_SLOTS), dtype=Equation, storage="shared")
-    wp.tile_scatter_masked(pcr, 0, lane, eq, mine)
+    # `lane` holds its equation `eq` (``mine``), divided through by its diagonal block (``normalized``), in
+    # registers; all of them reduced at each stride t through the block's shared buffer (two halves, ping-pong:
+    # a level reads one and writes the other, its barrier in the write), until each stands alone, x_k = d; returns
+    # that d (every thread must call this)
+    q = reduced_like(h)
+    if mine:
+        q = normalized(eq, h)
+    pcr = wp.tile_empty(shape=(2, PCR_SLOTS), dtype=type(q), storage="shared")
+    wp.tile_scatter_masked(pcr, 0, lane, q, mine)
     src = int(0)
     t = base
     while t < m:
         if mine:
             step = t / base
-            eq = reduce_stored(eq, pcr, src, lane - step, k >= t, lane + step, k + t < m, h)
-        wp.tile_scatter_masked(pcr, 1 - src, lane, eq, mine)
+            q = reduce_reduced(q, pcr, src, lane - step, k >= t, lane + step, k + t < m)
+        wp.tile_scatter_masked(pcr, 1 - src, lane, q, mine)
         src = 1 - src
         t = 2 * t
-    return eq
+    return q[8], q[9]
 
 
 @wp.func
-def store_alone(u: wp.array2d(dtype=Any), w: wp.array2d(dtype=Any), eq: Equation, j: int, k: int, h: Any):
-    # an equation that stands alone (B x = d) solved into face node k of row j; 1 if the value is not finite
-    x0, x1 = solve22(h.dtype(eq[4]), h.dtype(eq[5]), h.dtype(eq[6]), h.dtype(eq[7]), h.dtype(eq[12]),
-                     h.dtype(eq[13]))
+def store_solved(u: wp.array2d(dtype=Any), w: wp.array2d(dtype=Any), x0: Any, x1: Any, j: int, k: int):
+    # a solved face node k of row j; 1 if the value is not finite
     u[j, k] = x0
     w[j, k] = x1
     if not (wp.isfinite(x0) and wp.isfinite(x1)):
@@ -635,9 +690,9 @@ def solve_face_system(
         if mine:
             for e in range(EQUATION):
                 eq[e] = wp.float64(system[side, k, e])
-        eq = parallel_reduction(eq, mine, lane, k, base, m, h)
+        x0, x1 = parallel_reduction(eq, mine, lane, k, base, m, h)
         if mine:
-            bad = store_alone(u, w, eq, side * (ny - 1), k, h)
+            bad = store_solved(u, w, x0, x1, side * (ny - 1), k)
     else:  # one equation a face left (few threads): solve them
         node = lane
         while node < faces * left:
@@ -719,10 +774,10 @@ def solve_held_system(
     if mine:
         eq = face_equation(u, w, top_mode, top_value, band, body, h, axisymmetric, mirror, side * (ny - 1),
                            side, k, m, closed, tail, tail_z)
-    eq = parallel_reduction(eq, mine, lane, k, 1, m, h)
+    x0, x1 = parallel_reduction(eq, mine, lane, k, 1, m, h)
     bad = int(0)
     if mine:
-        bad = store_alone(u, w, eq, side * (ny - 1), k, h)
+        bad = store_solved(u, w, x0, x1, side * (ny - 1), k)
     block_sync()
     return bad
 
