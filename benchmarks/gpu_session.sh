@@ -71,7 +71,7 @@
 #                                            compiled and at 64 registers
 #   bash benchmarks/gpu_session.sh tests5   the GPU tests of the direct solve (its PCR on equations divided through by
 #                                            their diagonal blocks, in the field's precision): CPU against GPU, wide faces,
-#                                            the condensed tail (then, with the fifth session's history, advance's graphs)
+#                                            the condensed tail
 #   bash benchmarks/gpu_session.sh measure5 the search phase by phase and its primitives at 1e4 and 2e5, step_anatomy at
 #                                            1e4, 2e5, 1.6e7 here and at 1e4, 2e5 in .baseline (e.g. 88a79d7)
 #   bash benchmarks/gpu_session.sh bench5   the contact step at 1e4 and 2e5, both solves, here and in .baseline side by
@@ -264,7 +264,7 @@ for part in "$@"; do
         | grep -v "^Module\|^Warp" | tee "$out/bench-contact-bench4.log" | tail -30 ;;
     tests5)
       timeout 300 python3 -m pytest -q -p no:cacheprovider tests/test_devices.py -rA \
-        -k "agree_on_contact or wide_faces or direct_solve_and_sweeps or condensed or advance_equals" 2>&1 \
+        -k "agree_on_contact or wide_faces or condensed" 2>&1 \
         | grep -v "^Module\|^Warp" | tee "$out/devices-tests5.log" | tail -30 ;;
     measure5)
       timeout 100 python3 benchmarks/search_phases.py --device cuda --sizes 1e4 2e5 --steps 30 2>&1 \

@@ -7,7 +7,7 @@ the solver's defaults) this captures graphs of ``--steps`` (32) copies of each o
     go            the step's launches (the second stream forked and joined as the solver does), with nothing
                   around them: its kernels' go slots alone skip a step after the device stopped (``kernels.control``)
     conditional   the same, each copy inside a conditional node (``wp.capture_if`` on the device's running flag),
-                  as ``Solver.conditional_steps = True`` captures it
+                  as the solver captured its steps before the go slots (the node's cost, for the record)
     search        the contact search alone (``Contact.search``: the face body, the tails if condensed, the
                   one-block search), one stream
     body          what of it comes before the one-block search (``Contact.face_body``: the face body's kernel on

@@ -59,9 +59,8 @@ def _cuda_available() -> bool:
 @pytest.mark.parametrize("stop", ["separation", "error"])
 def test_a_stop_inside_a_graph_skips_its_later_steps(stop, device):
     """A device stop (the requested stop at separation; a contact beyond observe, an error) inside a graph of
-    several steps: the graph's later steps do nothing (``kernels.control``'s go slots, with and without each
-    step's conditional node, ``Solver.conditional_steps``), so the run ends at the same step, with the same field
-    and history, as one step a call."""
+    several steps: the graph's later steps do nothing (``kernels.control``'s go slots), so the run ends at the
+    same step, with the same field and history, as one step a call."""
     import dataclasses
 
     from warpplate.contact import ContactNotResolved
@@ -70,10 +69,8 @@ def test_a_stop_inside_a_graph_skips_its_later_steps(stop, device):
     if stop == "error":
         problem = dataclasses.replace(problem, observe=0.4)
     runs = []
-    for batched, flip in ((False, False), (True, False), (True, True)):
+    for batched in (False, True):
         s = Solver(problem)
-        if flip:
-            s.conditional_steps = not s.conditional_steps
         s.contact.stop_at_separation()
         error = None
         try:

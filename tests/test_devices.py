@@ -322,12 +322,10 @@ def test_condensed_tail_on_gpu(precision, tol, face_solve, monkeypatch):
 
 
 @pytest.mark.skipif(not _cuda_available(), reason="no CUDA device here (CI has none; run on a GPU machine)")
-@pytest.mark.parametrize("conditional", [True, False])
 @pytest.mark.parametrize("precision", ["float64", "float32"])
-def test_advance_equals_single_steps_on_gpu(precision, conditional, monkeypatch):
+def test_advance_equals_single_steps_on_gpu(precision, monkeypatch):
     """``Solver.advance``'s graphs of several steps (two streams, the spare SM, the growing boxes) give the history
-    and field of one graph a step, bit for bit; with each step in a conditional node and without
-    (``Solver.conditional_steps``, the one-step run keeping its default)."""
+    and field of one graph a step, bit for bit."""
     import warpplate.solver as solver_module
     from warpplate.scenes import paper_case
 
@@ -335,7 +333,6 @@ def test_advance_equals_single_steps_on_gpu(precision, conditional, monkeypatch)
     monkeypatch.setattr(Solver, "steps_per_graph", solver_module.GRAPH_STEPS)  # (the default, made sure of)
     problem = paper_case("sphere", "free", cells_per_h=24, t_end=10.0, device="cuda", precision=precision)
     one, many = Solver(problem), Solver(problem)
-    many.conditional_steps = conditional
     for _ in range(one.n_steps):
         one.step()
     many.advance(many.n_steps)

@@ -54,7 +54,7 @@ def test_row_blocks_with_far_field_edges_are_bitwise_equal_to_one_launch(monkeyp
 
 
 def test_a_failed_graph_capture_falls_back_to_eager_launches(monkeypatch):
-    """If the device cannot capture the step (a driver without conditional nodes, a capture error), the solver
+    """If the device cannot capture the step (a capture error), the solver
     warns once and runs the same launches eagerly: the same history bit for bit."""
     import pytest
 

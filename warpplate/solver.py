@@ -260,9 +260,6 @@ class Solver:
     # never; auto: ``condense_tail_for``
     tail_chunk_nodes = CHUNK_NODES  # nodes a chunk of a condensed tail's partitioned solve at least (``face_tail``)
     steps_per_graph = GRAPH_STEPS  # ``advance``: the steps one graph may hold (the largest that fits is launched)
-    conditional_steps = False  # each step inside a conditional node (``wp.capture_if`` on the running flag) as
-    # well as its kernels' go slots (``kernels.control``), which alone suffice (docs/performance.md, "The step
-    # without a conditional node")
 
     def __init__(self, problem: Problem, grid: Grid | None = None, *, _time_step: float | None = None):
         import warp as wp
@@ -477,7 +474,7 @@ class Solver:
                 while self.use_graphs and graphs is None:
                     side = self.overlapped(not threaded)
                     key = (box, threaded, self._dt2, self.log_energy, side, self.spare_sm,  # (captured again if dt
-                           self.interior_registers, self.fork_at, self.conditional_steps, k)  # or the launches changed)
+                           self.interior_registers, self.fork_at, k)  # or the launches changed)
                     if key not in self._graphs:
                         try:
                             self._graphs[key] = self._capture(box, interior=not threaded, steps=k)
@@ -498,7 +495,7 @@ class Solver:
                     wp.capture_launch(graphs[s.step % 2])
                 else:
                     k = 1
-                    self._one_step(box, interior=not threaded)
+                    self._step_body(box, interior=not threaded)
             s.swap(self.dt, k)
             steps -= k
             if self.device.is_cpu or not graphs or s.step - self._synced >= LOG_ROWS:
@@ -506,11 +503,9 @@ class Solver:
 
     def _capture(self, box, interior: bool, steps: int = 1):
         """The step captured ``steps`` times in a graph, for each parity of the level count at its start
-        (graphs[p] serves a start at level count p mod 2); [] if this device cannot capture the step's condition
-        (CUDA conditional nodes need CUDA 12.4)."""
+        (graphs[p] serves a start at level count p mod 2). No conditional node: the kernels' go slots skip the
+        steps after the device stopped (``kernels.control``)."""
         wp = self._wp
-        if self.device.is_cuda and not wp.is_conditional_graph_supported():
-            return []
         graphs = [None, None]
         if self.overlapped(interior) and self.spare_sm:
             self._spare_sm()  # (loads the interior for its block size before the capture)
@@ -522,7 +517,7 @@ class Solver:
                     swapped += 1
                 with wp.ScopedCapture(device=self.device) as cap:
                     for _ in range(steps):
-                        self._one_step(box, interior=interior)
+                        self._step_body(box, interior=interior)
                         self.state.swap(self.dt)
                         swapped += 1
                 graphs[parity] = cap.graph
@@ -542,13 +537,6 @@ class Solver:
         return (self.overlap and interior and self._two_streams and not self.far_field
                 and self._interior_width(self._box[1]) > 0
                 and len(self._row_blocks) == 1 and self._row_blocks[0][1] - self._row_blocks[0][0] > 1)
-
-    def _one_step(self, box, interior: bool) -> None:
-        """One step's launches as captured or run: inside a conditional node with ``conditional_steps``."""
-        if self.conditional_steps:
-            self._wp.capture_if(self._running, self._step_body, box=box, interior=interior)
-        else:
-            self._step_body(box, interior)
 
     def _step_body(self, box, interior: bool = True) -> None:
         """The step's launches, each with the go slot of the step's level parity (``kernels.control``: a step
