@@ -509,7 +509,7 @@ def reduce_reduced(q: Any, pcr: Any, src: int, lo: int, has_lo: bool, hi: int, h
     i0, i1, i2, i3 = inverse22(m0, m1, m2, m3)
     x0, x1, x2, x3 = product22(i0, i1, i2, i3, a0, a1, a2, a3)
     y0, y1, y2, y3 = product22(i0, i1, i2, i3, c0, c1, c2, c3)
-    out = q
+    out = type(q)()
     out[0] = x0
     out[1] = x1
     out[2] = x2
