@@ -76,6 +76,8 @@
 #                                            1e4, 2e5, 1.6e7 here and at 1e4, 2e5 in .baseline (e.g. 88a79d7)
 #   bash benchmarks/gpu_session.sh bench5   the contact step at 1e4 and 2e5, both solves, here and in .baseline side by
 #                                            side, then at 2e5 with the tail condensed in chunks of 16, 8 and 4 nodes
+#   bash benchmarks/gpu_session.sh short5   the least of them for a short lease: tests5, the contact step at 1e4 and 2e5
+#                                            (both solves) here and in .baseline, the search's phases at 1e4
 # (on the GPU host, warp importable: benchmarks/gpu_site.sh packs it into two upload parts; each part fits one 10-minute device call; .baseline is made here before the
 #  call, mkdir .baseline && git archive COMMIT warpplate benchmarks | tar -x -C .baseline, and named in the call's
 #  carry where it is git-ignored, e.g. by .git/info/exclude)
@@ -284,6 +286,19 @@ for part in "$@"; do
       timeout 150 python3 benchmarks/bench_step.py --device cuda --scene contact --repeats 3 --min-block 0.1 \
         --eager-up-to 0 --sizes 2e5 --copy-mib 256 --tail on on@8 on@4 2>&1 | grep -v "^Module\|^Warp" \
         | tee "$out/bench-contact5-chunks.log" | grep -E "^ +[0-9]" ;;
+    short5)
+      timeout 200 python3 -m pytest -q -p no:cacheprovider tests/test_devices.py -rA \
+        -k "agree_on_contact or wide_faces or condensed" 2>&1 \
+        | grep -v "^Module\|^Warp" | tee "$out/devices-short5.log" | tail -16
+      for tree in "$here" "$here/.baseline"; do
+        tag=$([ "$tree" = "$here" ] && echo here || echo baseline)
+        (cd "$tree" && PYTHONPATH=$PWD:${PYTHONPATH:-} timeout 100 python3 benchmarks/bench_step.py --device cuda \
+          --scene contact --repeats 3 --min-block 0.1 --eager-up-to 0 --sizes 1e4 2e5 --copy-mib 256 \
+          --face-solve direct sweeps 2>&1) | grep -v "^Module\|^Warp" | tee "$out/bench-contact-short5-$tag.log" \
+          | grep -E "^ +[0-9]"
+      done
+      timeout 60 python3 benchmarks/search_phases.py --device cuda --sizes 1e4 --steps 30 2>&1 \
+        | grep -v "^Module\|^Warp" | tee "$out/search-phases-short5.log" | tail -14 ;;
     *) echo "unknown part $part"; exit 2 ;;
   esac
   echo "== $part done in $(( $(date +%s) - start )) s"
