@@ -87,6 +87,14 @@ mkdir -p "$out"
 export PYTHONUNBUFFERED=1
 here=$(cd "$(dirname "$0")/.." && pwd)
 nvidia-smi --query-gpu=name,driver_version,memory.total,clocks.max.sm --format=csv >"$out/gpu.txt"
+both_trees() {  # the contact step at 1e4 and 2e5, both solves, here and in .baseline: both_trees TIMEOUT TAG
+  for tree in "$here" "$here/.baseline"; do
+    tag=$([ "$tree" = "$here" ] && echo here || echo baseline)
+    (cd "$tree" && PYTHONPATH=$PWD:${PYTHONPATH:-} timeout "$1" python3 benchmarks/bench_step.py --device cuda \
+      --scene contact --repeats 3 --min-block 0.1 --eager-up-to 0 --sizes 1e4 2e5 --copy-mib 256 \
+      --face-solve direct sweeps 2>&1) | grep -v "^Module\|^Warp" | tee "$out/bench-$2-$tag.log" | grep -E "^ +[0-9]"
+  done
+}
 for part in "$@"; do
   start=$(date +%s)
   case $part in
@@ -276,13 +284,7 @@ for part in "$@"; do
       (cd "$here/.baseline" && PYTHONPATH=$PWD:${PYTHONPATH:-} timeout 90 python3 benchmarks/step_anatomy.py \
         --device cuda --sizes 1e4 2e5 2>&1) | grep -v "^Module\|^Warp" | tee "$out/step-anatomy5-baseline.log" | tail -6 ;;
     bench5)
-      for tree in "$here" "$here/.baseline"; do
-        tag=$([ "$tree" = "$here" ] && echo here || echo baseline)
-        (cd "$tree" && PYTHONPATH=$PWD:${PYTHONPATH:-} timeout 150 python3 benchmarks/bench_step.py --device cuda \
-          --scene contact --repeats 3 --min-block 0.1 --eager-up-to 0 --sizes 1e4 2e5 --copy-mib 256 \
-          --face-solve direct sweeps 2>&1) | grep -v "^Module\|^Warp" | tee "$out/bench-contact5-$tag.log" \
-          | grep -E "^ +[0-9]"
-      done
+      both_trees 150 contact5
       timeout 150 python3 benchmarks/bench_step.py --device cuda --scene contact --repeats 3 --min-block 0.1 \
         --eager-up-to 0 --sizes 2e5 --copy-mib 256 --tail on on@8 on@4 2>&1 | grep -v "^Module\|^Warp" \
         | tee "$out/bench-contact5-chunks.log" | grep -E "^ +[0-9]" ;;
@@ -290,13 +292,7 @@ for part in "$@"; do
       timeout 200 python3 -m pytest -q -p no:cacheprovider tests/test_devices.py -rA \
         -k "agree_on_contact or wide_faces or condensed" 2>&1 \
         | grep -v "^Module\|^Warp" | tee "$out/devices-short5.log" | tail -16
-      for tree in "$here" "$here/.baseline"; do
-        tag=$([ "$tree" = "$here" ] && echo here || echo baseline)
-        (cd "$tree" && PYTHONPATH=$PWD:${PYTHONPATH:-} timeout 100 python3 benchmarks/bench_step.py --device cuda \
-          --scene contact --repeats 3 --min-block 0.1 --eager-up-to 0 --sizes 1e4 2e5 --copy-mib 256 \
-          --face-solve direct sweeps 2>&1) | grep -v "^Module\|^Warp" | tee "$out/bench-contact-short5-$tag.log" \
-          | grep -E "^ +[0-9]"
-      done
+      both_trees 100 contact-short5
       timeout 60 python3 benchmarks/search_phases.py --device cuda --sizes 1e4 --steps 30 2>&1 \
         | grep -v "^Module\|^Warp" | tee "$out/search-phases-short5.log" | tail -14 ;;
     *) echo "unknown part $part"; exit 2 ;;

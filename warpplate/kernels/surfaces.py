@@ -465,6 +465,19 @@ def normalized(eq: Equation, h: Any):
 
 
 @wp.func
+def substitute(q: Any, n: Any, at: int, m0: Any, m1: Any, m2: Any, m3: Any, r0: Any, r1: Any):
+    # q's coupling Q = q[at:at+4] (at = 0: A, to x_{k-t}; 4: C, to x_{k+t}) with that neighbour's equation n
+    # substituted: M -= Q N_back (N_back: n's coupling back to x_k, the other block), r -= Q d_n; returns M, r
+    # and the new coupling -Q N_at (to x_{k-+2t})
+    back = 4 - at
+    p0, p1, p2, p3 = product22(q[at], q[at + 1], q[at + 2], q[at + 3], n[back], n[back + 1], n[back + 2],
+                               n[back + 3])
+    c0, c1, c2, c3 = product22(-q[at], -q[at + 1], -q[at + 2], -q[at + 3], n[at], n[at + 1], n[at + 2], n[at + 3])
+    return (m0 - p0, m1 - p1, m2 - p2, m3 - p3, r0 - q[at] * n[8] - q[at + 1] * n[9],
+            r1 - q[at + 2] * n[8] - q[at + 3] * n[9], c0, c1, c2, c3)
+
+
+@wp.func
 def reduce_reduced(q: Any, pcr: Any, src: int, lo: int, has_lo: bool, hi: int, has_hi: bool):
     # a level of parallel cyclic reduction on held equations: q, x_k + A x_{k-t} + C x_{k+t} = d, with its
     # neighbours' (read from the shared buffer's half `src`, slots lo and hi, each just before it is folded in)
@@ -487,25 +500,9 @@ def reduce_reduced(q: Any, pcr: Any, src: int, lo: int, has_lo: bool, hi: int, h
     r0 = q[8]
     r1 = q[9]
     if has_lo:
-        n = pcr[src, lo]
-        p0, p1, p2, p3 = product22(q[0], q[1], q[2], q[3], n[4], n[5], n[6], n[7])
-        m0 = m0 - p0
-        m1 = m1 - p1
-        m2 = m2 - p2
-        m3 = m3 - p3
-        a0, a1, a2, a3 = product22(-q[0], -q[1], -q[2], -q[3], n[0], n[1], n[2], n[3])
-        r0 = r0 - q[0] * n[8] - q[1] * n[9]
-        r1 = r1 - q[2] * n[8] - q[3] * n[9]
+        m0, m1, m2, m3, r0, r1, a0, a1, a2, a3 = substitute(q, pcr[src, lo], 0, m0, m1, m2, m3, r0, r1)
     if has_hi:
-        n = pcr[src, hi]
-        p0, p1, p2, p3 = product22(q[4], q[5], q[6], q[7], n[0], n[1], n[2], n[3])
-        m0 = m0 - p0
-        m1 = m1 - p1
-        m2 = m2 - p2
-        m3 = m3 - p3
-        c0, c1, c2, c3 = product22(-q[4], -q[5], -q[6], -q[7], n[4], n[5], n[6], n[7])
-        r0 = r0 - q[4] * n[8] - q[5] * n[9]
-        r1 = r1 - q[6] * n[8] - q[7] * n[9]
+        m0, m1, m2, m3, r0, r1, c0, c1, c2, c3 = substitute(q, pcr[src, hi], 4, m0, m1, m2, m3, r0, r1)
     i0, i1, i2, i3 = inverse22(m0, m1, m2, m3)
     x0, x1, x2, x3 = product22(i0, i1, i2, i3, a0, a1, a2, a3)
     y0, y1, y2, y3 = product22(i0, i1, i2, i3, c0, c1, c2, c3)
