@@ -22,58 +22,71 @@ def _row(step, nodes, inner, outcome, sxx_node, pen=0.01, prev=0.009):
     return r
 
 
+def _expected(s, r) -> ContactStep:
+    """Log row ``r`` of solver ``s`` as a ContactStep, by the definitions of its fields, one row at a time."""
+    g, mass = s.grid, (s.contact.drive.mass if s.contact.drive.impact else 0.0)
+    n, nodes = int(r[c.LOG_STEP]), int(r[c.LOG_NODES])
+    v = (r[c.LOG_PENETRATION] - r[c.LOG_PREVIOUS]) / s.dt
+    kin, strain = r[c.LOG_KINETIC], r[c.LOG_STRAIN]  # (axisymmetric: no mirror factor)
+    return ContactStep(
+        step=n, time=n * s.dt, penetration=r[c.LOG_PENETRATION], velocity=v, force=r[c.LOG_FORCE],
+        contact_radius=max(nodes - 0.5, 0.0) * g.h, contact_nodes=nodes, trials=int(r[c.LOG_TRIALS]),
+        sweeps=int(r[c.LOG_SWEEPS]), outcome=("converged", "chatter", "separated")[int(r[c.LOG_OUTCOME])],
+        tension=r[c.LOG_TENSION] if nodes else 0.0, zones=int(r[c.LOG_ZONES]),
+        inner_radius=float(g.x[int(r[c.LOG_INNER])]) if nodes else 0.0, overlap=r[c.LOG_OVERLAP],
+        max_sigma_xx=r[c.LOG_SXX], max_sigma_xx_at=float(g.x[min(int(r[c.LOG_SXX_NODE]), g.nx - 2)]),
+        released=int(r[c.LOG_RELEASED]), plate_kinetic=kin, plate_strain=strain, indenter_kinetic=0.5 * mass * v * v,
+        work=r[c.LOG_WORK], total_energy=kin + strain + 0.5 * mass * v * v)
+
+
+def _sphere():
+    return Solver(paper_case("sphere", "clamped", cells_per_h=6, t_end=0.5, device="cpu"))
+
+
 def test_record_turns_log_rows_into_steps():
-    """Each field from its row by the formulas of ContactStep's definitions, written out here one row at a time:
-    the contact radius midway past the outermost node, no tension and inner radius without contact, the
-    outcome's name, the node of the largest sigma_xx kept on the face, the energies of a rigid-body impact."""
-    s = Solver(paper_case("sphere", "clamped", cells_per_h=6, t_end=0.5, device="cpu"))
+    """Each field from its row by the formulas of ContactStep's definitions (``_expected``): the contact radius
+    midway past the outermost node, no tension and inner radius without contact, the outcome's name, the node
+    of the largest sigma_xx kept on the face, the energies of a rigid-body impact; Python types."""
+    s = _sphere()
     contact, g = s.contact, s.grid
     rows = np.array([_row(1, 0, 1 << 30, 0, 1 << 30), _row(2, 3, 0, 1, 4), _row(3, 5, 2, 2, g.nx - 1)])
     contact.record(rows)
     h = contact.history
     assert len(h) == 3 and contact.separated
-    mass = contact.drive.mass
-    for k, step in enumerate(h):
-        r = rows[k]
-        nodes = int(r[c.LOG_NODES])
-        v = (r[c.LOG_PENETRATION] - r[c.LOG_PREVIOUS]) / s.dt
-        assert step.step == k + 1 and step.time == (k + 1) * s.dt and step.sweeps == 4 + k
-        assert step.velocity == v and step.force == r[c.LOG_FORCE] and step.contact_nodes == nodes
-        assert step.contact_radius == max(nodes - 0.5, 0.0) * g.h
-        assert step.tension == (r[c.LOG_TENSION] if nodes else 0.0)
-        assert step.inner_radius == (g.x[int(r[c.LOG_INNER])] if nodes else 0.0)
-        assert step.outcome == ("converged", "chatter", "separated")[k]
-        assert step.max_sigma_xx_at == g.x[min(int(r[c.LOG_SXX_NODE]), g.nx - 2)]
-        assert step.indenter_kinetic == 0.5 * mass * v * v
-        assert step.total_energy == 1.5 + 2.5 + 0.5 * mass * v * v
-        assert step.released == (k + 1) % 2 and step.zones == (1 if nodes else 0)
+    assert list(h) == [_expected(s, r) for r in rows]
+    assert h[0].inner_radius == 0.0 and h[0].tension == 0.0 and h[2].max_sigma_xx_at == g.x[g.nx - 2]
+    assert h[1].contact_radius == 2.5 * g.h and h[1].inner_radius == g.x[0]
+    for step in h:
         assert type(step.step) is int and type(step.force) is float and type(step.outcome) is str
     assert (contact.p, contact.p_prev, contact.force) == (0.01, 0.009, -1.5)
 
 
 def test_history_columns_items_and_growth():
-    """Columns, items, iteration and slices agree, over blocks that outgrow the first capacity; columns are
-    read-only; a bad index or column name is an error that names it."""
-    h = ContactHistory()
+    """Columns, items, iteration and slices agree with the rows one at a time, over blocks that outgrow the
+    first capacity, read between blocks (the fields derived as they are asked for); columns are read-only; a bad
+    index or column name is an error that names it."""
+    s = _sphere()
+    contact, nx = s.contact, s.grid.nx
+    h = contact.history
     assert len(h) == 0 and not h and list(h) == [] and h.column("force").size == 0
-    names = ContactHistory.FIELDS
-    assert names == tuple(f.name for f in dataclasses.fields(ContactStep))
+    assert ContactHistory.FIELDS == tuple(f.name for f in dataclasses.fields(ContactStep))
     rng = np.random.default_rng(7)
-    steps = []
+    rows = []
     for m in (1, 255, 3, 700):  # (past 256, then past twice that)
-        block = {}
-        for f in dataclasses.fields(ContactStep):
-            if f.type == "int":
-                block[f.name] = rng.integers(0, 100, m)
-            elif f.type == "str":
-                block[f.name] = rng.choice(["converged", "chatter", "separated"], m)
-            else:
-                block[f.name] = rng.random(m)
-        steps += [ContactStep(*(block[n][i].item() for n in names)) for i in range(m)]
-        h.extend(block)
-    assert len(h) == len(steps) == 959
-    assert list(h) == steps and h[-1] == steps[-1] and h[10:20] == steps[10:20] and h[500] == steps[500]
-    for name in names:
+        block = rng.random((m, c.LOG_COLUMNS))
+        block[:, c.LOG_STEP] = len(rows) + 1 + np.arange(m)
+        for k, top in ((c.LOG_NODES, nx - 1), (c.LOG_OUTCOME, 3), (c.LOG_SXX_NODE, nx + 5), (c.LOG_TRIALS, 9),
+                       (c.LOG_SWEEPS, 30), (c.LOG_ZONES, 3), (c.LOG_RELEASED, 4)):
+            block[:, k] = rng.integers(0, top, m)
+        block[:, c.LOG_INNER] = np.where(block[:, c.LOG_NODES] > 0,
+                                         rng.integers(0, 1 << 20, m) % np.maximum(block[:, c.LOG_NODES], 1), 1 << 30)
+        contact.record(block)
+        rows += list(block)
+        assert h[-1] == _expected(s, rows[-1]) and len(h) == len(rows)
+    steps = [_expected(s, r) for r in rows]
+    assert len(h) == 959 and list(h) == steps and h[10:20] == steps[10:20] and h[500] == steps[500]
+    assert contact.separated == any(x.outcome == "separated" for x in steps)
+    for name in ContactHistory.FIELDS:
         col = h.column(name)
         assert col.tolist() == [getattr(x, name) for x in steps]
         with pytest.raises(ValueError):

@@ -86,29 +86,36 @@ class _DeviceTail:
 
 
 class ContactHistory(Sequence):
-    """The steps of a contact run, kept as columns: ``history[k]`` is step k + 1 as a :class:`ContactStep`,
-    ``column(name)`` one of its fields over every step (a read-only numpy array). ``Contact.record`` appends a
-    block of the device log at a time, with numpy: no Python object per step until one is asked for."""
+    """The steps of a contact run: ``history[k]`` is step k + 1 as a :class:`ContactStep`, ``column(name)`` one
+    of its fields over every step (a read-only numpy array). It keeps the device log's rows as they come
+    (``append``: one copy a block, cheap enough for the CPU's read every step) and turns them into the fields
+    with numpy when they are first asked for (``steps``: log rows -> {field: column}); no Python object per step
+    until one is."""
 
     FIELDS = tuple(f.name for f in fields(ContactStep))
 
-    def __init__(self):
-        self._n = 0
+    def __init__(self, steps, columns: int):
+        self._steps = steps
+        self._rows = np.empty((256, columns))
+        self._n = 0  # rows held
         self._data: dict[str, np.ndarray] = {}
+        self._done = 0  # rows turned into the fields' columns
 
-    def extend(self, block: dict[str, np.ndarray]) -> None:
-        """Append the steps of ``block`` (every field, arrays of one length)."""
-        m = len(block["step"])
-        if not self._data:
-            self._data = {name: np.empty(max(m, 256), dtype=np.asarray(block[name]).dtype) for name in self.FIELDS}
-        for name in self.FIELDS:
-            a = self._data[name]
-            if self._n + m > len(a):  # (capacity doubled: appending is amortised O(m))
-                grown = np.empty(max(2 * len(a), self._n + m), dtype=a.dtype)
-                grown[:self._n] = a[:self._n]
-                self._data[name] = a = grown
-            a[self._n:self._n + m] = block[name]
+    def append(self, rows: np.ndarray) -> None:
+        """Append the device log's ``rows`` (one a step, in order)."""
+        self._rows, m = _grown(self._rows, self._n, rows)
         self._n += m
+
+    def _derive(self) -> None:
+        if self._done == self._n:
+            return
+        block = self._steps(self._rows[self._done:self._n])
+        for name in self.FIELDS:
+            a = self._data.get(name)
+            if a is None:
+                a = np.empty(len(self._rows), dtype=np.asarray(block[name]).dtype)
+            self._data[name], _ = _grown(a, self._done, block[name])
+        self._done = self._n
 
     def column(self, name: str) -> np.ndarray:
         """Field ``name`` of ContactStep over every step."""
@@ -116,6 +123,7 @@ class ContactHistory(Sequence):
             raise KeyError(f"no column {name!r}: allowed {', '.join(self.FIELDS)}")
         if not self._n:
             return np.empty(0)
+        self._derive()
         view = self._data[name][:self._n]
         view.flags.writeable = False
         return view
@@ -129,11 +137,25 @@ class ContactHistory(Sequence):
         i = k + self._n if k < 0 else k
         if not 0 <= i < self._n:
             raise IndexError(f"step index {k} out of range for a history of {self._n} steps")
+        self._derive()
         return ContactStep(*(self._data[name][i].item() for name in self.FIELDS))
 
     def __iter__(self):
+        self._derive()
         columns = [self._data[name][:self._n].tolist() for name in self.FIELDS] if self._n else []
         return (ContactStep(*values) for values in zip(*columns))
+
+
+def _grown(a: np.ndarray, n: int, new: np.ndarray) -> tuple[np.ndarray, int]:
+    """``new`` written after the first n entries (rows) of ``a``, its capacity doubled as needed (appending is
+    amortised O(len(new))); returns the array and len(new)."""
+    m = len(new)
+    if n + m > len(a):
+        grown = np.empty((max(2 * len(a), n + m),) + a.shape[1:], dtype=a.dtype)
+        grown[:n] = a[:n]
+        a = grown
+    a[n:n + m] = new
+    return a, m
 
 
 def peak_tension(history) -> tuple:
@@ -158,7 +180,7 @@ class Contact:
     ``p``, ``p_prev`` and ``force`` and ``separated`` are those of the last step read."""
 
     solver: object
-    history: ContactHistory = field(default_factory=ContactHistory)
+    history: ContactHistory = field(init=False)
 
     def __post_init__(self):
         s = self.solver
@@ -168,6 +190,7 @@ class Contact:
 
         self._k = k = kernels
         self._k_ctl = control
+        self.history = ContactHistory(self._steps, control.LOG_COLUMNS)
         p = s.problem
         self.indenter, self.drive = p.indenter, p.drive
         x = self._x_host = s.grid.x  # (the nodes' abscissae, for ``record``)
@@ -273,34 +296,38 @@ class Contact:
     def record(self, rows: np.ndarray) -> None:
         """Append the steps of the solver's log ``rows`` (kernels.control columns) to ``history``."""
         c = self._k_ctl
-        s = self.solver
-        x, h, dt, mf = self._x_host, s.grid.h, s.dt, self.mirror_factor
-        mass = self.drive.mass if self.drive.impact else 0.0
         r = np.asarray(rows, dtype=np.float64).reshape(-1, c.LOG_COLUMNS)
         if not len(r):
             return
+        self.history.append(r)
+        self.separated = self.separated or bool(np.any(r[:, c.LOG_OUTCOME] == self._k.OUTCOMES.index("separated")))
+        last = r[-1]
+        self.p, self.p_prev, self.force = (float(last[c.LOG_PENETRATION]), float(last[c.LOG_PREVIOUS]),
+                                           float(last[c.LOG_FORCE]))
+
+    def _steps(self, r: np.ndarray) -> dict:
+        """The ContactStep fields (columns) of the log rows ``r``."""
+        c = self._k_ctl
+        s = self.solver
+        x, h, dt, mf = self._x_host, s.grid.h, s.dt, self.mirror_factor
+        mass = self.drive.mass if self.drive.impact else 0.0
         col = lambda k: r[:, k]  # noqa: E731
         count = lambda k: r[:, k].astype(np.int64)  # noqa: E731
         n, k = count(c.LOG_STEP), count(c.LOG_NODES)
         touching = k > 0
         v = (col(c.LOG_PENETRATION) - col(c.LOG_PREVIOUS)) / dt
         kin, strain = mf * col(c.LOG_KINETIC), mf * col(c.LOG_STRAIN)
-        outcome = np.asarray(self._k.OUTCOMES)[count(c.LOG_OUTCOME)]
         inner = np.where(touching, count(c.LOG_INNER), 0)
         sxx_node = np.minimum(count(c.LOG_SXX_NODE), s.grid.nx - 2)
         indenter_kinetic = 0.5 * mass * v * v
-        self.history.extend(dict(
+        return dict(
             step=n, time=n * dt, penetration=col(c.LOG_PENETRATION), velocity=v, force=col(c.LOG_FORCE),
             contact_radius=np.maximum(k - 0.5, 0.0) * h, contact_nodes=k, trials=count(c.LOG_TRIALS),
-            sweeps=count(c.LOG_SWEEPS), outcome=outcome, tension=np.where(touching, col(c.LOG_TENSION), 0.0),
-            zones=count(c.LOG_ZONES), inner_radius=np.where(touching, x[inner], 0.0), overlap=col(c.LOG_OVERLAP),
-            max_sigma_xx=col(c.LOG_SXX), max_sigma_xx_at=x[sxx_node], released=count(c.LOG_RELEASED),
-            plate_kinetic=kin, plate_strain=strain, indenter_kinetic=indenter_kinetic, work=col(c.LOG_WORK),
-            total_energy=kin + strain + indenter_kinetic))
-        self.separated = self.separated or bool(np.any(outcome == "separated"))
-        last = r[-1]
-        self.p, self.p_prev, self.force = (float(last[c.LOG_PENETRATION]), float(last[c.LOG_PREVIOUS]),
-                                           float(last[c.LOG_FORCE]))
+            sweeps=count(c.LOG_SWEEPS), outcome=np.asarray(self._k.OUTCOMES)[count(c.LOG_OUTCOME)],
+            tension=np.where(touching, col(c.LOG_TENSION), 0.0), zones=count(c.LOG_ZONES),
+            inner_radius=np.where(touching, x[inner], 0.0), overlap=col(c.LOG_OVERLAP), max_sigma_xx=col(c.LOG_SXX),
+            max_sigma_xx_at=x[sxx_node], released=count(c.LOG_RELEASED), plate_kinetic=kin, plate_strain=strain,
+            indenter_kinetic=indenter_kinetic, work=col(c.LOG_WORK), total_energy=kin + strain + indenter_kinetic)
 
     def error_message(self, error: int, step: int) -> str:
         from .kernels import control as c
