@@ -54,8 +54,8 @@ def tail_start(x: np.ndarray, observe: float) -> int:
 class FaceTail:
     """The set-up of the condensed tail [head, m) of a face: ``coef`` (per tail node, ``COEF`` float64), the
     chunks (``starts``, P + 1 node offsets from ``head``, and ``chunk_of`` each tail node) and ``rinv`` (R^-1,
-    4P x 4P; P: as many chunks of at least ``chunk_nodes`` nodes as fit, at most MAX_CHUNKS), from the face's band (``Solver._band[side]``, float64) and the widths. ``head`` = 0: the whole face
-    (a free bottom, which no contact touches: T is its solution, S = 0), with ``fixed`` = the components of node
+    4P x 4P; P: as many chunks of at least ``chunk_nodes`` nodes as fit, at most MAX_CHUNKS), from the face's
+    band (``Solver._band[side]``, float64) and the widths. ``head`` = 0: the whole face (a free bottom, which no contact touches: T is its solution, S = 0), with ``fixed`` = the components of node
     0 that are prescribed (the axis' or mirror's u; both on a full-width grid's fixed first node), held at 0."""
 
     def __init__(self, band: np.ndarray, head: int, m: int, fixed: tuple = (False, False),
