@@ -88,7 +88,7 @@ def test_cpu_and_gpu_agree_on_contact(case, bottom, face_solve):
 @pytest.mark.skipif(not _cuda_available(), reason="no CUDA device here (CI has none; run on a GPU machine)")
 @pytest.mark.parametrize("precision", ["float64", "float32"])
 def test_captured_step_equals_eager_step_on_gpu(precision):
-    """The step captured as a CUDA graph (device loops as conditional nodes) and the same launches run eagerly
+    """The step captured as a CUDA graph (its loops inside its kernels) and the same launches run eagerly
     (host loops on the same conditions) give the same history bit for bit: the graph changes only who launches."""
     from warpplate.scenes import paper_case, run_contact
     from warpplate.solver import Solver
