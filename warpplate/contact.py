@@ -103,8 +103,8 @@ class ContactHistory(Sequence):
 
     def append(self, rows: np.ndarray) -> None:
         """Append the device log's ``rows`` (one a step, in order)."""
-        self._rows, m = _grown(self._rows, self._n, rows)
-        self._n += m
+        self._rows = _grown(self._rows, self._n, rows)
+        self._n += len(rows)
 
     def _derive(self) -> None:
         if self._done == self._n:
@@ -114,7 +114,7 @@ class ContactHistory(Sequence):
             a = self._data.get(name)
             if a is None:
                 a = np.empty(len(self._rows), dtype=np.asarray(block[name]).dtype)
-            self._data[name], _ = _grown(a, self._done, block[name])
+            self._data[name] = _grown(a, self._done, block[name])
         self._done = self._n
 
     def column(self, name: str) -> np.ndarray:
@@ -146,16 +146,16 @@ class ContactHistory(Sequence):
         return (ContactStep(*values) for values in zip(*columns))
 
 
-def _grown(a: np.ndarray, n: int, new: np.ndarray) -> tuple[np.ndarray, int]:
+def _grown(a: np.ndarray, n: int, new: np.ndarray) -> np.ndarray:
     """``new`` written after the first n entries (rows) of ``a``, its capacity doubled as needed (appending is
-    amortised O(len(new))); returns the array and len(new)."""
+    amortised O(len(new))); returns the array (``a`` or its larger copy)."""
     m = len(new)
     if n + m > len(a):
         grown = np.empty((max(2 * len(a), n + m),) + a.shape[1:], dtype=a.dtype)
         grown[:n] = a[:n]
         a = grown
     a[n:n + m] = new
-    return a, m
+    return a
 
 
 def peak_tension(history) -> tuple:
@@ -300,7 +300,7 @@ class Contact:
         if not len(r):
             return
         self.history.append(r)
-        self.separated = self.separated or bool(np.any(r[:, c.LOG_OUTCOME] == self._k.OUTCOMES.index("separated")))
+        self.separated = self.separated or bool(np.any(r[:, c.LOG_OUTCOME] == self._k.SEPARATION))
         last = r[-1]
         self.p, self.p_prev, self.force = (float(last[c.LOG_PENETRATION]), float(last[c.LOG_PREVIOUS]),
                                            float(last[c.LOG_FORCE]))
