@@ -78,6 +78,8 @@
 #                                            side, then at 2e5 with the tail condensed in chunks of 16, 8 and 4 nodes
 #   bash benchmarks/gpu_session.sh short5   the least of them for a short lease: tests5, the contact step at 1e4 and 2e5
 #                                            (both solves) here and in .baseline, the search's phases at 1e4
+#   bash benchmarks/gpu_session.sh runs6    where a whole run's time goes (run_profile.py: the sphere at 20, 40, 80 cells/H,
+#                                            graphs of several steps against one step a graph: captures, reads, checks)
 # (on the GPU host, warp importable: benchmarks/gpu_site.sh packs it into two upload parts; each part fits one 10-minute device call; .baseline is made here before the
 #  call, mkdir .baseline && git archive COMMIT warpplate benchmarks | tar -x -C .baseline, and named in the call's
 #  carry where it is git-ignored, e.g. by .git/info/exclude)
@@ -295,6 +297,9 @@ for part in "$@"; do
       both_trees 100 contact-short5
       timeout 60 python3 benchmarks/search_phases.py --device cuda --sizes 1e4 --steps 30 2>&1 \
         | grep -v "^Module\|^Warp" | tee "$out/search-phases-short5.log" | tail -14 ;;
+    runs6)
+      timeout 150 python3 benchmarks/run_profile.py --device cuda --cells 20 40 80 --graph-steps many one 2>&1 \
+        | grep -v "^Module\|^Warp" | tee "$out/run-profile6.log" | head -12 ;;
     *) echo "unknown part $part"; exit 2 ;;
   esac
   echo "== $part done in $(( $(date +%s) - start )) s"

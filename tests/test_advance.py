@@ -20,6 +20,7 @@ def test_advance_equals_single_steps(case, bottom, monkeypatch):
     monkeypatch.setattr(solver_module, "ACTIVE_MIN_POINTS", 0)
     problem = paper_case(case, bottom, cells_per_h=24, t_end=10.0, device="cpu")
     one, many = Solver(problem), Solver(problem)
+    many.steps_per_graph = GRAPH_STEPS  # (the CPU's auto is one step a graph)
     assert one.n_steps > LOG_ROWS
     for _ in range(one.n_steps):
         one.step()
@@ -71,6 +72,7 @@ def test_a_stop_inside_a_graph_skips_its_later_steps(stop, device):
     runs = []
     for batched in (False, True):
         s = Solver(problem)
+        s.steps_per_graph = GRAPH_STEPS if batched else "auto"
         s.contact.stop_at_separation()
         error = None
         try:
@@ -93,3 +95,31 @@ def test_a_stop_inside_a_graph_skips_its_later_steps(stop, device):
         np.testing.assert_array_equal(_history(many), _history(one))
         for a, b in zip(many.displacement(), one.displacement()):
             np.testing.assert_array_equal(a, b)
+
+
+def test_graph_sizes_follow_the_steps_a_box_serves(monkeypatch):
+    """``steps_per_graph = "auto"``: one step a graph on the CPU; on CUDA a size of GRAPH_STEPS only where the box
+    serves GRAPH_AMORTIZE_CUDA times as many more steps. ``_box_end`` is the first level whose active region is
+    larger (found by bisection), checked against a walk over every step."""
+    import warpplate.solver as solver_module
+    from warpplate.solver import GRAPH_AMORTIZE_CUDA, graph_steps_for
+
+    assert graph_steps_for(False, 10**9) == (1,)
+    assert graph_steps_for(True, 10**9) == GRAPH_STEPS
+    smallest = min(GRAPH_STEPS)
+    assert graph_steps_for(True, GRAPH_AMORTIZE_CUDA * smallest - 1) == (1,)
+    assert graph_steps_for(True, GRAPH_AMORTIZE_CUDA * smallest) == (smallest,)
+    assert graph_steps_for(True, 0) == (1,)
+
+    monkeypatch.setattr(solver_module, "ACTIVE_MIN_POINTS", 0)
+    s = Solver(paper_case("sphere", "free", cells_per_h=24, t_end=10.0, device="cpu"))
+    regions = [s.active_region(n) for n in range(s.n_steps + 1)]
+    assert len(set(regions)) > 2
+    for n in sorted({regions.index(r) for r in set(regions)}):  # each box from the level it is first used
+        s.state.step = n
+        box = regions[n]
+        end = next((m for m in range(n, s.n_steps) if regions[m] != box), s.n_steps)
+        assert s._box_end(box) == end
+    s.state.step = 0
+    s.advance(40)  # the CPU's auto: one step a graph
+    assert {key[-1] for key in s._graphs} == {1}

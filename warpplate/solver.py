@@ -26,7 +26,9 @@ CONDENSE_TAIL_FROM = 512  # CUDA: tail nodes from which the top face's tail is c
 CONDENSE_TAIL_FROM_FLOAT32_SWEEPS = 4096  # ... and with the float32 sweeps (few sweeps a step, so a whole face
 # costs less, and the tails' kernels pay only on longer faces)
 FORK_AT_SEARCH_FROM = 100_000  # CUDA: grid points from which the second stream forks just before the search
-GRAPH_STEPS = (32, 8, 2)  # steps one graph of ``Solver.advance`` holds (the largest that fits is launched)
+GRAPH_STEPS = (32, 8, 2)  # steps one graph of ``Solver.advance`` holds (the largest that fits is launched) ...
+GRAPH_AMORTIZE_CUDA = 256  # ... on CUDA where the box of the active region serves this many times more steps
+# (``graph_steps_for``)
 FACE_BODY_IN_BLOCK = 1024  # up to this many face nodes the one-block solve computes their body force itself (a
 # few nodes per thread, one kernel fewer); wider faces get a launch of face_body_force over them first
 FACE_BLOCK = 256  # threads of the one block that solves the faces on CUDA (one thread on the CPU; a module is
@@ -87,6 +89,22 @@ def fork_at_for(cuda: bool, points: int) -> str:
     and 4e6 4-18% faster, at 2e5 within 6% either way), else at the step's start (at 1e4 points 1.2-2.4 us
     faster: 42.6 against 43.9 us, float32 direct)."""
     return "search" if cuda and points >= FORK_AT_SEARCH_FROM else "start"
+
+
+def graph_steps_for(cuda: bool, steps_left: int) -> tuple[int, ...]:
+    """``Solver.steps_per_graph`` for ``auto``: the graph sizes worth capturing for a box of the active region
+    that serves ``steps_left`` more steps. Capturing a graph of k steps records k steps' launches for each level
+    parity, which costs the host about what 2k eager steps do, once a box; a step of such a graph saves at
+    most the host's share of a one-step graph launch. On the CPU one step a graph: the CPU's replay of a graph
+    is its launches in turn, so graphs of several steps saved nothing a step in a run
+    (``benchmarks/run_profile.py --device cpu``: the sphere at 40 cells/H to c1 t/H = 15, 794 steps, the
+    graphs' launches 671 ms against 645 ms one step a graph), and capturing them cost 110-140 ms of a
+    147-970 ms run (the runs 184 / 172 / 147 / 970 ms against 8 / 17 / 135 / 858 ms at 10, 20, 40 cells/H to
+    t = 5 and 40 to 15). On CUDA the sizes of GRAPH_STEPS that the box's steps amortise, GRAPH_AMORTIZE_CUDA
+    of its steps for each step of the graph, else one step a graph."""
+    if not cuda:
+        return (1,)
+    return tuple(g for g in GRAPH_STEPS if steps_left >= GRAPH_AMORTIZE_CUDA * g) or (1,)
 
 
 def _cpu_pool():
@@ -259,7 +277,8 @@ class Solver:
     # the top face's tail is condensed out of the search, and a free bottom whole (``warpplate.face_tail``); None:
     # never; auto: ``condense_tail_for``
     tail_chunk_nodes = CHUNK_NODES  # nodes a chunk of a condensed tail's partitioned solve at least (``face_tail``)
-    steps_per_graph = GRAPH_STEPS  # ``advance``: the steps one graph may hold (the largest that fits is launched)
+    steps_per_graph = "auto"  # ``advance``: the steps one graph may hold (the largest that fits is launched), or
+    # auto: ``graph_steps_for`` the box's steps left
 
     def __init__(self, problem: Problem, grid: Grid | None = None, *, _time_step: float | None = None):
         import warp as wp
@@ -283,6 +302,7 @@ class Solver:
         self.stopped = False  # the device does no more steps (after an error, or a requested stop)
         self._synced = 0
         self._graphs = {}
+        self._box_ends = {}  # {box: ``_box_end``}
 
         dt_ = self.dtype
         self._k2, self._h = dt_(k2), dt_(h)
@@ -431,6 +451,20 @@ class Solver:
 
         return size(g.ny, reach + 1), size(g.nx, self.problem.source_extent / g.h + reach + 1)
 
+    def _box_end(self, box) -> int:
+        """The first level count from which the active region is larger than ``box``, at most ``n_steps`` (the
+        region only grows: a bisection, once a box)."""
+        if box not in self._box_ends:
+            lo, hi = self.state.step, max(self.state.step, self.n_steps)
+            while lo < hi:  # the first step in [lo, hi) whose region is not box, else hi
+                mid = (lo + hi) // 2
+                if self.active_region(mid) == box:
+                    lo = mid + 1
+                else:
+                    hi = mid
+            self._box_ends[box] = lo
+        return self._box_ends[box]
+
     def time_table(self, f) -> object:
         """f at the levels n dt, n = 0 .. n_steps + 1, as a float64 device array (a prescribed history the
         captured step reads at its device step counter)."""
@@ -445,7 +479,7 @@ class Solver:
 
     def advance(self, steps: int) -> None:
         """``steps`` time levels, as many calls of ``step()`` would do them (fewer if the device stops): where the
-        step is captured, up to ``steps_per_graph`` (GRAPH_STEPS[0]) steps go in one graph launch (the
+        step is captured, up to the largest of ``steps_per_graph`` steps go in one graph launch (the
         steps of a graph share the box of the active region and fit the device log and a tabulated history), so
         the host's part of a step, the Python and the launch, is paid once for many (``benchmarks/bench_step.py``,
         column 'batch')."""
@@ -465,7 +499,10 @@ class Solver:
             if self.use_graphs and not threaded:  # the most steps one graph can take from here
                 room = min(steps, LOG_ROWS - (s.step - self._synced),
                            self.n_steps - s.step if tabled else steps)
-                k = next((g for g in self.steps_per_graph
+                sizes = self.steps_per_graph
+                if sizes == "auto":
+                    sizes = graph_steps_for(self.device.is_cuda, self._box_end(box) - s.step)
+                k = next((g for g in sizes
                           if g <= room and self.active_region(s.step + g - 1) == box), 1)
             with wp.ScopedDevice(self.device):
                 if threaded:
