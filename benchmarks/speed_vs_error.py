@@ -6,7 +6,9 @@ half-space against the exact self-similar solution (``warpplate.self_similar``).
 Errors (relative): the peak contact force max |F|, the contact radius S at the time of the peak force of the
 reference, the largest tensile sigma_rr on the face over the run (its value), and the force history
 (max over t of |F - F_ref| / max |F_ref|, the reference interpolated to each run's times). Wall time is the
-median of ``--repeats`` runs of the whole simulation (set-up and graph capture excluded: a warm-up run first).
+median of ``--repeats`` runs of the whole simulation, as a user's run takes it: the graph captures included
+(each run has a new Solver), the Solver's set-up and the kernels' loading not (made before the clock starts;
+a warm-up run first).
 
     python benchmarks/speed_vs_error.py --device cpu --cells 10 14 20 28 40 --reference 80
     python benchmarks/speed_vs_error.py --device cuda --cells 10 14 20 28 40 56 --reference 112 --plot docs/figures/speed_vs_error.png

@@ -101,7 +101,11 @@ def graph_steps_for(cuda: bool, steps_left: int) -> tuple[int, ...]:
     graphs' launches 671 ms against 645 ms one step a graph), and capturing them cost 110-140 ms of a
     147-970 ms run (the runs 184 / 172 / 147 / 970 ms against 8 / 17 / 135 / 858 ms at 10, 20, 40 cells/H to
     t = 5 and 40 to 15). On CUDA the sizes of GRAPH_STEPS that the box's steps amortise, GRAPH_AMORTIZE_CUDA
-    of its steps for each step of the graph, else one step a graph."""
+    of its steps for each step of the graph, else one step a graph: a graph of several steps saved 1 us a
+    step at 1e4 points and up to 16% of the step from 1e6 points on an H200 (``bench_step.py`` columns step and
+    batch, docs/performance.md), and its capture, on this CPU 3.4-4.3 ms per step of the graph (both parities),
+    pays after some 60 to 3000 steps per step of the graph; its cost on a GPU host is measured by
+    ``benchmarks/run_profile.py --device cuda`` (column capture)."""
     if not cuda:
         return (1,)
     return tuple(g for g in GRAPH_STEPS if steps_left >= GRAPH_AMORTIZE_CUDA * g) or (1,)
