@@ -49,3 +49,23 @@ def test_a_stable_run_passes_the_checks():
     s = Solver(paper_case("sphere", "clamped", cells_per_h=10, t_end=3.0, device="cpu"))
     summary = Simulation(s, check_every=1).run()  # the energy bound is checked at every step
     assert summary.steps == s.n_steps
+
+
+@pytest.mark.parametrize("level", ["u", "w", "u_prev", "w_prev"])
+@pytest.mark.parametrize("bad", [np.nan, np.inf, -np.inf])
+def test_a_value_that_is_not_finite_anywhere_fails_the_check(level, bad):
+    """``Solver.finite`` (a flag set on the device, one value read) sees one NaN or infinity at any node of
+    either stored level, and the run's check names it; the same field without it passes."""
+    s = Solver(paper_case("sphere", "clamped", cells_per_h=10, t_end=3.0, device="cpu"))
+    for _ in range(5):
+        s.step()
+    assert s.finite()
+    field = getattr(s.state, level)
+    values = field.numpy()  # (a view on the CPU)
+    j, i = values.shape[0] - 2, values.shape[1] // 3
+    values[j, i] = bad
+    assert not s.finite()
+    with pytest.raises(SolutionBlewUp, match="the displacement is not finite at step 5"):
+        Simulation(s)._check(s.state.step)
+    values[j, i] = 0.0
+    assert s.finite()

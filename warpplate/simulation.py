@@ -55,7 +55,7 @@ class SurfaceHistory:
     values: list = field(default_factory=list)
 
     def write(self, solver: Solver) -> None:
-        row = solver.state.w.numpy()[0]
+        row = solver.state.w[0].numpy()  # (the face row only: on CUDA one row copied, not the field)
         self.times.append(solver.state.time)
         self.values.append(np.array(row if self.nodes is None else row[self.nodes], dtype=np.float64))
 
@@ -143,7 +143,7 @@ class Simulation:
     def _check(self, n: int) -> None:
         s = self.solver
         where = f"at step {n} (c1 t/H = {s.state.time:.4g})"
-        if not (np.all(np.isfinite(s.state.w.numpy())) and np.all(np.isfinite(s.state.u.numpy()))):
+        if not s.finite():  # (on the device: the host reads one flag, not the fields)
             raise SolutionBlewUp(f"the displacement is not finite {where}; {_likely_cause(s)}")
         c = s.contact
         if c is None or not c.history:

@@ -328,6 +328,7 @@ class Solver:
             self.top_mode = wp.zeros(self.grid.nx, dtype=wp.int32)
             self.top_value = wp.zeros(self.grid.nx, dtype=dt_)
             self._energy = wp.zeros(3, dtype=wp.float64)
+            self._not_finite = wp.zeros(1, dtype=wp.int32)
             self._no_tail = (wp.zeros((1, 1), dtype=wp.float64), wp.zeros(1, dtype=wp.float64))  # (not read)
             self._ctl = wp.array(self._ctl_start(), dtype=wp.int32)
             self._slot = self._k_ctl.ALWAYS  # the go slot of the launches being issued (``_step_body``: the step's)
@@ -1060,6 +1061,17 @@ class Solver:
             if g.mirror:
                 a[0] = 0.5 * h
         return a
+
+    def finite(self) -> bool:
+        """Whether the displacement at both stored levels is finite at every node: a flag set on the device
+        (``diagnostics.flag_not_finite``) and read, so that the host copies one value and not the fields."""
+        wp = self._wp
+        s = self.state
+        self._not_finite.zero_()
+        with wp.ScopedDevice(self.device):
+            wp.launch(self._k_diag.flag_not_finite, dim=self.grid.shape,
+                      inputs=[s.u, s.w, s.u_prev, s.w_prev, self._not_finite])
+        return int(self._not_finite.numpy()[0]) == 0
 
     def energy(self) -> dict[str, float]:
         """The energy the scheme conserves between the two stored levels n-1 and n: kinetic
