@@ -51,11 +51,11 @@ def test_a_stable_run_passes_the_checks():
     assert summary.steps == s.n_steps
 
 
-@pytest.mark.parametrize("level", ["u", "w", "u_prev", "w_prev"])
+@pytest.mark.parametrize("level", ["u", "w"])
 @pytest.mark.parametrize("bad", [np.nan, np.inf, -np.inf])
 def test_a_value_that_is_not_finite_anywhere_fails_the_check(level, bad):
-    """``Solver.finite`` (a flag set on the device, one value read) sees one NaN or infinity at any node of
-    either stored level, and the run's check names it; the same field without it passes."""
+    """``Solver.finite`` sees one NaN or infinity at any node of the current level, and the run's check names
+    it; the same field without it passes."""
     s = Solver(paper_case("sphere", "clamped", cells_per_h=10, t_end=3.0, device="cpu"))
     for _ in range(5):
         s.step()
@@ -69,3 +69,22 @@ def test_a_value_that_is_not_finite_anywhere_fails_the_check(level, bad):
         Simulation(s)._check(s.state.step)
     values[j, i] = 0.0
     assert s.finite()
+
+
+def test_the_not_finite_kernel_flags_one_bad_node():
+    """``diagnostics.flag_not_finite`` (CUDA's check, run here on the CPU): one NaN or infinity in either field
+    sets the flag; finite fields leave it 0."""
+    import warp as wp
+
+    from warpplate.kernels import diagnostics
+
+    shape = (7, 11)
+    for k in range(2):
+        for bad in (np.nan, np.inf, -np.inf, None):
+            fields = [np.zeros(shape) for _ in range(2)]
+            if bad is not None:
+                fields[k][3, 5] = bad
+            flag = wp.zeros(1, dtype=wp.int32, device="cpu")
+            wp.launch(diagnostics.flag_not_finite, dim=shape, device="cpu",
+                      inputs=[*(wp.array(a, dtype=wp.float64, device="cpu") for a in fields), flag])
+            assert int(flag.numpy()[0]) == (bad is not None)

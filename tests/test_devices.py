@@ -343,3 +343,25 @@ def test_advance_equals_single_steps_on_gpu(precision, monkeypatch):
     np.testing.assert_array_equal(h(many), h(one))
     for a, b in zip(many.displacement(), one.displacement()):
         np.testing.assert_array_equal(a, b)
+
+
+@pytest.mark.skipif(not _cuda_available(), reason="no CUDA device here (CI has none; run on a GPU machine)")
+@pytest.mark.parametrize("level", ["u", "w"])
+def test_finite_flag_on_gpu(level):
+    """``Solver.finite`` on CUDA (``diagnostics.flag_not_finite``, one value read back): a NaN or an infinity at
+    one node of the current level is seen, and the field without it passes, as on the CPU."""
+    from warpplate.scenes import paper_case
+
+    s = Solver(paper_case("sphere", "clamped", cells_per_h=10, t_end=3.0, device="cuda"))
+    for _ in range(5):
+        s.step()
+    assert s.finite()
+    field = getattr(s.state, level)
+    clean = field.numpy()
+    for bad in (np.nan, np.inf, -np.inf):
+        values = clean.copy()
+        values[values.shape[0] - 2, values.shape[1] // 3] = bad
+        field.assign(values)
+        assert not s.finite()
+    field.assign(clean)
+    assert s.finite()

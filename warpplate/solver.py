@@ -1063,14 +1063,18 @@ class Solver:
         return a
 
     def finite(self) -> bool:
-        """Whether the displacement at both stored levels is finite at every node: a flag set on the device
-        (``diagnostics.flag_not_finite``) and read, so that the host copies one value and not the fields."""
+        """Whether the displacement at the current level is finite at every node: on CUDA a flag set on the
+        device (``diagnostics.flag_not_finite``) and read, so that the host copies one value and not the fields;
+        on the CPU numpy tests the fields in place (views of the same memory; ~10x faster than the kernel's
+        launch there: ``benchmarks/check_cost.py``)."""
         wp = self._wp
         s = self.state
+        if self.device.is_cpu:
+            return bool(np.isfinite(s.u.numpy()).all() and np.isfinite(s.w.numpy()).all())
         self._not_finite.zero_()
         with wp.ScopedDevice(self.device):
             wp.launch(self._k_diag.flag_not_finite, dim=self.grid.shape,
-                      inputs=[s.u, s.w, s.u_prev, s.w_prev, self._not_finite])
+                      inputs=[s.u, s.w, self._not_finite])
         return int(self._not_finite.numpy()[0]) == 0
 
     def energy(self) -> dict[str, float]:

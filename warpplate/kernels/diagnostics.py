@@ -107,16 +107,10 @@ def compute_stress(
 
 
 @wp.kernel
-def flag_not_finite(
-    u: wp.array2d(dtype=Any),
-    w: wp.array2d(dtype=Any),
-    u_prev: wp.array2d(dtype=Any),
-    w_prev: wp.array2d(dtype=Any),
-    flag: wp.array(dtype=wp.int32),
-):
-    # flag[0] = 1 where a displacement of either level is NaN or infinite at some node (a blown-up field)
+def flag_not_finite(u: wp.array2d(dtype=Any), w: wp.array2d(dtype=Any), flag: wp.array(dtype=wp.int32)):
+    # flag[0] = 1 where u or w is NaN or infinite at some node (a blown-up field)
     j, i = wp.tid()
-    if not (wp.isfinite(u[j, i]) and wp.isfinite(w[j, i]) and wp.isfinite(u_prev[j, i]) and wp.isfinite(w_prev[j, i])):
+    if not (wp.isfinite(u[j, i]) and wp.isfinite(w[j, i])):
         flag[0] = 1
 
 
