@@ -81,28 +81,80 @@ def _random_fields(solver, rng):
     return a
 
 
-@pytest.mark.parametrize("geometry,bottom,symmetric", [
-    ("plane", "free", True), ("plane", "clamped", True), ("plane", "free", False),
-    ("axisymmetric", "free", True), ("axisymmetric", "clamped", True), ("axisymmetric", "halfspace", True),
-])
-def test_warpplate_stiffness_is_symmetric_positive(geometry, bottom, symmetric):
+def _force_product_kernel():
+    """-(1/2) sum over the nodes that are not fixed of a . F(b), F the solver's force (``nodal_force``): the
+    product through the force, against which ``diagnostics.strain_product`` (the energy's bilinear form) is
+    checked, and whose symmetry is K's."""
+    from typing import Any
+
     import warp as wp
 
-    from warpplate.kernels import diagnostics
+    from warpplate.kernels.elastodynamics import is_fixed, nodal_force
+
+    @wp.kernel(enable_backward=False)
+    def force_product(a_u: wp.array2d(dtype=Any), a_w: wp.array2d(dtype=Any), b_u: wp.array2d(dtype=Any),
+                      b_w: wp.array2d(dtype=Any), k2: Any, h: Any, axisymmetric: int, mirror: int, bottom_free: int,
+                      total: wp.array(dtype=wp.float64)):
+        j, i = wp.tid()
+        if is_fixed(j, i, a_u.shape[0], a_u.shape[1], mirror, bottom_free):
+            return
+        fu, fw = nodal_force(b_u, b_w, j, i, k2, h, axisymmetric, mirror, bottom_free)
+        wp.atomic_add(total, 0, wp.float64(-h.dtype(0.5) * (a_u[j, i] * fu + a_w[j, i] * fw)))
+
+    return force_product
+
+
+_CASES = [("plane", "free", True), ("plane", "clamped", True), ("plane", "free", False),
+          ("axisymmetric", "free", True), ("axisymmetric", "clamped", True), ("axisymmetric", "halfspace", True)]
+
+
+def _products(geometry, bottom, symmetric, kernel, rows=None, moved_edges=False):
+    """(a.K b, b.K a, a.K a) / 2 for two random fields, through ``kernel`` (``rows``: strain_product's rows a
+    thread; ``moved_edges``: the fixed nodes not zero, as a far-field edge sets them)."""
+    import warp as wp
+
     from warpplate.solver import Solver
 
     p = Problem(material=Material(poisson=0.3), plate=Plate(bottom=bottom), geometry=geometry, t_end=0.3,
                 observe=0.4, symmetric=symmetric, numerics=Numerics(cells_per_h=6, device="cpu"))
     s = Solver(p)
     rng = np.random.default_rng(7)
-    a = [wp.array(x, dtype=wp.float64) for x in _random_fields(s, rng)]
-    b = [wp.array(x, dtype=wp.float64) for x in _random_fields(s, rng)]
+    fields = [_random_fields(s, rng) for _ in range(2)]
+    if moved_edges:
+        for f in fields:
+            for c in f:
+                c[s.fixed_mask()] = rng.standard_normal(int(s.fixed_mask().sum()))
+            if s.grid.mirror:
+                f[0][:, 0] = 0.0  # (u = 0 on the axis / mirror: not a fixed node)
+    a, b = ([wp.array(x, dtype=wp.float64) for x in f] for f in fields)
     axi, mirror = int(s.grid.axisymmetric), int(s.grid.mirror)
     out = wp.zeros(3, dtype=wp.float64)
-    common = [s._k2, s._h, axi, mirror, s._bottom_free]
-    wp.launch(diagnostics.strain_product, dim=s.grid.shape, inputs=[*a, *b, *common, out[0:1]])
-    wp.launch(diagnostics.strain_product, dim=s.grid.shape, inputs=[*b, *a, *common, out[1:2]])
-    wp.launch(diagnostics.strain_product, dim=s.grid.shape, inputs=[*a, *a, *common, out[2:3]])
-    ab, ba, aa = out.numpy()
+    common = [s._k2, s._h, axi, mirror, s._bottom_free] + ([] if rows is None else [rows])
+    ny, nx = s.grid.shape
+    dim = s.grid.shape if rows is None else (-(-ny // rows), nx)
+    for k, (x, y) in enumerate(((a, b), (b, a), (a, a))):
+        wp.launch(kernel, dim=dim, inputs=[*x, *y, *common, out[k:k + 1]])
+    return out.numpy()
+
+
+@pytest.mark.parametrize("geometry,bottom,symmetric", _CASES)
+def test_warpplate_stiffness_is_symmetric_positive(geometry, bottom, symmetric):
+    """K from the solver's force: a.K b = b.K a and a.K a > 0 for random fields."""
+    ab, ba, aa = _products(geometry, bottom, symmetric, _force_product_kernel())
     assert abs(ab - ba) <= 1e-13 * abs(aa)  # measured ~1e-15
     assert aa > 0
+
+
+@pytest.mark.parametrize("geometry,bottom,symmetric", _CASES)
+def test_strain_product_is_the_force_product(geometry, bottom, symmetric):
+    """``diagnostics.strain_product`` sums the energy's bilinear form term by term (each node's gradients once);
+    it equals the product through the force, -(1/2) a.F(b), to rounding, whatever the rows a thread sums (one,
+    three, a whole column), and also where the fixed nodes are not zero (a far-field edge moves them: the force
+    reads b there but no a). A wrong weight or sign in any of its terms would differ at O(1)."""
+    from warpplate.kernels import diagnostics
+
+    for moved in (False, True):
+        ref = _products(geometry, bottom, symmetric, _force_product_kernel(), moved_edges=moved)
+        for rows in (1, 3, 1000):
+            got = _products(geometry, bottom, symmetric, diagnostics.strain_product, rows=rows, moved_edges=moved)
+            np.testing.assert_allclose(got, ref, rtol=1e-12, atol=1e-13 * abs(ref[2]))

@@ -43,6 +43,7 @@ INTERIOR_ROWS_CPU = 8
 INTERIOR_ROWS_CUDA = 16
 INTERIOR_THREADS_CUDA = 1 << 16
 INTERIOR_BLOCK = 256  # threads per block of the interior update
+ENERGY_ROWS_CUDA = 64  # rows of a column one thread of the energy's sums adds up on CUDA (one atomic add each)
 _POOL = None
 
 
@@ -1089,12 +1090,19 @@ class Solver:
         return {"kinetic": float(kin), "strain": float(strain), "total": float(kin + strain)}
 
     def _launch_energy(self, u_new, w_new, u_old, w_old) -> None:
+        """The energy's two sums into ``_energy`` (kinetic, strain), a thread a column's ENERGY_ROWS_CUDA rows
+        on CUDA (one atomic add a thread), INTERIOR_ROWS_CPU on the CPU (as the interior's march: the rows a
+        column touches stay in the caches; at 2e5 points the strain sum took 7.0 ms with 8 rows a thread
+        against 14.9 ms with one and 13.1 ms with the whole column of 224)."""
         wp = self._wp
         axi, mirror = self._flags
+        ny, nx = self.grid.shape
+        rows = min(ny, INTERIOR_ROWS_CPU if self.device.is_cpu else ENERGY_ROWS_CUDA)
+        dim = (-(-ny // rows), nx)
         self._energy.zero_()
-        wp.launch(self._k_diag.kinetic_energy, dim=self.grid.shape,
+        wp.launch(self._k_diag.kinetic_energy, dim=dim,
                   inputs=[u_new, w_new, u_old, w_old, self.dtype(self.dt), self._h, axi, mirror,
-                          self._bottom_free, self._energy[0:1]])
-        wp.launch(self._k_diag.strain_product, dim=self.grid.shape,
-                  inputs=[u_new, w_new, u_old, w_old, self._k2, self._h, axi, mirror, self._bottom_free,
+                          self._bottom_free, rows, self._energy[0:1]])
+        wp.launch(self._k_diag.strain_product, dim=dim,
+                  inputs=[u_new, w_new, u_old, w_old, self._k2, self._h, axi, mirror, self._bottom_free, rows,
                           self._energy[1:2]])

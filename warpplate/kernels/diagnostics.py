@@ -7,14 +7,16 @@ Stress (units lambda + 2 mu; lambda = 1 - 2 k2, mu = k2), g = 1 axisymmetric, ho
 one-sided second order on the faces y = 0, H, as in the surface conditions.
 
 Energy, exactly the one the scheme conserves: kinetic (1/2) m |u^{n+1} - u^n|^2 / dt^2 with the lumped masses,
-strain (1/2) u^{n+1}.K u^n = -(1/2) u^{n+1}.F(u^n). Sums accumulate in float64.
+strain (1/2) u^{n+1}.K u^n = -(1/2) u^{n+1}.F(u^n), summed as the bilinear form of the energy whose gradient F is
+(each node's gradients once, not the force's five node terms). Sums accumulate in float64.
 """
 
 from typing import Any
 
 import warp as wp
 
-from .elastodynamics import is_fixed, lateral_weight, nodal_force, row_mass
+from .elastodynamics import (depth_coef, edge_weight, is_fixed, lateral_weight, node_gradients, radial_coef, row_mass,
+                             row_weight)
 
 wp.set_module_options({"enable_backward": False})  # no adjoints: compile the forward kernels only
 
@@ -125,18 +127,89 @@ def kinetic_energy(
     axisymmetric: int,
     mirror: int,
     bottom_free: int,
+    rows: int,
     total: wp.array(dtype=wp.float64),
 ):
-    # (1/2) m |u^{n+1} - u^n|^2 / dt^2 with the scheme's lumped masses
-    j, i = wp.tid()
+    # (1/2) m |u^{n+1} - u^n|^2 / dt^2 with the scheme's lumped masses; a thread sums ``rows`` rows of a column
+    t, i = wp.tid()
     ny = u_new.shape[0]
     nx = u_new.shape[1]
-    if is_fixed(j, i, ny, nx, mirror, bottom_free):
-        return
-    m = row_mass(j, ny, bottom_free, h) * lateral_weight(i, h, axisymmetric)
-    vx = (u_new[j, i] - u_old[j, i]) / dt
-    vy = (w_new[j, i] - w_old[j, i]) / dt
-    wp.atomic_add(total, 0, wp.float64(h.dtype(0.5) * m * (vx * vx + vy * vy)))
+    acc = wp.float64(0.0)
+    for j in range(t * rows, wp.min(ny, t * rows + rows)):
+        if not is_fixed(j, i, ny, nx, mirror, bottom_free):
+            m = row_mass(j, ny, bottom_free, h) * lateral_weight(i, h, axisymmetric)
+            vx = (u_new[j, i] - u_old[j, i]) / dt
+            vy = (w_new[j, i] - w_old[j, i]) / dt
+            acc += wp.float64(h.dtype(0.5) * m * (vx * vx + vy * vy))
+    wp.atomic_add(total, 0, acc)
+
+
+@wp.func
+def moving(a: wp.array2d(dtype=Any), j: int, i: int, mirror: int, bottom_free: int):
+    # a at node (j, i), 0 on a fixed node (which the force does not see as an unknown; a far-field edge moves it)
+    if is_fixed(j, i, a.shape[0], a.shape[1], mirror, bottom_free):
+        return a.dtype(0.0)
+    return a[j, i]
+
+
+@wp.func
+def moving_gradients(a_u: wp.array2d(dtype=Any), a_w: wp.array2d(dtype=Any), j: int, i: int, mirror: int,
+                     bottom_free: int, axisymmetric: int, h: Any):
+    # ``node_gradients`` of a taken as 0 on the fixed nodes: less coef x value for each fixed neighbour
+    # (a node beside the axis or mirror is never fixed, so i = 0 needs none)
+    ny = a_u.shape[0]
+    nx = a_u.shape[1]
+    gru, grw, gzu, gzw, hoop = node_gradients(a_u, a_w, j, i, bottom_free, axisymmetric, h)
+    if i > 0:
+        for t in range(i - 1, i + 2, 2):
+            if is_fixed(j, t, ny, nx, mirror, bottom_free):
+                c = radial_coef(i, t, 0, axisymmetric, h)
+                gru = gru - c * a_u[j, t]
+                grw = grw - c * a_w[j, t]
+    for t in range(j - 1, j + 2, 2):
+        if t >= 0 and t < ny:
+            if is_fixed(t, i, ny, nx, mirror, bottom_free):
+                c = depth_coef(j, t, ny, bottom_free, h)
+                gzu = gzu - c * a_u[t, i]
+                gzw = gzw - c * a_w[t, i]
+    return gru, grw, gzu, gzw, hoop
+
+
+@wp.func
+def node_product(a_u: wp.array2d(dtype=Any), a_w: wp.array2d(dtype=Any), b_u: wp.array2d(dtype=Any),
+                 b_w: wp.array2d(dtype=Any), j: int, i: int, k2: Any, h: Any, axisymmetric: int, mirror: int,
+                 bottom_free: int):
+    # B(a', b) of the energy's terms that node (j, i) owns, a' = a with 0 on the fixed nodes: its node term
+    #   omega [lam Gr u Gz w + k2 Gr w Gz u + g ((u/r)^2 / 2 + lam (u/r) (Gr u + Gz w))]
+    # (``elastodynamics.node_contribution`` is minus its gradient), its x-edge to (j, i+1)
+    #   (1/2) row_weight edge_weight / h^2 [(du)^2 + k2 (dw)^2], and its depth edge to (j+1, i)
+    #   (1/2) h lateral_weight / h^2 [k2 (du)^2 + (dw)^2], each quadratic form made bilinear in a' and b
+    ny = a_u.shape[0]
+    nx = a_u.shape[1]
+    half = h.dtype(0.5)
+    hh = h * h
+    out = h.dtype(0.0)
+    au = moving(a_u, j, i, mirror, bottom_free)
+    aw = moving(a_w, j, i, mirror, bottom_free)
+    if not is_fixed(j, i, ny, nx, mirror, bottom_free):
+        lam = h.dtype(1.0) - h.dtype(2.0) * k2
+        g = h.dtype(axisymmetric)
+        ar, awr, az, awz, ah = moving_gradients(a_u, a_w, j, i, mirror, bottom_free, axisymmetric, h)
+        br, bwr, bz, bwz, bh = node_gradients(b_u, b_w, j, i, bottom_free, axisymmetric, h)
+        e = half * lam * (ar * bwz + br * awz) + half * k2 * (awr * bz + bwr * az)
+        e = e + g * (half * ah * bh + half * lam * (ah * (br + bwz) + bh * (ar + awz)))
+        out = row_weight(j, ny, bottom_free, h) * lateral_weight(i, h, axisymmetric) * e
+    if i < nx - 1:
+        we = row_weight(j, ny, bottom_free, h) * edge_weight(i, h, axisymmetric) / hh
+        du = (moving(a_u, j, i + 1, mirror, bottom_free) - au) * (b_u[j, i + 1] - b_u[j, i])
+        dw = (moving(a_w, j, i + 1, mirror, bottom_free) - aw) * (b_w[j, i + 1] - b_w[j, i])
+        out = out + half * we * (du + k2 * dw)
+    if j < ny - 1:
+        wz = h * lateral_weight(i, h, axisymmetric) / hh
+        du = (moving(a_u, j + 1, i, mirror, bottom_free) - au) * (b_u[j + 1, i] - b_u[j, i])
+        dw = (moving(a_w, j + 1, i, mirror, bottom_free) - aw) * (b_w[j + 1, i] - b_w[j, i])
+        out = out + half * wz * (k2 * du + dw)
+    return out
 
 
 @wp.kernel
@@ -150,13 +223,16 @@ def strain_product(
     axisymmetric: int,
     mirror: int,
     bottom_free: int,
+    rows: int,
     total: wp.array(dtype=wp.float64),
 ):
-    # (1/2) a.K b = -(1/2) sum a . F(b): the scheme's strain energy (a = b) or its two-level form
-    j, i = wp.tid()
+    # -(1/2) sum a . F(b) over the nodes that are not fixed = B(a', b), B the symmetric bilinear form of the
+    # discrete strain energy E (E(u) = B(u, u)), a' = a with 0 on the fixed nodes, summed over each node's own
+    # terms (``node_product``): the scheme's strain energy (a = b) or its two-level form (u on the axis /
+    # mirror is 0 in the solver's fields, as F takes it); a thread sums ``rows`` rows of a column
+    t, i = wp.tid()
     ny = a_u.shape[0]
-    nx = a_u.shape[1]
-    if is_fixed(j, i, ny, nx, mirror, bottom_free):
-        return
-    fu, fw = nodal_force(b_u, b_w, j, i, k2, h, axisymmetric, mirror, bottom_free)
-    wp.atomic_add(total, 0, wp.float64(-h.dtype(0.5) * (a_u[j, i] * fu + a_w[j, i] * fw)))
+    acc = wp.float64(0.0)
+    for j in range(t * rows, wp.min(ny, t * rows + rows)):
+        acc += wp.float64(node_product(a_u, a_w, b_u, b_w, j, i, k2, h, axisymmetric, mirror, bottom_free))
+    wp.atomic_add(total, 0, acc)
