@@ -3,7 +3,8 @@
 finiteness as ``Solver.finite`` tests it (on CUDA a flag set on the device and read back; on the CPU numpy on
 views of the fields) against copying both displacement fields of the current level to the host and testing them
 with numpy (as the check did before ``56e9b96``; on the CPU the copies are views too), side by side on the same
-solver, with the energy the check also computes (``Solver.energy``); medians of ``--repeats`` blocks.
+solver, with the energy the check also computes (``Solver.energy``); medians of ``--repeats`` blocks. Copied
+into an older tree's ``benchmarks/`` it times that tree's energy (its check then copies the fields).
 
     python benchmarks/check_cost.py --device cuda --sizes 1e4 2e5 1.6e7
 """
@@ -61,8 +62,9 @@ def main(argv=None) -> None:
             st = s.state
             return bool(np.all(np.isfinite(st.w.numpy())) and np.all(np.isfinite(st.u.numpy())))
 
-        assert s.finite() and copied()
-        t_flag = timed(s.finite, sync, args.repeats, args.calls)
+        finite = getattr(s, "finite", copied)  # (a tree before Solver.finite, for the energy side by side)
+        assert finite() and copied()
+        t_flag = timed(finite, sync, args.repeats, args.calls)
         t_copy = timed(copied, sync, args.repeats, args.calls)
         t_energy = timed(s.energy, sync, args.repeats, args.calls)
         print(f"{s.grid.points:>10.3g} | {1e6 * t_flag:>9.1f} us {1e6 * t_copy:>11.1f} us {t_copy / t_flag:>7.1f} | "
