@@ -78,6 +78,11 @@
 #                                            side, then at 2e5 with the tail condensed in chunks of 16, 8 and 4 nodes
 #   bash benchmarks/gpu_session.sh short5   the least of them for a short lease: tests5, the contact step at 1e4 and 2e5
 #                                            (both solves) here and in .baseline, the search's phases at 1e4
+#   bash benchmarks/gpu_session.sh tests6   the GPU tests of the sixth session's changes and the fifth's solve: CPU against
+#                                            GPU (the energy's new sum among them), wide faces, the condensed tail, the
+#                                            finiteness flag
+#   bash benchmarks/gpu_session.sh bench6   the contact step at 1e4 and 2e5, both solves, here and in .baseline, then
+#                                            check_cost.py (the blow-up check's finiteness test and energy) at 1e4 .. 1.6e7
 #   bash benchmarks/gpu_session.sh runs6    where a whole run's time goes (run_profile.py: the sphere at 20, 40, 80 cells/H,
 #                                            graphs of several steps against one step a graph: captures, reads, checks)
 # (on the GPU host, warp importable: benchmarks/gpu_site.sh packs it into two upload parts; each part fits one 10-minute device call; .baseline is made here before the
@@ -297,6 +302,14 @@ for part in "$@"; do
       both_trees 100 contact-short5
       timeout 60 python3 benchmarks/search_phases.py --device cuda --sizes 1e4 --steps 30 2>&1 \
         | grep -v "^Module\|^Warp" | tee "$out/search-phases-short5.log" | tail -14 ;;
+    tests6)
+      timeout 320 python3 -m pytest -q -p no:cacheprovider tests/test_devices.py -rA \
+        -k "agree or wide_faces or condensed or finite" 2>&1 \
+        | grep -v "^Module\|^Warp" | tee "$out/devices-tests6.log" | tail -40 ;;
+    bench6)
+      both_trees 100 contact6
+      timeout 60 python3 benchmarks/check_cost.py --device cuda --sizes 1e4 2e5 1.6e7 2>&1 \
+        | grep -v "^Module\|^Warp" | tee "$out/check-cost6.log" | tail -5 ;;
     runs6)
       timeout 150 python3 benchmarks/run_profile.py --device cuda --cells 20 40 80 --graph-steps many one 2>&1 \
         | grep -v "^Module\|^Warp" | tee "$out/run-profile6.log" | head -12 ;;
