@@ -41,16 +41,29 @@ def make(case: str, bottom: str, cells: int, t_end: float, device: str, precisio
 
 
 def timed_run(args, cells: int, graph_steps: str, profile: cProfile.Profile | None = None):
+    """(wall s, summary, solver, capture s): the run, and the wall time inside ``Solver._capture`` (timed
+    around each call, so unprofiled runs say it too)."""
     from warpplate.scenes import run_contact
 
     problem, solver = make(args.case, args.bottom, cells, args.t_end, args.device, args.precision, graph_steps)
+    captures = []
+    capture = solver._capture
+
+    def timed_capture(*a, **k):
+        t = time.perf_counter()
+        try:
+            return capture(*a, **k)
+        finally:
+            captures.append(time.perf_counter() - t)
+
+    solver._capture = timed_capture
     t0 = time.perf_counter()
     if profile is not None:
         profile.enable()
     _, summary = run_contact(problem, solver=solver, profile_times=(args.t_end,))
     if profile is not None:
         profile.disable()
-    return time.perf_counter() - t0, summary, solver
+    return time.perf_counter() - t0, summary, solver, sum(captures)
 
 
 def parts_of(profile: cProfile.Profile) -> dict[str, float]:
@@ -103,30 +116,33 @@ def main(argv=None) -> None:
           f"cores here; warp {wp.__version__}, numpy {np.__version__}, python {platform.python_version()}; "
           f"wall = median of {args.repeats} unprofiled runs")
     cols = [c for c, _ in PARTS]
-    print(f"{'cells/H':>7} {'graphs':>6} {'points':>7} {'steps':>6} {'wall ms':>8} {'us/step':>8} {'device ms':>9} | "
+    print(f"{'cells/H':>7} {'graphs':>6} {'points':>7} {'steps':>6} {'wall ms':>8} {'us/step':>8} {'captures':>8} "
+          f"{'device ms':>9} | "
           + " ".join(f"{c + ' ms':>10}" for c in cols) + f" {'rest ms':>8}  (profiled run)")
     for cells in args.cells:
         for graph_steps in args.graph_steps:
             timed_run(args, cells, graph_steps)  # warm-up: modules loaded
-            walls = []
+            walls, caps = [], []
             for _ in range(args.repeats):
-                wall, summary, solver = timed_run(args, cells, graph_steps)
+                wall, summary, solver, cap = timed_run(args, cells, graph_steps)
                 walls.append(wall)
+                caps.append(cap)
             prof = cProfile.Profile()
-            pwall, _, _ = timed_run(args, cells, graph_steps, prof)
+            pwall, _, _, _ = timed_run(args, cells, graph_steps, prof)
             parts = parts_of(prof)
             wall = statistics.median(walls)
             dev_s = device_steps(args, cells, summary.steps) if dev.is_cuda else float("nan")
             rest = pwall - sum(parts[c] for c in cols if c != "launch")
             print(f"{cells:>7} {graph_steps:>6} {solver.grid.points:>7} {summary.steps:>6} {1e3 * wall:>8.2f} "
-                  f"{1e6 * wall / summary.steps:>8.1f} {1e3 * dev_s:>9.2f} | "
+                  f"{1e6 * wall / summary.steps:>8.1f} {1e3 * statistics.median(caps):>8.2f} {1e3 * dev_s:>9.2f} | "
                   + " ".join(f"{1e3 * parts[c]:>10.2f}" for c in cols) + f" {1e3 * rest:>8.2f}  ({1e3 * pwall:.2f})")
             if cells == args.cells[-1] and graph_steps == args.graph_steps[-1]:
                 top = pstats.Stats(prof)
                 top.sort_stats("tottime")
                 print("\nthe last profiled run, its 12 costliest functions by own time:")
                 top.print_stats(12)
-    print("device ms: the run's steps as the device takes them (Solver.advance on a warm solver, graphs of many "
+    print("captures: the wall ms of the unprofiled runs inside Solver._capture (median); "
+          "device ms: the run's steps as the device takes them (Solver.advance on a warm solver, graphs of many "
           "steps): the run's wall time with no host overhead; capture..write: cumulative time in the profiled "
           "run (launch: the graph launches, part of the loop); rest = profiled wall - capture - sync - check - "
           "write (the host's loop, the launches, the contact's set-up); profiling slows the host's Python")

@@ -98,18 +98,20 @@ def test_a_stop_inside_a_graph_skips_its_later_steps(stop, device):
 
 
 def test_graph_sizes_follow_the_steps_a_box_serves(monkeypatch):
-    """``steps_per_graph = "auto"``: one step a graph on the CPU; on CUDA a size of GRAPH_STEPS only where the box
-    serves GRAPH_AMORTIZE_CUDA times as many more steps. ``_box_end`` is the first level whose active region is
-    larger (found by bisection), checked against a walk over every step."""
+    """``steps_per_graph = "auto"``: a size of GRAPH_STEPS only where the box serves GRAPH_AMORTIZE_CPU (CPU) or
+    GRAPH_AMORTIZE_CUDA (CUDA) times as many more steps, else one step a graph. ``_box_end`` is the first level
+    whose active region is larger (found by bisection), checked against a walk over every step."""
     import warpplate.solver as solver_module
-    from warpplate.solver import GRAPH_AMORTIZE_CUDA, graph_steps_for
+    from warpplate.solver import GRAPH_AMORTIZE_CPU, GRAPH_AMORTIZE_CUDA, graph_steps_for
 
-    assert graph_steps_for(False, 10**9) == (1,)
-    assert graph_steps_for(True, 10**9) == GRAPH_STEPS
     smallest = min(GRAPH_STEPS)
-    assert graph_steps_for(True, GRAPH_AMORTIZE_CUDA * smallest - 1) == (1,)
-    assert graph_steps_for(True, GRAPH_AMORTIZE_CUDA * smallest) == (smallest,)
-    assert graph_steps_for(True, 0) == (1,)
+    for cuda, amortize in ((False, GRAPH_AMORTIZE_CPU), (True, GRAPH_AMORTIZE_CUDA)):
+        assert graph_steps_for(cuda, 10**9) == GRAPH_STEPS
+        assert graph_steps_for(cuda, amortize * smallest - 1) == (1,)
+        assert graph_steps_for(cuda, amortize * smallest) == (smallest,)
+        assert graph_steps_for(cuda, amortize * max(GRAPH_STEPS) - 1) == tuple(g for g in GRAPH_STEPS
+                                                                              if g < max(GRAPH_STEPS))
+        assert graph_steps_for(cuda, 0) == (1,)
 
     monkeypatch.setattr(solver_module, "ACTIVE_MIN_POINTS", 0)
     s = Solver(paper_case("sphere", "free", cells_per_h=24, t_end=10.0, device="cpu"))
@@ -121,5 +123,7 @@ def test_graph_sizes_follow_the_steps_a_box_serves(monkeypatch):
         end = next((m for m in range(n, s.n_steps) if regions[m] != box), s.n_steps)
         assert s._box_end(box) == end
     s.state.step = 0
-    s.advance(40)  # the CPU's auto: one step a graph
-    assert {key[-1] for key in s._graphs} == {1}
+    s.advance(s.n_steps)
+    for key in s._graphs:  # each box's graphs as its steps left when it was first used allow
+        box, k = key[0], key[-1]
+        assert k == 1 or k in graph_steps_for(False, s._box_end(box) - regions.index(box))

@@ -27,8 +27,8 @@ CONDENSE_TAIL_FROM_FLOAT32_SWEEPS = 4096  # ... and with the float32 sweeps (few
 # costs less, and the tails' kernels pay only on longer faces)
 FORK_AT_SEARCH_FROM = 100_000  # CUDA: grid points from which the second stream forks just before the search
 GRAPH_STEPS = (32, 8, 2)  # steps one graph of ``Solver.advance`` holds (the largest that fits is launched) ...
-GRAPH_AMORTIZE_CUDA = 256  # ... on CUDA where the box of the active region serves this many times more steps
-# (``graph_steps_for``)
+GRAPH_AMORTIZE_CPU = 64  # ... where the box of the active region serves this many times more steps (CPU) ...
+GRAPH_AMORTIZE_CUDA = 256  # ... (CUDA; ``graph_steps_for``)
 FACE_BODY_IN_BLOCK = 1024  # up to this many face nodes the one-block solve computes their body force itself (a
 # few nodes per thread, one kernel fewer); wider faces get a launch of face_body_force over them first
 FACE_BLOCK = 256  # threads of the one block that solves the faces on CUDA (one thread on the CPU; a module is
@@ -93,23 +93,23 @@ def fork_at_for(cuda: bool, points: int) -> str:
 
 
 def graph_steps_for(cuda: bool, steps_left: int) -> tuple[int, ...]:
-    """``Solver.steps_per_graph`` for ``auto``: the graph sizes worth capturing for a box of the active region
-    that serves ``steps_left`` more steps. Capturing a graph of k steps records k steps' launches for each level
-    parity, which costs the host about what 2k eager steps do, once a box; a step of such a graph saves at
-    most the host's share of a one-step graph launch. On the CPU one step a graph: the CPU's replay of a graph
-    is its launches in turn, so graphs of several steps saved nothing a step in a run
-    (``benchmarks/run_profile.py --device cpu``: the sphere at 40 cells/H to c1 t/H = 15, 794 steps, the
-    graphs' launches 671 ms against 645 ms one step a graph), and capturing them cost 110-140 ms of a
-    147-970 ms run (the runs 184 / 172 / 147 / 970 ms against 8 / 17 / 135 / 858 ms at 10, 20, 40 cells/H to
-    t = 5 and 40 to 15). On CUDA the sizes of GRAPH_STEPS that the box's steps amortise, GRAPH_AMORTIZE_CUDA
-    of its steps for each step of the graph, else one step a graph: a graph of several steps saved 1 us a
-    step at 1e4 points and up to 16% of the step from 1e6 points on an H200 (``bench_step.py`` columns step and
-    batch, docs/performance.md), and its capture, on this CPU 3.4-4.3 ms per step of the graph (both parities),
-    pays after some 60 to 3000 steps per step of the graph; its cost on a GPU host is measured by
-    ``benchmarks/run_profile.py --device cuda`` (column capture)."""
-    if not cuda:
-        return (1,)
-    return tuple(g for g in GRAPH_STEPS if steps_left >= GRAPH_AMORTIZE_CUDA * g) or (1,)
+    """``Solver.steps_per_graph`` for ``auto``: the sizes of GRAPH_STEPS worth capturing for a box of the active
+    region that serves ``steps_left`` more steps, those whose steps the box serves GRAPH_AMORTIZE_CPU (CPU) or
+    GRAPH_AMORTIZE_CUDA (CUDA) times over, else one step a graph. Capturing a graph of k steps records k steps'
+    launches for each level parity, once a box; a step in it saves the host's loop, launch and (on the CPU) log
+    read of a step. On the CPU (``benchmarks/run_profile.py --device cpu --graph-steps many one``, the sphere to
+    c1 t/H = 5 at 10 / 20 / 40 cells/H, 66 / 133 / 265 steps): the captures of graphs of 32, 8 and 2 steps took
+    145-166 ms of runs of 150-259 ms, against 13-85 ms one step a graph; to c1 t/H = 15 at 40 cells/H (794
+    steps) 160 ms of capture bought back about as much (880 against 864 ms), i.e. some 50-175 us a step against
+    3.6 ms a step of the graphs captured; with this rule (``--graph-steps auto one many``) 16 / 122 / 703 ms
+    against 18 / 137 / 795 ms one step a graph and 158 / 271 / 933 ms with every size, at 10 and 40 cells/H to
+    t = 5 and 40 to 15. On CUDA a graph of several steps saved 1 us a step at 1e4 points and
+    up to 16% of the step from 1e6 points on an H200 (``bench_step.py`` columns step and batch,
+    docs/performance.md); its capture on a GPU host is not yet measured (``run_profile.py --device cuda``,
+    column captures), so GRAPH_AMORTIZE_CUDA is the CPU's capture cost over those savings, within the 60-3000
+    that range gives."""
+    amortize = GRAPH_AMORTIZE_CUDA if cuda else GRAPH_AMORTIZE_CPU
+    return tuple(g for g in GRAPH_STEPS if steps_left >= amortize * g) or (1,)
 
 
 def _cpu_pool():
