@@ -38,6 +38,9 @@ def main(argv=None) -> None:
     ap.add_argument("--precision", default="float64", choices=("float32", "float64"))
     ap.add_argument("--repeats", type=int, default=5)
     ap.add_argument("--calls", type=int, default=10)
+    ap.add_argument("--rows", type=int, nargs="*", default=[],
+                    help="also time the energy's two sums with these rows a thread (0: a whole column), as "
+                         "Solver._launch_energy launches them")
     args = ap.parse_args(argv)
     sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), os.pardir))
     import numpy as np
@@ -70,6 +73,24 @@ def main(argv=None) -> None:
         print(f"{s.grid.points:>10.3g} | {1e6 * t_flag:>9.1f} us {1e6 * t_copy:>11.1f} us {t_copy / t_flag:>7.1f} | "
               f"{1e6 * t_energy:>6.1f} us | {1e6 * (t_flag + t_energy) / 50:>15.2f} us/step "
               f"{1e6 * (t_copy + t_energy) / 50:>12.2f} us/step")
+        for rows in args.rows:
+            print(f"{'':>10} | energy with {rows or s.grid.ny} rows a thread: kinetic "
+                  f"{1e6 * timed(lambda: energy_sum(s, 'kinetic_energy', rows), sync, args.repeats, args.calls):.1f} us, "
+                  f"strain {1e6 * timed(lambda: energy_sum(s, 'strain_product', rows), sync, args.repeats, args.calls):.1f} us")
+
+
+def energy_sum(s, kernel: str, rows: int) -> None:
+    """One of the energy's sums launched as ``Solver._launch_energy`` does, with ``rows`` rows a thread."""
+    import warp as wp
+
+    st, (axi, mirror) = s.state, s._flags
+    ny, nx = s.grid.shape
+    rows = min(ny, rows or ny)
+    first = [s.dtype(s.dt)] if kernel == "kinetic_energy" else [s._k2]
+    s._energy.zero_()
+    wp.launch(getattr(s._k_diag, kernel), dim=(-(-ny // rows), nx), device=s.device,
+              inputs=[st.u, st.w, st.u_prev, st.w_prev, *first, s._h, axi, mirror, s._bottom_free, rows,
+                      s._energy[0:1]])
 
 
 if __name__ == "__main__":

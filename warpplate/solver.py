@@ -1092,8 +1092,9 @@ class Solver:
     def _launch_energy(self, u_new, w_new, u_old, w_old) -> None:
         """The energy's two sums into ``_energy`` (kinetic, strain), a thread a column's ENERGY_ROWS_CUDA rows
         on CUDA (one atomic add a thread), INTERIOR_ROWS_CPU on the CPU (as the interior's march: the rows a
-        column touches stay in the caches; at 2e5 points the strain sum took 7.0 ms with 8 rows a thread
-        against 14.9 ms with one and 13.1 ms with the whole column of 224)."""
+        column touches stay in the caches; ``benchmarks/check_cost.py --rows 1 8 64 0`` at 2e5 points: the
+        kinetic sum 1.9 ms with 8 rows a thread against 5.2 ms with one and 13.0 ms with 64 or the whole
+        column, the strain sum 18.7-25.0 ms, the least with one or 8)."""
         wp = self._wp
         axi, mirror = self._flags
         ny, nx = self.grid.shape
