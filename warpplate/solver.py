@@ -100,8 +100,9 @@ def graph_steps_for(cuda: bool, steps_left: int) -> tuple[int, ...]:
     read of a step. On the CPU (``benchmarks/run_profile.py --device cpu --graph-steps many one``, the sphere to
     c1 t/H = 5 at 10 / 20 / 40 cells/H, 66 / 133 / 265 steps): the captures of graphs of 32, 8 and 2 steps took
     145-166 ms of runs of 150-259 ms, against 13-85 ms one step a graph; to c1 t/H = 15 at 40 cells/H (794
-    steps) 160 ms of capture bought back about as much (880 against 864 ms), i.e. some 50-175 us a step against
-    3.6 ms a step of the graphs captured; with this rule (``--graph-steps auto one many``) 16 / 122 / 703 ms
+    steps) 114-160 ms of capture bought back as much or more (693 against 876 ms, 880 against 864 ms, two
+    runs), i.e. some 30-370 us a step (the walls, less the captures; this machine varies that much) against
+    3.6 ms for each step of the graphs captured; with this rule (``--graph-steps auto one many``) 16 / 122 / 703 ms
     against 18 / 137 / 795 ms one step a graph and 158 / 271 / 933 ms with every size, at 10 and 40 cells/H to
     t = 5 and 40 to 15. On CUDA a graph of several steps saved 1 us a step at 1e4 points and
     up to 16% of the step from 1e6 points on an H200 (``bench_step.py`` columns step and batch,
