@@ -107,7 +107,7 @@ def graph_steps_for(cuda: bool, steps_left: int) -> tuple[int, ...]:
     t = 5 and 40 to 15. On CUDA a graph of several steps saved 1 us a step at 1e4 points and
     up to 16% of the step from 1e6 points on an H200 (``bench_step.py`` columns step and batch,
     docs/performance.md); its capture on a GPU host is not yet measured (``run_profile.py --device cuda``,
-    column captures), so GRAPH_AMORTIZE_CUDA is the CPU's capture cost over those savings, within the 60-3000
+    column captures), so GRAPH_AMORTIZE_CUDA is the CPU's capture cost over those savings, within the 60-3600
     that range gives."""
     amortize = GRAPH_AMORTIZE_CUDA if cuda else GRAPH_AMORTIZE_CPU
     return tuple(g for g in GRAPH_STEPS if steps_left >= amortize * g) or (1,)
