@@ -77,10 +77,13 @@ def parts_of(profile: cProfile.Profile) -> dict[str, float]:
 
 def device_steps(args, cells: int, steps: int) -> float:
     """Seconds the device takes for ``steps`` steps of the case as graphs of many steps replay them (a warm
-    solver, the graphs captured before the clock starts): what the run would cost with no host overhead."""
+    solver, the graphs captured before the clock starts; every step over the whole grid, the active region off,
+    so that no capture falls in the timed block: an upper bound where the run's region grows): what the run
+    would cost with no host overhead."""
     import warp as wp
 
     _, solver = make(args.case, args.bottom, cells, args.t_end, args.device, args.precision, "many")
+    solver.use_active_region = False
     block = min(256, max(32, steps // 4))
     solver.advance(block)  # (captures; the contact starts)
     solver.sync()
