@@ -81,6 +81,8 @@
 #   bash benchmarks/gpu_session.sh tests6   the GPU tests of the sixth session's changes and the fifth's solve: CPU against
 #                                            GPU (the energy's new sum among them), wide faces, the condensed tail, the
 #                                            finiteness flag
+#   bash benchmarks/gpu_session.sh mini6    the least of tests6 (a short lease): the contact scenes CPU against GPU (the
+#                                            reduced PCR), one CPU-against-GPU energy, the finiteness flag
 #   bash benchmarks/gpu_session.sh bench6   the contact step at 1e4 and 2e5, both solves, here and in .baseline, then
 #                                            check_cost.py (the blow-up check's finiteness test and energy) at 1e4 .. 1.6e7
 #   bash benchmarks/gpu_session.sh runs6    where a whole run's time goes (run_profile.py: the sphere at 20, 40, 80 cells/H,
@@ -306,6 +308,10 @@ for part in "$@"; do
       timeout 320 python3 -m pytest -q -p no:cacheprovider tests/test_devices.py -rA \
         -k "agree or wide_faces or condensed or finite" 2>&1 \
         | grep -v "^Module\|^Warp" | tee "$out/devices-tests6.log" | tail -40 ;;
+    mini6)
+      timeout 200 python3 -m pytest -q -p no:cacheprovider tests/test_devices.py -rA -k "finite or agree_on_contact \
+        or (cpu_and_gpu_agree and direct and float64 and axisymmetric and not random and not wide)" 2>&1 \
+        | grep -v "^Module\|^Warp" | tee "$out/devices-mini6.log" | tail -12 ;;
     bench6)
       both_trees 100 contact6
       timeout 60 python3 benchmarks/check_cost.py --device cuda --sizes 1e4 2e5 1.6e7 2>&1 \
