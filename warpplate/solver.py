@@ -212,15 +212,16 @@ def _largest_eigenvalue(problem: Problem, patch: Grid, iterations: int) -> float
     v = np.stack([np.where(moving_u, rng.standard_normal(patch.shape), 0.0),
                   np.where(moving, rng.standard_normal(patch.shape), 0.0)])
     v /= math.sqrt(dot(v, v))
+    m2 = np.stack([mass, mass]).ravel()
     basis, alphas, betas = [v], [], []
+    q = v.ravel()[None, :]  # the basis as rows, for the reorthogonalisation's products
     lam = 0.0
     for k in range(min(iterations, 2 * int(moving.sum()))):
         w = apply(basis[-1])
         alphas.append(dot(w, basis[-1]))
-        for q in basis:  # full reorthogonalisation
-            w -= dot(w, q) * q
-        for q in basis:
-            w -= dot(w, q) * q
+        flat = w.ravel()
+        for _ in range(2):  # full reorthogonalisation, twice (classical Gram-Schmidt in the M inner product)
+            flat -= q.T @ (q @ (m2 * flat))
         beta = math.sqrt(max(dot(w, w), 0.0))
         t = np.diag(alphas) + np.diag(betas, 1) + np.diag(betas, -1)
         lam_new = float(np.linalg.eigvalsh(t)[-1])
@@ -229,6 +230,7 @@ def _largest_eigenvalue(problem: Problem, patch: Grid, iterations: int) -> float
         lam = lam_new
         betas.append(beta)
         basis.append(w / beta)
+        q = np.vstack([q, basis[-1].ravel()])
     return lam
 
 
