@@ -1069,8 +1069,8 @@ class Solver:
     def finite(self) -> bool:
         """Whether the displacement at the current level is finite at every node: on CUDA a flag set on the
         device (``diagnostics.flag_not_finite``) and read, so that the host copies one value and not the fields;
-        on the CPU numpy tests the fields in place (views of the same memory; ~10x faster than the kernel's
-        launch there: ``benchmarks/check_cost.py``)."""
+        on the CPU numpy tests the fields in place (views of the same memory: no copy, and no launch, whose
+        argument packing and one-thread loop were the slower there when tried)."""
         wp = self._wp
         s = self.state
         if self.device.is_cpu:
