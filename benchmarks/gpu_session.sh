@@ -104,6 +104,10 @@ both_trees() {  # the contact step at 1e4 and 2e5, both solves, here and in .bas
       --face-solve direct sweeps 2>&1) | grep -v "^Module\|^Warp" | tee "$out/bench-$2-$tag.log" | grep -E "^ +[0-9]"
   done
 }
+device_tests() {  # tests/test_devices.py's tests that match FILTER, logged: device_tests TIMEOUT TAG FILTER TAIL
+  timeout "$1" python3 -m pytest -q -p no:cacheprovider tests/test_devices.py -rA -k "$3" 2>&1 \
+    | grep -v "^Module\|^Warp" | tee "$out/devices-$2.log" | tail -"$4"
+}
 for part in "$@"; do
   start=$(date +%s)
   case $part in
@@ -282,9 +286,7 @@ for part in "$@"; do
         --eager-up-to 0 --sizes 1e4 2e5 1e6 1.6e7 6.4e7 --copy-mib 512 --interior march march@64 2>&1 \
         | grep -v "^Module\|^Warp" | tee "$out/bench-contact-bench4.log" | tail -30 ;;
     tests5)
-      timeout 300 python3 -m pytest -q -p no:cacheprovider tests/test_devices.py -rA \
-        -k "agree_on_contact or wide_faces or condensed" 2>&1 \
-        | grep -v "^Module\|^Warp" | tee "$out/devices-tests5.log" | tail -30 ;;
+      device_tests 300 tests5 "agree_on_contact or wide_faces or condensed" 30 ;;
     measure5)
       timeout 100 python3 benchmarks/search_phases.py --device cuda --sizes 1e4 2e5 --steps 30 2>&1 \
         | grep -v "^Module\|^Warp" | tee "$out/search-phases5.log" | tail -20
@@ -298,20 +300,15 @@ for part in "$@"; do
         --eager-up-to 0 --sizes 2e5 --copy-mib 256 --tail on on@8 on@4 2>&1 | grep -v "^Module\|^Warp" \
         | tee "$out/bench-contact5-chunks.log" | grep -E "^ +[0-9]" ;;
     short5)
-      timeout 200 python3 -m pytest -q -p no:cacheprovider tests/test_devices.py -rA \
-        -k "agree_on_contact or wide_faces or condensed" 2>&1 \
-        | grep -v "^Module\|^Warp" | tee "$out/devices-short5.log" | tail -16
+      device_tests 200 short5 "agree_on_contact or wide_faces or condensed" 16
       both_trees 100 contact-short5
       timeout 60 python3 benchmarks/search_phases.py --device cuda --sizes 1e4 --steps 30 2>&1 \
         | grep -v "^Module\|^Warp" | tee "$out/search-phases-short5.log" | tail -14 ;;
     tests6)
-      timeout 320 python3 -m pytest -q -p no:cacheprovider tests/test_devices.py -rA \
-        -k "agree or wide_faces or condensed or finite" 2>&1 \
-        | grep -v "^Module\|^Warp" | tee "$out/devices-tests6.log" | tail -40 ;;
+      device_tests 320 tests6 "agree or wide_faces or condensed or finite" 40 ;;
     mini6)
-      timeout 200 python3 -m pytest -q -p no:cacheprovider tests/test_devices.py -rA -k "finite or agree_on_contact \
-        or (cpu_and_gpu_agree and direct and float64 and axisymmetric and not random and not wide)" 2>&1 \
-        | grep -v "^Module\|^Warp" | tee "$out/devices-mini6.log" | tail -12 ;;
+      device_tests 200 mini6 "finite or agree_on_contact or (cpu_and_gpu_agree and direct and float64 and \
+axisymmetric and not random and not wide)" 12 ;;
     bench6)
       both_trees 100 contact6
       timeout 60 python3 benchmarks/check_cost.py --device cuda --sizes 1e4 2e5 1.6e7 2>&1 \
