@@ -85,6 +85,8 @@
 #                                            reduced PCR), one CPU-against-GPU energy, the finiteness flag
 #   bash benchmarks/gpu_session.sh bench6   the contact step at 1e4 and 2e5, both solves, here and in .baseline, then
 #                                            check_cost.py (the blow-up check's finiteness test and energy) at 1e4 .. 1.6e7
+#   bash benchmarks/gpu_session.sh anatomy7 step_anatomy at 1e4, 2e5, 1.6e7 (its body split: the face force's kernel, the tail's
+#                                            interface solve), then the march capped at 64 registers at 1.6e7
 #   bash benchmarks/gpu_session.sh runs6    where a whole run's time goes (run_profile.py: the sphere at 20, 40, 80 cells/H,
 #                                            graphs of several steps against one step a graph: captures, reads, checks)
 # (on the GPU host, warp importable: benchmarks/gpu_site.sh packs it into two upload parts; each part fits one 10-minute device call; .baseline is made here before the
@@ -313,6 +315,12 @@ axisymmetric and not random and not wide)" 12 ;;
       both_trees 100 contact6
       timeout 60 python3 benchmarks/check_cost.py --device cuda --sizes 1e4 2e5 1.6e7 2>&1 \
         | grep -v "^Module\|^Warp" | tee "$out/check-cost6.log" | tail -5 ;;
+    anatomy7)
+      timeout 300 python3 benchmarks/step_anatomy.py --device cuda --sizes 1e4 2e5 1.6e7 2>&1 \
+        | grep -v "^Module\|^Warp" | tee "$out/step-anatomy7.log" | tail -8
+      timeout 200 python3 benchmarks/bench_step.py --device cuda --scene contact --repeats 3 --min-block 0.1 \
+        --eager-up-to 0 --sizes 1.6e7 --copy-mib 512 --interior march march@64 2>&1 \
+        | grep -v "^Module\|^Warp" | tee "$out/bench-contact-registers7.log" | tail -8 ;;
     runs6)
       timeout 150 python3 benchmarks/run_profile.py --device cuda --cells 20 40 80 --graph-steps many one 2>&1 \
         | grep -v "^Module\|^Warp" | tee "$out/run-profile6.log" | head -12 ;;

@@ -13,6 +13,13 @@ the solver's defaults) this captures graphs of ``--steps`` (32) copies of each o
     body          what of it comes before the one-block search (``Contact.face_body``: the face body's kernel on
                   wide faces, the condensed tails' solves); on a step forked at the search, edges + body is what
                   runs before the fork
+    face force    the face body's kernel of it alone (``Solver.face_body_force``; where neither runs, an empty
+                  graph): body - face force is the condensed tails' partitioned solves
+    interfaces    of those, the top tail's interface solve alone (``tail_interfaces``: z = R^-1 g, R^-1 dense,
+                  (4 P)^2 float64; an empty graph without a condensed tail)
+    chunks        the top tail's chunk solves alone (``tail_chunks``, in blocks of ``TAIL_CHUNK_BLOCK`` threads on
+                  CUDA, as the solver launches it), and "chunks 256" the same in one block of 256 (Warp's default
+                  block: before, all P <= 256 chunks on one SM)
     edges         the edge kernel alone (``Solver._launch_edges``, with row 2)
     interior      the whole grid's update alone, one stream (``Solver.advance_interior``: the edge kernel and the
                   interior's)
@@ -97,11 +104,28 @@ def anatomy(size: float, precision: str, device_name: str, copies: int, repeats:
         "conditional": (lambda: wp.capture_if(solver._running, solver._step_body, box=box, interior=True), True),
         "search": (lambda: solver.contact.search(s.u_prev, s.w_prev, close), True),
         "body": (lambda: solver.contact.face_body(s.u_prev, s.w_prev), True),
+        "face force": (lambda: solver.face_body_force(s.u_prev, s.w_prev, every=solver.contact.tail() is not None),
+                       True),
         "edges": (lambda: solver._launch_edges(rows, cols, width if side else 0), True),
         "interior": (lambda: solver.advance_interior(False), True),
         "empty": (lambda: wp.launch(nothing, dim=1, inputs=[flag]), False),
     }
     tail = solver.contact.tail()
+    if tail is not None:
+        ks = solver._k_surf
+        def chunks(block_dim):
+            return lambda: wp.launch(ks.tail_chunks, dim=tail.chunks,
+                                     inputs=[s.u_prev, s.w_prev, solver._band, solver._body, tail.coef, tail.starts,
+                                             tail.head, 0, tail.y, tail.g, solver._ctl, solver._slot],
+                                     block_dim=block_dim)
+        parts["chunks"] = (chunks(ks.TAIL_CHUNK_BLOCK if solver.device.is_cuda else 256), False)
+        parts["chunks 256"] = (chunks(256), False)
+        parts["interfaces"] = (lambda: wp.launch_tiled(ks.tail_interfaces, dim=[tail.z.shape[0]],
+                                                       inputs=[tail.g, tail.rinv, tail.z, solver._ctl, solver._slot],
+                                                       block_dim=ks.TAIL_BLOCK if solver.device.is_cuda else 1),
+                               False)
+    else:
+        parts["interfaces"] = parts["chunks"] = parts["chunks 256"] = (lambda: None, False)
     out = {"nx": solver.grid.nx, "ny": solver.grid.ny, "solve": solver.face_solve, "streams": 2 if side else 1,
            "fork": solver.fork_at if side else "-", "tail": "-" if tail is None else str(tail.chunks)}
     for name, (body, swap) in parts.items():
@@ -126,7 +150,8 @@ def main(argv=None) -> None:
     device = wp.get_device(a.device)
     print(f"step anatomy: {device.name} ({device}), "
           f"warp {wp.config.version}; graphs of {a.steps} copies, median of {a.repeats} blocks; us a copy")
-    names = ("go", "conditional", "search", "body", "edges", "interior", "empty")
+    names = ("go", "conditional", "search", "body", "face force", "chunks", "chunks 256", "interfaces", "edges",
+             "interior", "empty")
     print(f"{'points':>9} {'nx x ny':>11} {'prec':>8} {'solve':>7} str   fork tail | "
           + " ".join(f"{n:>13}" for n in names))
     for size in a.sizes:

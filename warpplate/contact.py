@@ -263,7 +263,8 @@ class Contact:
                 if t is None:
                     continue
                 wp.launch(ks.tail_chunks, dim=t.chunks, inputs=[u, w, s._band, s._body, t.coef, t.starts, t.head,
-                                                                side, t.y, t.g, s._ctl, s._slot])
+                                                                side, t.y, t.g, s._ctl, s._slot],
+                          block_dim=ks.TAIL_CHUNK_BLOCK if s.device.is_cuda else 256)
                 wp.launch_tiled(ks.tail_interfaces, dim=[t.z.shape[0]], inputs=[t.g, t.rinv, t.z, s._ctl, s._slot],
                                 block_dim=ks.TAIL_BLOCK if s.device.is_cuda else 1)
             if tail.bottom is not None:
