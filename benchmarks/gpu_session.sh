@@ -85,6 +85,8 @@
 #                                            reduced PCR), one CPU-against-GPU energy, the finiteness flag
 #   bash benchmarks/gpu_session.sh bench6   the contact step at 1e4 and 2e5, both solves, here and in .baseline, then
 #                                            check_cost.py (the blow-up check's finiteness test and energy) at 1e4 .. 1.6e7
+#   bash benchmarks/gpu_session.sh s7      the first of a seventh-session lease: the GPU tests of mini6 and the condensed tail's (its
+#                                            chunks in blocks of 32 now), then the contact step at 1e4 and 2e5 here and in .baseline
 #   bash benchmarks/gpu_session.sh anatomy7 step_anatomy at 1e4, 2e5, 1.6e7 (its body split: the face force's kernel, the tail's
 #                                            interface solve), then the march capped at 64 registers at 1.6e7
 #   bash benchmarks/gpu_session.sh runs6    where a whole run's time goes (run_profile.py: the sphere at 20, 40, 80 cells/H,
@@ -315,6 +317,10 @@ axisymmetric and not random and not wide)" 12 ;;
       both_trees 100 contact6
       timeout 60 python3 benchmarks/check_cost.py --device cuda --sizes 1e4 2e5 1.6e7 2>&1 \
         | grep -v "^Module\|^Warp" | tee "$out/check-cost6.log" | tail -5 ;;
+    s7)
+      device_tests 290 s7 "finite or agree_on_contact or condensed or (cpu_and_gpu_agree and direct and float64 and \
+axisymmetric and not random and not wide)" 16
+      both_trees 110 contact7 ;;
     anatomy7)
       timeout 300 python3 benchmarks/step_anatomy.py --device cuda --sizes 1e4 2e5 1.6e7 2>&1 \
         | grep -v "^Module\|^Warp" | tee "$out/step-anatomy7.log" | tail -8
