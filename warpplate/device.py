@@ -8,7 +8,7 @@ from __future__ import annotations
 
 import os
 
-__all__ = ["select_device", "warp_dtype", "numpy_dtype", "resident_blocks"]
+__all__ = ["select_device", "warp_dtype", "numpy_dtype", "overload_for_precision", "resident_blocks"]
 
 _initialised = False
 
@@ -40,6 +40,30 @@ def select_device(name: str = "auto"):
 def warp_dtype(precision: str):
     wp = _warp()
     return {"float32": wp.float32, "float64": wp.float64}[precision]
+
+
+def overload_for_precision(modules, dtype) -> None:
+    """Every generic kernel of the kernel ``modules`` overloaded for the field type ``dtype`` (each ``Any``, scalar
+    or array element, taken as ``dtype``), before any of them is launched. Warp builds a module again whenever a
+    kernel of it gets a new overload, and a run's first launch of each kernel adds one: a first run on the CPU
+    built ``elastodynamics`` three times and ``diagnostics`` four (``benchmarks/first_run.py``). Declared together,
+    each module is built once, at its first launch (with the few kernels a run does not launch in it)."""
+    import typing
+
+    wp = _warp()
+    from warp._src.types import is_array, type_is_generic
+
+    def concrete(t):
+        if t is typing.Any:
+            return dtype
+        if is_array(t) and type_is_generic(t.dtype):
+            return wp.array(dtype=dtype, ndim=t.ndim)
+        return t
+
+    for module in modules:
+        for kernel in vars(module).values():
+            if isinstance(kernel, wp.Kernel) and kernel.is_generic:
+                kernel.add_overload([concrete(a.type) for a in kernel.adj.args])
 
 
 def numpy_dtype(precision: str):

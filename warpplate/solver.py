@@ -8,7 +8,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from .device import numpy_dtype, resident_blocks, select_device, warp_dtype
+from .device import numpy_dtype, overload_for_precision, resident_blocks, select_device, warp_dtype
 from .face_tail import CHUNK_NODES
 from .grid import Grid
 from .problem import Problem
@@ -301,6 +301,7 @@ class Solver:
         self.device = select_device(num.device)
         self.dtype = warp_dtype(num.precision)
         self.np_dtype = numpy_dtype(num.precision)
+        overload_for_precision((control, diagnostics, elastodynamics, surfaces), self.dtype)
         k2 = problem.material.k2
         h = self.grid.h
         self.tolerance = num.tolerance
