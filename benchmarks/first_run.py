@@ -1,11 +1,12 @@
 #!/usr/bin/env python
 """What a first run costs in kernel builds: ``warpplate simulate`` in a fresh process with an empty kernel cache
-(``WARP_CACHE_PATH``), as a new user's first run, the kernels' overloads declared together at the Solver's
-construction (``device.overload_for_precision``, the default: each module built once) against declared lazily,
-kernel by kernel at its first launch (the function made a no-op: Warp builds a module again at each new
-overload). Then the same run again on the warm cache (nothing built). Runs alternate between the two, a new
-cache for each; the table gives, per variant, the median wall time of the process, the modules built (Warp's
-"load ... (compiled)" lines) and the seconds those builds took, and the ratio of the medians.
+(``WARP_CACHE_PATH``), as a new user's first run, three ways: ``parallel``, the default (``Solver._prepare_kernels``:
+the kernels' overloads declared together at the Solver's construction and its modules built then, one thread a
+core, ``device.prepare_kernels``), ``serial`` (the same, one module after another) and ``lazy`` (as before: each
+kernel's overload added at its first launch, when Warp builds its module again). Then the same run again on
+the warm cache (nothing built). Runs alternate between the variants, a new cache for each; the table gives, per
+variant, the median wall time of the process, the modules built (Warp's "load ... (compiled)" lines) and the
+seconds those builds took (summed over the threads), and the ratios of the medians.
 
     python benchmarks/first_run.py --repeats 3 -- --case sphere
 """
@@ -25,7 +26,7 @@ import time
 RUNNER = """
 import sys
 import warpplate.device as device
-lazy = sys.argv[1] == "lazy"
+variant = sys.argv[1]
 warp_once = device._warp
 def verbose_warp():
     wp = warp_once()
@@ -33,10 +34,12 @@ def verbose_warp():
     wp.config.log_level = getattr(wp, "LOG_INFO", 20)
     return wp
 device._warp = verbose_warp
-if lazy:
-    device.overload_for_precision = lambda modules, dtype: None
-    import warpplate.solver
-    warpplate.solver.overload_for_precision = device.overload_for_precision
+import warpplate.solver as solver
+if variant == "lazy":  # as before: each kernel's overload added at its first launch, each module built then
+    solver.Solver._prepare_kernels = lambda self: None
+elif variant == "serial":  # declared together, built one module after another
+    prepare = solver.prepare_kernels
+    solver.prepare_kernels = lambda *a, **k: prepare(*a, **dict(k, workers=1))
 sys.argv = ["warpplate", "simulate", *sys.argv[2:]]
 from warpplate_cli.main import run
 run()
@@ -71,7 +74,7 @@ def main(argv=None) -> None:
     args = a.args or ["--case", "sphere"]
     print(f"first run of warpplate simulate {' '.join(args)}: {platform.processor() or platform.machine()}, "
           f"{os.cpu_count()} cores, Python {platform.python_version()}; medians of {a.repeats}, alternating")
-    rows = {"declared": [], "lazy": []}
+    rows = {"parallel": [], "serial": [], "lazy": []}
     warm = {}
     with tempfile.TemporaryDirectory() as tmp:
         for k in range(a.repeats):
@@ -89,7 +92,8 @@ def main(argv=None) -> None:
         print(f"{variant:>9} | {med[variant]:11.2f} {runs[-1]['builds']:6d} "
               f"{statistics.median(r['build_s'] for r in runs):8.2f} | {warm[variant]['wall']:10.2f} "
               f"{warm[variant]['builds']:6d} | {per}")
-    print(f"first run, lazy / declared: {med['lazy'] / med['declared']:.2f}")
+    print(f"first run, lazy / parallel: {med['lazy'] / med['parallel']:.2f}, serial / parallel: "
+          f"{med['serial'] / med['parallel']:.2f}")
 
 
 if __name__ == "__main__":

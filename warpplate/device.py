@@ -8,7 +8,7 @@ from __future__ import annotations
 
 import os
 
-__all__ = ["select_device", "warp_dtype", "numpy_dtype", "overload_for_precision", "resident_blocks"]
+__all__ = ["select_device", "warp_dtype", "numpy_dtype", "prepare_kernels", "resident_blocks"]
 
 _initialised = False
 
@@ -42,12 +42,14 @@ def warp_dtype(precision: str):
     return {"float32": wp.float32, "float64": wp.float64}[precision]
 
 
-def overload_for_precision(modules, dtype) -> None:
-    """Every generic kernel of the kernel ``modules`` overloaded for the field type ``dtype`` (each ``Any``, scalar
-    or array element, taken as ``dtype``), before any of them is launched. Warp builds a module again whenever a
-    kernel of it gets a new overload, and a run's first launch of each kernel adds one: a first run on the CPU
-    built ``elastodynamics`` three times and ``diagnostics`` four (``benchmarks/first_run.py``). Declared together,
-    each module is built once, at its first launch (with the few kernels a run does not launch in it)."""
+def prepare_kernels(kernels, dtype, device, build=(), workers: int | None = None) -> None:
+    """Every generic kernel of ``kernels`` overloaded for the field type ``dtype`` (each ``Any``, scalar or array
+    element, taken as ``dtype``), then the Warp modules of the kernels in ``build`` built (compiled, or loaded from
+    Warp's kernel cache) on ``device`` in ``workers`` parallel threads (default: one a core). Warp builds a module
+    again whenever a kernel of it gets a new overload, and a run's first launch of each kernel adds one: a first
+    run on the CPU built ``elastodynamics`` three times and ``diagnostics`` four, one module after another
+    (``benchmarks/first_run.py``). Declared together, each module is built once; built together, the modules
+    take the time of the longest, not of their sum, where there are cores for them."""
     import typing
 
     wp = _warp()
@@ -60,10 +62,12 @@ def overload_for_precision(modules, dtype) -> None:
             return wp.array(dtype=dtype, ndim=t.ndim)
         return t
 
-    for module in modules:
-        for kernel in vars(module).values():
-            if isinstance(kernel, wp.Kernel) and kernel.is_generic:
-                kernel.add_overload([concrete(a.type) for a in kernel.adj.args])
+    for kernel in kernels:
+        if kernel.is_generic:
+            kernel.add_overload([concrete(a.type) for a in kernel.adj.args])
+    modules = list({id(k.module): k.module for k in build}.values())
+    if modules:
+        wp.force_load(device=device, modules=modules, max_workers=workers or os.cpu_count() or 1)
 
 
 def numpy_dtype(precision: str):

@@ -8,7 +8,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from .device import numpy_dtype, overload_for_precision, resident_blocks, select_device, warp_dtype
+from .device import numpy_dtype, prepare_kernels, resident_blocks, select_device, warp_dtype
 from .face_tail import CHUNK_NODES
 from .grid import Grid
 from .problem import Problem
@@ -301,7 +301,6 @@ class Solver:
         self.device = select_device(num.device)
         self.dtype = warp_dtype(num.precision)
         self.np_dtype = numpy_dtype(num.precision)
-        overload_for_precision((control, diagnostics, elastodynamics, surfaces), self.dtype)
         k2 = problem.material.k2
         h = self.grid.h
         self.tolerance = num.tolerance
@@ -342,14 +341,16 @@ class Solver:
             self._profile = self._load_factor = None
             if problem.load is not None:
                 self._profile = wp.array(problem.load.profile(self.grid.x).astype(self.np_dtype), dtype=dt_)
-            self._stencil, self._band = self._edge_stencil()
-            self._body = wp.zeros((self.free_faces, self.grid.nx, 2), dtype=dt_)
             self.face_solve = face_solve_for(num.face_solve, self.device.is_cuda, num.precision)
             if self.condense_tail_from == "auto":
                 self.condense_tail_from = condense_tail_for(self.device.is_cuda, self.face_solve, num.precision)
             if self.fork_at == "auto":
                 self.fork_at = fork_at_for(self.device.is_cuda, self.grid.points)
             self.direct = self.face_solve == "direct"
+            if _time_step is None:  # (before the first launch; a probe for the stability limit: its solver's)
+                self._prepare_kernels()
+            self._stencil, self._band = self._edge_stencil()
+            self._body = wp.zeros((self.free_faces, self.grid.nx, 2), dtype=dt_)
             # the direct solve's equations, one row per face (``surfaces.solve_face_system``)
             self._system = wp.zeros((self.free_faces, self.grid.nx if self.direct else 1,
                                      self._k_surf.EQUATION), dtype=dt_)
@@ -388,6 +389,24 @@ class Solver:
             self.contact = Contact(self)
 
     # -- set-up ---------------------------------------------------------------------------------------------
+    def _prepare_kernels(self) -> None:
+        """The kernels of this solver's precision declared, and the modules a run of it launches built, before its
+        first launch (``device.prepare_kernels``; the stability limit's probe, made later, uses them). Which face solve
+        and contact search a run builds depends on the box of the active region (``held``, the condensed tail):
+        those of the whole grid's box are built here, others at their first launch."""
+        wp = self._wp
+        k = [v for m in (self._k_ctl, self._k_diag, self._k_elasto, self._k_surf) for v in vars(m).values()
+             if isinstance(v, wp.Kernel)]
+        face = self._k_surf.solve_faces_kernel(self.direct, self.held())
+        build = [self._k_ctl.finish_step, self._k_diag.strain_product, self._k_elasto.advance_interior, face]
+        if self.problem.indenter is not None:
+            from .kernels import contact
+
+            build.append(contact.search_contact_kernel(self.direct, False, self.held(), condensed=False))
+        if self.device.is_cuda or not self._body_here():
+            build.append(self._k_surf.face_body_force)
+        prepare_kernels(k + build, self.dtype, self.device, build)
+
     def fixed_mask(self) -> np.ndarray:
         """True at the Dirichlet nodes (far lateral edge, clamped bottom or far half-space edge), which stay 0."""
         m = np.zeros(self.grid.shape, dtype=bool)
