@@ -88,7 +88,10 @@
 #   bash benchmarks/gpu_session.sh s7      the first of a seventh-session lease: the GPU tests of mini6 and the condensed tail's (its
 #                                            chunks in blocks of 32 now), then the contact step at 1e4 and 2e5 here and in .baseline
 #   bash benchmarks/gpu_session.sh anatomy7 step_anatomy at 1e4, 2e5, 1.6e7 (its body split: the face force's kernel, the tail's
-#                                            interface solve), then the march capped at 64 registers at 1.6e7
+#                                            chunk solves in blocks of 32 and of 256, its interface solve), then the contact
+#                                            step at 1.6e7 forked at the start and at the search (the body's kernels, in small
+#                                            blocks now, may run beside the interior)
+#   bash benchmarks/gpu_session.sh registers7 the march capped at 64 registers against the compiler's count at 1.6e7
 #   bash benchmarks/gpu_session.sh runs6    where a whole run's time goes (run_profile.py: the sphere at 20, 40, 80 cells/H,
 #                                            graphs of several steps against one step a graph: captures, reads, checks)
 # (on the GPU host, warp importable: benchmarks/gpu_site.sh packs it into two upload parts; each part fits one 10-minute device call; .baseline is made here before the
@@ -324,6 +327,10 @@ axisymmetric and not random and not wide)" 16
     anatomy7)
       timeout 300 python3 benchmarks/step_anatomy.py --device cuda --sizes 1e4 2e5 1.6e7 2>&1 \
         | grep -v "^Module\|^Warp" | tee "$out/step-anatomy7.log" | tail -8
+      timeout 200 python3 benchmarks/bench_step.py --device cuda --scene contact --repeats 3 --min-block 0.1 \
+        --eager-up-to 0 --sizes 1.6e7 --copy-mib 512 --fork start search 2>&1 \
+        | grep -v "^Module\|^Warp" | tee "$out/bench-contact-fork7.log" | tail -8 ;;
+    registers7)
       timeout 200 python3 benchmarks/bench_step.py --device cuda --scene contact --repeats 3 --min-block 0.1 \
         --eager-up-to 0 --sizes 1.6e7 --copy-mib 512 --interior march march@64 2>&1 \
         | grep -v "^Module\|^Warp" | tee "$out/bench-contact-registers7.log" | tail -8 ;;
