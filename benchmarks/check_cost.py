@@ -75,22 +75,19 @@ def main(argv=None) -> None:
               f"{1e6 * (t_copy + t_energy) / 50:>12.2f} us/step")
         for rows in args.rows:
             print(f"{'':>10} | energy with {rows or s.grid.ny} rows a thread: kinetic "
-                  f"{1e6 * timed(lambda: energy_sum(s, 'kinetic_energy', rows), sync, args.repeats, args.calls):.1f} us, "
-                  f"strain {1e6 * timed(lambda: energy_sum(s, 'strain_product', rows), sync, args.repeats, args.calls):.1f} us")
+                  f"{1e6 * timed(lambda: energy_sum(s, 'kinetic', rows), sync, args.repeats, args.calls):.1f} us, "
+                  f"strain {1e6 * timed(lambda: energy_sum(s, 'strain', rows), sync, args.repeats, args.calls):.1f} us")
 
 
-def energy_sum(s, kernel: str, rows: int) -> None:
-    """One of the energy's sums launched as ``Solver._launch_energy`` does, with ``rows`` rows a thread."""
+def energy_sum(s, which: str, rows: int) -> None:
+    """One of the energy's sums (``kinetic`` or ``strain``) as ``Solver._launch_energy`` launches it, with ``rows``
+    rows a thread (0: a whole column)."""
     import warp as wp
 
-    st, (axi, mirror) = s.state, s._flags
-    ny, nx = s.grid.shape
-    rows = min(ny, rows or ny)
-    first = [s.dtype(s.dt)] if kernel == "kinetic_energy" else [s._k2]
+    st = s.state
     s._energy.zero_()
-    wp.launch(getattr(s._k_diag, kernel), dim=(-(-ny // rows), nx), device=s.device,
-              inputs=[st.u, st.w, st.u_prev, st.w_prev, *first, s._h, axi, mirror, s._bottom_free, rows,
-                      s._energy[0:1]])
+    with wp.ScopedDevice(s.device):
+        s._energy_sum(which, rows, st.u, st.w, st.u_prev, st.w_prev)
 
 
 if __name__ == "__main__":

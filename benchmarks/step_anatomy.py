@@ -112,18 +112,10 @@ def anatomy(size: float, precision: str, device_name: str, copies: int, repeats:
     }
     tail = solver.contact.tail()
     if tail is not None:
-        ks = solver._k_surf
-        def chunks(block_dim):
-            return lambda: wp.launch(ks.tail_chunks, dim=tail.chunks,
-                                     inputs=[s.u_prev, s.w_prev, solver._band, solver._body, tail.coef, tail.starts,
-                                             tail.head, 0, tail.y, tail.g, solver._ctl, solver._slot],
-                                     block_dim=block_dim)
-        parts["chunks"] = (chunks(ks.TAIL_CHUNK_BLOCK if solver.device.is_cuda else 256), False)
-        parts["chunks 256"] = (chunks(256), False)
-        parts["interfaces"] = (lambda: wp.launch_tiled(ks.tail_interfaces, dim=[tail.z.shape[0]],
-                                                       inputs=[tail.g, tail.rinv, tail.z, solver._ctl, solver._slot],
-                                                       block_dim=ks.TAIL_BLOCK if solver.device.is_cuda else 1),
-                               False)
+        c = solver.contact
+        parts["chunks"] = (lambda: c.tail_chunks(s.u_prev, s.w_prev, 0, tail), False)
+        parts["chunks 256"] = (lambda: c.tail_chunks(s.u_prev, s.w_prev, 0, tail, block_dim=256), False)
+        parts["interfaces"] = (lambda: c.tail_interfaces(tail), False)
     else:
         parts["interfaces"] = parts["chunks"] = parts["chunks 256"] = (lambda: None, False)
     out = {"nx": solver.grid.nx, "ny": solver.grid.ny, "solve": solver.face_solve, "streams": 2 if side else 1,

@@ -68,6 +68,14 @@ class ContactStep:
     total_energy: float = float("nan")
 
 
+def search_kernel(solver, tail=None, timed: bool = False):
+    """The build of ``kernels.contact.search_contact`` for ``solver``'s face solve and its box's top face: held
+    or not (``Solver.held``), with the condensed ``tail`` or without, phase stamps where ``timed``."""
+    from .kernels import contact
+
+    return contact.search_contact_kernel(solver.direct, timed, solver.held(tail), condensed=tail is not None)
+
+
 class _DeviceTail:
     """A ``face_tail.FaceTail``'s arrays on the solver's device, and the work arrays of its solve (y, z)."""
 
@@ -234,12 +242,11 @@ class Contact:
         step's close; ``before``: called just before that launch)."""
         s = self.solver
         wp = s._wp
-        k = self._k
         dt2_m = s.dt * s.dt / self.drive.mass if self.drive.impact else 0.0
         tail = self.face_body(u, w)
         if before is not None:
             before()
-        kernel = k.search_contact_kernel(s.direct, self.timed, s.held(tail), condensed=tail is not None)
+        kernel = search_kernel(s, tail, self.timed)
         wp.launch(kernel, dim=s._face_threads, block_dim=s._face_threads,
                   inputs=s.face_solve_args(u, w, close, tail) + [
                       s._k2, self._in_contact, self._shape, self._ind, self._table, wp.float64(dt2_m),
@@ -262,16 +269,30 @@ class Contact:
             for side, t in enumerate((tail, tail.bottom)):
                 if t is None:
                     continue
-                wp.launch(ks.tail_chunks, dim=t.chunks, inputs=[u, w, s._band, s._body, t.coef, t.starts, t.head,
-                                                                side, t.y, t.g, s._ctl, s._slot],
-                          block_dim=ks.TAIL_CHUNK_BLOCK if s.device.is_cuda else 256)
-                wp.launch_tiled(ks.tail_interfaces, dim=[t.z.shape[0]], inputs=[t.g, t.rinv, t.z, s._ctl, s._slot],
-                                block_dim=ks.TAIL_BLOCK if s.device.is_cuda else 1)
+                self.tail_chunks(u, w, side, t)
+                self.tail_interfaces(t)
             if tail.bottom is not None:
                 b = tail.bottom
                 wp.launch(ks.tail_write, dim=b.y.shape[0], inputs=[u, w, b.coef, b.chunk_of, b.y, b.z, 1, s._ctl,
                                                                       s._slot])
         return tail
+
+    def tail_chunks(self, u, w, side: int, t, block_dim: int | None = None) -> None:
+        """The chunk solves of the condensed tail ``t`` of face ``side`` (``surfaces.tail_chunks``), in blocks of
+        TAIL_CHUNK_BLOCK threads on CUDA (or ``block_dim``)."""
+        s = self.solver
+        ks = s._k_surf
+        if block_dim is None:
+            block_dim = ks.TAIL_CHUNK_BLOCK if s.device.is_cuda else 256
+        s._wp.launch(ks.tail_chunks, dim=t.chunks, inputs=[u, w, s._band, s._body, t.coef, t.starts, t.head, side,
+                                                           t.y, t.g, s._ctl, s._slot], block_dim=block_dim)
+
+    def tail_interfaces(self, t) -> None:
+        """The interface solve of the condensed tail ``t`` (``surfaces.tail_interfaces``: z = R^-1 g)."""
+        s = self.solver
+        ks = s._k_surf
+        s._wp.launch_tiled(ks.tail_interfaces, dim=[t.z.shape[0]], inputs=[t.g, t.rinv, t.z, s._ctl, s._slot],
+                           block_dim=ks.TAIL_BLOCK if s.device.is_cuda else 1)
 
     def tail(self):
         """The condensed tail of the top face for the step's box (``warpplate.face_tail``: its device arrays), or

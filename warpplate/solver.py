@@ -397,12 +397,12 @@ class Solver:
         wp = self._wp
         k = [v for m in (self._k_ctl, self._k_diag, self._k_elasto, self._k_surf) for v in vars(m).values()
              if isinstance(v, wp.Kernel)]
-        face = self._k_surf.solve_faces_kernel(self.direct, self.held())
-        build = [self._k_ctl.finish_step, self._k_diag.strain_product, self._k_elasto.advance_interior, face]
+        build = [self._k_ctl.finish_step, self._k_diag.strain_product, self._k_elasto.advance_interior,
+                 self._face_kernel()]
         if self.problem.indenter is not None:
-            from .kernels import contact
+            from .contact import search_kernel
 
-            build.append(contact.search_contact_kernel(self.direct, False, self.held(), condensed=False))
+            build.append(search_kernel(self))
         if self.device.is_cuda or not self._body_here():
             build.append(self._k_surf.face_body_force)
         prepare_kernels(k + build, self.dtype, self.device, build)
@@ -812,8 +812,12 @@ class Solver:
         self.face_body_force(u, w)
         if before is not None:
             before()
-        self._wp.launch(self._k_surf.solve_faces_kernel(self.direct, self.held()), dim=self._face_threads,
+        self._wp.launch(self._face_kernel(), dim=self._face_threads,
                         block_dim=self._face_threads, inputs=self.face_solve_args(u, w, close))
+
+    def _face_kernel(self):
+        """The build of ``surfaces.solve_faces`` for this solver's face solve and its box (``held``)."""
+        return self._k_surf.solve_faces_kernel(self.direct, self.held())
 
     def face_solve_args(self, u, w, close: int, tail=None) -> list:
         """The arguments of ``solve_faces``, which ``search_contact`` takes first too: the faces of (u, w), the
@@ -1118,15 +1122,20 @@ class Solver:
         column touches stay in the caches; ``benchmarks/check_cost.py --rows 1 8 64 0`` at 2e5 points: the
         kinetic sum 1.9 ms with 8 rows a thread against 5.2 ms with one and 13.0 ms with 64 or the whole
         column, the strain sum 18.7-25.0 ms, the least with one or 8)."""
-        wp = self._wp
+        rows = INTERIOR_ROWS_CPU if self.device.is_cpu else ENERGY_ROWS_CUDA
+        self._energy.zero_()
+        self._energy_sum("kinetic", rows, u_new, w_new, u_old, w_old)
+        self._energy_sum("strain", rows, u_new, w_new, u_old, w_old)
+
+    def _energy_sum(self, which: str, rows: int, u_new, w_new, u_old, w_old) -> None:
+        """One of the energy's sums, ``kinetic`` (``diagnostics.kinetic_energy``) or ``strain``
+        (``strain_product``), added into its slot of ``_energy``, ``rows`` rows of a column a thread (0: the
+        whole column)."""
         axi, mirror = self._flags
         ny, nx = self.grid.shape
-        rows = min(ny, INTERIOR_ROWS_CPU if self.device.is_cpu else ENERGY_ROWS_CUDA)
-        dim = (-(-ny // rows), nx)
-        self._energy.zero_()
-        wp.launch(self._k_diag.kinetic_energy, dim=dim,
-                  inputs=[u_new, w_new, u_old, w_old, self.dtype(self.dt), self._h, axi, mirror,
-                          self._bottom_free, rows, self._energy[0:1]])
-        wp.launch(self._k_diag.strain_product, dim=dim,
-                  inputs=[u_new, w_new, u_old, w_old, self._k2, self._h, axi, mirror, self._bottom_free, rows,
-                          self._energy[1:2]])
+        rows = min(ny, rows or ny)
+        kernel, first, slot = ((self._k_diag.kinetic_energy, self.dtype(self.dt), 0) if which == "kinetic"
+                               else (self._k_diag.strain_product, self._k2, 1))
+        self._wp.launch(kernel, dim=(-(-ny // rows), nx),
+                        inputs=[u_new, w_new, u_old, w_old, first, self._h, axi, mirror, self._bottom_free, rows,
+                                self._energy[slot:slot + 1]])
