@@ -883,7 +883,8 @@ def tail_chunks(
 
 TAIL_BLOCK = 128  # threads of a block of tail_interfaces (one block an entry of z)
 TAIL_CHUNK_BLOCK = 32  # threads of a block of tail_chunks on CUDA: each thread streams its chunk's coefficients
-# (~190 B a node), so the chunks are spread a warp an SM over many SMs rather than 256 of them on one
+# (G, B^-1, C and the mask: 14 float64, 112 B a node), so the chunks are spread a warp an SM over many SMs
+# rather than 256 of them on one
 
 
 @wp.kernel
