@@ -76,6 +76,8 @@
 #                                            1e4, 2e5, 1.6e7 here and at 1e4, 2e5 in .baseline (e.g. 88a79d7)
 #   bash benchmarks/gpu_session.sh bench5   the contact step at 1e4 and 2e5, both solves, here and in .baseline side by
 #                                            side, then at 2e5 with the tail condensed in chunks of 16, 8 and 4 nodes
+#   bash benchmarks/gpu_session.sh rows8    rows per interior thread (R = 1 .. 32, one node a thread at R = 1) at 2e5
+#                                            and 1.6e7, the march as compiled and at 64 registers (never run at 1.6e7)
 #   bash benchmarks/gpu_session.sh short5   the least of them for a short lease: tests5, the contact step at 1e4 and 2e5
 #                                            (both solves) here and in .baseline, the search's phases at 1e4
 #   bash benchmarks/gpu_session.sh tests6   the GPU tests of the sixth session's changes and the fifth's solve: CPU against
@@ -334,6 +336,9 @@ axisymmetric and not random and not wide)" 16
       timeout 200 python3 benchmarks/bench_step.py --device cuda --scene contact --repeats 3 --min-block 0.1 \
         --eager-up-to 0 --sizes 1.6e7 --copy-mib 512 --interior march march@64 2>&1 \
         | grep -v "^Module\|^Warp" | tee "$out/bench-contact-registers7.log" | tail -8 ;;
+    rows8)
+      timeout 200 python3 benchmarks/interior_rows.py --device cuda --sizes 2e5 1.6e7 \
+        --interior march march@64 2>&1 | grep -v "^Module\|^Warp" | tee "$out/interior-rows8.log" | tail -16 ;;
     runs6)
       timeout 150 python3 benchmarks/run_profile.py --device cuda --cells 20 40 80 --graph-steps many one 2>&1 \
         | grep -v "^Module\|^Warp" | tee "$out/run-profile6.log" | head -12 ;;
