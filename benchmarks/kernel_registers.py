@@ -117,8 +117,8 @@ def instantiate() -> None:
         s = Solver(dataclasses.replace(p, numerics=dataclasses.replace(p.numerics, face_solve=face_solve)))
         for _ in range(3):
             s.step()
-        for cap in MARCH_CAPS:  # the march with a register cap (Solver.interior_registers)
-            s.interior_registers = cap
+        for update, cap in itertools.product(("march", "nodes"), (None, *MARCH_CAPS)):  # each interior kernel
+            s.interior_update, s.interior_registers = update, cap  # (Solver.interior_update, interior_registers)
             s.advance_interior()
 
     for precision in ("float32", "float64"):
@@ -168,9 +168,9 @@ def main(argv=None) -> int:
             if short == "contact":  # and the search for a condensed tail
                 k = factory(direct, held=held, condensed=True)
                 units.append((short, k.module, lambda name, k=k: k, label[:-1] + ", tail)"))
-    for cap in MARCH_CAPS:
-        k = elastodynamics.march_kernel(cap)
-        units.append(("elastodynamics", k.module, lambda name, k=k: k, f" (<= {cap})"))
+    for update, cap in itertools.product(("march", "nodes"), MARCH_CAPS):
+        k = elastodynamics.interior_kernel(update, cap)
+        units.append(("elastodynamics", k.module, lambda name, k=k: k, f" ({update} <= {cap})"))
     for short, module, kernel_named, suffix in units:
         try:
             paths = wp.compile_aot_module(module, arch=args.arch, use_ptx=False)
