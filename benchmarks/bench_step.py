@@ -291,7 +291,7 @@ def run_case(wp, size: int, precision: str, geometry: str, device, device_name: 
 
     def configure(s):  # the case's choices, on the solver before its first step
         s.overlap, s.spare_sm = overlap != "off", overlap == "spare"
-        s.interior_update, s.interior_registers = interior_choice(interior)
+        s.interior_registers = interior_registers(interior)
         if fork != "auto":
             s.fork_at = fork
         name, _, chunk = tail.partition("@")
@@ -383,19 +383,9 @@ BATCH = 64  # steps of one Solver.advance call (column 'batch')
 ISSUED = 64  # steps issued back to back for the host's part of a CUDA step (column 'host')
 
 
-INTERIOR_HELP = ("march (each thread down rows of a column, the 3 x 3 neighbourhood in registers: the default), "
-                 "nodes (the same rows, each node loading its whole neighbourhood: Solver.interior_update), or "
-                 "either @R (built with at most R registers a thread on CUDA, Solver.interior_registers, "
-                 "16 <= R <= 255)")
-
-
-def interior_choice(name: str):
-    """(``Solver.interior_update``, ``Solver.interior_registers``) for an ``--interior`` choice (``INTERIOR_HELP``),
-    or None where it is out of range."""
-    m = re.fullmatch(r"(march|nodes)(?:@(\d{1,3}))?", name)
-    if m is None or (m[2] is not None and not 16 <= int(m[2]) <= 255):
-        return None
-    return m[1], None if m[2] is None else int(m[2])
+def interior_registers(name: str):
+    """``Solver.interior_registers`` for an ``--interior`` choice: None for march, R for march@R."""
+    return int(name[6:]) if name.startswith("march@") else None
 
 
 # -- the driver ---------------------------------------------------------------------------------------------
@@ -416,7 +406,9 @@ def parse_args(argv=None):
                         "on: the same over every SM (spare_sm off); off: one stream; several: side by side "
                         "(column 'str', the streams the step used, 2s for spare; always 1 on the CPU)")
     p.add_argument("--interior", nargs="+", default=["march"],
-                   help=f"the interior update: {INTERIOR_HELP}; several: side by side (column 'intr')")
+                   help="the interior update: march (each thread down rows of a column, as compiled: the "
+                        "default) or march@R (the same with at most R registers a thread on CUDA, "
+                        "Solver.interior_registers, 16 <= R <= 255); several: side by side (column 'intr')")
     p.add_argument("--fork", nargs="+", choices=("auto", "start", "search"), default=["auto"],
                    help="CUDA, two streams: where the second stream forks (Solver.fork_at): as the solver chooses "
                         "(auto: at the search from FORK_AT_SEARCH_FROM grid points, else at the start), at the step's "
@@ -454,8 +446,9 @@ def parse_args(argv=None):
         if name not in ("auto", "on", "off") and not (chunked and int(chunked[1]) >= 2):
             p.error(f"--tail {name!r} is out of range: allowed auto, on, off or on@N with N >= 2 nodes a chunk")
     for name in a.interior:
-        if interior_choice(name) is None:
-            p.error(f"--interior {name!r} is out of range: allowed {INTERIOR_HELP}")
+        capped = re.fullmatch(r"march@(\d{1,3})", name)
+        if name != "march" and not (capped and 16 <= int(capped[1]) <= 255):
+            p.error(f"--interior {name!r} is out of range: allowed march or march@R with 16 <= R <= 255 registers")
     return a
 
 

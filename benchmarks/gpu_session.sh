@@ -77,13 +77,11 @@
 #   bash benchmarks/gpu_session.sh bench5   the contact step at 1e4 and 2e5, both solves, here and in .baseline side by
 #                                            side, then at 2e5 with the tail condensed in chunks of 16, 8 and 4 nodes
 #   bash benchmarks/gpu_session.sh rows8    rows per interior thread (R = 1 .. 32, one node a thread at R = 1) at 2e5
-#                                            and 1.6e7: the march and the node-by-node interior (Solver.interior_update),
-#                                            as compiled and capped (never run at 1.6e7)
-#   bash benchmarks/gpu_session.sh s8       the least for one call: the GPU tests of the fifth to eighth sessions'
-#                                            changes (finite flag, contact CPU against GPU, condensed tail, the
-#                                            node-by-node interior), rows8 at 1.6e7 alone, step_anatomy 1e4 .. 1.6e7
-#   bash benchmarks/gpu_session.sh bench8   the contact step at 1e4, 2e5 here and in .baseline, then at 1.6e7 with
-#                                            the march and node by node, forked at the start and at the search
+#                                            and 1.6e7, the march as compiled and at 64 registers (never run at 1.6e7)
+#   bash benchmarks/gpu_session.sh s9       the direct solve's inverse from one reciprocal (surfaces.inverse22): its
+#                                            CPU-against-GPU tests (contact, wide faces, condensed tail, direct
+#                                            against sweeps), the search's phases and PCR level at 1e4 and 2e5, then
+#                                            the contact step at 1e4 and 2e5 here and in .baseline
 #   bash benchmarks/gpu_session.sh short5   the least of them for a short lease: tests5, the contact step at 1e4 and 2e5
 #                                            (both solves) here and in .baseline, the search's phases at 1e4
 #   bash benchmarks/gpu_session.sh tests6   the GPU tests of the sixth session's changes and the fifth's solve: CPU against
@@ -344,20 +342,16 @@ axisymmetric and not random and not wide)" 16
         | grep -v "^Module\|^Warp" | tee "$out/bench-contact-registers7.log" | tail -8 ;;
     rows8)
       timeout 200 python3 benchmarks/interior_rows.py --device cuda --sizes 2e5 1.6e7 \
-        --interior march march@64 nodes nodes@48 2>&1 | grep -v "^Module\|^Warp" | tee "$out/interior-rows8.log" \
-        | tail -20 ;;
-    s8)
-      device_tests 230 s8 "finite or agree_on_contact or condensed or (leaving_an_sm_free and nodes)" 16
-      timeout 120 python3 benchmarks/interior_rows.py --device cuda --sizes 1.6e7 --repeats 3 \
-        --interior march march@64 nodes nodes@48 2>&1 | grep -v "^Module\|^Warp" | tee "$out/interior-rows-s8.log" \
-        | tail -12
-      timeout 200 python3 benchmarks/step_anatomy.py --device cuda --sizes 1e4 2e5 1.6e7 2>&1 \
-        | grep -v "^Module\|^Warp" | tee "$out/step-anatomy-s8.log" | tail -8 ;;
-    bench8)
-      both_trees 110 contact8
-      timeout 250 python3 benchmarks/bench_step.py --device cuda --scene contact --repeats 3 --min-block 0.1 \
-        --eager-up-to 0 --sizes 1.6e7 --copy-mib 512 --interior march nodes --fork start search 2>&1 \
-        | grep -v "^Module\|^Warp" | tee "$out/bench-contact8.log" | tail -10 ;;
+        --interior march march@64 2>&1 | grep -v "^Module\|^Warp" | tee "$out/interior-rows8.log" | tail -16 ;;
+    s9)
+      device_tests 200 s9 "agree_on_contact or wide_faces or condensed or direct_solve_and_sweeps or \
+(cpu_and_gpu_agree and direct and not random)" 12
+      timeout 100 python3 benchmarks/search_phases.py --device cuda --sizes 1e4 2e5 --steps 30 2>&1 \
+        | grep -v "^Module\|^Warp" | tee "$out/search-phases9.log" | tail -14
+      (cd "$here/.baseline" && PYTHONPATH=$PWD:${PYTHONPATH:-} timeout 60 python3 benchmarks/search_phases.py \
+        --device cuda --sizes 1e4 2e5 --steps 30 2>&1) | grep -v "^Module\|^Warp" | tee "$out/search-phases9-baseline.log" \
+        | tail -14
+      both_trees 110 contact9 ;;
     runs6)
       timeout 150 python3 benchmarks/run_profile.py --device cuda --cells 20 40 80 --graph-steps many one 2>&1 \
         | grep -v "^Module\|^Warp" | tee "$out/run-profile6.log" | head -12 ;;

@@ -21,11 +21,12 @@ from __future__ import annotations
 
 import argparse
 import os
+import re
 import sys
 
 sys.path.insert(0, os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
 
-from benchmarks.bench_step import (INTERIOR_HELP, build_solver, fill_random, fmt_t, interior_choice,  # noqa: E402
+from benchmarks.bench_step import (build_solver, fill_random, fmt_t, interior_registers,  # noqa: E402
                                    time_per_call)
 
 CHOICES = (1, 2, 4, 8, 16, 32)
@@ -39,7 +40,7 @@ def time_rows(wp, solver, rows: int, repeats: int, min_block: float, block_dim: 
     j0, j1, width = 2, g.ny - 2, g.nx - 4
     args = solver._interior_args() + [j0, j1, rows, solver._ctl, solver._slot]
     dim = (-(-(j1 - j0) // rows), width)
-    kernel = solver._interior_kernel()
+    kernel = solver._march()
 
     def launches():
         for _ in range(LAUNCHES):
@@ -66,13 +67,15 @@ def main(argv=None) -> int:
     p.add_argument("--block-dims", nargs="+", type=int, default=[256],
                    help="threads per block to time (default 256, Warp's default and the solver's)")
     p.add_argument("--interior", nargs="+", default=["march"],
-                   help=f"{INTERIOR_HELP}; each timed (column 'interior')")
+                   help="march (as compiled) and / or march@R (at most R registers a thread, "
+                        "Solver.interior_registers, 16 <= R <= 255), each timed (column 'interior')")
     a = p.parse_args(argv)
     if any(b < 32 or b > 1024 or b % 32 for b in a.block_dims):
         p.error(f"--block-dims {a.block_dims}: allowed multiples of 32 from 32 to 1024")
     for name in a.interior:
-        if interior_choice(name) is None:
-            p.error(f"--interior {name!r} is out of range: allowed {INTERIOR_HELP}")
+        capped = re.fullmatch(r"march@(\d{1,3})", name)
+        if name != "march" and not (capped and 16 <= int(capped[1]) <= 255):
+            p.error(f"--interior {name!r} is out of range: allowed march or march@R with 16 <= R <= 255 registers")
     import warp as wp
 
     from warpplate.solver import interior_rows
@@ -93,7 +96,7 @@ def main(argv=None) -> int:
             s = build_solver(int(size), prec, "axisymmetric", a.device)
             fill_random(s)
             for interior, block in ((i, b) for i in a.interior for b in a.block_dims):
-                s.interior_update, s.interior_registers = interior_choice(interior)
+                s.interior_registers = interior_registers(interior)
                 times = {}
                 for r in CHOICES:
                     try:

@@ -4,7 +4,9 @@
 Warp's NVRTC compiles CUDA without a GPU or a driver, so this runs a few tiny scenes on the CPU (which
 instantiates the generic kernels for float32 and float64), compiles every kernel module ahead of time for
 ``--arch`` (default 90: H100 / H200) and reads the register count of each kernel from the cubin (the
-EIATTR_REGCOUNT attribute of its .nv.info section). Registers bound the occupancy: an SM has 65536, so a kernel
+EIATTR_REGCOUNT attribute of its .nv.info section) and its stack frame, the local memory a thread uses for
+spilled registers and for arrays indexed at run time (EIATTR_FRAME_SIZE; printed after a slash where it is not
+zero: local memory is cached device memory, far slower than a register). Registers bound the occupancy: an SM has 65536, so a kernel
 of R registers keeps at most 65536 / (32 R) warps of 64 resident (R <= 32: all; 64: half; 128: a quarter),
 and with few warps a latency-bound kernel cannot hide its memory and arithmetic latency.
 
@@ -31,12 +33,13 @@ import sys
 import tempfile
 
 EIATTR_REGCOUNT = 0x2F
+EIATTR_FRAME_SIZE = 0x11
 EIFMT_SVAL = 0x04
 MARCH_CAPS = (64, 80)  # the register caps of the march in gpu_session.sh registers (Solver.interior_registers)
 
 
-def cubin_registers(path: str) -> dict[str, int]:
-    """{kernel symbol: registers} from an ELF cubin."""
+def cubin_registers(path: str) -> dict[str, tuple[int, int]]:
+    """{kernel symbol: (registers, stack frame bytes a thread)} from an ELF cubin."""
     b = open(path, "rb").read()
     shoff = struct.unpack_from("<Q", b, 0x28)[0]
     shentsize, shnum, shstrndx = struct.unpack_from("<HHH", b, 0x3A)
@@ -59,9 +62,11 @@ def cubin_registers(path: str) -> dict[str, int]:
             fmt, attr = b[p], b[p + 1]
             if fmt == EIFMT_SVAL:
                 size = struct.unpack_from("<H", b, p + 2)[0]
-                if attr == EIATTR_REGCOUNT:
+                if attr in (EIATTR_REGCOUNT, EIATTR_FRAME_SIZE):
                     index, count = struct.unpack_from("<II", b, p + 4)
-                    regs[symbols[index]] = count
+                    at = 0 if attr == EIATTR_REGCOUNT else 1
+                    regs[symbols[index]] = tuple(count if k == at else v
+                                                 for k, v in enumerate(regs.get(symbols[index], (0, 0))))
                 p += 4 + size
             elif fmt in (0x02, 0x03):  # EIFMT_HVAL, EIFMT_BVAL with a 2-byte value
                 p += 4
@@ -117,8 +122,8 @@ def instantiate() -> None:
         s = Solver(dataclasses.replace(p, numerics=dataclasses.replace(p.numerics, face_solve=face_solve)))
         for _ in range(3):
             s.step()
-        for update, cap in itertools.product(("march", "nodes"), (None, *MARCH_CAPS)):  # each interior kernel
-            s.interior_update, s.interior_registers = update, cap  # (Solver.interior_update, interior_registers)
+        for cap in MARCH_CAPS:  # the march with a register cap (Solver.interior_registers)
+            s.interior_registers = cap
             s.advance_interior()
 
     for precision in ("float32", "float64"):
@@ -156,7 +161,7 @@ def main(argv=None) -> int:
     from warpplate.kernels import contact, control, diagnostics, elastodynamics, surfaces
 
     print(f"warp {wp.__version__}, sm_{args.arch}; registers per thread (occupancy bound: 65536 / (32 R) warps "
-          "of 64 per SM)")
+          "of 64 per SM) / bytes of stack frame a thread where not 0 (spills and run-time indexed arrays)")
     print(f"{'module':<15} {'kernel':<24} {'float32':>8} {'float64':>8}")
     units = [(m.__name__.rsplit(".", 1)[1], m, lambda name, m=m: getattr(m, name), "")
              for m in (elastodynamics, surfaces, control, diagnostics)]  # (contact's kernel: from its factory)
@@ -168,9 +173,9 @@ def main(argv=None) -> int:
             if short == "contact":  # and the search for a condensed tail
                 k = factory(direct, held=held, condensed=True)
                 units.append((short, k.module, lambda name, k=k: k, label[:-1] + ", tail)"))
-    for update, cap in itertools.product(("march", "nodes"), MARCH_CAPS):
-        k = elastodynamics.interior_kernel(update, cap)
-        units.append(("elastodynamics", k.module, lambda name, k=k: k, f" ({update} <= {cap})"))
+    for cap in MARCH_CAPS:
+        k = elastodynamics.march_kernel(cap)
+        units.append(("elastodynamics", k.module, lambda name, k=k: k, f" (<= {cap})"))
     for short, module, kernel_named, suffix in units:
         try:
             paths = wp.compile_aot_module(module, arch=args.arch, use_ptx=False)
@@ -189,6 +194,8 @@ def main(argv=None) -> int:
                 nc_loads += len(re.findall(r"ld\.global\.nc", ptx))
         kernels = {}
         for symbol, count in regs.items():
+            if "_cuda_kernel" not in symbol:  # (the compiler's own functions: the slow paths of a division)
+                continue
             name = symbol.split("_cuda_kernel")[0].rsplit("_", 1)[0]
             kernels.setdefault(name, {})[symbol] = count
         for name, overloads in sorted(kernels.items()):
@@ -205,7 +212,10 @@ def main(argv=None) -> int:
             cells = []
             for prec in ("float32", "float64"):
                 symbol = by_type.get(prec)
-                cell = "-" if symbol is None else str(overloads[symbol])
+                cell = "-"
+                if symbol is not None:
+                    count, frame = overloads[symbol]
+                    cell = f"{count}/{frame}" if frame else str(count)
                 if symbol is not None and spills.get(symbol, 0) > 0:
                     cell += f" ({spills[symbol]} B spilled)"
                 cells.append(cell)

@@ -234,14 +234,14 @@ def test_cpu_and_gpu_agree_on_wide_faces(scene):
 
 @pytest.mark.skipif(not _cuda_available(), reason="no CUDA device here (CI has none; run on a GPU machine)")
 @pytest.mark.parametrize("precision", ["float64", "float32"])
-@pytest.mark.parametrize("update,registers", [("march", None), ("march", 64), ("nodes", None)])
-def test_interior_leaving_an_sm_free_equals_every_sm_on_gpu(precision, update, registers):
+@pytest.mark.parametrize("registers", [None, 64])
+def test_interior_leaving_an_sm_free_equals_every_sm_on_gpu(precision, registers):
     """An overlapped step whose interior runs in the blocks of ``Solver._spare_sm`` (one per SM but one, a
     grid-stride loop; a grid of 200 cells/H and 8000 columns, more interior threads than those blocks hold, also
     the 131 blocks of 1024 threads that a cap of 64 registers gives on an H100 or H200)
     gives the same contact history and field bit for bit as the interior over every SM and as one stream; the
-    march as compiled, with a register cap (``Solver.interior_registers``) and node by node
-    (``Solver.interior_update``), each against the march as compiled on one stream."""
+    march as compiled and with a register cap (``Solver.interior_registers``), each against the march as
+    compiled on one stream."""
     import dataclasses
 
     from warpplate.grid import Grid
@@ -252,11 +252,10 @@ def test_interior_leaving_an_sm_free_equals_every_sm_on_gpu(precision, update, r
                 drive=Drive(velocity=0.01), t_end=0.5, observe=0.8, numerics=num)
     g = dataclasses.replace(Grid.for_problem(p), nx=8000, reason="interior over more threads than one wave")
     results = []
-    for overlap, spare, kernel in ((True, True, (update, registers)), (True, False, (update, registers)),
-                                   (False, False, (update, registers)), (False, False, ("march", None))):
+    for overlap, spare, regs in ((True, True, registers), (True, False, registers), (False, False, registers),
+                                 (False, False, None)):
         s = Solver(p, g)
-        s.use_active_region, s.overlap, s.spare_sm = False, overlap, spare
-        s.interior_update, s.interior_registers = kernel
+        s.use_active_region, s.overlap, s.spare_sm, s.interior_registers = False, overlap, spare, regs
         for _ in range(30):
             s.step()
         s.sync()

@@ -1,11 +1,9 @@
 """How the interior update is launched on CUDA: the occupancy arithmetic that ``Solver._spare_sm`` relies on,
-the register-capped builds of the interior (``Solver.interior_registers``, ``elastodynamics.interior_kernel``)
-and the interior updated node by node (``Solver.interior_update = "nodes"``), which must give the march's result
-(on the CPU the cap is ignored, so this checks the build and the solver's use of it; tests/test_devices.py checks
-them bit for bit on a GPU)."""
+and the register-capped build of the march (``Solver.interior_registers``, ``elastodynamics.march_kernel``),
+which must give the march's result (on the CPU the cap is ignored, so this checks the build and the solver's
+use of it; tests/test_devices.py checks it bit for bit on a GPU)."""
 
 import numpy as np
-import pytest
 
 from warpplate.device import resident_blocks
 from warpplate.kernels import elastodynamics as E
@@ -27,19 +25,16 @@ def test_resident_blocks_by_registers_and_threads():
     assert resident_blocks(32, 256, arch=89) == 6 and resident_blocks(16, 32, arch=89) == 16
 
 
-@pytest.mark.parametrize("update,registers", [("march", 64), ("nodes", None), ("nodes", 64)])
-def test_interior_builds_equal_the_march_through_a_contact_run(update, registers):
-    """The paper's sphere on a free plate with the interior built with at most 64 registers a thread, or updated
-    node by node: the contact history and the final field bit for bit against the march as compiled."""
-    kernel = E.interior_kernel(update, registers)
-    assert kernel is E.interior_kernel(update, registers)
-    assert (kernel is E.INTERIOR_UPDATES[update]) == (registers is None) and kernel is not E.advance_interior
+def test_register_capped_march_equals_the_march_through_a_contact_run():
+    """The paper's sphere on a free plate with the march built with at most 64 registers a thread: the contact
+    history and the final field bit for bit against the march as compiled."""
+    assert E.march_kernel(64) is E.march_kernel(64) and E.march_kernel(64) is not E.advance_interior
     p = paper_case("sphere", "free", cells_per_h=14, t_end=1.0, device="cpu")
     runs = []
-    for choice in (("march", None), (update, registers)):
+    for registers in (None, 64):
         s = Solver(p)
-        s.interior_update, s.interior_registers = choice
-        assert s._interior_kernel() is E.interior_kernel(*choice)
+        s.interior_registers = registers
+        assert (s._march() is E.advance_interior) == (registers is None)
         run = run_contact(p, solver=s)[0]
         runs.append((run, s.displacement()))
     (a, (ua, wa)), (b, (ub, wb)) = runs

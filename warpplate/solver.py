@@ -279,11 +279,8 @@ class Solver:
     fork_at = "auto"  # CUDA, overlapped steps: where the second stream forks: at the step's "start", or at the
     # "search" (after the edges, the face body and the condensed tails' kernels, which then run on the whole device
     # and not on the SM the interior leaves free); auto: ``fork_at_for``
-    interior_update = "march"  # the interior's kernel (``elastodynamics.INTERIOR_UPDATES``): "march", each thread
-    # down rows of a column with the 3 x 3 neighbourhood in registers, or "nodes", the same rows each node loading
-    # its whole neighbourhood (fewer registers a thread)
-    interior_registers = None  # CUDA: at most this many registers a thread of the interior (``interior_kernel``);
-    # None: the compiler's count (102 / 126, float32 / float64, on sm_90: benchmarks/kernel_registers.py)
+    interior_registers = None  # CUDA: at most this many registers a thread of the march (``march_kernel``); None:
+    # the compiler's count (102 / 126, float32 / float64, on sm_90: benchmarks/kernel_registers.py)
     condense_tail_from = "auto"  # contact (either face solve): from this many traction-free nodes beyond observe on,
     # the top face's tail is condensed out of the search, and a free bottom whole (``warpplate.face_tail``); None:
     # never; auto: ``condense_tail_for``
@@ -326,7 +323,7 @@ class Solver:
         self._box = self.grid.shape
         self._face_threads = 1 if self.device.is_cpu else FACE_BLOCK
         self._two_streams, self._side, self._fork = self.device.is_cuda, None, None  # (``overlapped``)
-        self._spare = {}  # {(interior_update, interior_registers): ``_spare_sm``}
+        self._spare = {}  # {interior_registers: ``_spare_sm``}
         self._recorded = {}  # the threaded CPU interior's recorded launches (``_cpu_launches``)
         self._views = None  # (``_host_views``)
         with wp.ScopedDevice(self.device):
@@ -543,7 +540,7 @@ class Solver:
                 while self.use_graphs and graphs is None:
                     side = self.overlapped(not threaded)
                     key = (box, threaded, self._dt2, self.log_energy, side, self.spare_sm,  # (captured again if dt
-                           self.interior_update, self.interior_registers, self.fork_at, k)  # or the launches changed)
+                           self.interior_registers, self.fork_at, k)  # or the launches changed)
                     if key not in self._graphs:
                         try:
                             self._graphs[key] = self._capture(box, interior=not threaded, steps=k)
@@ -706,8 +703,7 @@ class Solver:
         these generic kernels costs ~70 us (their argument types inferred and packed each time), which a step
         paid per launch, in part under the GIL."""
         s = self.state
-        key = (id(s.u), rows, cols, width, tuple(blocks), float(self._dt2), self.interior_update,
-               self.interior_registers, self._slot)
+        key = (id(s.u), rows, cols, width, tuple(blocks), float(self._dt2), self.interior_registers, self._slot)
         if key not in self._recorded:
             if len(self._recorded) >= 4 * ACTIVE_CHUNKS:  # (boxes of a grown active region are not used again)
                 self._recorded.clear()
@@ -752,7 +748,7 @@ class Solver:
                 block_dim, max_blocks = spare_dim, spare_blocks
         self.interior_blocks = (block_dim, max_blocks)  # the last launch's (block size, cap; 0: none)
         with wp.ScopedDevice(self.device):
-            return wp.launch(self._interior_kernel(), dim=dim, inputs=args + [j0, j1, rows, self._ctl, self._slot],
+            return wp.launch(self._march(), dim=dim, inputs=args + [j0, j1, rows, self._ctl, self._slot],
                              stream=stream, block_dim=block_dim, max_blocks=max_blocks, record_cmd=record)
 
     def _spare_sm(self) -> tuple[int, int]:
@@ -764,11 +760,11 @@ class Solver:
         size of 1024, 512 and 256 of which one SM holds one at a time (by the kernel's registers), at most one
         block per SM but one (a grid-stride loop); whichever of the two is dispatched first, an SM stays free
         for the other's block."""
-        key = (self.interior_update, self.interior_registers)
+        key = self.interior_registers
         if key not in self._spare:
             wp = self._wp
             self._spare[key] = (INTERIOR_BLOCK, 0)
-            kernel = self._interior_kernel()
+            kernel = self._march()
             args = self._interior_args() + [0, 0, 1, self._ctl, 0]
             overload = kernel.add_overload(kernel.infer_argument_types(args))
             regs = wp.get_cuda_kernel_properties(overload, self.device, INTERIOR_BLOCK)["register_count"]
@@ -779,9 +775,11 @@ class Solver:
                     break
         return self._spare[key]
 
-    def _interior_kernel(self):
-        """The interior's kernel: ``interior_update``'s, with ``interior_registers`` its register-capped build."""
-        return self._k_elasto.interior_kernel(self.interior_update, self.interior_registers)
+    def _march(self):
+        """The march's kernel: ``advance_interior``, or with ``interior_registers`` its register-capped build."""
+        if self.interior_registers is None:
+            return self._k_elasto.advance_interior
+        return self._k_elasto.march_kernel(self.interior_registers)
 
     def _side_stream(self):
         """The second CUDA stream of ``overlapped`` steps (made at its first use)."""

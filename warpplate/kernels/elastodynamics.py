@@ -476,54 +476,15 @@ def advance_interior(
         w_prev[j, i] = w_new
 
 
-def advance_interior_nodes(
-    u: wp.array2d(dtype=Any),
-    w: wp.array2d(dtype=Any),
-    u_prev: wp.array2d(dtype=Any),
-    w_prev: wp.array2d(dtype=Any),
-    k2: Any,
-    h: Any,
-    dt2: Any,
-    axisymmetric: int,
-    layer_i: int,
-    layer_j: int,
-    layer_cells: Any,
-    layer_gamma: Any,
-    first_row: int,
-    last_row: int,
-    rows: int,
-    ctl: wp.array(dtype=wp.int32),
-    slot: int,
-):
-    # advance_interior's update (the same launch and arguments) without the march: each thread updates `rows`
-    # nodes of its column one after another, each loading its whole 3 x 3 neighbourhood of level n (nine values
-    # of u and of w, the neighbours' from the cache) and keeping nothing between nodes, so a thread needs fewer
-    # registers and an SM holds more threads, more loads in flight
-    if skipped(ctl, slot):  # (a step after the device stopped)
-        return
-    jb, ib = wp.tid()
-    i = 2 + ib
-    j0 = first_row + jb * rows
-    j1 = wp.min(j0 + rows, last_row)
-    for j in range(j0, j1):
-        interior_node(u, w, u_prev, w_prev, j, i, k2, h, dt2, axisymmetric, layer_i, layer_j, layer_cells,
-                      layer_gamma)
-
-
-_UPDATES = {"march": advance_interior, "nodes": advance_interior_nodes}  # (the Python functions)
-advance_interior = wp.kernel(advance_interior)
-advance_interior_nodes = wp.kernel(advance_interior_nodes)
-INTERIOR_UPDATES = {"march": advance_interior, "nodes": advance_interior_nodes}  # Solver.interior_update's choices
+_march = advance_interior  # (the Python function: march_kernel compiles it again with a register cap)
+advance_interior = wp.kernel(_march)
 
 
 @functools.cache
-def interior_kernel(update: str, max_registers: int | None):
-    """The interior update ``update`` (``INTERIOR_UPDATES``) as compiled (``max_registers`` None) or built again
-    with at most ``max_registers`` registers a thread on CUDA (``__maxnreg__``; the compiler spills what does not
-    fit: more threads resident an SM, so more loads in flight; ignored on the CPU)."""
-    if max_registers is None:
-        return INTERIOR_UPDATES[update]
-    return wp.kernel(_UPDATES[update], module="unique", enable_backward=False, cuda_max_registers=max_registers)
+def march_kernel(max_registers: int):
+    """``advance_interior`` with at most ``max_registers`` registers a thread on CUDA (``__maxnreg__``; the compiler
+    spills what does not fit): more threads resident an SM, so more loads in flight (ignored on the CPU)."""
+    return wp.kernel(_march, module="unique", enable_backward=False, cuda_max_registers=max_registers)
 
 
 @wp.func

@@ -434,10 +434,20 @@ def reduced_like(h: wp.float64):
 
 @wp.func
 def inverse22(b0: Any, b1: Any, b2: Any, b3: Any):
-    # [b0 b1; b2 b3]^-1, each entry divided by the determinant (so that a prescribed row, [0 1] or [1 0], stays
-    # exact through the reduction: its value comes out bit for bit)
-    det = b0 * b3 - b1 * b2
-    return b3 / det, -b1 / det, -b2 / det, b0 / det
+    # [b0 b1; b2 b3]^-1 from one reciprocal of the determinant (a division is a call to a slow path that spills
+    # the caller's registers: four of them took the float64 search from 144 to 200 bytes of stack, on sm_90); a
+    # prescribed row, [1 0] or [0 1], keeps its exact 1 (b3 / det = 1 where det = b3), so that its value comes
+    # out of the reduction bit for bit
+    one = type(b0)(1.0)
+    zero = type(b0)(0.0)
+    r = one / (b0 * b3 - b1 * b2)
+    i0 = b3 * r
+    i3 = b0 * r
+    if b1 == zero and b0 == one:
+        i0 = one
+    if b2 == zero and b3 == one:
+        i3 = one
+    return i0, -b1 * r, -b2 * r, i3
 
 
 @wp.func
