@@ -295,7 +295,8 @@ def simulate(
                                                    help="How the surface conditions are solved each step: direct "
                                                    "(block-tridiagonal cyclic reduction, exact), sweeps (the "
                                                    "paper's red-black Gauss-Seidel to a tolerance) or auto (the "
-                                                   "default: sweeps for float32 on a GPU, else direct)."),
+                                                   "default: sweeps for float32 on a GPU where the faces outgrow "
+                                                   "the direct solve's one block, else direct)."),
     boundary_tol: Optional[float] = typer.Option(None, "--boundary-tol", show_default=False,
                                                  help="With --face-solve sweeps: relative tolerance of the "
                                                  "sweeps, 0 < tol < 1e-2 (default 1e-12 float64, 1e-6 float32)."),

@@ -260,17 +260,22 @@ def test_material_scales_convert_si_once():
 
 
 def test_face_solve_auto_picks_the_measured_faster_one():
-    """``face_solve = 'auto'`` (the default): the sweeps for float32 on a CUDA device, where they were faster on
-    an H100 (docs/performance.md), else the direct solve; an explicit choice is kept; the sweeps' controls are
+    """``face_solve = 'auto'`` (the default): the sweeps for float32 on a CUDA device where the faces' nodes
+    outgrow the one block's parallel reduction (FACE_BLOCK), where they were faster on an H100
+    (docs/performance.md), else the direct solve; an explicit choice is kept; the sweeps' controls are
     refused unless the sweeps are asked for by name."""
     from warpplate.problem import Numerics
-    from warpplate.solver import face_solve_for
+    from warpplate.solver import FACE_BLOCK, face_solve_for
 
     assert Numerics().face_solve == "auto"
-    assert face_solve_for("auto", True, "float32") == "sweeps"
-    assert face_solve_for("auto", True, "float64") == "direct"
-    assert face_solve_for("auto", False, "float32") == face_solve_for("auto", False, "float64") == "direct"
-    assert face_solve_for("direct", True, "float32") == "direct" and face_solve_for("sweeps", False, "float64") == "sweeps"
+    assert face_solve_for("auto", True, "float32", FACE_BLOCK + 1) == "sweeps"
+    assert face_solve_for("auto", True, "float32", FACE_BLOCK) == "direct"
+    assert face_solve_for("auto", True, "float64", 10 * FACE_BLOCK) == "direct"
+    for nodes in (FACE_BLOCK, 10 * FACE_BLOCK):
+        assert face_solve_for("auto", False, "float32", nodes) == face_solve_for("auto", False, "float64", nodes)
+        assert face_solve_for("auto", False, "float32", nodes) == "direct"
+    assert face_solve_for("direct", True, "float32", 10 * FACE_BLOCK) == "direct"
+    assert face_solve_for("sweeps", False, "float64", 10) == "sweeps"
     with pytest.raises(ValueError, match="boundary_tol"):
         Numerics(boundary_tol=1e-8)
     assert Numerics(face_solve="sweeps", boundary_tol=1e-8).tolerance == 1e-8

@@ -57,15 +57,18 @@ def interior_rows(cpu: bool, rows: int, width: int) -> int:
     return r
 
 
-def face_solve_for(face_solve: str, cuda: bool, precision: str) -> str:
+def face_solve_for(face_solve: str, cuda: bool, precision: str, face_nodes: int) -> str:
     """The surface solve that runs: ``face_solve`` as given, or for ``auto`` the faster one where measured side by
-    side (the contact step, docs/performance.md, "Measured on an H200": float32 the sweeps, 44.5 against 42.7 us
-    at 1e4 points (within the noise), 58.6 against 82.1 us at 2e5 and 465 against 489 us at 1.6e7; float64
-    direct, 49.8 against 74.5-81.8 us, 97.2 against 125.2 us and 0.86 against 1.23 ms; on the CPU direct,
-    263-266 against 271-317 us at 1e4)."""
+    side (the contact step, ``bench_step.py --scene contact --face-solve direct sweeps``, docs/performance.md,
+    "Measured on an H100 (eighth session)"): float64 direct (22.5 against 62.5 us at 1e4 points, 50.1 against
+    97.0 at 2e5, 0.51 against 0.69 ms at 1.6e7); float32 direct while the faces' ``face_nodes`` unknown nodes fit
+    the one block's parallel reduction (FACE_BLOCK: 20.7 / 21.0 against 25.0 / 25.3 us at 1e4 / 1.5e4 points,
+    200 / 246 columns), else the sweeps, which the cyclic reduction needed beyond it makes the faster (26.0
+    against 28.3 us at 2e4 points, 282 columns; 32.7 against 40.9 at 1e5; 307 against 327 us at 1.6e7); on the
+    CPU direct (263-266 against 271-317 us at 1e4)."""
     if face_solve != "auto":
         return face_solve
-    return "sweeps" if cuda and precision == "float32" else "direct"
+    return "sweeps" if cuda and precision == "float32" and face_nodes > FACE_BLOCK else "direct"
 
 
 def condense_tail_for(cuda: bool, face_solve: str, precision: str) -> int | None:
@@ -341,7 +344,8 @@ class Solver:
             self._profile = self._load_factor = None
             if problem.load is not None:
                 self._profile = wp.array(problem.load.profile(self.grid.x).astype(self.np_dtype), dtype=dt_)
-            self.face_solve = face_solve_for(num.face_solve, self.device.is_cuda, num.precision)
+            self.face_solve = face_solve_for(num.face_solve, self.device.is_cuda, num.precision,
+                                             self.free_faces * (self.grid.nx - 1))
             if self.condense_tail_from == "auto":
                 self.condense_tail_from = condense_tail_for(self.device.is_cuda, self.face_solve, num.precision)
             if self.fork_at == "auto":
