@@ -82,6 +82,8 @@
 #                                            CPU-against-GPU tests (contact, wide faces, condensed tail, direct
 #                                            against sweeps), the search's phases and PCR level at 1e4 and 2e5, then
 #                                            the contact step at 1e4 and 2e5 here and in .baseline
+#   bash benchmarks/gpu_session.sh s10      the solver's defaults after face_solve auto's float32 rule (direct on
+#                                            narrow faces): CPU against GPU, then step_anatomy at 1e4 .. 2e5
 #   bash benchmarks/gpu_session.sh short5   the least of them for a short lease: tests5, the contact step at 1e4 and 2e5
 #                                            (both solves) here and in .baseline, the search's phases at 1e4
 #   bash benchmarks/gpu_session.sh tests6   the GPU tests of the sixth session's changes and the fifth's solve: CPU against
@@ -352,6 +354,10 @@ axisymmetric and not random and not wide)" 16
         --device cuda --sizes 1e4 2e5 --steps 30 2>&1) | grep -v "^Module\|^Warp" | tee "$out/search-phases9-baseline.log" \
         | tail -14
       both_trees 110 contact9 ;;
+    s10)
+      device_tests 150 s10 "agree_on_contact or (cpu_and_gpu_agree and not random)" 8
+      timeout 90 python3 benchmarks/step_anatomy.py --device cuda --sizes 1e4 1.5e4 2e4 2e5 2>&1 \
+        | grep -v "^Module\|^Warp" | tee "$out/step-anatomy10.log" | tail -6 ;;
     runs6)
       timeout 150 python3 benchmarks/run_profile.py --device cuda --cells 20 40 80 --graph-steps many one 2>&1 \
         | grep -v "^Module\|^Warp" | tee "$out/run-profile6.log" | head -12 ;;
