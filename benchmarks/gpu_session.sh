@@ -78,6 +78,10 @@
 #                                            side, then at 2e5 with the tail condensed in chunks of 16, 8 and 4 nodes
 #   bash benchmarks/gpu_session.sh rows8    rows per interior thread (R = 1 .. 32, one node a thread at R = 1) at 2e5
 #                                            and 1.6e7, the march as compiled and at 64 registers (never run at 1.6e7)
+#   bash benchmarks/gpu_session.sh s8       the GPU tests of the fifth to seventh sessions' changes (finite flag, contact
+#                                            CPU against GPU, condensed tail, the interior leaving an SM free), rows a
+#                                            thread at 1.6e7 (march as compiled and at 64 registers), step_anatomy
+#                                            1e4 .. 1.6e7 (at 25e7d5d it also ran the node-by-node interior, since removed)
 #   bash benchmarks/gpu_session.sh s9       the direct solve's inverse from one reciprocal (surfaces.inverse22): its
 #                                            CPU-against-GPU tests (contact, wide faces, condensed tail, direct
 #                                            against sweeps), the search's phases and PCR level at 1e4 and 2e5, then
@@ -345,6 +349,12 @@ axisymmetric and not random and not wide)" 16
     rows8)
       timeout 200 python3 benchmarks/interior_rows.py --device cuda --sizes 2e5 1.6e7 \
         --interior march march@64 2>&1 | grep -v "^Module\|^Warp" | tee "$out/interior-rows8.log" | tail -16 ;;
+    s8)
+      device_tests 230 s8 "finite or agree_on_contact or condensed or leaving_an_sm_free" 16
+      timeout 120 python3 benchmarks/interior_rows.py --device cuda --sizes 1.6e7 --repeats 3 \
+        --interior march march@64 2>&1 | grep -v "^Module\|^Warp" | tee "$out/interior-rows-s8.log" | tail -8
+      timeout 200 python3 benchmarks/step_anatomy.py --device cuda --sizes 1e4 2e5 1.6e7 2>&1 \
+        | grep -v "^Module\|^Warp" | tee "$out/step-anatomy-s8.log" | tail -8 ;;
     s9)
       device_tests 200 s9 "agree_on_contact or wide_faces or condensed or direct_solve_and_sweeps or \
 (cpu_and_gpu_agree and direct and not random)" 12

@@ -60,7 +60,7 @@ def interior_rows(cpu: bool, rows: int, width: int) -> int:
 def face_solve_for(face_solve: str, cuda: bool, precision: str, face_nodes: int) -> str:
     """The surface solve that runs: ``face_solve`` as given, or for ``auto`` the faster one where measured side by
     side (the contact step, ``bench_step.py --scene contact --face-solve direct sweeps``, docs/performance.md,
-    "Measured on an H100 (eighth session)"): float64 direct (22.5 against 62.5 us at 1e4 points, 50.1 against
+    "On an H100 on 2026-12-15 (eighth session)"): float64 direct (22.5 against 62.5 us at 1e4 points, 50.1 against
     97.0 at 2e5, 0.51 against 0.69 ms at 1.6e7); float32 direct while the faces' ``face_nodes`` unknown nodes fit
     the one block's parallel reduction (FACE_BLOCK: 20.7 / 21.0 against 25.0 / 25.3 us at 1e4 / 1.5e4 points,
     200 / 246 columns), else the sweeps, which the cyclic reduction needed beyond it makes the faster (26.0

@@ -436,8 +436,9 @@ def reduced_like(h: wp.float64):
 def inverse22(b0: Any, b1: Any, b2: Any, b3: Any):
     # [b0 b1; b2 b3]^-1 from one reciprocal of the determinant (a division is a call to a slow path that spills
     # the caller's registers: four of them took the float64 search from 144 to 200 bytes of stack, on sm_90); a
-    # prescribed row, [1 0] or [0 1], keeps its exact 1 (b3 / det = 1 where det = b3), so that its value comes
-    # out of the reduction bit for bit
+    # prescribed row, [1 0] or [0 1], keeps the exact 1 of its diagonal entry (which b3 / det is, det = b3 where
+    # b0 = 1 and b1 = 0, and b3 * r may miss by a rounding), so that its value comes out of the reduction bit for
+    # bit
     one = type(b0)(1.0)
     zero = type(b0)(0.0)
     r = one / (b0 * b3 - b1 * b2)
