@@ -130,11 +130,14 @@ def instantiate() -> None:
         # the search of a top face whose tail is condensed (from 32 tail nodes, the whole grid from the start),
         # each solve, the direct one also on a held head (a block of 256 cooperative CPU threads, as on CUDA,
         # which makes the direct solve's kernels for held faces)
+        # (and with half the threads the whole grid's faces need: two equations a thread, Solver.held = 2)
         for face_solve, threads, tail in (("direct", 1, 32), ("sweeps", 1, 32), ("direct", 256, 32),
-                                          ("direct", 256, None)):
+                                          ("direct", 256, None), ("direct", "half", None)):
             p = paper_case("sphere", "clamped", cells_per_h=20, t_end=3.0, precision=precision, device="cpu")
             s = Solver(dataclasses.replace(p, numerics=dataclasses.replace(p.numerics, face_solve=face_solve)))
             s.condense_tail_from, s.use_active_region = tail, False
+            if threads == "half":
+                threads = -(-s.free_faces * (s.grid.nx - 1) // 2)
             blocks, wp.config.enable_cpu_blocks = wp.config.enable_cpu_blocks, threads > 1
             s._face_threads = threads
             for _ in range(2):
@@ -142,7 +145,7 @@ def instantiate() -> None:
             s.solve_surfaces(s.state.u, s.state.w)
             s.sync()
             wp.config.enable_cpu_blocks = blocks
-            assert s.held(s.contact.tail()) == (threads > 1) and (s.contact.tail() is None) == (tail is None)
+            assert bool(s.held(s.contact.tail())) == (threads > 1) and (s.contact.tail() is None) == (tail is None)
 
 
 def main(argv=None) -> int:
@@ -166,9 +169,9 @@ def main(argv=None) -> int:
     units = [(m.__name__.rsplit(".", 1)[1], m, lambda name, m=m: getattr(m, name), "")
              for m in (elastodynamics, surfaces, control, diagnostics)]  # (contact's kernel: from its factory)
     for short, factory in (("surfaces", surfaces.solve_faces_kernel), ("contact", contact.search_contact_kernel)):
-        for direct, held in ((True, True), (True, False), (False, False)):  # the one-block kernels, built for each
-            k = factory(direct, held=held)  # face solve in a module of their own
-            label = " (held)" if held else " (direct)" if direct else " (sweeps)"
+        for direct, held in ((True, 1), (True, 2), (True, 0), (False, 0)):  # the one-block kernels, built for
+            k = factory(direct, held=held)  # each face solve in a module of their own
+            label = {1: " (held)", 2: " (paired)", 0: " (direct)" if direct else " (sweeps)"}[held]
             units.append((short, k.module, lambda name, k=k: k, label))
             if short == "contact":  # and the search for a condensed tail
                 k = factory(direct, held=held, condensed=True)

@@ -88,7 +88,29 @@ def test_condensed_sweeps_equal_the_whole_face(case, bottom, monkeypatch):
     _condensed_against_whole(case, bottom, "float64", "sweeps", monkeypatch, tol=1e-9)
 
 
-def _condensed_against_whole(case, bottom, precision, face_solve, monkeypatch, tol=None):
+def test_condensed_contact_in_a_block_equals_the_whole_face(monkeypatch):
+    """The same with the condensed search in a block of 26 cooperative CPU threads (as on CUDA), so that a head
+    of up to 52 nodes (the last box's is 50) is solved two equations a thread (``Solver.held`` = 2:
+    ``surfaces.solve_paired_system`` on a condensed head), against the whole face solved by one thread."""
+    import warp as wp
+
+    seen = set()
+    held = Solver.held
+
+    def recorded(self, tail=None):
+        k = held(self, tail)
+        if tail is not None:
+            seen.add(k)
+        return k
+
+    monkeypatch.setattr(Solver, "held", recorded)
+    monkeypatch.setattr(wp.config, "enable_cpu_blocks", True)
+    _condensed_against_whole("sphere", "clamped", "float64", "direct", monkeypatch, threads=26)
+    print("equations a thread of the condensed heads' solves (0: through system):", sorted(seen))
+    assert 2 in seen
+
+
+def _condensed_against_whole(case, bottom, precision, face_solve, monkeypatch, tol=None, threads=1):
     import warpplate.solver as solver_module
 
     monkeypatch.setattr(solver_module, "ACTIVE_MIN_POINTS", 0)  # (the box grows: narrow ones whole, then tails)
@@ -98,6 +120,7 @@ def _condensed_against_whole(case, bottom, precision, face_solve, monkeypatch, t
     for cond in (None, 2 * CHUNK_NODES):
         monkeypatch.setattr(Solver, "condense_tail_from", cond)
         s = Solver(p)
+        s._face_threads = 1 if cond is None else threads  # (the condensed run's one-block kernels)
         runs[cond] = run_contact(p, solver=s)[0], s.displacement(), s
     (whole, (u0, w0), _), (cond, (u1, w1), s) = runs[None], runs[2 * CHUNK_NODES]
     tails = s.contact._tails

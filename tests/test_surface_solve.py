@@ -162,42 +162,51 @@ def test_direct_solve_satisfies_the_surface_conditions(geometry, bottom, symmetr
     assert_surface_conditions(s, before, after, top, 1e-13)
 
 
-@pytest.mark.parametrize("precision", ["float64", "float32"])
-def test_held_faces_solve_as_the_general_kernel(precision, monkeypatch):
-    """Faces whose equations all have a thread of the block get a kernel of their own (``Solver.held``: each
-    thread sets its equation in registers, no cyclic reduction, no ``system``). ``held`` says so exactly up to
-    the block's threads (a free plate's two faces of m moving nodes need 2 m); the general kernel on the same
-    faces (its equations through ``system``, in the field's precision) gives the same solution, float64 bit for
-    bit; and the held kernel given faces that do not fit reports a failed solve instead of a wrong one."""
+@pytest.mark.parametrize("precision,cells", [("float64", 16), ("float64", 15), ("float32", 16)])
+def test_held_faces_solve_as_the_general_kernel(precision, cells, monkeypatch):
+    """Faces whose equations fit the block's threads, one or two a thread, get kernels of their own
+    (``Solver.held`` = 1 or 2: each thread sets its equations in registers, no ``system``). ``held`` says which
+    exactly, up to twice the block's threads (a free plate's two faces of m moving nodes need 2 ceil(m / 2) threads); with
+    one equation a thread (2 m threads) the general kernel on the same faces (its equations through ``system``, in the field's
+    precision) gives the same solution, float64 bit for bit; with two a thread (each odd node
+    eliminated from its even neighbours' equations first) the surface conditions hold as tightly, prescribed
+    values exactly, and the solution is the general kernel's to rounding; and the held kernel given faces that
+    do not fit reports a failed solve instead of a wrong one."""
     from warpplate.solver import BoundaryNotConverged
 
     def solver():
-        p = lamb_problem("axisymmetric", cells_per_h=16, t_end=0.5, observe=1.0, device="cpu", precision=precision)
+        p = lamb_problem("axisymmetric", cells_per_h=cells, t_end=0.5, observe=1.0, device="cpu",
+                         precision=precision)
         return Solver(dataclasses.replace(p, plate=dataclasses.replace(p.plate, bottom="free")))
 
     s = solver()
     m = min(s._box[1], s.grid.nx - 1)
-    assert s.free_faces == 2 and m > 8
-    for threads, fits in ((1, False), (2 * m - 1, False), (2 * m, True), (256, True), (512, True)):
+    assert s.free_faces == 2 and m > 8 and m % 2 == cells % 2  # (odd m: a face's last thread has no odd node)
+    need = 2 * ((m + 1) // 2)  # threads for two equations a thread: one a pair of nodes of each face
+    for threads, per_thread in ((1, 0), (need - 1, 0), (need, 2), (2 * m - 1, 2), (2 * m, 1), (256, 1)):
         s._face_threads = threads
-        assert s.held() == fits
-    results = []
-    for held in (True, False):
+        assert s.held() == per_thread
+    for threads, per_thread in ((2 * m, 1), (need, 2)):
+        results = []
+        for held in (per_thread, 0):
+            s = solver()
+            monkeypatch.setattr(Solver, "held", lambda self, tail=None, h=held: h)
+            before, after, top, sweeps = solve_random_faces(s, threads=threads)
+            if precision == "float64":  # (float32: a prescribed value comes out within an ulp, not exactly)
+                assert_surface_conditions(s, before, after, top, 1e-13)
+            results.append([a.numpy() for a in after])
+        for a, b in zip(*results):
+            if precision == "float64" and threads == 2 * m:
+                np.testing.assert_array_equal(a, b)
+            elif precision == "float64":
+                np.testing.assert_allclose(a, b, rtol=0, atol=1e-12 * np.abs(b).max())
+            else:
+                np.testing.assert_allclose(a, b, rtol=0, atol=1e-5 * np.abs(b).max())
+    for threads, per_thread in ((2 * m - 1, 1), (need - 1, 2)):
         s = solver()
-        monkeypatch.setattr(Solver, "held", lambda self, tail=None, h=held: h)
-        before, after, top, sweeps = solve_random_faces(s, threads=2 * m)
-        if precision == "float64":  # (float32: a prescribed value comes out within an ulp, not exactly)
-            assert_surface_conditions(s, before, after, top, 1e-13)
-        results.append([a.numpy() for a in after])
-    for a, b in zip(*results):
-        if precision == "float64":
-            np.testing.assert_array_equal(a, b)
-        else:
-            np.testing.assert_allclose(a, b, rtol=0, atol=1e-5 * np.abs(b).max())
-    s = solver()
-    monkeypatch.setattr(Solver, "held", lambda self, tail=None: True)
-    with pytest.raises(BoundaryNotConverged):
-        solve_random_faces(s, threads=2 * m - 1)
+        monkeypatch.setattr(Solver, "held", lambda self, tail=None, h=per_thread: h)
+        with pytest.raises(BoundaryNotConverged):
+            solve_random_faces(s, threads=threads)
 
 
 def solvers_with_face_threads(problem, counts=(1, 64)):

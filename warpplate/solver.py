@@ -837,16 +837,19 @@ class Solver:
                 self._ctl, self._running, self._log, self._energy, int(close), self._slot, self._stencil,
                 int(tail is None and self._body_here()), self._system, coef, z]
 
-    def held(self, tail=None) -> bool:
-        """Whether the direct solve's faces (the top face's head, where its tail is condensed: ``tail``) have at
-        most one equation a thread of the one-block kernel: it is then built with ``surfaces.solve_held_system``
-        only (each thread sets its equation in registers, no cyclic reduction, no ``system``); never with one
-        thread a block (the CPU)."""
+    def held(self, tail=None) -> int:
+        """How many equations a thread of the one-block kernel the direct solve's faces (the top face's head,
+        where its tail is condensed: ``tail``) need where that is at most two: 1 or 2, the kernel then built with
+        ``surfaces.solve_held_system`` or ``solve_paired_system`` only (each thread sets its equations in
+        registers, no ``system``); else 0, and never with one thread a block (the CPU)."""
         m = min(self._box[1], self.grid.nx - 1)
         faces = self.free_faces
         if tail is not None:
             m, faces = min(m, tail.head), 1
-        return self.direct and m > 1 and faces * m <= min(self._face_threads, int(self._k_surf.PCR_SLOTS))
+        slots = min(self._face_threads, int(self._k_surf.PCR_SLOTS))
+        if not self.direct or m < 2 or slots < 2:
+            return 0
+        return next((k for k in (1, 2) if faces * -(-m // k) <= slots), 0)
 
     def _body_here(self) -> bool:
         """Whether the one-block solve computes the face body force itself (up to FACE_BODY_IN_BLOCK face nodes)."""

@@ -127,9 +127,9 @@ def stamp_trial(clock: wp.array(dtype=wp.int64), trial: int, k: int, lane: int, 
 
 
 @functools.cache
-def search_contact_kernel(direct: bool, timed: bool = False, held: bool = False, condensed: bool = False):
+def search_contact_kernel(direct: bool, timed: bool = False, held: int = 0, condensed: bool = False):
     """``search_contact`` built for one face solve (``surfaces.face_solve``: the sweeps, direct, or direct on
-    faces whose equations all have a thread, ``held``), and for a top face whose tail is ``condensed`` or not
+    faces whose equations fit the block's threads ``held`` = 1 or 2 to a thread), and for a top face whose tail is ``condensed`` or not
     (without, the tail's code is not in the kernel: its registers and their spills); ``timed``: with the phase
     stamps (``clock``; untimed, the argument is not touched)."""
 

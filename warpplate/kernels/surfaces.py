@@ -37,8 +37,9 @@ each thread holding one equation and reading its neighbours' from a buffer in th
 halves, ping-pong); back-substitution solves the eliminated ones level by level,
 x_k = B_k^-1 (d_k - A_k x_{k-s} - C_k x_{k+s}). Work ~ 2 m reductions, 2 log2(m / threads) + log2(threads)
 levels, each closed by a barrier. ``system[side, i, :]`` holds A, B, C (row-major 2 x 2) and d for CR. Faces
-whose equations all have a thread (``solve_held_system``, a kernel of its own) need no CR: each thread sets its
-equation in registers and PCR solves them.
+whose equations fit the block's threads, one a thread (``solve_held_system``) or two (``solve_paired_system``,
+each a kernel of its own), need no ``system``: each thread sets its equations in registers (where two, its odd
+node's eliminated from its even neighbours' through the shared buffer) and PCR solves them.
 """
 
 import functools
@@ -606,13 +607,21 @@ def face_equation(u: wp.array2d(dtype=Any), w: wp.array2d(dtype=Any), top_mode: 
 def parallel_reduction(eq: Equation, mine: bool, lane: int, k: int, base: int, m: int, h: Any):
     # parallel cyclic reduction on the equations at the multiples k of base (faces * left <= the slots): thread
     # `lane` holds its equation `eq` (``mine``), divided through by its diagonal block (``normalized``), in
-    # registers; all of them reduced at each stride t through the block's shared buffer (two halves, ping-pong:
-    # a level reads one and writes the other, its barrier in the write), until each stands alone, x_k = d; returns
-    # that d (every thread must call this)
+    # registers, and ``reduced_levels`` solves them; returns its x_k (every thread must call this)
     q = reduced_like(h)
     if mine:
         q = normalized(eq, h)
     pcr = wp.tile_empty(shape=(2, PCR_SLOTS), dtype=type(q), storage="shared")
+    q, src = reduced_levels(q, pcr, mine, lane, k, base, m)
+    return q[8], q[9]
+
+
+@wp.func
+def reduced_levels(q: Any, pcr: Any, mine: bool, lane: int, k: int, base: int, m: int):
+    # the levels of parallel cyclic reduction on held, normalized equations q at the multiples k of base, lane by
+    # lane: all of them reduced at each stride t through the block's shared buffer `pcr` (two halves, ping-pong:
+    # a level reads one and writes the other, its barrier in the write), until each stands alone, x_k = d;
+    # returns q and the half last written (every thread must call this)
     wp.tile_scatter_masked(pcr, 0, lane, q, mine)
     src = int(0)
     t = base
@@ -623,7 +632,7 @@ def parallel_reduction(eq: Equation, mine: bool, lane: int, k: int, base: int, m
         wp.tile_scatter_masked(pcr, 1 - src, lane, q, mine)
         src = 1 - src
         t = 2 * t
-    return q[8], q[9]
+    return q, src
 
 
 @wp.func
@@ -786,6 +795,70 @@ def solve_held_system(
     bad = int(0)
     if mine:
         bad = store_solved(u, w, x0, x1, side * (ny - 1), k)
+    block_sync()
+    return bad
+
+
+@wp.func
+def solve_paired_system(
+    u: wp.array2d(dtype=Any),
+    w: wp.array2d(dtype=Any),
+    top_mode: wp.array(dtype=wp.int32),
+    top_value: wp.array(dtype=Any),
+    band: wp.array3d(dtype=Any),
+    body: wp.array3d(dtype=Any),
+    h: Any,
+    axisymmetric: int,
+    mirror: int,
+    faces: int,
+    cols: int,
+    lane: int,
+    threads: int,
+    closed: int,
+    tail: wp.array2d(dtype=wp.float64),
+    tail_z: wp.array(dtype=wp.float64),
+):
+    # ``solve_held_system`` for faces of up to two equations a thread (faces * ceil(m / 2) <= the slots: the
+    # kernel is built for such faces, ``solver.Solver.held`` = 2): thread l holds nodes 2l and 2l + 1 of its
+    # face in registers; each eliminates its odd node's x from its even node's equation (the odd equations
+    # through the shared buffer: node 2l - 1's from thread l - 1), ``reduced_levels`` solves the even nodes'
+    # equations, now coupled to their neighbour threads', and each odd node's x comes from its equation with
+    # the x of both even neighbours. Faces that do not fit return 1 (the solve failed)
+    ny = u.shape[0]
+    nx = u.shape[1]
+    m = wp.min(cols, nx - 1)
+    pairs = (m + 1) / 2  # threads a face
+    if m < 2 or faces * pairs > wp.min(threads, PCR_SLOTS):  # (the same in every thread)
+        return 1
+    mine = lane < faces * pairs
+    side = lane / pairs
+    k = 2 * (lane - side * pairs)  # the even node; k + 1 the odd one
+    odd = mine and k + 1 < m
+    j = side * (ny - 1)
+    qe = reduced_like(h)
+    qo = reduced_like(h)
+    if odd:
+        qo = normalized(face_equation(u, w, top_mode, top_value, band, body, h, axisymmetric, mirror, j, side,
+                                      k + 1, m, closed, tail, tail_z), h)
+    pcr = wp.tile_empty(shape=(2, PCR_SLOTS), dtype=type(qe), storage="shared")
+    wp.tile_scatter_masked(pcr, 1, lane, qo, odd)
+    if mine:  # x_k + A x_{k-1} + C x_{k+1} = d with x_{k-1}, x_{k+1} from their (odd) equations
+        qe = normalized(face_equation(u, w, top_mode, top_value, band, body, h, axisymmetric, mirror, j, side, k,
+                                      m, closed, tail, tail_z), h)
+        qe = reduce_reduced(qe, pcr, 1, lane - 1, k > 0, lane, odd)
+    qe, src = reduced_levels(qe, pcr, mine, lane, k, 2, m)
+    wp.tile_scatter_masked(pcr, 1 - src, lane, qe, mine)  # (the half no thread reads any more)
+    bad = int(0)
+    if mine:
+        bad = store_solved(u, w, qe[8], qe[9], j, k)
+    if odd:  # x_{k+1} = d - A x_k - C x_{k+2}
+        r0 = qo[8] - qo[0] * qe[8] - qo[1] * qe[9]
+        r1 = qo[9] - qo[2] * qe[8] - qo[3] * qe[9]
+        if k + 2 < m:
+            n = pcr[1 - src, lane + 1]
+            r0 = r0 - qo[4] * n[8] - qo[5] * n[9]
+            r1 = r1 - qo[6] * n[8] - qo[7] * n[9]
+        bad = wp.max(bad, store_solved(u, w, r0, r1, j, k + 1))
     block_sync()
     return bad
 
@@ -1027,6 +1100,34 @@ def face_solve_held(
 
 
 @wp.func
+def face_solve_paired(
+    u: wp.array2d(dtype=Any),
+    w: wp.array2d(dtype=Any),
+    top_mode: wp.array(dtype=wp.int32),
+    top_value: wp.array(dtype=Any),
+    band: wp.array3d(dtype=Any),
+    body: wp.array3d(dtype=Any),
+    h: Any,
+    axisymmetric: int,
+    mirror: int,
+    faces: int,
+    cols: int,
+    tolerance: Any,
+    max_sweeps: int,
+    system: wp.array3d(dtype=Any),
+    lane: int,
+    threads: int,
+    closed: int,
+    tail: wp.array2d(dtype=wp.float64),
+    tail_z: wp.array(dtype=wp.float64),
+):
+    # ``face_solve_direct`` on faces of two equations a thread (``solve_paired_system``; system unused)
+    bad = solve_paired_system(u, w, top_mode, top_value, band, body, h, axisymmetric, mirror, faces, cols, lane,
+                              threads, closed, tail, tail_z)
+    return int(0), bad
+
+
+@wp.func
 def face_solve_sweeps(
     u: wp.array2d(dtype=Any),
     w: wp.array2d(dtype=Any),
@@ -1055,17 +1156,17 @@ def face_solve_sweeps(
                               tolerance, max_sweeps, lane, threads, closed, tail)
 
 
-def face_solve(direct: bool, held: bool = False):
+def face_solve(direct: bool, held: int = 0):
     """The one-block face solve of a kernel built for it (``wp.static``: the others are not compiled in, so that
-    they cost no registers): the sweeps, the direct solve, or (``held``) the direct solve of faces whose
-    equations all have a thread of the block (``solve_held_system``)."""
+    they cost no registers): the sweeps, the direct solve, or the direct solve of faces whose equations fit the
+    block's threads ``held`` = 1 or 2 to a thread (``solve_held_system``, ``solve_paired_system``)."""
     if not direct:
         return face_solve_sweeps
-    return face_solve_held if held else face_solve_direct
+    return {0: face_solve_direct, 1: face_solve_held, 2: face_solve_paired}[int(held)]
 
 
 @functools.cache
-def solve_faces_kernel(direct: bool, held: bool = False):
+def solve_faces_kernel(direct: bool, held: int = 0):
     """``solve_faces`` built for one face solve (``face_solve``: the sweeps, direct, direct on held faces)."""
 
     @wp.kernel(module="unique", enable_backward=False)
