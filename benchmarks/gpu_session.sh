@@ -88,6 +88,9 @@
 #                                            the contact step at 1e4 and 2e5 here and in .baseline
 #   bash benchmarks/gpu_session.sh s10      the solver's defaults after face_solve auto's float32 rule (direct on
 #                                            narrow faces): CPU against GPU, then step_anatomy at 1e4 .. 2e5
+#   bash benchmarks/gpu_session.sh s11      the direct solve two equations a thread (surfaces.solve_paired_system):
+#                                            its CPU-against-GPU tests (wide faces), then the contact step at 2e4, 3e4,
+#                                            5e4 points, both solves, here and in .baseline (the tree before it)
 #   bash benchmarks/gpu_session.sh short5   the least of them for a short lease: tests5, the contact step at 1e4 and 2e5
 #                                            (both solves) here and in .baseline, the search's phases at 1e4
 #   bash benchmarks/gpu_session.sh tests6   the GPU tests of the sixth session's changes and the fifth's solve: CPU against
@@ -368,6 +371,15 @@ axisymmetric and not random and not wide)" 16
       device_tests 150 s10 "agree_on_contact or (cpu_and_gpu_agree and not random)" 8
       timeout 90 python3 benchmarks/step_anatomy.py --device cuda --sizes 1e4 1.5e4 2e4 2e5 2>&1 \
         | grep -v "^Module\|^Warp" | tee "$out/step-anatomy10.log" | tail -6 ;;
+    s11)
+      device_tests 130 s11 "wide_faces or agree_on_contact or direct_solve_and_sweeps" 10
+      for tree in "$here" "$here/.baseline"; do
+        tag=$([ "$tree" = "$here" ] && echo here || echo baseline)
+        (cd "$tree" && PYTHONPATH=$PWD:${PYTHONPATH:-} timeout 60 python3 benchmarks/bench_step.py --device cuda \
+          --scene contact --repeats 3 --min-block 0.1 --eager-up-to 0 --sizes 2e4 3e4 5e4 --copy-mib 256 \
+          --face-solve direct sweeps 2>&1) | grep -v "^Module\|^Warp" | tee "$out/bench-contact11-$tag.log" \
+          | grep -E "^ +[0-9]"
+      done ;;
     runs6)
       timeout 150 python3 benchmarks/run_profile.py --device cuda --cells 20 40 80 --graph-steps many one 2>&1 \
         | grep -v "^Module\|^Warp" | tee "$out/run-profile6.log" | head -12 ;;

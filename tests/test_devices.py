@@ -187,9 +187,10 @@ def test_direct_solve_and_sweeps_agree_on_gpu(case, bottom, precision, tol):
     assert di.sweeps.sum() == 0 and sw.sweeps.sum() > 0 and df < tol
 
 
-def _wide_run(scene: str, device: str, steps: int = 40):
-    """A run on faces wider than the GPU's block of 256 threads (700 columns, the whole width every step):
-    the direct solve's cyclic reduction down to 256 equations, then its parallel levels in shared memory."""
+def _wide_run(scene: str, device: str, steps: int = 40, nx: int = 700):
+    """A run on faces wider than the GPU's block of 256 threads (``nx`` columns, the whole width every step):
+    at 700 the direct solve's cyclic reduction down to 256 equations, then its parallel levels in shared
+    memory; where two equations a thread fit, those in registers (``surfaces.solve_paired_system``)."""
     import dataclasses
 
     from warpplate.grid import Grid
@@ -203,25 +204,28 @@ def _wide_run(scene: str, device: str, steps: int = 40):
         p = Problem(plate=Plate(bottom="free"), load=PressureLoad(half_width=0.5, rise_time=0.2, amplitude=1e-3),
                     t_end=2.0, observe=1.0, numerics=num)
     g = Grid.for_problem(p)
-    s = Solver(p, dataclasses.replace(g, nx=700, reason="wide faces"))
+    s = Solver(p, dataclasses.replace(g, nx=nx, reason="wide faces"))
     s.use_active_region = False
     for _ in range(steps):
         s.step()
     s.sync()
     forces = [r.force for r in s.contact.history] if s.contact is not None else []
     nodes = [r.contact_nodes for r in s.contact.history] if s.contact is not None else []
-    return s.displacement(), forces, nodes
+    return s.displacement(), forces, nodes, s.held()
 
 
 @pytest.mark.skipif(not _cuda_available(), reason="no CUDA device here (CI has none; run on a GPU machine)")
-@pytest.mark.parametrize("scene", ["contact", "load"])
-def test_cpu_and_gpu_agree_on_wide_faces(scene):
+@pytest.mark.parametrize("scene,nx,held", [("contact", 700, 0), ("load", 700, 0), ("contact", 400, 2),
+                                           ("load", 250, 2)])
+def test_cpu_and_gpu_agree_on_wide_faces(scene, nx, held):
     """Faces of 699 moving nodes (one, under a flat punch; two, a free plate under a pressure load): on the GPU
     the direct solve reduces cyclically to at most 256 equations, solves those by parallel levels through shared
-    memory and substitutes back; on the CPU one thread reduces all the way. float64 agrees to 1e-12 of max |w|,
-    the contact's force to 1e-12 of its largest, with the same contact nodes at every step."""
-    (uc, wc), fc, nc = _wide_run(scene, "cpu")
-    (ug, wg), fg, ng = _wide_run(scene, "cuda")
+    memory and substitutes back; of 399 (one face) and 249 (two), two equations a thread of the block, in
+    registers (``Solver.held`` = 2); on the CPU one thread reduces all the way. float64 agrees to 1e-12 of max
+    |w|, the contact's force to 1e-12 of its largest, with the same contact nodes at every step."""
+    (uc, wc), fc, nc, _ = _wide_run(scene, "cpu", nx=nx)
+    (ug, wg), fg, ng, held_gpu = _wide_run(scene, "cuda", nx=nx)
+    assert held_gpu == held
     scale = np.abs(wc).max()
     assert scale > 0
     d = max(np.abs(ug - uc).max(), np.abs(wg - wc).max()) / scale
