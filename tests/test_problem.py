@@ -261,21 +261,27 @@ def test_material_scales_convert_si_once():
 
 def test_face_solve_auto_picks_the_measured_faster_one():
     """``face_solve = 'auto'`` (the default): the sweeps for float32 on a CUDA device where the faces' nodes
-    outgrow the one block's parallel reduction (FACE_BLOCK), where they were faster on an H100
-    (docs/performance.md), else the direct solve; an explicit choice is kept; the sweeps' controls are
-    refused unless the sweeps are asked for by name."""
+    outgrow the one block's solve in registers, two equations a thread (``held_equations`` with FACE_BLOCK
+    threads), where they were faster on an H100 (docs/performance.md), else the direct solve; an explicit
+    choice is kept; the sweeps' controls are refused unless the sweeps are asked for by name."""
     from warpplate.problem import Numerics
-    from warpplate.solver import FACE_BLOCK, face_solve_for
+    from warpplate.solver import FACE_BLOCK, face_solve_for, held_equations
 
     assert Numerics().face_solve == "auto"
-    assert face_solve_for("auto", True, "float32", FACE_BLOCK + 1) == "sweeps"
-    assert face_solve_for("auto", True, "float32", FACE_BLOCK) == "direct"
-    assert face_solve_for("auto", True, "float64", 10 * FACE_BLOCK) == "direct"
-    for nodes in (FACE_BLOCK, 10 * FACE_BLOCK):
-        assert face_solve_for("auto", False, "float32", nodes) == face_solve_for("auto", False, "float64", nodes)
-        assert face_solve_for("auto", False, "float32", nodes) == "direct"
-    assert face_solve_for("direct", True, "float32", 10 * FACE_BLOCK) == "direct"
-    assert face_solve_for("sweeps", False, "float64", 10) == "sweeps"
+    for faces in (1, 2):
+        fits = 2 * FACE_BLOCK // faces  # the widest faces of two equations a thread
+        assert held_equations(faces, fits, FACE_BLOCK) == 2 and held_equations(faces, fits + 1, FACE_BLOCK) == 0
+        assert held_equations(faces, FACE_BLOCK // faces, FACE_BLOCK) == 1
+        assert face_solve_for("auto", True, "float32", faces, fits + 1) == "sweeps"
+        assert face_solve_for("auto", True, "float32", faces, fits) == "direct"
+        assert face_solve_for("auto", True, "float64", faces, 10 * fits) == "direct"
+        for m in (fits, 10 * fits):
+            assert face_solve_for("auto", False, "float32", faces, m) == "direct"
+            assert face_solve_for("auto", False, "float64", faces, m) == "direct"
+        assert face_solve_for("direct", True, "float32", faces, 10 * fits) == "direct"
+    assert held_equations(2, 3, 4) == 2 and held_equations(2, 5, 4) == 0  # (odd m: ceil(m / 2) threads a face)
+    assert held_equations(1, 2, 1) == 0  # (one thread: never)
+    assert face_solve_for("sweeps", False, "float64", 1, 10) == "sweeps"
     with pytest.raises(ValueError, match="boundary_tol"):
         Numerics(boundary_tol=1e-8)
     assert Numerics(face_solve="sweeps", boundary_tol=1e-8).tolerance == 1e-8

@@ -57,18 +57,29 @@ def interior_rows(cpu: bool, rows: int, width: int) -> int:
     return r
 
 
-def face_solve_for(face_solve: str, cuda: bool, precision: str, face_nodes: int) -> str:
+def held_equations(faces: int, m: int, slots: int) -> int:
+    """Equations a thread of a one-block direct solve of ``slots`` threads takes where ``faces`` faces of ``m``
+    moving nodes fit it one (1) or two (2) to a thread (in registers: ``surfaces.solve_held_system``,
+    ``solve_paired_system``), else 0 (through ``system``); 0 with one thread (the CPU)."""
+    if m < 2 or slots < 2:
+        return 0
+    return next((k for k in (1, 2) if faces * -(-m // k) <= slots), 0)
+
+
+def face_solve_for(face_solve: str, cuda: bool, precision: str, faces: int, m: int) -> str:
     """The surface solve that runs: ``face_solve`` as given, or for ``auto`` the faster one where measured side by
     side (the contact step, ``bench_step.py --scene contact --face-solve direct sweeps``, docs/performance.md,
-    "On an H100 on 2026-12-15 (eighth session)"): float64 direct (22.5 against 62.5 us at 1e4 points, 50.1 against
-    97.0 at 2e5, 0.51 against 0.69 ms at 1.6e7); float32 direct while the faces' ``face_nodes`` unknown nodes fit
-    the one block's parallel reduction (FACE_BLOCK: 20.7 / 21.0 against 25.0 / 25.3 us at 1e4 / 1.5e4 points,
-    200 / 246 columns), else the sweeps, which the cyclic reduction needed beyond it makes the faster (26.0
-    against 28.3 us at 2e4 points, 282 columns; 32.7 against 40.9 at 1e5; 307 against 327 us at 1.6e7); on the
-    CPU direct (263-266 against 271-317 us at 1e4)."""
+    "On an H100 on 2026-12-15 (eighth session)"): float64 direct (22.5 against 62.5 us at 1e4 points, 30.9
+    against 68.2 at 2e4, 50.1 against 97.0 at 2e5, 0.51 against 0.69 ms at 1.6e7); float32 direct while the
+    ``faces`` faces of ``m`` moving nodes fit the one block two equations a thread or one (``held_equations``
+    with FACE_BLOCK threads: 20.7 against 25.0 us at 1e4 points, 200 columns; 24.9 / 24.9 / 25.3 against 26.3 /
+    26.3 / 27.3 at 2e4 / 3e4 / 5e4, 282 / 345 / 446 columns), else the sweeps, which the cyclic reduction
+    through ``system`` needed beyond makes the faster (32.7 against 40.9 us at 1e5 points, 633 columns; 307
+    against 327 us at 1.6e7); on the CPU direct (263-266 against 271-317 us at 1e4)."""
     if face_solve != "auto":
         return face_solve
-    return "sweeps" if cuda and precision == "float32" and face_nodes > FACE_BLOCK else "direct"
+    wide = held_equations(faces, m, FACE_BLOCK) == 0
+    return "sweeps" if cuda and precision == "float32" and wide else "direct"
 
 
 def condense_tail_for(cuda: bool, face_solve: str, precision: str) -> int | None:
@@ -344,8 +355,8 @@ class Solver:
             self._profile = self._load_factor = None
             if problem.load is not None:
                 self._profile = wp.array(problem.load.profile(self.grid.x).astype(self.np_dtype), dtype=dt_)
-            self.face_solve = face_solve_for(num.face_solve, self.device.is_cuda, num.precision,
-                                             self.free_faces * (self.grid.nx - 1))
+            self.face_solve = face_solve_for(num.face_solve, self.device.is_cuda, num.precision, self.free_faces,
+                                             self.grid.nx - 1)
             if self.condense_tail_from == "auto":
                 self.condense_tail_from = condense_tail_for(self.device.is_cuda, self.face_solve, num.precision)
             if self.fork_at == "auto":
@@ -846,10 +857,7 @@ class Solver:
         faces = self.free_faces
         if tail is not None:
             m, faces = min(m, tail.head), 1
-        slots = min(self._face_threads, int(self._k_surf.PCR_SLOTS))
-        if not self.direct or m < 2 or slots < 2:
-            return 0
-        return next((k for k in (1, 2) if faces * -(-m // k) <= slots), 0)
+        return held_equations(faces, m, min(self._face_threads, int(self._k_surf.PCR_SLOTS))) if self.direct else 0
 
     def _body_here(self) -> bool:
         """Whether the one-block solve computes the face body force itself (up to FACE_BODY_IN_BLOCK face nodes)."""
