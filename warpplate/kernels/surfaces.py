@@ -1071,60 +1071,43 @@ def face_solve_direct(
     return int(0), bad
 
 
-@wp.func
-def face_solve_held(
-    u: wp.array2d(dtype=Any),
-    w: wp.array2d(dtype=Any),
-    top_mode: wp.array(dtype=wp.int32),
-    top_value: wp.array(dtype=Any),
-    band: wp.array3d(dtype=Any),
-    body: wp.array3d(dtype=Any),
-    h: Any,
-    axisymmetric: int,
-    mirror: int,
-    faces: int,
-    cols: int,
-    tolerance: Any,
-    max_sweeps: int,
-    system: wp.array3d(dtype=Any),
-    lane: int,
-    threads: int,
-    closed: int,
-    tail: wp.array2d(dtype=wp.float64),
-    tail_z: wp.array(dtype=wp.float64),
-):
-    # ``face_solve_direct`` on faces whose equations all have a thread (``solve_held_system``; system unused)
-    bad = solve_held_system(u, w, top_mode, top_value, band, body, h, axisymmetric, mirror, faces, cols, lane,
-                            threads, closed, tail, tail_z)
-    return int(0), bad
+@functools.cache
+def face_solve_held(per_thread: int):
+    """``face_solve_direct`` on faces whose equations fit the block's threads ``per_thread`` = 1 or 2 to a thread
+    (``solve_held_system``, ``solve_paired_system``; system unused), one build each (``wp.static``: the other's
+    code not in it)."""
 
+    @wp.func
+    def face_solve_held(
+        u: wp.array2d(dtype=Any),
+        w: wp.array2d(dtype=Any),
+        top_mode: wp.array(dtype=wp.int32),
+        top_value: wp.array(dtype=Any),
+        band: wp.array3d(dtype=Any),
+        body: wp.array3d(dtype=Any),
+        h: Any,
+        axisymmetric: int,
+        mirror: int,
+        faces: int,
+        cols: int,
+        tolerance: Any,
+        max_sweeps: int,
+        system: wp.array3d(dtype=Any),
+        lane: int,
+        threads: int,
+        closed: int,
+        tail: wp.array2d(dtype=wp.float64),
+        tail_z: wp.array(dtype=wp.float64),
+    ):
+        if wp.static(per_thread == 1):
+            bad = solve_held_system(u, w, top_mode, top_value, band, body, h, axisymmetric, mirror, faces, cols,
+                                    lane, threads, closed, tail, tail_z)
+        else:
+            bad = solve_paired_system(u, w, top_mode, top_value, band, body, h, axisymmetric, mirror, faces, cols,
+                                      lane, threads, closed, tail, tail_z)
+        return int(0), bad
 
-@wp.func
-def face_solve_paired(
-    u: wp.array2d(dtype=Any),
-    w: wp.array2d(dtype=Any),
-    top_mode: wp.array(dtype=wp.int32),
-    top_value: wp.array(dtype=Any),
-    band: wp.array3d(dtype=Any),
-    body: wp.array3d(dtype=Any),
-    h: Any,
-    axisymmetric: int,
-    mirror: int,
-    faces: int,
-    cols: int,
-    tolerance: Any,
-    max_sweeps: int,
-    system: wp.array3d(dtype=Any),
-    lane: int,
-    threads: int,
-    closed: int,
-    tail: wp.array2d(dtype=wp.float64),
-    tail_z: wp.array(dtype=wp.float64),
-):
-    # ``face_solve_direct`` on faces of two equations a thread (``solve_paired_system``; system unused)
-    bad = solve_paired_system(u, w, top_mode, top_value, band, body, h, axisymmetric, mirror, faces, cols, lane,
-                              threads, closed, tail, tail_z)
-    return int(0), bad
+    return face_solve_held
 
 
 @wp.func
@@ -1162,7 +1145,7 @@ def face_solve(direct: bool, held: int = 0):
     block's threads ``held`` = 1 or 2 to a thread (``solve_held_system``, ``solve_paired_system``)."""
     if not direct:
         return face_solve_sweeps
-    return {0: face_solve_direct, 1: face_solve_held, 2: face_solve_paired}[int(held)]
+    return face_solve_held(int(held)) if held else face_solve_direct
 
 
 @functools.cache
