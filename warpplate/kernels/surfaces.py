@@ -768,22 +768,26 @@ def solve_held_system(
     mirror: int,
     faces: int,
     cols: int,
+    tolerance: Any,
+    max_sweeps: int,
+    system: wp.array3d(dtype=Any),
     lane: int,
     threads: int,
     closed: int,
     tail: wp.array2d(dtype=wp.float64),
     tail_z: wp.array(dtype=wp.float64),
 ):
-    # ``solve_face_system`` where every equation of the faces has a thread (faces * m <= the slots, m > 1: the
-    # kernel is built for such faces, ``solver.Solver.held``): each thread sets its node's equation straight
-    # into registers (``face_equation``) for ``parallel_reduction``, with no cyclic reduction and no `system`,
-    # whose code is then not in the kernel (its registers, and their spills, not taken). Faces that do not fit
-    # return 1 (the solve failed) rather than a wrong solution
+    # ``face_solve_direct`` where every equation of the faces has a thread (faces * m <= the slots, m > 1: the
+    # kernel is built for such faces, ``solver.Solver.held`` = 1; its signature, tolerance, max_sweeps and system
+    # unused): each thread sets its node's equation straight into registers (``face_equation``) for
+    # ``parallel_reduction``, with no cyclic reduction and no `system`, whose code is then not in the kernel (its
+    # registers, and their spills, not taken). Faces that do not fit return failed = 1 rather than a wrong
+    # solution
     ny = u.shape[0]
     nx = u.shape[1]
     m = wp.min(cols, nx - 1)
     if m < 2 or faces * m > wp.min(threads, PCR_SLOTS):  # (the same in every thread)
-        return 1
+        return int(0), int(1)
     mine = lane < faces * m
     side = lane / m
     k = lane - side * m
@@ -796,7 +800,7 @@ def solve_held_system(
     if mine:
         bad = store_solved(u, w, x0, x1, side * (ny - 1), k)
     block_sync()
-    return bad
+    return int(0), bad
 
 
 @wp.func
@@ -812,6 +816,9 @@ def solve_paired_system(
     mirror: int,
     faces: int,
     cols: int,
+    tolerance: Any,
+    max_sweeps: int,
+    system: wp.array3d(dtype=Any),
     lane: int,
     threads: int,
     closed: int,
@@ -819,17 +826,17 @@ def solve_paired_system(
     tail_z: wp.array(dtype=wp.float64),
 ):
     # ``solve_held_system`` for faces of up to two equations a thread (faces * ceil(m / 2) <= the slots: the
-    # kernel is built for such faces, ``solver.Solver.held`` = 2): thread l holds nodes 2l and 2l + 1 of its
+    # kernel is built for such faces, ``solver.Solver.held`` = 2; the same signature): thread l holds nodes 2l and 2l + 1 of its
     # face in registers; each eliminates its odd node's x from its even node's equation (the odd equations
     # through the shared buffer: node 2l - 1's from thread l - 1), ``reduced_levels`` solves the even nodes'
     # equations, now coupled to their neighbour threads', and each odd node's x comes from its equation with
-    # the x of both even neighbours. Faces that do not fit return 1 (the solve failed)
+    # the x of both even neighbours. Faces that do not fit return failed = 1
     ny = u.shape[0]
     nx = u.shape[1]
     m = wp.min(cols, nx - 1)
     pairs = (m + 1) / 2  # threads a face
     if m < 2 or faces * pairs > wp.min(threads, PCR_SLOTS):  # (the same in every thread)
-        return 1
+        return int(0), int(1)
     mine = lane < faces * pairs
     side = lane / pairs
     k = 2 * (lane - side * pairs)  # the even node; k + 1 the odd one
@@ -860,7 +867,7 @@ def solve_paired_system(
             r1 = r1 - qo[6] * n[8] - qo[7] * n[9]
         bad = wp.max(bad, store_solved(u, w, r0, r1, j, k + 1))
     block_sync()
-    return bad
+    return int(0), bad
 
 
 @wp.func
@@ -1071,45 +1078,6 @@ def face_solve_direct(
     return int(0), bad
 
 
-@functools.cache
-def face_solve_held(per_thread: int):
-    """``face_solve_direct`` on faces whose equations fit the block's threads ``per_thread`` = 1 or 2 to a thread
-    (``solve_held_system``, ``solve_paired_system``; system unused), one build each (``wp.static``: the other's
-    code not in it)."""
-
-    @wp.func
-    def face_solve_held(
-        u: wp.array2d(dtype=Any),
-        w: wp.array2d(dtype=Any),
-        top_mode: wp.array(dtype=wp.int32),
-        top_value: wp.array(dtype=Any),
-        band: wp.array3d(dtype=Any),
-        body: wp.array3d(dtype=Any),
-        h: Any,
-        axisymmetric: int,
-        mirror: int,
-        faces: int,
-        cols: int,
-        tolerance: Any,
-        max_sweeps: int,
-        system: wp.array3d(dtype=Any),
-        lane: int,
-        threads: int,
-        closed: int,
-        tail: wp.array2d(dtype=wp.float64),
-        tail_z: wp.array(dtype=wp.float64),
-    ):
-        if wp.static(per_thread == 1):
-            bad = solve_held_system(u, w, top_mode, top_value, band, body, h, axisymmetric, mirror, faces, cols,
-                                    lane, threads, closed, tail, tail_z)
-        else:
-            bad = solve_paired_system(u, w, top_mode, top_value, band, body, h, axisymmetric, mirror, faces, cols,
-                                      lane, threads, closed, tail, tail_z)
-        return int(0), bad
-
-    return face_solve_held
-
-
 @wp.func
 def face_solve_sweeps(
     u: wp.array2d(dtype=Any),
@@ -1145,7 +1113,7 @@ def face_solve(direct: bool, held: int = 0):
     block's threads ``held`` = 1 or 2 to a thread (``solve_held_system``, ``solve_paired_system``)."""
     if not direct:
         return face_solve_sweeps
-    return face_solve_held(int(held)) if held else face_solve_direct
+    return {0: face_solve_direct, 1: solve_held_system, 2: solve_paired_system}[int(held)]
 
 
 @functools.cache
