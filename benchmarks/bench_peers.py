@@ -192,13 +192,13 @@ def _warp_cpu():
 
 
 def advance_inputs(kernel, **values) -> list:
-    """The launch inputs of ``advance_interior`` by argument name (so a reordering of its arguments is
-    followed; a new argument is reported instead of guessed). Values for arguments the kernel does not take
-    (an older kernel: no absorbing layer) are dropped."""
+    """The launch inputs of the interior march (``elastodynamics.march_kernel``) by argument name (so a
+    reordering of its arguments is followed; a new argument is reported instead of guessed). Values for
+    arguments the kernel does not take (an older kernel: no absorbing layer) are dropped."""
     names = [a.label for a in kernel.adj.args]
     missing = [n for n in names if n not in values]
     if missing:
-        raise RuntimeError(f"advance_interior now takes {names}; bench_peers has no value for {missing}: "
+        raise RuntimeError(f"the march now takes {names}; bench_peers has no value for {missing}: "
                            f"adapt bench_peers.WarpUpdate")
     return [values[n] for n in names]
 
@@ -210,14 +210,19 @@ class WarpUpdate:
     def __init__(self, u, w, u_prev, w_prev, k2: float, h: float, dt2: float, axisymmetric: bool):
         wp, device = _warp_cpu()
         from warpplate.kernels import control, elastodynamics
+        from warpplate.solver import interior_ahead_for
 
-        self.wp, self.device, self.kernel = wp, device, elastodynamics.advance_interior
         dt = {np.dtype(np.float32): wp.float32, np.dtype(np.float64): wp.float64}[u.dtype]
+        self.kernel = elastodynamics.march_kernel(interior_ahead_for(True, "float32" if dt is wp.float32 else
+                                                                     "float64"))
+        self.wp, self.device = wp, device
         self.shape = u.shape
         with wp.ScopedDevice(device):
             self.u, self.w, self.u_prev, self.w_prev = (wp.array(np.ascontiguousarray(a), dtype=dt)
                                                         for a in (u, w, u_prev, w_prev))
-        self.values = dict(u=self.u, w=self.w, u_prev=self.u_prev, w_prev=self.w_prev, k2=dt(k2), h=dt(h),
+        # (the march takes the four contiguous arrays as pointers and one shape: Solver._interior_args)
+        self.values = dict(pu=wp.uint64(self.u.ptr), pw=wp.uint64(self.w.ptr), pu_prev=wp.uint64(self.u_prev.ptr),
+                           pw_prev=wp.uint64(self.w_prev.ptr), ny=u.shape[0], nx=u.shape[1], k2=dt(k2), h=dt(h),
                            dt2=dt(dt2), axisymmetric=int(axisymmetric),
                            # no absorbing layer (the Solver's values without Problem.absorbing: beyond the grid)
                            layer_i=1 << 30, layer_j=1 << 30, layer_cells=dt(1.0), layer_gamma=dt(0.0),

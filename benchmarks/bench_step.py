@@ -177,13 +177,13 @@ def launch_overhead(wp, device, repeats: int, min_block: float) -> tuple[float, 
 
 
 def march_launch_overhead(wp, device, device_name: str, repeats: int, min_block: float) -> tuple[float, float]:
-    """(seconds per wp.launch, seconds per replay of a recorded wp.Launch) of the march (``advance_interior``,
-    15 arguments, generic) over one node: the host's cost of a launch the step does not capture (the CPU's
+    """(seconds per wp.launch, seconds per replay of a recorded wp.Launch) of the march (``march_kernel``,
+    19 arguments, generic) over one node: the host's cost of a launch the step does not capture (the CPU's
     threaded interior, which replays recorded launches: ``Solver._cpu_launches``)."""
     solver = build_contact_solver(1e4, "float32", "axisymmetric", device_name)
     sync = lambda: wp.synchronize_device(device)  # noqa: E731
     args = solver._interior_args() + [2, 3, 1, solver._ctl, solver._slot]
-    kernel = solver._k_elasto.advance_interior
+    kernel = solver._march()
     launch = lambda: wp.launch(kernel, dim=[1, 1], inputs=args, device=device)  # noqa: E731
     launch()
     recorded = wp.launch(kernel, dim=[1, 1], inputs=args, device=device, record_cmd=True)
@@ -285,13 +285,15 @@ def kernel_profile(wp, solver, steps: int = 20) -> dict[str, float]:
 
 def run_case(wp, size: int, precision: str, geometry: str, device, device_name: str, repeats: int,
              min_block: float, scene: str = "load", eager_up_to: float = 0.0, profile: bool = False,
-             face_solve: str = "direct", overlap: str = "spare", interior: str = "march", tail: str = "auto",
+             face_solve: str = "direct", overlap: str = "auto", interior: str = "march", tail: str = "auto",
              fork: str = "auto", graph_steps: str = "auto") -> dict:
     from warpplate.solver import CONDENSE_TAIL_FROM, GRAPH_STEPS, BoundaryNotConverged
 
     def configure(s):  # the case's choices, on the solver before its first step
-        s.overlap, s.spare_sm = overlap != "off", overlap == "spare"
-        s.interior_registers = interior_registers(interior)
+        s.overlap = overlap != "off"
+        if overlap != "auto":
+            s.spare_sm = overlap == "spare"
+        configure_interior(s, interior)
         if fork != "auto":
             s.fork_at = fork
         name, _, chunk = tail.partition("@")
@@ -383,9 +385,24 @@ BATCH = 64  # steps of one Solver.advance call (column 'batch')
 ISSUED = 64  # steps issued back to back for the host's part of a CUDA step (column 'host')
 
 
-def interior_registers(name: str):
-    """``Solver.interior_registers`` for an ``--interior`` choice: None for march, R for march@R."""
-    return int(name[6:]) if name.startswith("march@") else None
+INTERIOR_CHOICE = re.compile(r"march(?:\+([1-3]))?(?:@(\d{1,3}))?")
+INTERIOR_HELP = ("march (each thread down rows of a column, as the solver builds it), march+K (K = 1 to 3 nodes "
+                 "loaded ahead, Solver.interior_ahead), march@R (at most R registers a thread on CUDA, "
+                 "Solver.interior_registers, 16 <= R <= 255) or march+K@R")
+
+
+def interior_choice(name: str) -> tuple[int | None, int | None] | None:
+    """(``Solver.interior_ahead``, ``Solver.interior_registers``) for an ``--interior`` choice (None: the
+    solver's own), or None where ``name`` is not one (``INTERIOR_HELP``)."""
+    m = INTERIOR_CHOICE.fullmatch(name)
+    if m is None or (m[2] is not None and not 16 <= int(m[2]) <= 255):
+        return None
+    return (int(m[1]) if m[1] else None), (int(m[2]) if m[2] else None)
+
+
+def configure_interior(solver, name: str) -> None:
+    """The march of ``--interior`` ``name`` on ``solver``."""
+    solver.interior_ahead, solver.interior_registers = interior_choice(name)
 
 
 # -- the driver ---------------------------------------------------------------------------------------------
@@ -400,15 +417,14 @@ def parse_args(argv=None):
     p.add_argument("--geometry", choices=("plane", "axisymmetric"), default="axisymmetric")
     p.add_argument("--face-solve", nargs="+", choices=("direct", "sweeps"), default=["direct"],
                    help="the surface solve(s) to time, side by side (default direct)")
-    p.add_argument("--overlap", nargs="+", choices=("on", "spare", "off"), default=["spare"],
+    p.add_argument("--overlap", nargs="+", choices=("auto", "on", "spare", "off"), default=["auto"],
                    help="spare: the interior below row 2 on a second CUDA stream beside the face solve, in blocks "
-                        "that leave one SM free for it (Solver.overlap and Solver.spare_sm, the solver's default); "
-                        "on: the same over every SM (spare_sm off); off: one stream; several: side by side "
-                        "(column 'str', the streams the step used, 2s for spare; always 1 on the CPU)")
+                        "that leave one SM free for it (Solver.overlap and Solver.spare_sm); on: the same over "
+                        "every SM (spare_sm off); auto: the solver's default (spare below SPARE_SM_BELOW grid "
+                        "points, on from there); off: one stream; several: side by side (column 'str', the "
+                        "streams the step used, 2s for spare; always 1 on the CPU)")
     p.add_argument("--interior", nargs="+", default=["march"],
-                   help="the interior update: march (each thread down rows of a column, as compiled: the "
-                        "default) or march@R (the same with at most R registers a thread on CUDA, "
-                        "Solver.interior_registers, 16 <= R <= 255); several: side by side (column 'intr')")
+                   help=f"the interior update: {INTERIOR_HELP}; several: side by side (column 'intr')")
     p.add_argument("--fork", nargs="+", choices=("auto", "start", "search"), default=["auto"],
                    help="CUDA, two streams: where the second stream forks (Solver.fork_at): as the solver chooses "
                         "(auto: at the search from FORK_AT_SEARCH_FROM grid points, else at the start), at the step's "
@@ -446,9 +462,8 @@ def parse_args(argv=None):
         if name not in ("auto", "on", "off") and not (chunked and int(chunked[1]) >= 2):
             p.error(f"--tail {name!r} is out of range: allowed auto, on, off or on@N with N >= 2 nodes a chunk")
     for name in a.interior:
-        capped = re.fullmatch(r"march@(\d{1,3})", name)
-        if name != "march" and not (capped and 16 <= int(capped[1]) <= 255):
-            p.error(f"--interior {name!r} is out of range: allowed march or march@R with 16 <= R <= 255 registers")
+        if interior_choice(name) is None:
+            p.error(f"--interior {name!r} is out of range: allowed {INTERIOR_HELP}")
     return a
 
 

@@ -107,6 +107,17 @@
 #                                            step at 1.6e7 forked at the start and at the search (the body's kernels, in small
 #                                            blocks now, may run beside the interior)
 #   bash benchmarks/gpu_session.sh registers7 the march capped at 64 registers against the compiler's count at 1.6e7
+#   bash benchmarks/gpu_session.sh s12     the march on pointers, 1 to 3 nodes ahead: its GPU tests (every build bit for bit,
+#                                            the spare SM, contact CPU against GPU, captured)
+#   bash benchmarks/gpu_session.sh s12-rows the interior alone (interior_rows.py at 1.6e7 and 1e8, march+1..3 here, the
+#                                            march in .baseline)
+#   bash benchmarks/gpu_session.sh s12-step the contact step, both solves, at 1e4 2e5 and at 1.6e7 1e8, here and in .baseline
+#   bash benchmarks/gpu_session.sh s12-spare the interior leaving an SM free in the largest block an SM holds once: its GPU
+#                                            tests, the contact step at 1.6e7 and 1e8 with the interior leaving an SM free,
+#                                            over every SM and on one stream, here and in .baseline; step_anatomy there
+#   bash benchmarks/gpu_session.sh s13     the contact step with the interior leaving an SM free and over every SM, at 1e4 .. 4e6
+#                                            (the direct solve) and at 1.6e7, 1e8 (the sweeps; the direct solve: s12-spare)
+#   bash benchmarks/gpu_session.sh s14     the contact step with the solver's defaults (both solves) at 1e4, 2e5, 1.6e7, 1e8
 #   bash benchmarks/gpu_session.sh runs6    where a whole run's time goes (run_profile.py: the sphere at 20, 40, 80 cells/H,
 #                                            graphs of several steps against one step a graph: captures, reads, checks)
 # (on the GPU host, warp importable: benchmarks/gpu_site.sh packs it into two upload parts; each part fits one 10-minute device call; .baseline is made here before the
@@ -380,6 +391,51 @@ axisymmetric and not random and not wide)" 16
           --face-solve direct sweeps 2>&1) | grep -v "^Module\|^Warp" | tee "$out/bench-contact11-$tag.log" \
           | grep -E "^ +[0-9]"
       done ;;
+    s12)
+      device_tests 300 s12 "every_march_build or leaving_an_sm_free or agree_on_contact or captured" 20 ;;
+    s12-rows)
+      for tree in "$here" "$here/.baseline"; do
+        tag=$([ "$tree" = "$here" ] && echo here || echo baseline)
+        interiors=$([ "$tree" = "$here" ] && echo "march+1 march+2 march+3" || echo march)
+        (cd "$tree" && PYTHONPATH=$PWD:${PYTHONPATH:-} timeout 280 python3 benchmarks/interior_rows.py --device cuda \
+          --sizes 1.6e7 1e8 --repeats 3 --interior $interiors 2>&1) | grep -v "^Module\|^Warp" \
+          | tee "$out/interior-rows12-$tag.log" | tail -14
+      done ;;
+    s12-step)
+      for sizes in "1e4 2e5" "1.6e7 1e8"; do
+        for tree in "$here" "$here/.baseline"; do
+          tag=$([ "$tree" = "$here" ] && echo here || echo baseline)
+          (cd "$tree" && PYTHONPATH=$PWD:${PYTHONPATH:-} timeout 140 python3 benchmarks/bench_step.py --device cuda \
+            --scene contact --repeats 3 --min-block 0.1 --eager-up-to 0 --sizes $sizes --copy-mib 512 \
+            --face-solve direct sweeps 2>&1) | grep -v "^Module\|^Warp" | tee "$out/bench-contact12-${sizes// /-}-$tag.log" \
+            | grep -E "^ +[0-9]"
+        done
+      done ;;
+    s12-spare)
+      device_tests 200 s12-spare "every_march_build or leaving_an_sm_free" 10
+      for tree in "$here" "$here/.baseline"; do
+        tag=$([ "$tree" = "$here" ] && echo here || echo baseline)
+        (cd "$tree" && PYTHONPATH=$PWD:${PYTHONPATH:-} timeout 200 python3 benchmarks/bench_step.py --device cuda \
+          --scene contact --repeats 3 --min-block 0.1 --eager-up-to 0 --sizes 1.6e7 1e8 --copy-mib 512 \
+          --overlap spare on off 2>&1) | grep -v "^Module\|^Warp" | tee "$out/bench-contact12-spare-$tag.log" \
+          | grep -E "^ +[0-9]"
+      done
+      timeout 150 python3 benchmarks/step_anatomy.py --device cuda --sizes 1.6e7 1e8 2>&1 \
+        | grep -v "^Module\|^Warp" | tee "$out/step-anatomy12.log" | tail -5 ;;
+    s13)
+      timeout 200 python3 benchmarks/bench_step.py --device cuda --scene contact --repeats 3 --min-block 0.1 \
+        --eager-up-to 0 --sizes 1e4 2e5 1e6 4e6 --copy-mib 512 --overlap spare on 2>&1 | grep -v "^Module\|^Warp" \
+        | tee "$out/bench-contact13-small.log" | grep -E "^ +[0-9]"
+      timeout 200 python3 benchmarks/bench_step.py --device cuda --scene contact --repeats 3 --min-block 0.1 \
+        --eager-up-to 0 --sizes 1.6e7 1e8 --copy-mib 512 --face-solve sweeps --overlap spare on 2>&1 \
+        | grep -v "^Module\|^Warp" | tee "$out/bench-contact13-large.log" | grep -E "^ +[0-9]" ;;
+    s14)
+      timeout 120 python3 benchmarks/bench_step.py --device cuda --scene contact --repeats 3 --min-block 0.1 \
+        --eager-up-to 0 --sizes 1e4 2e5 --copy-mib 512 --face-solve direct sweeps 2>&1 | grep -v "^Module\|^Warp" \
+        | tee "$out/bench-contact14-small.log" | grep -E "^ +[0-9]"
+      timeout 200 python3 benchmarks/bench_step.py --device cuda --scene contact --repeats 3 --min-block 0.1 \
+        --eager-up-to 0 --sizes 1.6e7 1e8 --copy-mib 1024 --face-solve direct sweeps 2>&1 \
+        | grep -v "^Module\|^Warp" | tee "$out/bench-contact14-large.log" | grep -E "^ +[0-9]" ;;
     runs6)
       timeout 150 python3 benchmarks/run_profile.py --device cuda --cells 20 40 80 --graph-steps many one 2>&1 \
         | grep -v "^Module\|^Warp" | tee "$out/run-profile6.log" | head -12 ;;

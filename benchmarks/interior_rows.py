@@ -6,11 +6,12 @@ A thread that marches down R rows of its column keeps the 3 x 3 neighbourhood in
 values of u and of w per node (instead of nine), but a grid of nx x ny points has only nx ny / R threads: on a
 small grid a large R leaves the GPU nearly empty and the time is one thread's chain of R dependent nodes. For
 each size (the square grids of ``bench_step.py``, random data) and precision this times the interior kernel
-alone with R = 1, 2, 4, 8, 16, 32 (on CUDA ten launches captured as one graph and replayed; medians of
+alone with R = 1, 2, 4, 8, 16, 32 (on CUDA ten launches captured as one graph and replayed, wall time; on the
+CPU the process CPU time of ten launches, which run in the calling thread; medians of
 ``--repeats`` blocks) and prints the time per update, the threads launched, the best R and the R that
 ``solver.interior_rows`` picks. ``--block-dims`` times each R with other threads per block too (Warp's
-default is 256; a block of more threads covers more of a row, longer runs of each array in memory; at most
-65536 / registers threads fit on an SM: 682 at the float32 kernel's 96, 520 at float64's 126).
+default is 256; a block of more threads covers more of a row, longer runs of each array in memory; an SM holds
+at most 768 threads of the float32 march's 80 registers, 512 of float64's 116: ``device.resident_blocks``).
 
     python benchmarks/interior_rows.py --device cuda --sizes 1e4 1e5 2e5 1e6 4e6 1.6e7
     python benchmarks/interior_rows.py --device cuda --sizes 1.6e7 --block-dims 128 256 512
@@ -21,13 +22,12 @@ from __future__ import annotations
 
 import argparse
 import os
-import re
 import sys
 
 sys.path.insert(0, os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
 
-from benchmarks.bench_step import (build_solver, fill_random, fmt_t, interior_registers,  # noqa: E402
-                                   time_per_call)
+from benchmarks.bench_step import (INTERIOR_HELP, build_solver, configure_interior, copy_bandwidth,  # noqa: E402
+                                   fill_random, fmt_t, interior_choice, time_per_call)
 
 CHOICES = (1, 2, 4, 8, 16, 32)
 LAUNCHES = 10  # launches per timed call (one graph on CUDA)
@@ -53,8 +53,9 @@ def time_rows(wp, solver, rows: int, repeats: int, min_block: float, block_dim: 
             with wp.ScopedCapture() as cap:
                 launches()
             fn = lambda: wp.capture_launch(cap.graph)  # noqa: E731
-        t, _, _ = time_per_call(fn, lambda: wp.synchronize_device(solver.device), repeats, min_block)
-    return t / LAUNCHES
+        t, cpu, _ = time_per_call(fn, lambda: wp.synchronize_device(solver.device), repeats, min_block)
+    # (on the CPU the launch runs in this thread: its process CPU time, which other processes do not inflate)
+    return (cpu if solver.device.is_cpu else t) / LAUNCHES
 
 
 def main(argv=None) -> int:
@@ -67,15 +68,13 @@ def main(argv=None) -> int:
     p.add_argument("--block-dims", nargs="+", type=int, default=[256],
                    help="threads per block to time (default 256, Warp's default and the solver's)")
     p.add_argument("--interior", nargs="+", default=["march"],
-                   help="march (as compiled) and / or march@R (at most R registers a thread, "
-                        "Solver.interior_registers, 16 <= R <= 255), each timed (column 'interior')")
+                   help=f"{INTERIOR_HELP}; several: each timed (column 'interior')")
     a = p.parse_args(argv)
     if any(b < 32 or b > 1024 or b % 32 for b in a.block_dims):
         p.error(f"--block-dims {a.block_dims}: allowed multiples of 32 from 32 to 1024")
     for name in a.interior:
-        capped = re.fullmatch(r"march@(\d{1,3})", name)
-        if name != "march" and not (capped and 16 <= int(capped[1]) <= 255):
-            p.error(f"--interior {name!r} is out of range: allowed march or march@R with 16 <= R <= 255 registers")
+        if interior_choice(name) is None:
+            p.error(f"--interior {name!r} is out of range: allowed {INTERIOR_HELP}")
     import warp as wp
 
     from warpplate.solver import interior_rows
@@ -86,9 +85,12 @@ def main(argv=None) -> int:
         print("error: --device cuda: no CUDA device (allowed: cpu, or a machine with a GPU)", file=sys.stderr)
         return 2
     dev = wp.get_device(a.device)
-    print(f"device: {dev.name} ({dev.alias}), warp {wp.config.version}")
+    bandwidth = max(wall for wall, _ in copy_bandwidth(wp, dev, 1 << (30 if dev.is_cuda else 28), a.repeats,
+                                                       a.min_block).values())
+    print(f"device: {dev.name} ({dev.alias}), warp {wp.config.version}; copy bandwidth {bandwidth / 1e9:.0f} GB/s "
+          "(the bound: 24 / 48 B a point update, float32 / float64)")
     head = ("| points | nx x ny | precision | interior | block | " + " | ".join(f"R = {r}" for r in CHOICES)
-            + " | best | picked | Mpt/s best |")
+            + " | best | picked | Mpt/s best | % of bound |")
     print(head)
     print("|" + " --- |" * (head.count("|") - 1))
     for size in a.sizes:
@@ -96,7 +98,7 @@ def main(argv=None) -> int:
             s = build_solver(int(size), prec, "axisymmetric", a.device)
             fill_random(s)
             for interior, block in ((i, b) for i in a.interior for b in a.block_dims):
-                s.interior_registers = interior_registers(interior)
+                configure_interior(s, interior)
                 times = {}
                 for r in CHOICES:
                     try:
@@ -108,9 +110,10 @@ def main(argv=None) -> int:
                 cells = " | ".join(f"{fmt_t(times[r])} ({-(-(s.grid.ny - 4) // r) * (s.grid.nx - 4)})"
                                    if r in times else "-" for r in CHOICES)
                 ratio = f"({times[picked] / times[best]:.2f}x best)" if picked in times else ""
-                rate = f"{(s.grid.ny - 4) * (s.grid.nx - 4) / times[best] / 1e6:.0f}" if best else "-"
+                rate = (s.grid.ny - 4) * (s.grid.nx - 4) / times[best] if best else float("nan")
+                bound = bandwidth / (24 if prec == "float32" else 48)
                 print(f"| {size:.0e} | {s.grid.nx} x {s.grid.ny} | {prec} | {interior} | {block} | {cells} | {best} | {picked} "
-                      f"{ratio} | {rate} |", flush=True)
+                      f"{ratio} | {rate / 1e6:.0f} | {100 * rate / bound:.1f} |", flush=True)
     print("(each cell: time per interior update (threads launched))")
     return 0
 

@@ -35,7 +35,9 @@ import tempfile
 EIATTR_REGCOUNT = 0x2F
 EIATTR_FRAME_SIZE = 0x11
 EIFMT_SVAL = 0x04
-MARCH_CAPS = (64, 80)  # the register caps of the march in gpu_session.sh registers (Solver.interior_registers)
+# the builds of the march (``elastodynamics.march_kernel``): nodes loaded ahead (Solver.interior_ahead), a register
+# cap (Solver.interior_registers; 0: none)
+MARCH_BUILDS = ((1, 0), (2, 0), (3, 0), (3, 64), (2, 80))
 
 
 def cubin_registers(path: str) -> dict[str, tuple[int, int]]:
@@ -122,9 +124,10 @@ def instantiate() -> None:
         s = Solver(dataclasses.replace(p, numerics=dataclasses.replace(p.numerics, face_solve=face_solve)))
         for _ in range(3):
             s.step()
-        for cap in MARCH_CAPS:  # the march with a register cap (Solver.interior_registers)
-            s.interior_registers = cap
+        for ahead, cap in MARCH_BUILDS:  # each build of the march (Solver.interior_ahead, interior_registers)
+            s.interior_ahead, s.interior_registers = ahead, cap
             s.advance_interior()
+        s.interior_ahead = s.interior_registers = None
 
     for precision in ("float32", "float64"):
         # the search of a top face whose tail is condensed (from 32 tail nodes, the whole grid from the start),
@@ -176,9 +179,9 @@ def main(argv=None) -> int:
             if short == "contact":  # and the search for a condensed tail
                 k = factory(direct, held=held, condensed=True)
                 units.append((short, k.module, lambda name, k=k: k, label[:-1] + ", tail)"))
-    for cap in MARCH_CAPS:
-        k = elastodynamics.march_kernel(cap)
-        units.append(("elastodynamics", k.module, lambda name, k=k: k, f" (<= {cap})"))
+    for ahead, cap in MARCH_BUILDS:
+        k = elastodynamics.march_kernel(ahead, cap)
+        units.append(("elastodynamics", k.module, lambda name, k=k: k, f" (+{ahead}" + (f" <= {cap})" if cap else ")")))
     for short, module, kernel_named, suffix in units:
         try:
             paths = wp.compile_aot_module(module, arch=args.arch, use_ptx=False)

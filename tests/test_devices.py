@@ -241,7 +241,7 @@ def test_cpu_and_gpu_agree_on_wide_faces(scene, nx, held):
 @pytest.mark.parametrize("registers", [None, 64])
 def test_interior_leaving_an_sm_free_equals_every_sm_on_gpu(precision, registers):
     """An overlapped step whose interior runs in the blocks of ``Solver._spare_sm`` (one per SM but one, a
-    grid-stride loop; a grid of 200 cells/H and 8000 columns, more interior threads than those blocks hold, also
+    grid-stride loop; a grid of 200 cells/H and 12000 columns, more interior threads than those blocks hold, also
     the 131 blocks of 1024 threads that a cap of 64 registers gives on an H100 or H200)
     gives the same contact history and field bit for bit as the interior over every SM and as one stream; the
     march as compiled and with a register cap (``Solver.interior_registers``), each against the march as
@@ -254,7 +254,9 @@ def test_interior_leaving_an_sm_free_equals_every_sm_on_gpu(precision, registers
     num = Numerics(cells_per_h=200, device="cuda", precision=precision)
     p = Problem(plate=Plate(bottom="clamped"), indenter=Indenter(shape="flat", radius=0.5),
                 drive=Drive(velocity=0.01), t_end=0.5, observe=0.8, numerics=num)
-    g = dataclasses.replace(Grid.for_problem(p), nx=8000, reason="interior over more threads than one wave")
+    # 12000 columns: 13 x 11996 interior threads, more than the 131 blocks of 1024 threads that a cap of 64
+    # registers gives on an H100 or H200 hold (8000 columns were fewer: the cap did not apply, and the test failed)
+    g = dataclasses.replace(Grid.for_problem(p), nx=12000, reason="interior over more threads than one wave")
     results = []
     for overlap, spare, regs in ((True, True, registers), (True, False, registers), (False, False, registers),
                                  (False, False, None)):
@@ -276,6 +278,41 @@ def test_interior_leaving_an_sm_free_equals_every_sm_on_gpu(precision, registers
         np.testing.assert_array_equal(u, u0)
         np.testing.assert_array_equal(w, w0)
         assert f == f0 and n == n0
+
+
+@pytest.mark.skipif(not _cuda_available(), reason="no CUDA device here (CI has none; run on a GPU machine)")
+@pytest.mark.parametrize("precision", ["float64", "float32"])
+def test_every_march_build_equals_the_solvers_on_gpu(precision):
+    """The march loading 1, 2 and 3 nodes ahead (``Solver.interior_ahead``), and 3 ahead capped at 64 registers,
+    on the GPU: a flat punch on a clamped plate over the whole grid (no active region), 41 x 164 points (one
+    row a thread) and 201 x 8000 (16 rows a thread), 20 steps, gives the same contact history and field bit for
+    bit as the solver's own build."""
+    import dataclasses
+
+    from warpplate.grid import Grid
+    from warpplate.problem import Drive, Indenter
+    from warpplate.solver import interior_rows
+
+    for cells, nx, rows in ((40, 164, 1), (200, 8000, 16)):
+        num = Numerics(cells_per_h=cells, device="cuda", precision=precision)
+        p = Problem(plate=Plate(bottom="clamped"), indenter=Indenter(shape="flat", radius=0.5),
+                    drive=Drive(velocity=0.01), t_end=0.5, observe=0.8, numerics=num)
+        g = dataclasses.replace(Grid.for_problem(p), nx=nx, reason="the march's rows a thread")
+        assert interior_rows(False, g.ny - 4, g.nx - 4) == rows
+        runs = []
+        for ahead, registers in ((None, None), (1, None), (2, None), (3, None), (3, 64)):
+            s = Solver(p, g)
+            s.use_active_region, s.interior_ahead, s.interior_registers = False, ahead, registers
+            for _ in range(20):
+                s.step()
+            s.sync()
+            runs.append((s.displacement(), [r.force for r in s.contact.history]))
+        (u0, w0), f0 = runs[0]
+        assert np.abs(w0).max() > 0 and f0[-1] < 0
+        for (u, w), f in runs[1:]:
+            np.testing.assert_array_equal(u, u0)
+            np.testing.assert_array_equal(w, w0)
+            assert f == f0
 
 
 @pytest.mark.skipif(not _cuda_available(), reason="no CUDA device here (CI has none; run on a GPU machine)")

@@ -1,45 +1,65 @@
 """How the interior update is launched on CUDA: the occupancy arithmetic that ``Solver._spare_sm`` relies on,
-and the register-capped build of the march (``Solver.interior_registers``, ``elastodynamics.march_kernel``),
-which must give the march's result (on the CPU the cap is ignored, so this checks the build and the solver's
-use of it; tests/test_devices.py checks it bit for bit on a GPU)."""
+and the builds of the march (``elastodynamics.march_kernel``: the nodes loaded ahead, ``Solver.interior_ahead``,
+and a register cap, ``Solver.interior_registers``), which must give the same result (on the CPU the cap is
+ignored, so this checks the build and the solver's use of it; tests/test_devices.py checks it bit for bit on a
+GPU)."""
 
 import numpy as np
+import pytest
 
 from warpplate.device import resident_blocks
 from warpplate.kernels import elastodynamics as E
 from warpplate.scenes import paper_case, run_contact
-from warpplate.solver import Solver
+from warpplate.solver import SPARE_SM_BELOW, Solver, interior_ahead_for, spare_sm_for
 
 
 def test_resident_blocks_by_registers_and_threads():
     """``device.resident_blocks`` against the CUDA occupancy rules worked by hand for an H100 (sm_90: 65536
-    registers in units of 256 per warp, 2048 threads, 32 blocks an SM) and an sm_89 card."""
+    registers in four quarters of 16384, in units of 256 per warp, 2048 threads, 32 blocks an SM) and an sm_89
+    card; 25 warps of 80 registers did not launch on an H200 (error 701), 24 did."""
     assert resident_blocks(96, 256) == 2  # the march in float32: 3072 registers a warp, 24576 a block
     assert resident_blocks(96, 512) == 1  # 49152 of 65536
     assert resident_blocks(126, 512) == 1  # float64: rounded up to 128 a thread, exactly 65536
     assert resident_blocks(130, 512) == 0  # more than an SM holds
     assert resident_blocks(255, 256) == 1  # the search's block: 256 x 256
     assert resident_blocks(64, 1024) == 1 and resident_blocks(65, 1024) == 0  # the march capped at 64
+    assert resident_blocks(80, 768) == 1 and resident_blocks(80, 800) == 0  # 6 warps of 2560 a quarter, not 7
+    assert resident_blocks(116, 512) == 1 and resident_blocks(116, 544) == 0  # 4 of 3840 a quarter
+    assert resident_blocks(80, 256) == 3 and resident_blocks(72, 256) == 3  # the float32 march (3 or 2 ahead)
     assert resident_blocks(32, 256) == 8  # 2048 threads an SM
     assert resident_blocks(16, 32) == 32  # 32 blocks an SM
     assert resident_blocks(32, 256, arch=89) == 6 and resident_blocks(16, 32, arch=89) == 16
 
 
-def test_register_capped_march_equals_the_march_through_a_contact_run():
-    """The paper's sphere on a free plate with the march built with at most 64 registers a thread: the contact
-    history and the final field bit for bit against the march as compiled."""
-    assert E.march_kernel(64) is E.march_kernel(64) and E.march_kernel(64) is not E.advance_interior
+def test_every_march_build_equals_the_march_through_a_contact_run():
+    """The paper's sphere on a free plate with the march loading 1, 2 and 3 nodes ahead and built with at most 64
+    registers a thread: the contact history and the final field bit for bit against the solver's own march."""
+    assert E.march_kernel(1, 64) is E.march_kernel(1, 64) and E.march_kernel(1, 64) is not E.march_kernel(1)
+    with pytest.raises(ValueError, match="ahead = 4: allowed 1, 2 or 3"):
+        E.march_kernel(4)
     p = paper_case("sphere", "free", cells_per_h=14, t_end=1.0, device="cpu")
     runs = []
-    for registers in (None, 64):
+    for ahead, registers in ((None, None), (1, None), (2, None), (3, None), (3, 64)):
         s = Solver(p)
-        s.interior_registers = registers
-        assert (s._march() is E.advance_interior) == (registers is None)
+        s.interior_ahead, s.interior_registers = ahead, registers
+        assert s._march() is E.march_kernel(ahead or interior_ahead_for(True, "float64"), registers or 0)
         run = run_contact(p, solver=s)[0]
         runs.append((run, s.displacement()))
-    (a, (ua, wa)), (b, (ub, wb)) = runs
+    (a, (ua, wa)) = runs[0]
     assert np.abs(a.force).max() > 0
-    for name in ("force", "contact_radius", "trials"):
-        np.testing.assert_array_equal(getattr(a, name), getattr(b, name))
-    np.testing.assert_array_equal(ua, ub)
-    np.testing.assert_array_equal(wa, wb)
+    for b, (ub, wb) in runs[1:]:
+        for name in ("force", "contact_radius", "trials"):
+            np.testing.assert_array_equal(getattr(a, name), getattr(b, name))
+        np.testing.assert_array_equal(ua, ub)
+        np.testing.assert_array_equal(wa, wb)
+
+
+def test_the_free_sm_is_left_below_its_size():
+    """``Solver.spare_sm`` auto: an SM left free for the search below SPARE_SM_BELOW grid points, every SM from
+    there (``solver.spare_sm_for``); a solver resolves it when made, and a value given after stands."""
+    assert spare_sm_for(SPARE_SM_BELOW - 1) and not spare_sm_for(SPARE_SM_BELOW)
+    assert spare_sm_for(10_000) and not spare_sm_for(16_000_000)
+    s = Solver(paper_case("sphere", "free", cells_per_h=10, t_end=0.2, device="cpu"))
+    assert s.spare_sm is True
+    s.spare_sm = False
+    assert s.spare_sm is False and Solver.spare_sm == "auto"

@@ -78,11 +78,14 @@ def numpy_dtype(precision: str):
 
 def resident_blocks(registers: int, block_dim: int, arch: int = 90) -> int:
     """Blocks of ``block_dim`` threads of a CUDA kernel of ``registers`` registers per thread, without shared
-    memory, that one SM of compute capability ``arch`` (x 10) holds at once: 65536 registers an SM, allocated to
-    each warp in units of 256; at most 2048 threads and 32 blocks an SM (1536 and 16 on sm_86, sm_87 and sm_89).
+    memory, that one SM of compute capability ``arch`` (x 10) holds at once: 65536 registers an SM in four
+    quarters, allocated to each warp in units of 256 within one quarter; at most 2048 threads and 32 blocks an SM
+    (1536 and 16 on sm_86, sm_87 and sm_89).
     (The registers of a compiled kernel: ``wp.get_cuda_kernel_properties``; Warp sets no launch bounds, so they
     do not depend on the block size.)"""
     small = arch in (86, 87, 89)
     warps = -(-block_dim // 32)
     per_warp = -(-registers * 32 // 256) * 256
-    return min(65536 // (per_warp * warps), (1536 if small else 2048) // block_dim, 16 if small else 32)
+    # the register file is four quarters of 16384, one a scheduler, and a warp's registers lie in one quarter
+    # (a block of 25 warps of 80 registers, 64000 of 65536, does not launch: CUDA error 701 on an H200)
+    return min(4 * (16384 // per_warp) // warps, (1536 if small else 2048) // block_dim, 16 if small else 32)

@@ -25,6 +25,7 @@ LOG_ROWS = 256  # steps the device log holds between two host reads
 CONDENSE_TAIL_FROM = 512  # CUDA: tail nodes from which the top face's tail is condensed (``condense_tail_for``) ...
 CONDENSE_TAIL_FROM_FLOAT32_SWEEPS = 4096  # ... and with the float32 sweeps (few sweeps a step, so a whole face
 # costs less, and the tails' kernels pay only on longer faces)
+SPARE_SM_BELOW = 10_000_000  # CUDA: grid points below which the interior leaves an SM free (``spare_sm_for``)
 FORK_AT_SEARCH_FROM = 100_000  # CUDA: grid points from which the second stream forks just before the search
 GRAPH_STEPS = (32, 8, 2)  # steps one graph of ``Solver.advance`` holds (the largest that fits is launched) ...
 GRAPH_AMORTIZE_CPU = 64  # ... where the box of the active region serves this many times more steps (CPU) ...
@@ -42,6 +43,8 @@ FACE_BLOCK = 256  # threads of the one block that solves the faces on CUDA (one 
 INTERIOR_ROWS_CPU = 8
 INTERIOR_ROWS_CUDA = 16
 INTERIOR_THREADS_CUDA = 1 << 16
+INTERIOR_AHEAD_CPU = 1  # nodes a thread of the march loads ahead (``interior_ahead_for``)
+INTERIOR_AHEAD_CUDA = {"float32": 3, "float64": 2}
 INTERIOR_BLOCK = 256  # threads per block of the interior update
 ENERGY_ROWS_CUDA = 64  # rows of a column one thread of the energy's sums adds up on CUDA (one atomic add each)
 _POOL = None
@@ -55,6 +58,19 @@ def interior_rows(cpu: bool, rows: int, width: int) -> int:
     while r > 1 and width * -(-rows // r) < INTERIOR_THREADS_CUDA:
         r //= 2
     return r
+
+
+def interior_ahead_for(cpu: bool, precision: str) -> int:
+    """Nodes a thread of the interior march loads ahead of the one it updates (``elastodynamics.march_kernel``).
+    CUDA: float32 3 and float64 2, the fastest on an H200 at 1.6e7 and 1e8 points (``interior_rows.py --interior
+    march+1 march+2 march+3``: float32 171.4 against 173.7 / 185.1 us at 1.6e7 with 16 rows a thread, float64
+    292.9 against 298.5 / 319.6 us; docs/performance.md, ninth session). CPU: 1, the fewest registers and
+    instructions; the three are within this 2-core machine's noise (``--device cpu --sizes 1e6``, two runs:
+    float32 17.7-19.5 / 23.4-26.6 / 21.2-24.7 ms with 1 / 2 / 3 ahead, float64 17.8-18.8 / 18.2-28.5 /
+    19.6-28.2 ms)."""
+    if cpu:
+        return INTERIOR_AHEAD_CPU
+    return INTERIOR_AHEAD_CUDA[precision]
 
 
 def held_equations(faces: int, m: int, slots: int) -> int:
@@ -104,6 +120,17 @@ def fork_at_for(cuda: bool, points: int) -> str:
     and 4e6 4-18% faster, at 2e5 within 6% either way), else at the step's start (at 1e4 points 1.2-2.4 us
     faster: 42.6 against 43.9 us, float32 direct)."""
     return "search" if cuda and points >= FORK_AT_SEARCH_FROM else "start"
+
+
+def spare_sm_for(points: int) -> bool:
+    """``Solver.spare_sm`` for ``auto``: the interior of an overlapped CUDA step leaves an SM free for the one-block
+    search below SPARE_SM_BELOW grid points, and runs over every SM from there. On an H200 (docs/performance.md,
+    ninth session; side by side, the contact step) the free SM paid at 1e6 points in float64 (76.3 against
+    80.9 us), was even at 1e4, 2e5 and 4e6 (within 2%), and cost 5-12% from 1.6e7 points (float32 sweeps 274.8
+    against 255.8 us, float64 direct 422.8 against 393.5 us; at 1e8 1.20 against 1.09 ms and 2.01 against 1.82 ms):
+    there the interior is longer than the search beside it, and its blocks in a grid-stride loop over one SM
+    fewer are slower than the hardware's own dispatch of many."""
+    return points < SPARE_SM_BELOW
 
 
 def graph_steps_for(cuda: bool, steps_left: int) -> tuple[int, ...]:
@@ -287,14 +314,15 @@ class Solver:
     use_active_region = True  # from rest, update only where the waves can have reached (``active_region``)
     log_energy = False  # also log the plate's kinetic and strain energy at every step (two full-grid passes)
     overlap = True  # CUDA: the interior below row 2 runs on a second stream beside the face solve (``overlapped``)
-    spare_sm = True  # CUDA, overlapped steps: the interior leaves an SM free for the one-block kernel (``_spare_sm``;
-    # on an H200 the contact step at 1.6e7 points, float32, direct solve: 482 against 628 us, float64 864 against
-    # 866; at 1e4 and 2e5 the same within the noise: docs/performance.md, "Measured on an H200")
+    spare_sm = "auto"  # CUDA, overlapped steps: the interior leaves an SM free for the one-block kernel
+    # (``_spare_sm``), or runs over every SM (False); auto: ``spare_sm_for``
     fork_at = "auto"  # CUDA, overlapped steps: where the second stream forks: at the step's "start", or at the
     # "search" (after the edges, the face body and the condensed tails' kernels, which then run on the whole device
     # and not on the SM the interior leaves free); auto: ``fork_at_for``
     interior_registers = None  # CUDA: at most this many registers a thread of the march (``march_kernel``); None:
-    # the compiler's count (102 / 126, float32 / float64, on sm_90: benchmarks/kernel_registers.py)
+    # the compiler's count (80 / 116, float32 / float64, on sm_90 with 3 / 2 ahead: benchmarks/kernel_registers.py)
+    interior_ahead = None  # nodes a thread of the march loads ahead (1 to 3, ``march_kernel``); None:
+    # ``interior_ahead_for`` (by device and precision)
     condense_tail_from = "auto"  # contact (either face solve): from this many traction-free nodes beyond observe on,
     # the top face's tail is condensed out of the search, and a free bottom whole (``warpplate.face_tail``); None:
     # never; auto: ``condense_tail_for``
@@ -337,7 +365,7 @@ class Solver:
         self._box = self.grid.shape
         self._face_threads = 1 if self.device.is_cpu else FACE_BLOCK
         self._two_streams, self._side, self._fork = self.device.is_cuda, None, None  # (``overlapped``)
-        self._spare = {}  # {interior_registers: ``_spare_sm``}
+        self._spare = {}  # {(interior_registers, interior_ahead): ``_spare_sm``}
         self._recorded = {}  # the threaded CPU interior's recorded launches (``_cpu_launches``)
         self._views = None  # (``_host_views``)
         with wp.ScopedDevice(self.device):
@@ -361,6 +389,8 @@ class Solver:
                 self.condense_tail_from = condense_tail_for(self.device.is_cuda, self.face_solve, num.precision)
             if self.fork_at == "auto":
                 self.fork_at = fork_at_for(self.device.is_cuda, self.grid.points)
+            if self.spare_sm == "auto":
+                self.spare_sm = spare_sm_for(self.grid.points)
             self.direct = self.face_solve == "direct"
             if _time_step is None:  # (before the first launch; a probe for the stability limit: its solver's)
                 self._prepare_kernels()
@@ -412,7 +442,7 @@ class Solver:
         wp = self._wp
         k = [v for m in (self._k_ctl, self._k_diag, self._k_elasto, self._k_surf) for v in vars(m).values()
              if isinstance(v, wp.Kernel)]
-        build = [self._k_ctl.finish_step, self._k_diag.strain_product, self._k_elasto.advance_interior,
+        build = [self._k_ctl.finish_step, self._k_diag.strain_product, self._k_elasto.advance_edges, self._march(),
                  self._face_kernel()]
         if self.problem.indenter is not None:
             from .contact import search_kernel
@@ -555,7 +585,8 @@ class Solver:
                 while self.use_graphs and graphs is None:
                     side = self.overlapped(not threaded)
                     key = (box, threaded, self._dt2, self.log_energy, side, self.spare_sm,  # (captured again if dt
-                           self.interior_registers, self.fork_at, k)  # or the launches changed)
+                           self.interior_registers, self.interior_ahead, self.fork_at, k)  # (or the launches
+                    # changed)
                     if key not in self._graphs:
                         try:
                             self._graphs[key] = self._capture(box, interior=not threaded, steps=k)
@@ -657,8 +688,11 @@ class Solver:
                                                      self._slot])
 
     def _interior_args(self) -> list:
-        s = self.state
-        return [s.u, s.w, s.u_prev, s.w_prev, self._k2, self._h, self._dt2, self._flags[0], *self._layer]
+        """The march's arguments before its rows: the four state arrays' pointers and shape, the scheme's constants
+        and the absorbing layer (``march_kernel``; the arrays are contiguous, made by ``wp.zeros``)."""
+        s, wp = self.state, self._wp
+        return [wp.uint64(a.ptr) for a in (s.u, s.w, s.u_prev, s.w_prev)] + [*self.grid.shape, self._k2, self._h,
+                                                                              self._dt2, self._flags[0], *self._layer]
 
     def _absorbing_layer(self, damped: bool = True) -> list:
         """(first column, first row, width in cells, gamma_max dt / 2) of the absorbing layer (none, or not
@@ -718,7 +752,8 @@ class Solver:
         these generic kernels costs ~70 us (their argument types inferred and packed each time), which a step
         paid per launch, in part under the GIL."""
         s = self.state
-        key = (id(s.u), rows, cols, width, tuple(blocks), float(self._dt2), self.interior_registers, self._slot)
+        key = (id(s.u), rows, cols, width, tuple(blocks), float(self._dt2), self.interior_registers,
+               self.interior_ahead, self._slot)
         if key not in self._recorded:
             if len(self._recorded) >= 4 * ACTIVE_CHUNKS:  # (boxes of a grown active region are not used again)
                 self._recorded.clear()
@@ -772,10 +807,11 @@ class Solver:
         block scheduler gives it one only when one is empty: an interior launched in thousands of blocks is
         dispatched first and keeps every SM busy to its end, so its branch and the search's ran one after the
         other (docs/performance.md, "Two streams on CUDA"). Instead the interior runs in blocks of the largest
-        size of 1024, 512 and 256 of which one SM holds one at a time (by the kernel's registers), at most one
+        size (a multiple of 32 threads from 256 to 1024) of which one SM holds one at a time (by the kernel's
+        registers: 768 threads at the float32 march's 80 on sm_90, as many warps as an SM holds of it), at most one
         block per SM but one (a grid-stride loop); whichever of the two is dispatched first, an SM stays free
         for the other's block."""
-        key = self.interior_registers
+        key = (self.interior_registers, self.interior_ahead)
         if key not in self._spare:
             wp = self._wp
             self._spare[key] = (INTERIOR_BLOCK, 0)
@@ -783,7 +819,7 @@ class Solver:
             args = self._interior_args() + [0, 0, 1, self._ctl, 0]
             overload = kernel.add_overload(kernel.infer_argument_types(args))
             regs = wp.get_cuda_kernel_properties(overload, self.device, INTERIOR_BLOCK)["register_count"]
-            for block_dim in (1024, 512, 256):
+            for block_dim in range(1024, INTERIOR_BLOCK - 1, -32):  # the largest block an SM holds once
                 if resident_blocks(regs, block_dim, self.device.arch) == 1:
                     wp.get_cuda_kernel_properties(overload, self.device, block_dim)  # (loaded for it)
                     self._spare[key] = (block_dim, self.device.sm_count - 1)
@@ -791,10 +827,9 @@ class Solver:
         return self._spare[key]
 
     def _march(self):
-        """The march's kernel: ``advance_interior``, or with ``interior_registers`` its register-capped build."""
-        if self.interior_registers is None:
-            return self._k_elasto.advance_interior
-        return self._k_elasto.march_kernel(self.interior_registers)
+        """The march's kernel (``march_kernel``): ``interior_ahead`` nodes ahead, at most ``interior_registers``."""
+        ahead = self.interior_ahead or interior_ahead_for(self.device.is_cpu, self.problem.numerics.precision)
+        return self._k_elasto.march_kernel(ahead, self.interior_registers or 0)
 
     def _side_stream(self):
         """The second CUDA stream of ``overlapped`` steps (made at its first use)."""

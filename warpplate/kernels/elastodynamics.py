@@ -346,18 +346,6 @@ def row_values(u: wp.array2d(dtype=Any), w: wp.array2d(dtype=Any), j: int, i: in
 
 
 @wp.func
-def rows_ahead(h: wp.float32):
-    # how many nodes ahead advance_interior loads (a compile-time constant per precision, measured on an H100 at
-    # 1.6e7 points: float32 50% of the bandwidth bound with 2, 42% with 1; float64 64% with 1, 51% with 2)
-    return 2
-
-
-@wp.func
-def rows_ahead(h: wp.float64):
-    return 1
-
-
-@wp.func
 def interior_update(ua: Any, ub: Any, uc_: Any, wa: Any, wb: Any, wc_: Any,
                     um: Any, uc: Any, up: Any, wm: Any, wc: Any, wq: Any,
                     da: Any, db: Any, dc: Any, ea: Any, eb: Any, ec: Any, uo: Any, wo: Any,
@@ -386,105 +374,90 @@ def interior_node(u: wp.array2d(dtype=Any), w: wp.array2d(dtype=Any), u_prev: wp
     w_prev[j, i] = w_new
 
 
-def advance_interior(
-    u: wp.array2d(dtype=Any),
-    w: wp.array2d(dtype=Any),
-    u_prev: wp.array2d(dtype=Any),
-    w_prev: wp.array2d(dtype=Any),
-    k2: Any,
-    h: Any,
-    dt2: Any,
-    axisymmetric: int,
-    layer_i: int,
-    layer_j: int,
-    layer_cells: Any,
-    layer_gamma: Any,
-    first_row: int,
-    last_row: int,
-    rows: int,
-    ctl: wp.array(dtype=wp.int32),
-    slot: int,
-):
-    # the interior nodes (2 <= j <= ny-3, 2 <= i <= nx-3) of rows [first_row, last_row), level n-1 -> n+1 in place
-    # (u, w: level n; u_prev, w_prev: level n-1 in, n+1 out), launched over (ceil((last_row - first_row) /
-    # rows), columns - 2) from column 2: each thread marches down `rows` rows of its column
-    # keeping the 3 x 3 neighbourhood of level n in registers (three new values of u and of w per node). Each
-    # node reads level n around it and only its own level n-1, so blocks of rows are independent.
-    if skipped(ctl, slot):  # (a step after the device stopped)
-        return
-    jb, ib = wp.tid()
-    ny = u.shape[0]
-    i = 2 + ib
-    j0 = first_row + jb * rows
-    j1 = wp.min(j0 + rows, last_row)
+def march_rows(u: wp.array2d(dtype=Any), w: wp.array2d(dtype=Any), u_prev: wp.array2d(dtype=Any),
+               w_prev: wp.array2d(dtype=Any), j0: int, j1: int, i: int, k2: Any, h: Any, dt2: Any,
+               axisymmetric: int, layer_i: int, layer_j: int, layer_cells: Any, layer_gamma: Any, ahead: int):
+    # interior nodes (j0 .. j1-1, i), level n-1 -> n+1 in place, marching down the column with the 3 x 3
+    # neighbourhood of level n in registers (three new values of u and of w a node). `ahead` (1 to 3, a
+    # compile-time constant: ``march_kernel``) nodes of the column are loaded ahead of the node being updated, so
+    # that their latency overlaps the work of the nodes before (the compiler cannot move a load above a store it
+    # cannot prove to be to another array); rows past the grid's last are clamped to it (loaded, never used)
+    last = u.shape[0] - 1
+    zero = h.dtype(0.0)
     ua, ub, uc_, wa, wb, wc_ = row_values(u, w, j0 - 1, i)
     um, uc, up, wm, wc, wq = row_values(u, w, j0, i)
     da, db, dc, ea, eb, ec = row_values(u, w, j0 + 1, i)
     uo = u_prev[j0, i]
     wo = w_prev[j0, i]
-    ahead = rows_ahead(h)
-    zero = h.dtype(0.0)
-    na = zero
-    nb = zero
-    nc = zero
-    ma = zero
-    mb = zero
-    mc = zero
-    uo_n = zero
-    wo_n = zero
-    if ahead == 2:  # one more node ahead: row j0 + 2 (<= ny - 1) and level n-1 at row j0 + 1
-        na, nb, nc, ma, mb, mc = row_values(u, w, wp.min(j0 + 2, ny - 1), i)
+    # the nodes ahead: rows j + 2 (n*, m*) and j + 3 (p*, q*) of level n, rows j + 1 and j + 2 of level n-1
+    na, nb, nc, ma, mb, mc, uo_n, wo_n = zero, zero, zero, zero, zero, zero, zero, zero
+    pa, pb, pc, qa, qb, qc, uo_p, wo_p = zero, zero, zero, zero, zero, zero, zero, zero
+    if ahead >= 2:
+        na, nb, nc, ma, mb, mc = row_values(u, w, wp.min(j0 + 2, last), i)
         uo_n = u_prev[j0 + 1, i]
         wo_n = w_prev[j0 + 1, i]
+    if ahead == 3:
+        pa, pb, pc, qa, qb, qc = row_values(u, w, wp.min(j0 + 3, last), i)
+        uo_p = u_prev[wp.min(j0 + 2, last), i]
+        wo_p = w_prev[wp.min(j0 + 2, last), i]
     for j in range(j0, j1):
         u_new, w_new = interior_update(ua, ub, uc_, wa, wb, wc_, um, uc, up, wm, wc, wq, da, db, dc, ea, eb, ec,
                                        uo, wo, j, i, k2, h, dt2, axisymmetric, layer_i, layer_j, layer_cells,
                                        layer_gamma)
-        ua = um
-        ub = uc
-        uc_ = up
-        wa = wm
-        wb = wc
-        wc_ = wq
-        um = da
-        uc = db
-        up = dc
-        wm = ea
-        wc = eb
-        wq = ec
-        # the values `ahead` nodes ahead are loaded before this node's store, so that their latency overlaps the
-        # store and the next node's work (the compiler cannot move a load above a store it cannot prove to be to
-        # another array); rows past the grid's last are clamped to it (loaded, never used)
-        if ahead == 2:
-            da = na
-            db = nb
-            dc = nc
-            ea = ma
-            eb = mb
-            ec = mc
-            uo = uo_n
-            wo = wo_n
-            na, nb, nc, ma, mb, mc = row_values(u, w, wp.min(j + 3, ny - 1), i)
-            jp = wp.min(j + 2, ny - 1)
-            uo_n = u_prev[jp, i]
-            wo_n = w_prev[jp, i]
-        else:
+        ua, ub, uc_, wa, wb, wc_ = um, uc, up, wm, wc, wq
+        um, uc, up, wm, wc, wq = da, db, dc, ea, eb, ec
+        if ahead == 1:
             da, db, dc, ea, eb, ec = row_values(u, w, j + 2, i)
             uo = u_prev[j + 1, i]
             wo = w_prev[j + 1, i]
+        else:
+            da, db, dc, ea, eb, ec, uo, wo = na, nb, nc, ma, mb, mc, uo_n, wo_n
+            if ahead == 2:
+                na, nb, nc, ma, mb, mc = row_values(u, w, wp.min(j + 3, last), i)
+                uo_n = u_prev[wp.min(j + 2, last), i]
+                wo_n = w_prev[wp.min(j + 2, last), i]
+            else:
+                na, nb, nc, ma, mb, mc, uo_n, wo_n = pa, pb, pc, qa, qb, qc, uo_p, wo_p
+                pa, pb, pc, qa, qb, qc = row_values(u, w, wp.min(j + 4, last), i)
+                uo_p = u_prev[wp.min(j + 3, last), i]
+                wo_p = w_prev[wp.min(j + 3, last), i]
         u_prev[j, i] = u_new
         w_prev[j, i] = w_new
 
 
-_march = advance_interior  # (the Python function: march_kernel compiles it again with a register cap)
-advance_interior = wp.kernel(_march)
+march_rows = wp.func(march_rows)
 
 
 @functools.cache
-def march_kernel(max_registers: int):
-    """``advance_interior`` with at most ``max_registers`` registers a thread on CUDA (``__maxnreg__``; the compiler
-    spills what does not fit): more threads resident an SM, so more loads in flight (ignored on the CPU)."""
-    return wp.kernel(_march, module="unique", enable_backward=False, cuda_max_registers=max_registers)
+def march_kernel(ahead: int, max_registers: int = 0):
+    """The interior update (``march_rows``) with ``ahead`` (1 to 3) nodes a thread loaded ahead, and on CUDA at most
+    ``max_registers`` registers a thread (``__maxnreg__``; the compiler spills what does not fit; 0: the compiler's
+    count; ignored on the CPU): a module of its own for each."""
+    if ahead not in (1, 2, 3):
+        raise ValueError(f"ahead = {ahead}: allowed 1, 2 or 3 nodes")
+
+    def advance_interior(pu: wp.uint64, pw: wp.uint64, pu_prev: wp.uint64, pw_prev: wp.uint64, ny: int, nx: int,
+                         k2: Any, h: Any, dt2: Any, axisymmetric: int, layer_i: int, layer_j: int,
+                         layer_cells: Any, layer_gamma: Any, first_row: int, last_row: int, rows: int,
+                         ctl: wp.array(dtype=wp.int32), slot: int):
+        # the interior nodes (2 <= j <= ny-3, 2 <= i <= nx-3) of rows [first_row, last_row), level n-1 -> n+1 in
+        # place (u, w: level n; u_prev, w_prev: level n-1 in, n+1 out), launched over (ceil((last_row -
+        # first_row) / rows), columns - 2) from column 2: each thread marches down `rows` rows of its column
+        # (``march_rows``). Each node reads level n around it and only its own level n-1, so blocks of rows are
+        # independent. The four ny x nx arrays (contiguous) come as pointers and are made here with one shape:
+        # they share one row stride and a known column step, so a row's address serves all four and the
+        # neighbours are constant offsets (fewer instructions and registers than four arrays' own strides)
+        if skipped(ctl, slot):  # (a step after the device stopped)
+            return
+        jb, ib = wp.tid()
+        j0 = first_row + jb * rows
+        march_rows(wp.array(ptr=pu, shape=(ny, nx), dtype=type(h)), wp.array(ptr=pw, shape=(ny, nx), dtype=type(h)),
+                   wp.array(ptr=pu_prev, shape=(ny, nx), dtype=type(h)),
+                   wp.array(ptr=pw_prev, shape=(ny, nx), dtype=type(h)), j0, wp.min(j0 + rows, last_row), 2 + ib,
+                   k2, h, dt2, axisymmetric, layer_i, layer_j, layer_cells, layer_gamma, wp.static(ahead))
+
+    return wp.kernel(advance_interior, module="unique", enable_backward=False,
+                     cuda_max_registers=max_registers or None)
 
 
 @wp.func
