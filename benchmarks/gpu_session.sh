@@ -117,6 +117,7 @@
 #                                            over every SM and on one stream, here and in .baseline; step_anatomy there
 #   bash benchmarks/gpu_session.sh s13     the contact step with the interior leaving an SM free and over every SM, at 1e4 .. 4e6
 #                                            (the direct solve) and at 1.6e7, 1e8 (the sweeps; the direct solve: s12-spare)
+#   bash benchmarks/gpu_session.sh s14-tests the GPU tests of the condensed tail, wide faces, advance's graphs, the finite flag
 #   bash benchmarks/gpu_session.sh s14     the contact step with the solver's defaults (both solves) at 1e4, 2e5, 1.6e7, 1e8
 #   bash benchmarks/gpu_session.sh runs6    where a whole run's time goes (run_profile.py: the sphere at 20, 40, 80 cells/H,
 #                                            graphs of several steps against one step a graph: captures, reads, checks)
@@ -429,6 +430,8 @@ axisymmetric and not random and not wide)" 16
       timeout 200 python3 benchmarks/bench_step.py --device cuda --scene contact --repeats 3 --min-block 0.1 \
         --eager-up-to 0 --sizes 1.6e7 1e8 --copy-mib 512 --face-solve sweeps --overlap spare on 2>&1 \
         | grep -v "^Module\|^Warp" | tee "$out/bench-contact13-large.log" | grep -E "^ +[0-9]" ;;
+    s14-tests)
+      device_tests 150 s14 "condensed or wide_faces or advance_equals or finite" 20 ;;
     s14)
       timeout 120 python3 benchmarks/bench_step.py --device cuda --scene contact --repeats 3 --min-block 0.1 \
         --eager-up-to 0 --sizes 1e4 2e5 --copy-mib 512 --face-solve direct sweeps 2>&1 | grep -v "^Module\|^Warp" \
