@@ -236,6 +236,20 @@ def test_cpu_and_gpu_agree_on_wide_faces(scene, nx, held):
         assert np.abs(np.array(fg) - np.array(fc)).max() <= 1e-12 * np.abs(fc).max() and np.abs(fc).max() > 0
 
 
+def _punch_on_gpu(cells: int, nx: int, precision: str):
+    """(problem, grid): a flat punch (radius H/2) pressed at V = 0.01 c1 into a clamped plate, on the GPU, at
+    ``cells`` cells/H and ``nx`` columns (wider than the problem's own grid)."""
+    import dataclasses
+
+    from warpplate.grid import Grid
+    from warpplate.problem import Drive, Indenter
+
+    num = Numerics(cells_per_h=cells, device="cuda", precision=precision)
+    p = Problem(plate=Plate(bottom="clamped"), indenter=Indenter(shape="flat", radius=0.5),
+                drive=Drive(velocity=0.01), t_end=0.5, observe=0.8, numerics=num)
+    return p, dataclasses.replace(Grid.for_problem(p), nx=nx, reason=f"{nx} columns for the interior's launch")
+
+
 @pytest.mark.skipif(not _cuda_available(), reason="no CUDA device here (CI has none; run on a GPU machine)")
 @pytest.mark.parametrize("precision", ["float64", "float32"])
 @pytest.mark.parametrize("registers", [None, 64])
@@ -246,17 +260,9 @@ def test_interior_leaving_an_sm_free_equals_every_sm_on_gpu(precision, registers
     gives the same contact history and field bit for bit as the interior over every SM and as one stream; the
     march as compiled and with a register cap (``Solver.interior_registers``), each against the march as
     compiled on one stream."""
-    import dataclasses
-
-    from warpplate.grid import Grid
-    from warpplate.problem import Drive, Indenter
-
-    num = Numerics(cells_per_h=200, device="cuda", precision=precision)
-    p = Problem(plate=Plate(bottom="clamped"), indenter=Indenter(shape="flat", radius=0.5),
-                drive=Drive(velocity=0.01), t_end=0.5, observe=0.8, numerics=num)
     # 12000 columns: 13 x 11996 interior threads, more than the 131 blocks of 1024 threads that a cap of 64
     # registers gives on an H100 or H200 hold (8000 columns were fewer: the cap did not apply, and the test failed)
-    g = dataclasses.replace(Grid.for_problem(p), nx=12000, reason="interior over more threads than one wave")
+    p, g = _punch_on_gpu(200, 12000, precision)
     results = []
     for overlap, spare, regs in ((True, True, registers), (True, False, registers), (False, False, registers),
                                  (False, False, None)):
@@ -287,17 +293,10 @@ def test_every_march_build_equals_the_solvers_on_gpu(precision):
     on the GPU: a flat punch on a clamped plate over the whole grid (no active region), 41 x 164 points (one
     row a thread) and 201 x 8000 (16 rows a thread), 20 steps, gives the same contact history and field bit for
     bit as the solver's own build."""
-    import dataclasses
-
-    from warpplate.grid import Grid
-    from warpplate.problem import Drive, Indenter
     from warpplate.solver import interior_rows
 
     for cells, nx, rows in ((40, 164, 1), (200, 8000, 16)):
-        num = Numerics(cells_per_h=cells, device="cuda", precision=precision)
-        p = Problem(plate=Plate(bottom="clamped"), indenter=Indenter(shape="flat", radius=0.5),
-                    drive=Drive(velocity=0.01), t_end=0.5, observe=0.8, numerics=num)
-        g = dataclasses.replace(Grid.for_problem(p), nx=nx, reason="the march's rows a thread")
+        p, g = _punch_on_gpu(cells, nx, precision)
         assert interior_rows(False, g.ny - 4, g.nx - 4) == rows
         runs = []
         for ahead, registers in ((None, None), (1, None), (2, None), (3, None), (3, 64)):

@@ -374,6 +374,7 @@ def interior_node(u: wp.array2d(dtype=Any), w: wp.array2d(dtype=Any), u_prev: wp
     w_prev[j, i] = w_new
 
 
+@wp.func
 def march_rows(u: wp.array2d(dtype=Any), w: wp.array2d(dtype=Any), u_prev: wp.array2d(dtype=Any),
                w_prev: wp.array2d(dtype=Any), j0: int, j1: int, i: int, k2: Any, h: Any, dt2: Any,
                axisymmetric: int, layer_i: int, layer_j: int, layer_cells: Any, layer_gamma: Any, ahead: int):
@@ -423,9 +424,6 @@ def march_rows(u: wp.array2d(dtype=Any), w: wp.array2d(dtype=Any), u_prev: wp.ar
                 wo_p = w_prev[wp.min(j + 3, last), i]
         u_prev[j, i] = u_new
         w_prev[j, i] = w_new
-
-
-march_rows = wp.func(march_rows)
 
 
 @functools.cache
