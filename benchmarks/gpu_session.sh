@@ -119,6 +119,10 @@
 #                                            (the direct solve) and at 1.6e7, 1e8 (the sweeps; the direct solve: s12-spare)
 #   bash benchmarks/gpu_session.sh s14-tests the GPU tests of the condensed tail, wide faces, advance's graphs, the finite flag
 #   bash benchmarks/gpu_session.sh s14     the contact step with the solver's defaults (both solves) at 1e4, 2e5, 1.6e7, 1e8
+#   bash benchmarks/gpu_session.sh s15     the march taking columns i -/+ 1 from the lanes beside: every march build's GPU
+#                                            test, then the interior alone at 1.6e7 and 1e8 (march and lanes, 1-3 ahead,
+#                                            register caps) beside its memory traffic without the stencil (--ceiling)
+#   bash benchmarks/gpu_session.sh s15-step the contact step, the march against lanes, at 1e4, 2e5, 1.6e7, 1e8
 #   bash benchmarks/gpu_session.sh runs6    where a whole run's time goes (run_profile.py: the sphere at 20, 40, 80 cells/H,
 #                                            graphs of several steps against one step a graph: captures, reads, checks)
 # (on the GPU host, warp importable: benchmarks/gpu_site.sh packs it into two upload parts; each part fits one 10-minute device call; .baseline is made here before the
@@ -439,6 +443,18 @@ axisymmetric and not random and not wide)" 16
       timeout 200 python3 benchmarks/bench_step.py --device cuda --scene contact --repeats 3 --min-block 0.1 \
         --eager-up-to 0 --sizes 1.6e7 1e8 --copy-mib 1024 --face-solve direct sweeps 2>&1 \
         | grep -v "^Module\|^Warp" | tee "$out/bench-contact14-large.log" | grep -E "^ +[0-9]" ;;
+    s15)
+      device_tests 200 s15 "every_march_build" 10
+      timeout 330 python3 benchmarks/interior_rows.py --device cuda --sizes 1.6e7 1e8 --ceiling \
+        --interior march+2 march+3 lanes+1 lanes+2 lanes+3 lanes+2@128 lanes+3@80 2>&1 | grep -v "^Module\|^Warp" \
+        | tee "$out/interior-rows15.log" | grep -E "^device|^\| [0-9]" ;;
+    s15-step)
+      timeout 150 python3 benchmarks/bench_step.py --device cuda --scene contact --repeats 3 --min-block 0.1 \
+        --eager-up-to 0 --sizes 1e4 2e5 --copy-mib 512 --interior rows lanes 2>&1 | grep -v "^Module\|^Warp" \
+        | tee "$out/bench-contact15-small.log" | grep -E "^ +[0-9]"
+      timeout 250 python3 benchmarks/bench_step.py --device cuda --scene contact --repeats 3 --min-block 0.1 \
+        --eager-up-to 0 --sizes 1.6e7 1e8 --copy-mib 1024 --interior rows lanes 2>&1 \
+        | grep -v "^Module\|^Warp" | tee "$out/bench-contact15-large.log" | grep -E "^ +[0-9]" ;;
     runs6)
       timeout 150 python3 benchmarks/run_profile.py --device cuda --cells 20 40 80 --graph-steps many one 2>&1 \
         | grep -v "^Module\|^Warp" | tee "$out/run-profile6.log" | head -12 ;;

@@ -18,11 +18,10 @@ at most 768 threads of the float32 march's 80 registers, 512 of float64's 116: `
     python benchmarks/interior_rows.py --device cuda --sizes 2e5 1.6e7 --interior march march@64
 """
 
-from __future__ import annotations
-
 import argparse
 import os
 import sys
+from typing import Any
 
 sys.path.insert(0, os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
 
@@ -31,16 +30,47 @@ from benchmarks.bench_step import (INTERIOR_HELP, build_solver, configure_interi
 
 CHOICES = (1, 2, 4, 8, 16, 32)
 LAUNCHES = 10  # launches per timed call (one graph on CUDA)
+_STREAM = None
 
 
-def time_rows(wp, solver, rows: int, repeats: int, min_block: float, block_dim: int = 256) -> float:
+def stream_kernel():
+    """The march's memory traffic without its stencil (``--ceiling``): each thread down `rows` rows of its
+    column, a node reading u, w, u_prev, w_prev and writing u_prev, w_prev (6 values: the bound's count) with no
+    neighbours and no arithmetic to speak of: what this access pattern allows on the device."""
+    global _STREAM
+    if _STREAM is None:
+        import warp as wp
+
+        def stream_rows(pu: wp.uint64, pw: wp.uint64, pu_prev: wp.uint64, pw_prev: wp.uint64, ny: int, nx: int,
+                        h: Any, first_row: int, last_row: int, rows: int):
+            jb, ib = wp.tid()
+            u = wp.array(ptr=pu, shape=(ny, nx), dtype=type(h))
+            w = wp.array(ptr=pw, shape=(ny, nx), dtype=type(h))
+            u_prev = wp.array(ptr=pu_prev, shape=(ny, nx), dtype=type(h))
+            w_prev = wp.array(ptr=pw_prev, shape=(ny, nx), dtype=type(h))
+            i = 2 + ib
+            j0 = first_row + jb * rows
+            for j in range(j0, wp.min(j0 + rows, last_row)):
+                # (level n+1 = 2 u^n - u^{n-1}: bounded under repeats, as the march's)
+                u_prev[j, i] = h.dtype(2.0) * u[j, i] - u_prev[j, i]
+                w_prev[j, i] = h.dtype(2.0) * w[j, i] - w_prev[j, i]
+
+        _STREAM = wp.kernel(stream_rows, module="unique", enable_backward=False)
+    return _STREAM
+
+
+def time_rows(wp, solver, rows: int, repeats: int, min_block: float, block_dim: int = 256,
+              ceiling: bool = False) -> float:
     """Seconds per launch of the interior kernel (``solver``'s: its ``interior_registers``) over the whole interior
-    with ``rows`` rows per thread and ``block_dim`` threads per block."""
+    with ``rows`` rows per thread and ``block_dim`` threads per block (``ceiling``: ``stream_kernel`` instead)."""
     g = solver.grid
     j0, j1, width = 2, g.ny - 2, g.nx - 4
-    args = solver._interior_args() + [j0, j1, rows, solver._ctl, solver._slot]
-    dim = (-(-(j1 - j0) // rows), width)
+    args = solver._interior_args() + [j0, j1, rows, width, solver._ctl, solver._slot]
+    dim = (-(-(j1 - j0) // rows), -(-width // 32) * 32 if solver._lanes() else width)
     kernel = solver._march()
+    if ceiling:
+        args = solver._interior_args()[:6] + [solver._h, j0, j1, rows]
+        dim, kernel = (dim[0], width), stream_kernel()
 
     def launches():
         for _ in range(LAUNCHES):
@@ -69,12 +99,16 @@ def main(argv=None) -> int:
                    help="threads per block to time (default 256, Warp's default and the solver's)")
     p.add_argument("--interior", nargs="+", default=["march"],
                    help=f"{INTERIOR_HELP}; several: each timed (column 'interior')")
+    p.add_argument("--ceiling", action="store_true",
+                   help="also time the march's memory traffic without its stencil (stream_kernel), each R")
     a = p.parse_args(argv)
     if any(b < 32 or b > 1024 or b % 32 for b in a.block_dims):
         p.error(f"--block-dims {a.block_dims}: allowed multiples of 32 from 32 to 1024")
     for name in a.interior:
         if interior_choice(name) is None:
             p.error(f"--interior {name!r} is out of range: allowed {INTERIOR_HELP}")
+        if a.device == "cpu" and interior_choice(name)[2]:
+            p.error(f"--interior {name!r}: lanes are CUDA only (allowed on --device cpu: march, rows)")
     import warp as wp
 
     from warpplate.solver import interior_rows
@@ -97,12 +131,12 @@ def main(argv=None) -> int:
         for prec in a.precision:
             s = build_solver(int(size), prec, "axisymmetric", a.device)
             fill_random(s)
-            for interior, block in ((i, b) for i in a.interior for b in a.block_dims):
-                configure_interior(s, interior)
+            for interior, block in ((i, b) for i in a.interior + ["ceiling"] * a.ceiling for b in a.block_dims):
+                configure_interior(s, "march" if interior == "ceiling" else interior)
                 times = {}
                 for r in CHOICES:
                     try:
-                        times[r] = time_rows(wp, s, r, a.repeats, a.min_block, block)
+                        times[r] = time_rows(wp, s, r, a.repeats, a.min_block, block, interior == "ceiling")
                     except RuntimeError as err:  # too many threads for the kernel's registers
                         print(f"  (R = {r}, block {block}: {err})", flush=True)
                 best = min(times, key=times.get) if times else None

@@ -10,7 +10,7 @@ import pytest
 from warpplate.device import resident_blocks
 from warpplate.kernels import elastodynamics as E
 from warpplate.scenes import paper_case, run_contact
-from warpplate.solver import SPARE_SM_BELOW, Solver, interior_ahead_for, spare_sm_for
+from warpplate.solver import SPARE_SM_BELOW, Solver, interior_ahead_for, interior_lanes_for, spare_sm_for
 
 
 def test_resident_blocks_by_registers_and_threads():
@@ -52,6 +52,19 @@ def test_every_march_build_equals_the_march_through_a_contact_run():
             np.testing.assert_array_equal(getattr(a, name), getattr(b, name))
         np.testing.assert_array_equal(ua, ub)
         np.testing.assert_array_equal(wa, wb)
+
+
+def test_lanes_are_refused_on_the_cpu():
+    """The march taking columns i -/+ 1 from the lanes beside (``Solver.interior_lanes``) is CUDA only: on the CPU
+    one clear error names the setting and what it allows; False and None (the default there) build the march."""
+    p = paper_case("sphere", "free", cells_per_h=10, t_end=0.2, device="cpu")
+    s = Solver(p)
+    assert not s._lanes() and not interior_lanes_for(True, "float32") and not interior_lanes_for(True, "float64")
+    s.interior_lanes = True
+    with pytest.raises(ValueError, match=r"interior_lanes = True: allowed on CUDA only .* False or None"):
+        s.step()
+    s.interior_lanes = False
+    assert s._march() is E.march_kernel(interior_ahead_for(True, "float64"), 0, False)
 
 
 def test_the_free_sm_is_left_below_its_size():
