@@ -236,8 +236,7 @@ class WarpUpdate:
         from warpplate.solver import interior_rows
 
         rows = interior_rows(self.wp.get_device(self.device).is_cpu, j1 - j0, self.shape[1] - 4)
-        inputs = advance_inputs(self.kernel, first_row=j0, last_row=j1, rows=rows,
-                                columns=self.shape[1] - 4, **self.values)
+        inputs = advance_inputs(self.kernel, first_row=j0, last_row=j1, rows=rows, **self.values)
         runs = -(-(j1 - j0) // rows)
         self.wp.launch(self.kernel, dim=(runs, self.shape[1] - 4), inputs=inputs, device=self.device)
 

@@ -182,7 +182,7 @@ def march_launch_overhead(wp, device, device_name: str, repeats: int, min_block:
     threaded interior, which replays recorded launches: ``Solver._cpu_launches``)."""
     solver = build_contact_solver(1e4, "float32", "axisymmetric", device_name)
     sync = lambda: wp.synchronize_device(device)  # noqa: E731
-    args = solver._interior_args() + [2, 3, 1, 1, solver._ctl, solver._slot]
+    args = solver._interior_args() + [2, 3, 1, solver._ctl, solver._slot]
     kernel = solver._march()
     launch = lambda: wp.launch(kernel, dim=[1, 1], inputs=args, device=device)  # noqa: E731
     launch()
@@ -385,27 +385,26 @@ BATCH = 64  # steps of one Solver.advance call (column 'batch')
 ISSUED = 64  # steps issued back to back for the host's part of a CUDA step (column 'host')
 
 
-INTERIOR_CHOICE = re.compile(r"(march|rows|lanes)(?:\+([1-3]))?(?:@(\d{1,3}))?")
-INTERIOR_HELP = ("march (each thread down rows of a column, as the solver builds it), rows (the march loading its "
-                 "columns i -/+ 1 itself) or lanes (taking them from the lanes beside, CUDA: "
-                 "Solver.interior_lanes), each optionally +K (K = 1 to 3 nodes loaded ahead, "
-                 "Solver.interior_ahead) and @R (at most R registers a thread on CUDA, Solver.interior_registers, "
-                 "16 <= R <= 255): e.g. lanes+3@96")
+INTERIOR_CHOICE = re.compile(r"march(?:\+([1-3]))?(?:p(\d{1,2}))?(?:@(\d{1,3}))?")
+INTERIOR_HELP = ("march (each thread down rows of a column, as the solver builds it), optionally +K (K = 1 to 3 "
+                 "nodes loaded ahead, Solver.interior_ahead), pP (the lines P = 2 to 64 rows ahead fetched into "
+                 "L2, p0 none: Solver.interior_prefetch) and @R (at most R registers a thread on CUDA, "
+                 "Solver.interior_registers, 16 <= R <= 255), in that order: e.g. march+3p8@80")
 
 
-def interior_choice(name: str) -> tuple[int | None, int | None, bool | None] | None:
-    """(``Solver.interior_ahead``, ``Solver.interior_registers``, ``Solver.interior_lanes``) for an
+def interior_choice(name: str) -> tuple[int | None, int | None, int | None] | None:
+    """(``Solver.interior_ahead``, ``Solver.interior_registers``, ``Solver.interior_prefetch``) for an
     ``--interior`` choice (None: the solver's own), or None where ``name`` is not one (``INTERIOR_HELP``)."""
     m = INTERIOR_CHOICE.fullmatch(name)
-    if m is None or (m[3] is not None and not 16 <= int(m[3]) <= 255):
+    if (m is None or (m[3] is not None and not 16 <= int(m[3]) <= 255)
+            or (m[2] is not None and int(m[2]) != 0 and not 2 <= int(m[2]) <= 64)):
         return None
-    lanes = {"march": None, "rows": False, "lanes": True}[m[1]]
-    return (int(m[2]) if m[2] else None), (int(m[3]) if m[3] else None), lanes
+    return (int(m[1]) if m[1] else None), (int(m[3]) if m[3] else None), (int(m[2]) if m[2] else None)
 
 
 def configure_interior(solver, name: str) -> None:
     """The march of ``--interior`` ``name`` on ``solver``."""
-    solver.interior_ahead, solver.interior_registers, solver.interior_lanes = interior_choice(name)
+    solver.interior_ahead, solver.interior_registers, solver.interior_prefetch = interior_choice(name)
 
 
 # -- the driver ---------------------------------------------------------------------------------------------

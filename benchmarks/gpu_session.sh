@@ -122,7 +122,11 @@
 #   bash benchmarks/gpu_session.sh s15     the march taking columns i -/+ 1 from the lanes beside: every march build's GPU
 #                                            test, then the interior alone at 1.6e7 and 1e8 (march and lanes, 1-3 ahead,
 #                                            register caps) beside its memory traffic without the stencil (--ceiling)
-#   bash benchmarks/gpu_session.sh s15-step the contact step, the march against lanes, at 1e4, 2e5, 1.6e7, 1e8
+#                                            (s15 ran at 4eb2c6f, which had the lanes: Solver.interior_lanes)
+#   bash benchmarks/gpu_session.sh s16     the march fetching the lines rows ahead into L2: every march build's GPU test,
+#                                            the interior alone at 1.6e7 and 1e8 (2, 3 ahead; prefetch 4, 8, 16 rows)
+#                                            beside the stencil-free traffic, without and with prefetch (--ceiling 0 8)
+#   bash benchmarks/gpu_session.sh s16-step the contact step, the march without and with prefetch, 1e4 .. 1e8
 #   bash benchmarks/gpu_session.sh runs6    where a whole run's time goes (run_profile.py: the sphere at 20, 40, 80 cells/H,
 #                                            graphs of several steps against one step a graph: captures, reads, checks)
 # (on the GPU host, warp importable: benchmarks/gpu_site.sh packs it into two upload parts; each part fits one 10-minute device call; .baseline is made here before the
@@ -448,13 +452,15 @@ axisymmetric and not random and not wide)" 16
       timeout 330 python3 benchmarks/interior_rows.py --device cuda --sizes 1.6e7 1e8 --ceiling \
         --interior march+2 march+3 lanes+1 lanes+2 lanes+3 lanes+2@128 lanes+3@80 2>&1 | grep -v "^Module\|^Warp" \
         | tee "$out/interior-rows15.log" | grep -E "^device|^\| [0-9]" ;;
-    s15-step)
-      timeout 150 python3 benchmarks/bench_step.py --device cuda --scene contact --repeats 3 --min-block 0.1 \
-        --eager-up-to 0 --sizes 1e4 2e5 --copy-mib 512 --interior rows lanes 2>&1 | grep -v "^Module\|^Warp" \
-        | tee "$out/bench-contact15-small.log" | grep -E "^ +[0-9]"
+    s16)
+      device_tests 200 s16 "every_march_build" 10
+      timeout 360 python3 benchmarks/interior_rows.py --device cuda --sizes 1.6e7 1e8 --ceiling 0 8 \
+        --interior march+2 march+3 march+2p4 march+2p8 march+2p16 march+3p4 march+3p8 march+3p16 2>&1 \
+        | grep -v "^Module\|^Warp" | tee "$out/interior-rows16.log" | grep -E "^device|^\| [0-9]" ;;
+    s16-step)
       timeout 250 python3 benchmarks/bench_step.py --device cuda --scene contact --repeats 3 --min-block 0.1 \
-        --eager-up-to 0 --sizes 1.6e7 1e8 --copy-mib 1024 --interior rows lanes 2>&1 \
-        | grep -v "^Module\|^Warp" | tee "$out/bench-contact15-large.log" | grep -E "^ +[0-9]" ;;
+        --eager-up-to 0 --sizes 1e4 2e5 1.6e7 1e8 --copy-mib 1024 --interior march march+2p8 march+3p8 2>&1 \
+        | grep -v "^Module\|^Warp" | tee "$out/bench-contact16.log" | grep -E "^ +[0-9]" ;;
     runs6)
       timeout 150 python3 benchmarks/run_profile.py --device cuda --cells 20 40 80 --graph-steps many one 2>&1 \
         | grep -v "^Module\|^Warp" | tee "$out/run-profile6.log" | head -12 ;;

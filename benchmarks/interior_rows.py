@@ -36,13 +36,16 @@ _STREAM = None
 def stream_kernel():
     """The march's memory traffic without its stencil (``--ceiling``): each thread down `rows` rows of its
     column, a node reading u, w, u_prev, w_prev and writing u_prev, w_prev (6 values: the bound's count) with no
-    neighbours and no arithmetic to speak of: what this access pattern allows on the device."""
+    neighbours and no arithmetic to speak of: what this access pattern allows on the device; `prefetch` > 0:
+    with the lines `prefetch` rows ahead fetched into L2 (``elastodynamics.prefetch_l2``, as the march's)."""
     global _STREAM
     if _STREAM is None:
         import warp as wp
 
+        from warpplate.kernels.elastodynamics import prefetch_l2
+
         def stream_rows(pu: wp.uint64, pw: wp.uint64, pu_prev: wp.uint64, pw_prev: wp.uint64, ny: int, nx: int,
-                        h: Any, first_row: int, last_row: int, rows: int):
+                        h: Any, first_row: int, last_row: int, rows: int, prefetch: int):
             jb, ib = wp.tid()
             u = wp.array(ptr=pu, shape=(ny, nx), dtype=type(h))
             w = wp.array(ptr=pw, shape=(ny, nx), dtype=type(h))
@@ -51,6 +54,12 @@ def stream_kernel():
             i = 2 + ib
             j0 = first_row + jb * rows
             for j in range(j0, wp.min(j0 + rows, last_row)):
+                if prefetch > 0:
+                    jp = wp.min(j + prefetch, ny - 1)
+                    prefetch_l2(u, jp, i)
+                    prefetch_l2(w, jp, i)
+                    prefetch_l2(u_prev, jp, i)
+                    prefetch_l2(w_prev, jp, i)
                 # (level n+1 = 2 u^n - u^{n-1}: bounded under repeats, as the march's)
                 u_prev[j, i] = h.dtype(2.0) * u[j, i] - u_prev[j, i]
                 w_prev[j, i] = h.dtype(2.0) * w[j, i] - w_prev[j, i]
@@ -60,17 +69,18 @@ def stream_kernel():
 
 
 def time_rows(wp, solver, rows: int, repeats: int, min_block: float, block_dim: int = 256,
-              ceiling: bool = False) -> float:
+              ceiling: int | None = None) -> float:
     """Seconds per launch of the interior kernel (``solver``'s: its ``interior_registers``) over the whole interior
-    with ``rows`` rows per thread and ``block_dim`` threads per block (``ceiling``: ``stream_kernel`` instead)."""
+    with ``rows`` rows per thread and ``block_dim`` threads per block (``ceiling``: ``stream_kernel`` instead,
+    with that prefetch)."""
     g = solver.grid
     j0, j1, width = 2, g.ny - 2, g.nx - 4
-    args = solver._interior_args() + [j0, j1, rows, width, solver._ctl, solver._slot]
-    dim = (-(-(j1 - j0) // rows), -(-width // 32) * 32 if solver._lanes() else width)
+    args = solver._interior_args() + [j0, j1, rows, solver._ctl, solver._slot]
+    dim = (-(-(j1 - j0) // rows), width)
     kernel = solver._march()
-    if ceiling:
-        args = solver._interior_args()[:6] + [solver._h, j0, j1, rows]
-        dim, kernel = (dim[0], width), stream_kernel()
+    if ceiling is not None:
+        args = solver._interior_args()[:6] + [solver._h, j0, j1, rows, ceiling]
+        kernel = stream_kernel()
 
     def launches():
         for _ in range(LAUNCHES):
@@ -99,16 +109,17 @@ def main(argv=None) -> int:
                    help="threads per block to time (default 256, Warp's default and the solver's)")
     p.add_argument("--interior", nargs="+", default=["march"],
                    help=f"{INTERIOR_HELP}; several: each timed (column 'interior')")
-    p.add_argument("--ceiling", action="store_true",
-                   help="also time the march's memory traffic without its stencil (stream_kernel), each R")
+    p.add_argument("--ceiling", nargs="*", type=int, default=None, metavar="P",
+                   help="also time the march's memory traffic without its stencil (stream_kernel), each R, with "
+                        "the lines P rows ahead fetched into L2 (each P given; none: P = 0, no prefetch)")
     a = p.parse_args(argv)
     if any(b < 32 or b > 1024 or b % 32 for b in a.block_dims):
         p.error(f"--block-dims {a.block_dims}: allowed multiples of 32 from 32 to 1024")
     for name in a.interior:
         if interior_choice(name) is None:
             p.error(f"--interior {name!r} is out of range: allowed {INTERIOR_HELP}")
-        if a.device == "cpu" and interior_choice(name)[2]:
-            p.error(f"--interior {name!r}: lanes are CUDA only (allowed on --device cpu: march, rows)")
+    if any(c != 0 and not 2 <= c <= 64 for c in a.ceiling or []):
+        p.error(f"--ceiling {a.ceiling}: allowed 0 (no prefetch) or 2 to 64 rows ahead")
     import warp as wp
 
     from warpplate.solver import interior_rows
@@ -131,12 +142,14 @@ def main(argv=None) -> int:
         for prec in a.precision:
             s = build_solver(int(size), prec, "axisymmetric", a.device)
             fill_random(s)
-            for interior, block in ((i, b) for i in a.interior + ["ceiling"] * a.ceiling for b in a.block_dims):
-                configure_interior(s, "march" if interior == "ceiling" else interior)
+            ceilings = [] if a.ceiling is None else [f"ceiling p{c}" for c in a.ceiling or [0]]
+            for interior, block in ((i, b) for i in a.interior + ceilings for b in a.block_dims):
+                ceiling = int(interior.split("p")[-1]) if interior.startswith("ceiling") else None
+                configure_interior(s, "march" if ceiling is not None else interior)
                 times = {}
                 for r in CHOICES:
                     try:
-                        times[r] = time_rows(wp, s, r, a.repeats, a.min_block, block, interior == "ceiling")
+                        times[r] = time_rows(wp, s, r, a.repeats, a.min_block, block, ceiling)
                     except RuntimeError as err:  # too many threads for the kernel's registers
                         print(f"  (R = {r}, block {block}: {err})", flush=True)
                 best = min(times, key=times.get) if times else None

@@ -37,8 +37,7 @@ EIATTR_FRAME_SIZE = 0x11
 EIFMT_SVAL = 0x04
 # the builds of the march (``elastodynamics.march_kernel``): nodes loaded ahead (Solver.interior_ahead), a register
 # cap (Solver.interior_registers; 0: none)
-MARCH_BUILDS = ((1, 0, False), (2, 0, False), (3, 0, False), (3, 64, False), (2, 80, False), (1, 0, True),
-                (2, 0, True), (3, 0, True))
+MARCH_BUILDS = ((1, 0, 0), (2, 0, 0), (3, 0, 0), (3, 64, 0), (2, 80, 0), (3, 0, 8), (2, 0, 8))
 
 
 def cubin_registers(path: str) -> dict[str, tuple[int, int]]:
@@ -125,9 +124,10 @@ def instantiate() -> None:
         s = Solver(dataclasses.replace(p, numerics=dataclasses.replace(p.numerics, face_solve=face_solve)))
         for _ in range(3):
             s.step()
-        for ahead, cap, lanes in MARCH_BUILDS:  # each build of the march (Solver.interior_ahead,
-            k = s._k_elasto.march_kernel(ahead, cap, lanes)  # interior_registers, interior_lanes): its overload
-            k.add_overload(k.infer_argument_types(s._interior_args() + [0, 0, 1, 0, s._ctl, 0]))  # (lanes: CUDA)
+        for ahead, cap, prefetch in MARCH_BUILDS:  # each build of the march (Solver.interior_ahead,
+            s.interior_ahead, s.interior_registers, s.interior_prefetch = ahead, cap, prefetch  # registers, prefetch)
+            s.advance_interior()
+        s.interior_ahead = s.interior_registers = s.interior_prefetch = None
 
     for precision in ("float32", "float64"):
         # the search of a top face whose tail is condensed (from 32 tail nodes, the whole grid from the start),
@@ -179,10 +179,10 @@ def main(argv=None) -> int:
             if short == "contact":  # and the search for a condensed tail
                 k = factory(direct, held=held, condensed=True)
                 units.append((short, k.module, lambda name, k=k: k, label[:-1] + ", tail)"))
-    for ahead, cap, lanes in MARCH_BUILDS:
-        k = elastodynamics.march_kernel(ahead, cap, lanes)
+    for ahead, cap, prefetch in MARCH_BUILDS:
+        k = elastodynamics.march_kernel(ahead, cap, prefetch)
         units.append(("elastodynamics", k.module, lambda name, k=k: k,
-                      f" ({'lanes ' if lanes else ''}+{ahead}" + (f" <= {cap})" if cap else ")")))
+                      f" (+{ahead}" + (f" p{prefetch}" if prefetch else "") + (f" <= {cap})" if cap else ")")))
     for short, module, kernel_named, suffix in units:
         try:
             paths = wp.compile_aot_module(module, arch=args.arch, use_ptx=False)

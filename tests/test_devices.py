@@ -290,24 +290,21 @@ def test_interior_leaving_an_sm_free_equals_every_sm_on_gpu(precision, registers
 @pytest.mark.parametrize("precision", ["float64", "float32"])
 def test_every_march_build_equals_the_solvers_on_gpu(precision):
     """The march loading 1, 2 and 3 nodes ahead (``Solver.interior_ahead``), 3 ahead capped at 64 registers, and
-    each of them taking columns i -/+ 1 from the lanes beside (``Solver.interior_lanes``; 3 ahead capped at 80),
-    on the GPU: a flat punch on a clamped plate over the whole grid (no active region), 41 x 164 points (one
-    row a thread, 160 columns: five whole warps), 201 x 8000 (16 rows a thread, 7996 columns: the last warp
-    part padding) and 61 x 1000 with the active region (boxes narrower than the grid, whose padding lanes load
-    columns beyond the box and store nothing), 20 steps, gives the same contact history and field bit for bit
-    as the solver's own build."""
+    with the lines 4, 8 and 16 rows ahead fetched into L2 (``Solver.interior_prefetch``), on the GPU: a flat punch
+    on a clamped plate over the whole grid (no active region), 41 x 164 points (one row a thread) and 201 x 8000
+    (16 rows a thread), 20 steps, gives the same contact history and field bit for bit as the solver's own
+    build."""
     from warpplate.solver import interior_rows
 
-    builds = [(a, r, lanes) for lanes in (False, True) for a, r in ((1, None), (2, None), (3, None))]
-    builds += [(3, 64, False), (3, 80, True)]
-    for cells, nx, rows, active in ((40, 164, 1, False), (200, 8000, 16, False), (60, 1000, 1, True)):
+    for cells, nx, rows in ((40, 164, 1), (200, 8000, 16)):
         p, g = _punch_on_gpu(cells, nx, precision)
         assert interior_rows(False, g.ny - 4, g.nx - 4) == rows
         runs = []
-        for ahead, registers, lanes in [(None, None, None)] + builds:
+        for ahead, registers, prefetch in ((None, None, None), (1, None, None), (2, None, None), (3, None, None),
+                                           (3, 64, None), (3, None, 8), (2, None, 8), (3, None, 4), (2, None, 16)):
             s = Solver(p, g)
-            s.use_active_region, s.interior_ahead, s.interior_registers = active, ahead, registers
-            s.interior_lanes = lanes
+            s.use_active_region, s.interior_ahead, s.interior_registers = False, ahead, registers
+            s.interior_prefetch = prefetch
             for _ in range(20):
                 s.step()
             s.sync()

@@ -10,7 +10,7 @@ import pytest
 from warpplate.device import resident_blocks
 from warpplate.kernels import elastodynamics as E
 from warpplate.scenes import paper_case, run_contact
-from warpplate.solver import SPARE_SM_BELOW, Solver, interior_ahead_for, interior_lanes_for, spare_sm_for
+from warpplate.solver import SPARE_SM_BELOW, Solver, interior_ahead_for, spare_sm_for
 
 
 def test_resident_blocks_by_registers_and_threads():
@@ -32,17 +32,22 @@ def test_resident_blocks_by_registers_and_threads():
 
 
 def test_every_march_build_equals_the_march_through_a_contact_run():
-    """The paper's sphere on a free plate with the march loading 1, 2 and 3 nodes ahead and built with at most 64
-    registers a thread: the contact history and the final field bit for bit against the solver's own march."""
+    """The paper's sphere on a free plate with the march loading 1, 2 and 3 nodes ahead, built with at most 64
+    registers a thread, and with the lines 8 rows ahead fetched into L2 (nothing on the CPU; built and run): the
+    contact history and the final field bit for bit against the solver's own march."""
     assert E.march_kernel(1, 64) is E.march_kernel(1, 64) and E.march_kernel(1, 64) is not E.march_kernel(1)
     with pytest.raises(ValueError, match="ahead = 4: allowed 1, 2 or 3"):
         E.march_kernel(4)
+    with pytest.raises(ValueError, match=r"prefetch = 1: allowed 0 \(none\) or 2 to 64 rows ahead"):
+        E.march_kernel(2, 0, 1)
     p = paper_case("sphere", "free", cells_per_h=14, t_end=1.0, device="cpu")
     runs = []
-    for ahead, registers in ((None, None), (1, None), (2, None), (3, None), (3, 64)):
+    for ahead, registers, prefetch in ((None, None, None), (1, None, None), (2, None, None), (3, None, None),
+                                       (3, 64, None), (3, None, 8)):
         s = Solver(p)
-        s.interior_ahead, s.interior_registers = ahead, registers
-        assert s._march() is E.march_kernel(ahead or interior_ahead_for(True, "float64"), registers or 0)
+        s.interior_ahead, s.interior_registers, s.interior_prefetch = ahead, registers, prefetch
+        assert s._march() is E.march_kernel(ahead or interior_ahead_for(True, "float64"), registers or 0,
+                                            prefetch or 0)
         run = run_contact(p, solver=s)[0]
         runs.append((run, s.displacement()))
     (a, (ua, wa)) = runs[0]
@@ -52,19 +57,6 @@ def test_every_march_build_equals_the_march_through_a_contact_run():
             np.testing.assert_array_equal(getattr(a, name), getattr(b, name))
         np.testing.assert_array_equal(ua, ub)
         np.testing.assert_array_equal(wa, wb)
-
-
-def test_lanes_are_refused_on_the_cpu():
-    """The march taking columns i -/+ 1 from the lanes beside (``Solver.interior_lanes``) is CUDA only: on the CPU
-    one clear error names the setting and what it allows; False and None (the default there) build the march."""
-    p = paper_case("sphere", "free", cells_per_h=10, t_end=0.2, device="cpu")
-    s = Solver(p)
-    assert not s._lanes() and not interior_lanes_for(True, "float32") and not interior_lanes_for(True, "float64")
-    s.interior_lanes = True
-    with pytest.raises(ValueError, match=r"interior_lanes = True: allowed on CUDA only .* False or None"):
-        s.step()
-    s.interior_lanes = False
-    assert s._march() is E.march_kernel(interior_ahead_for(True, "float64"), 0, False)
 
 
 def test_the_free_sm_is_left_below_its_size():

@@ -45,7 +45,7 @@ INTERIOR_ROWS_CUDA = 16
 INTERIOR_THREADS_CUDA = 1 << 16
 INTERIOR_AHEAD_CPU = 1  # nodes a thread of the march loads ahead (``interior_ahead_for``)
 INTERIOR_AHEAD_CUDA = {"float32": 3, "float64": 2}
-INTERIOR_LANES_CUDA = {"float32": False, "float64": False}  # the march's columns i -/+ 1 from the lanes beside
+INTERIOR_PREFETCH_CUDA = {"float32": 0, "float64": 0}  # rows ahead the march fetches into L2 (0: none)
 INTERIOR_BLOCK = 256  # threads per block of the interior update
 ENERGY_ROWS_CUDA = 64  # rows of a column one thread of the energy's sums adds up on CUDA (one atomic add each)
 _POOL = None
@@ -59,12 +59,6 @@ def interior_rows(cpu: bool, rows: int, width: int) -> int:
     while r > 1 and width * -(-rows // r) < INTERIOR_THREADS_CUDA:
         r //= 2
     return r
-
-
-def interior_lanes_for(cpu: bool, precision: str) -> bool:
-    """Whether the interior march takes columns i -/+ 1 from the lanes beside (``elastodynamics.march_lanes``):
-    CUDA only, by precision (``INTERIOR_LANES_CUDA``)."""
-    return not cpu and INTERIOR_LANES_CUDA[precision]
 
 
 def interior_ahead_for(cpu: bool, precision: str) -> int:
@@ -330,8 +324,8 @@ class Solver:
     # the compiler's count (80 / 116, float32 / float64, on sm_90 with 3 / 2 ahead: benchmarks/kernel_registers.py)
     interior_ahead = None  # nodes a thread of the march loads ahead (1 to 3, ``march_kernel``); None:
     # ``interior_ahead_for`` (by device and precision)
-    interior_lanes = None  # CUDA: the march takes columns i -/+ 1 from the lanes beside (``march_lanes``); None:
-    # ``interior_lanes_for`` (by device and precision); the CPU has no lanes: False only
+    interior_prefetch = None  # CUDA: rows ahead whose lines the march fetches into L2 (0: none, 2 to 64,
+    # ``march_kernel``; no effect on the CPU); None: ``INTERIOR_PREFETCH_CUDA`` by precision
     condense_tail_from = "auto"  # contact (either face solve): from this many traction-free nodes beyond observe on,
     # the top face's tail is condensed out of the search, and a free bottom whole (``warpplate.face_tail``); None:
     # never; auto: ``condense_tail_for``
@@ -374,7 +368,7 @@ class Solver:
         self._box = self.grid.shape
         self._face_threads = 1 if self.device.is_cpu else FACE_BLOCK
         self._two_streams, self._side, self._fork = self.device.is_cuda, None, None  # (``overlapped``)
-        self._spare = {}  # {(interior_registers, interior_ahead, interior_lanes): ``_spare_sm``}
+        self._spare = {}  # {(interior_registers, interior_ahead, interior_prefetch): ``_spare_sm``}
         self._recorded = {}  # the threaded CPU interior's recorded launches (``_cpu_launches``)
         self._views = None  # (``_host_views``)
         with wp.ScopedDevice(self.device):
@@ -569,7 +563,6 @@ class Solver:
         wp = self._wp
         s = self.state
         tabled = self._load_factor is not None or (self.contact is not None and not self.contact.drive.impact)
-        self._lanes()  # (a setting the device cannot take: its error before any capture)
         while steps > 0 and not self.stopped:
             if s.step >= self.n_steps and tabled:  # a prescribed history is tabulated to t_end
                 raise ValueError(f"step {s.step + 1} is out of range: allowed up to n_steps = {self.n_steps} "
@@ -596,7 +589,7 @@ class Solver:
                     side = self.overlapped(not threaded)
                     # (captured again if dt or the launches changed)
                     key = (box, threaded, self._dt2, self.log_energy, side, self.spare_sm, self.interior_registers,
-                           self.interior_ahead, self.interior_lanes, self.fork_at, k)
+                           self.interior_ahead, self.interior_prefetch, self.fork_at, k)
                     if key not in self._graphs:
                         try:
                             self._graphs[key] = self._capture(box, interior=not threaded, steps=k)
@@ -763,7 +756,7 @@ class Solver:
         paid per launch, in part under the GIL."""
         s = self.state
         key = (id(s.u), rows, cols, width, tuple(blocks), float(self._dt2), self.interior_registers,
-               self.interior_ahead, self.interior_lanes, self._slot)
+               self.interior_ahead, self.interior_prefetch, self._slot)
         if key not in self._recorded:
             if len(self._recorded) >= 4 * ACTIVE_CHUNKS:  # (boxes of a grown active region are not used again)
                 self._recorded.clear()
@@ -800,8 +793,7 @@ class Solver:
         ``wp.Launch``)."""
         wp = self._wp
         rows = interior_rows(self.device.is_cpu, j1 - j0, width)
-        lanes = self._lanes()
-        dim = [-(-(j1 - j0) // rows), -(-width // 32) * 32 if lanes else width]  # (lanes: whole warps a row)
+        dim = [-(-(j1 - j0) // rows), width]
         block_dim, max_blocks = INTERIOR_BLOCK, 0
         if stream is not None and self.spare_sm:
             spare_dim, spare_blocks = self._spare_sm()
@@ -809,7 +801,7 @@ class Solver:
                 block_dim, max_blocks = spare_dim, spare_blocks
         self.interior_blocks = (block_dim, max_blocks)  # the last launch's (block size, cap; 0: none)
         with wp.ScopedDevice(self.device):
-            return wp.launch(self._march(), dim=dim, inputs=args + [j0, j1, rows, width, self._ctl, self._slot],
+            return wp.launch(self._march(), dim=dim, inputs=args + [j0, j1, rows, self._ctl, self._slot],
                              stream=stream, block_dim=block_dim, max_blocks=max_blocks, record_cmd=record)
 
     def _spare_sm(self) -> tuple[int, int]:
@@ -822,12 +814,12 @@ class Solver:
         registers: 768 threads at the float32 march's 80 on sm_90, as many warps as an SM holds of it), at most one
         block per SM but one (a grid-stride loop); whichever of the two is dispatched first, an SM stays free
         for the other's block."""
-        key = (self.interior_registers, self.interior_ahead, self.interior_lanes)
+        key = (self.interior_registers, self.interior_ahead, self.interior_prefetch)
         if key not in self._spare:
             wp = self._wp
             self._spare[key] = (INTERIOR_BLOCK, 0)
             kernel = self._march()
-            args = self._interior_args() + [0, 0, 1, 0, self._ctl, 0]
+            args = self._interior_args() + [0, 0, 1, self._ctl, 0]
             overload = kernel.add_overload(kernel.infer_argument_types(args))
             regs = wp.get_cuda_kernel_properties(overload, self.device, INTERIOR_BLOCK)["register_count"]
             for block_dim in range(1024, INTERIOR_BLOCK - 1, -32):  # the largest block an SM holds once
@@ -839,17 +831,13 @@ class Solver:
 
     def _march(self):
         """The march's kernel (``march_kernel``): ``interior_ahead`` nodes ahead, at most ``interior_registers``,
-        ``interior_lanes``."""
-        ahead = self.interior_ahead or interior_ahead_for(self.device.is_cpu, self.problem.numerics.precision)
-        return self._k_elasto.march_kernel(ahead, self.interior_registers or 0, self._lanes())
-
-    def _lanes(self) -> bool:
-        """Whether the march takes columns i -/+ 1 from the lanes beside (``interior_lanes``)."""
-        if self.interior_lanes is None:
-            return interior_lanes_for(self.device.is_cpu, self.problem.numerics.precision)
-        if self.interior_lanes and self.device.is_cpu:
-            raise ValueError("interior_lanes = True: allowed on CUDA only (the CPU has no warp lanes): False or None")
-        return bool(self.interior_lanes)
+        ``interior_prefetch`` rows fetched into L2 ahead."""
+        precision = self.problem.numerics.precision
+        ahead = self.interior_ahead or interior_ahead_for(self.device.is_cpu, precision)
+        prefetch = self.interior_prefetch
+        if prefetch is None:
+            prefetch = 0 if self.device.is_cpu else INTERIOR_PREFETCH_CUDA[precision]
+        return self._k_elasto.march_kernel(ahead, self.interior_registers or 0, prefetch)
 
     def _side_stream(self):
         """The second CUDA stream of ``overlapped`` steps (made at its first use)."""

@@ -374,15 +374,38 @@ def interior_node(u: wp.array2d(dtype=Any), w: wp.array2d(dtype=Any), u_prev: wp
     w_prev[j, i] = w_new
 
 
+PREFETCH_L2 = """
+#if defined(__CUDA_ARCH__)
+asm volatile("prefetch.global.L2 [%0];" :: "l"(wp::address(a, j, i)));
+#endif
+"""
+
+
+@wp.func_native(PREFETCH_L2)
+def prefetch_l2(a: wp.array2d(dtype=wp.float32), j: int, i: int):
+    # CUDA: the line of a[j, i] fetched into L2 (no register waits for it); the CPU: nothing
+    ...
+
+
+@wp.func_native(PREFETCH_L2)
+def prefetch_l2(a: wp.array2d(dtype=wp.float64), j: int, i: int):
+    # the float64 overload
+    ...
+
+
 @wp.func
 def march_rows(u: wp.array2d(dtype=Any), w: wp.array2d(dtype=Any), u_prev: wp.array2d(dtype=Any),
                w_prev: wp.array2d(dtype=Any), j0: int, j1: int, i: int, k2: Any, h: Any, dt2: Any,
-               axisymmetric: int, layer_i: int, layer_j: int, layer_cells: Any, layer_gamma: Any, ahead: int):
+               axisymmetric: int, layer_i: int, layer_j: int, layer_cells: Any, layer_gamma: Any, ahead: int,
+               prefetch: int):
     # interior nodes (j0 .. j1-1, i), level n-1 -> n+1 in place, marching down the column with the 3 x 3
     # neighbourhood of level n in registers (three new values of u and of w a node). `ahead` (1 to 3, a
     # compile-time constant: ``march_kernel``) nodes of the column are loaded ahead of the node being updated, so
     # that their latency overlaps the work of the nodes before (the compiler cannot move a load above a store it
-    # cannot prove to be to another array); rows past the grid's last are clamped to it (loaded, never used)
+    # cannot prove to be to another array); rows past the grid's last are clamped to it (loaded, never used).
+    # `prefetch` (a compile-time constant; 0: none): at node j the lines of node j + prefetch (level n) and
+    # j + prefetch - 1 (level n-1) are fetched into L2 ahead of their loads, which then wait for L2, not for
+    # the DRAM, with no register held for them (CUDA; nothing on the CPU)
     last = u.shape[0] - 1
     zero = h.dtype(0.0)
     ua, ub, uc_, wa, wb, wc_ = row_values(u, w, j0 - 1, i)
@@ -402,6 +425,12 @@ def march_rows(u: wp.array2d(dtype=Any), w: wp.array2d(dtype=Any), u_prev: wp.ar
         uo_p = u_prev[wp.min(j0 + 2, last), i]
         wo_p = w_prev[wp.min(j0 + 2, last), i]
     for j in range(j0, j1):
+        if prefetch > 0:
+            jp = wp.min(j + prefetch, last)
+            prefetch_l2(u, jp, i)
+            prefetch_l2(w, jp, i)
+            prefetch_l2(u_prev, jp - 1, i)
+            prefetch_l2(w_prev, jp - 1, i)
         u_new, w_new = interior_update(ua, ub, uc_, wa, wb, wc_, um, uc, up, wm, wc, wq, da, db, dc, ea, eb, ec,
                                        uo, wo, j, i, k2, h, dt2, axisymmetric, layer_i, layer_j, layer_cells,
                                        layer_gamma)
@@ -426,145 +455,24 @@ def march_rows(u: wp.array2d(dtype=Any), w: wp.array2d(dtype=Any), u_prev: wp.ar
         w_prev[j, i] = w_new
 
 
-@wp.func_native("""
-#if defined(__CUDA_ARCH__)
-return __shfl_sync(0xffffffffu, x, lane);
-#else
-return x;
-#endif
-""")
-def lane_value(x: wp.float32, lane: int) -> wp.float32:
-    # x of lane `lane` of this warp (CUDA; every lane of the warp takes part; the CPU: x)
-    ...
-
-
-@wp.func_native("""
-#if defined(__CUDA_ARCH__)
-long long b = __double_as_longlong(x);
-int lo = __shfl_sync(0xffffffffu, (int)(b & 0xffffffffll), lane);
-int hi = __shfl_sync(0xffffffffu, (int)(b >> 32), lane);
-return __hiloint2double(hi, lo);
-#else
-return x;
-#endif
-""")
-def lane_value(x: wp.float64, lane: int) -> wp.float64:
-    # the float64 overload: its two 32-bit halves shuffled
-    ...
-
-
-@wp.func
-def lane_row(u: wp.array2d(dtype=Any), w: wp.array2d(dtype=Any), j: int, ic: int, halo: int, lane: int):
-    # u, w of row j at this lane's column ic, and at the column beyond the warp (halo) for lanes 0 and 31
-    cu = u[j, ic]
-    cw = w[j, ic]
-    hu = cu
-    hw = cw
-    if lane == 0 or lane == 31:
-        hu = u[j, halo]
-        hw = w[j, halo]
-    return cu, cw, hu, hw
-
-
-@wp.func
-def lane_neighbours(c: Any, hv: Any, lane: int):
-    # (columns i - 1, i, i + 1) of one row from the lanes beside: lanes 0 and 31 take their halo value
-    left = lane_value(c, (lane + 31) % 32)
-    right = lane_value(c, (lane + 1) % 32)
-    if lane == 0:
-        left = hv
-    if lane == 31:
-        right = hv
-    return left, c, right
-
-
-@wp.func
-def lane_values(cu: Any, cw: Any, hu: Any, hw: Any, lane: int):
-    # row_values' six values of a row from lane_row's four
-    ua, ub, uc = lane_neighbours(cu, hu, lane)
-    wa, wb, wc = lane_neighbours(cw, hw, lane)
-    return ua, ub, uc, wa, wb, wc
-
-
-@wp.func
-def march_lanes(u: wp.array2d(dtype=Any), w: wp.array2d(dtype=Any), u_prev: wp.array2d(dtype=Any),
-                w_prev: wp.array2d(dtype=Any), j0: int, j1: int, i: int, store: int, lane: int, k2: Any, h: Any,
-                dt2: Any, axisymmetric: int, layer_i: int, layer_j: int, layer_cells: Any, layer_gamma: Any,
-                ahead: int):
-    # march_rows with each row of level n loaded once a warp: a lane loads its own column (and lanes 0 and 31 the
-    # column beyond the warp) and takes columns i -/+ 1 from the lanes beside (CUDA warp shuffles), where
-    # march_rows loads all three (three loads of the same lines, each of which may go to L2). `ahead` rows are
-    # loaded ahead as those four values and shuffled at their turn; a lane past the update's columns
-    # (store = 0) loads the grid's last column and stores nothing. Arithmetic: march_rows' (interior_update)
-    last = u.shape[0] - 1
-    nx = u.shape[1]
-    zero = h.dtype(0.0)
-    ic = wp.min(i, nx - 1)  # (= i where it stores)
-    halo = ic - 1
-    if lane == 31:
-        halo = wp.min(ic + 1, nx - 1)
-    au, aw, ahu, ahw = lane_row(u, w, j0 - 1, ic, halo, lane)
-    ua, ub, uc_, wa, wb, wc_ = lane_values(au, aw, ahu, ahw, lane)
-    mu, mw, mhu, mhw = lane_row(u, w, j0, ic, halo, lane)
-    um, uc, up, wm, wc, wq = lane_values(mu, mw, mhu, mhw, lane)
-    # rows j + 1 .. j + ahead of level n as loaded (r1, r2, r3), rows j .. j + ahead - 1 of level n-1
-    r1u, r1w, r1hu, r1hw = lane_row(u, w, j0 + 1, ic, halo, lane)
-    uo = u_prev[j0, ic]
-    wo = w_prev[j0, ic]
-    r2u, r2w, r2hu, r2hw, uo2, wo2 = zero, zero, zero, zero, zero, zero
-    r3u, r3w, r3hu, r3hw, uo3, wo3 = zero, zero, zero, zero, zero, zero
-    if ahead >= 2:
-        r2u, r2w, r2hu, r2hw = lane_row(u, w, wp.min(j0 + 2, last), ic, halo, lane)
-        uo2 = u_prev[j0 + 1, ic]
-        wo2 = w_prev[j0 + 1, ic]
-    if ahead == 3:
-        r3u, r3w, r3hu, r3hw = lane_row(u, w, wp.min(j0 + 3, last), ic, halo, lane)
-        uo3 = u_prev[wp.min(j0 + 2, last), ic]
-        wo3 = w_prev[wp.min(j0 + 2, last), ic]
-    for j in range(j0, j1):
-        da, db, dc, ea, eb, ec = lane_values(r1u, r1w, r1hu, r1hw, lane)
-        u_new, w_new = interior_update(ua, ub, uc_, wa, wb, wc_, um, uc, up, wm, wc, wq, da, db, dc, ea, eb, ec,
-                                       uo, wo, j, ic, k2, h, dt2, axisymmetric, layer_i, layer_j, layer_cells,
-                                       layer_gamma)
-        ua, ub, uc_, wa, wb, wc_ = um, uc, up, wm, wc, wq
-        um, uc, up, wm, wc, wq = da, db, dc, ea, eb, ec
-        if ahead == 1:
-            r1u, r1w, r1hu, r1hw = lane_row(u, w, wp.min(j + 2, last), ic, halo, lane)
-            uo = u_prev[wp.min(j + 1, last), ic]
-            wo = w_prev[wp.min(j + 1, last), ic]
-        else:
-            r1u, r1w, r1hu, r1hw, uo, wo = r2u, r2w, r2hu, r2hw, uo2, wo2
-            if ahead == 2:
-                r2u, r2w, r2hu, r2hw = lane_row(u, w, wp.min(j + 3, last), ic, halo, lane)
-                uo2 = u_prev[wp.min(j + 2, last), ic]
-                wo2 = w_prev[wp.min(j + 2, last), ic]
-            else:
-                r2u, r2w, r2hu, r2hw, uo2, wo2 = r3u, r3w, r3hu, r3hw, uo3, wo3
-                r3u, r3w, r3hu, r3hw = lane_row(u, w, wp.min(j + 4, last), ic, halo, lane)
-                uo3 = u_prev[wp.min(j + 3, last), ic]
-                wo3 = w_prev[wp.min(j + 3, last), ic]
-        if store == 1:
-            u_prev[j, ic] = u_new
-            w_prev[j, ic] = w_new
-
-
 @functools.cache
-def march_kernel(ahead: int, max_registers: int = 0, lanes: bool = False):
-    """The interior update with ``ahead`` (1 to 3) nodes a thread loaded ahead (``march_rows``; ``lanes``: with
-    columns i -/+ 1 from the lanes beside, ``march_lanes``, CUDA only), and on CUDA at most ``max_registers``
-    registers a thread (``__maxnreg__``; the compiler spills what does not fit; 0: the compiler's count; ignored on
-    the CPU): a module of its own for each."""
+def march_kernel(ahead: int, max_registers: int = 0, prefetch: int = 0):
+    """The interior update (``march_rows``) with ``ahead`` (1 to 3) nodes a thread loaded ahead, the lines of
+    the node ``prefetch`` rows ahead fetched into L2 (0: none; 2 to 64), and on CUDA at most ``max_registers``
+    registers a thread (``__maxnreg__``; the compiler spills what does not fit; 0: the compiler's count; ignored
+    on the CPU): a module of its own for each."""
     if ahead not in (1, 2, 3):
         raise ValueError(f"ahead = {ahead}: allowed 1, 2 or 3 nodes")
+    if prefetch != 0 and not 2 <= prefetch <= 64:
+        raise ValueError(f"prefetch = {prefetch}: allowed 0 (none) or 2 to 64 rows ahead")
 
     def advance_interior(pu: wp.uint64, pw: wp.uint64, pu_prev: wp.uint64, pw_prev: wp.uint64, ny: int, nx: int,
                          k2: Any, h: Any, dt2: Any, axisymmetric: int, layer_i: int, layer_j: int,
                          layer_cells: Any, layer_gamma: Any, first_row: int, last_row: int, rows: int,
-                         columns: int, ctl: wp.array(dtype=wp.int32), slot: int):
-        # the interior nodes (2 <= j <= ny-3, 2 <= i <= nx-3) of rows [first_row, last_row) and `columns` columns
-        # from column 2, level n-1 -> n+1 in place (u, w: level n; u_prev, w_prev: level n-1 in, n+1 out),
-        # launched over (ceil((last_row - first_row) / rows), columns; lanes: rounded up to a multiple of 32, so
-        # that a warp is 32 columns of one block of rows): each thread marches down `rows` rows of its column
+                         ctl: wp.array(dtype=wp.int32), slot: int):
+        # the interior nodes (2 <= j <= ny-3, 2 <= i <= nx-3) of rows [first_row, last_row), level n-1 -> n+1 in
+        # place (u, w: level n; u_prev, w_prev: level n-1 in, n+1 out), launched over (ceil((last_row -
+        # first_row) / rows), columns - 2) from column 2: each thread marches down `rows` rows of its column
         # (``march_rows``). Each node reads level n around it and only its own level n-1, so blocks of rows are
         # independent. The four ny x nx arrays (contiguous) come as pointers and are made here with one shape:
         # they share one row stride and a known column step, so a row's address serves all four and the
@@ -573,17 +481,11 @@ def march_kernel(ahead: int, max_registers: int = 0, lanes: bool = False):
             return
         jb, ib = wp.tid()
         j0 = first_row + jb * rows
-        u = wp.array(ptr=pu, shape=(ny, nx), dtype=type(h))
-        w = wp.array(ptr=pw, shape=(ny, nx), dtype=type(h))
-        u_prev = wp.array(ptr=pu_prev, shape=(ny, nx), dtype=type(h))
-        w_prev = wp.array(ptr=pw_prev, shape=(ny, nx), dtype=type(h))
-        if wp.static(lanes):
-            march_lanes(u, w, u_prev, w_prev, j0, wp.min(j0 + rows, last_row), 2 + ib, wp.where(ib < columns, 1, 0),
-                        ib % 32, k2, h, dt2, axisymmetric, layer_i, layer_j, layer_cells, layer_gamma,
-                        wp.static(ahead))
-        else:
-            march_rows(u, w, u_prev, w_prev, j0, wp.min(j0 + rows, last_row), 2 + ib, k2, h, dt2, axisymmetric,
-                       layer_i, layer_j, layer_cells, layer_gamma, wp.static(ahead))
+        march_rows(wp.array(ptr=pu, shape=(ny, nx), dtype=type(h)), wp.array(ptr=pw, shape=(ny, nx), dtype=type(h)),
+                   wp.array(ptr=pu_prev, shape=(ny, nx), dtype=type(h)),
+                   wp.array(ptr=pw_prev, shape=(ny, nx), dtype=type(h)), j0, wp.min(j0 + rows, last_row), 2 + ib,
+                   k2, h, dt2, axisymmetric, layer_i, layer_j, layer_cells, layer_gamma, wp.static(ahead),
+                   wp.static(prefetch))
 
     return wp.kernel(advance_interior, module="unique", enable_backward=False,
                      cuda_max_registers=max_registers or None)
