@@ -126,7 +126,10 @@
 #   bash benchmarks/gpu_session.sh s16     the march fetching the lines rows ahead into L2: every march build's GPU test,
 #                                            the interior alone at 1.6e7 and 1e8 (2, 3 ahead; prefetch 4, 8, 16 rows)
 #                                            beside the stencil-free traffic, without and with prefetch (--ceiling 0 8)
-#   bash benchmarks/gpu_session.sh s16-step the contact step, the march without and with prefetch, 1e4 .. 1e8
+#   bash benchmarks/gpu_session.sh s16-rows the prefetch's distance: 1, 2, 3 ahead with 2 to 6 rows, at 1e6 .. 1e8
+#   bash benchmarks/gpu_session.sh s16-step the contact step, the march without the prefetch (float32 3 ahead, float64 2:
+#                                            the defaults before) and with it (1 and 2 ahead, 4 rows), 1e4 .. 1e8
+#   bash benchmarks/gpu_session.sh s16-tests every march build's GPU test and the spare-SM ones (the defaults' builds)
 #   bash benchmarks/gpu_session.sh runs6    where a whole run's time goes (run_profile.py: the sphere at 20, 40, 80 cells/H,
 #                                            graphs of several steps against one step a graph: captures, reads, checks)
 # (on the GPU host, warp importable: benchmarks/gpu_site.sh packs it into two upload parts; each part fits one 10-minute device call; .baseline is made here before the
@@ -457,10 +460,16 @@ axisymmetric and not random and not wide)" 16
       timeout 360 python3 benchmarks/interior_rows.py --device cuda --sizes 1.6e7 1e8 --ceiling 0 8 \
         --interior march+2 march+3 march+2p4 march+2p8 march+2p16 march+3p4 march+3p8 march+3p16 2>&1 \
         | grep -v "^Module\|^Warp" | tee "$out/interior-rows16.log" | grep -E "^device|^\| [0-9]" ;;
+    s16-rows)
+      timeout 300 python3 benchmarks/interior_rows.py --device cuda --sizes 1e6 4e6 1.6e7 1e8 \
+        --interior march+2p2 march+2p3 march+2p4 march+2p6 march+1p4 march+3p2 2>&1 | grep -v "^Module\|^Warp" \
+        | tee "$out/interior-rows16b.log" | grep -E "^device|^\| [0-9]" ;;
     s16-step)
-      timeout 250 python3 benchmarks/bench_step.py --device cuda --scene contact --repeats 3 --min-block 0.1 \
-        --eager-up-to 0 --sizes 1e4 2e5 1.6e7 1e8 --copy-mib 1024 --interior march march+2p8 march+3p8 2>&1 \
-        | grep -v "^Module\|^Warp" | tee "$out/bench-contact16.log" | grep -E "^ +[0-9]" ;;
+      timeout 330 python3 benchmarks/bench_step.py --device cuda --scene contact --repeats 3 --min-block 0.1 \
+        --eager-up-to 0 --sizes 1e4 2e5 1e6 1.6e7 1e8 --copy-mib 1024 --interior march+3p0 march+2p0 march+1p4 \
+        march+2p4 2>&1 | grep -v "^Module\|^Warp" | tee "$out/bench-contact16.log" | grep -E "^ +[0-9]" ;;
+    s16-tests)
+      device_tests 200 s16b "every_march_build or leaving_an_sm" 8 ;;
     runs6)
       timeout 150 python3 benchmarks/run_profile.py --device cuda --cells 20 40 80 --graph-steps many one 2>&1 \
         | grep -v "^Module\|^Warp" | tee "$out/run-profile6.log" | head -12 ;;

@@ -44,8 +44,9 @@ INTERIOR_ROWS_CPU = 8
 INTERIOR_ROWS_CUDA = 16
 INTERIOR_THREADS_CUDA = 1 << 16
 INTERIOR_AHEAD_CPU = 1  # nodes a thread of the march loads ahead (``interior_ahead_for``)
-INTERIOR_AHEAD_CUDA = {"float32": 3, "float64": 2}
-INTERIOR_PREFETCH_CUDA = {"float32": 0, "float64": 0}  # rows ahead the march fetches into L2 (0: none)
+INTERIOR_AHEAD_CUDA = {"float32": 1, "float64": 2}
+# rows ahead whose lines the march fetches into L2 (0: none; ``interior_ahead_for``)
+INTERIOR_PREFETCH_CUDA = {"float32": 4, "float64": 4}
 INTERIOR_BLOCK = 256  # threads per block of the interior update
 ENERGY_ROWS_CUDA = 64  # rows of a column one thread of the energy's sums adds up on CUDA (one atomic add each)
 _POOL = None
@@ -63,10 +64,15 @@ def interior_rows(cpu: bool, rows: int, width: int) -> int:
 
 def interior_ahead_for(cpu: bool, precision: str) -> int:
     """Nodes a thread of the interior march loads ahead of the one it updates (``elastodynamics.march_kernel``).
-    CUDA: float32 3 and float64 2, the fastest on an H200 at 1.6e7 and 1e8 points (``interior_rows.py --interior
-    march+1 march+2 march+3``: float32 171.4 against 173.7 / 185.1 us at 1.6e7 with 16 rows a thread, float64
-    292.9 against 298.5 / 319.6 us; docs/performance.md, ninth session). CPU: 1, the fewest registers and
-    instructions; the three are within this 2-core machine's noise (``--device cpu --sizes 1e6``, two runs:
+    CUDA: float32 1 and float64 2, with the lines 4 rows ahead fetched into L2 (``INTERIOR_PREFETCH_CUDA``), the
+    fastest on an H200 (tenth session, docs/performance.md): the interior alone (``interior_rows.py --interior
+    march+2 march+3 march+1p4 march+2p2 march+2p3 march+2p4 march+2p6 march+3p2 ...``) at 1e8 points, 16 rows a
+    thread, float32 936.2 us with 1p4 against 956.7 with 2p4 and 1.02 ms with 3 and no prefetch (the defaults
+    before), float64 1.59 ms with 2p4 against 1.58 with 1p4 and 1.78 with 2 and none; the contact step at 1e8
+    (``bench_step.py --interior march+1p4 march+2p4``) 958.2 against 978.5 us (float32) and 1.53 against 1.58
+    ms (float64). Without the prefetch the best was float32 3, float64 2 (ninth session). CPU: 1, the fewest
+    registers and instructions (the prefetch is nothing there); the three are within this 2-core machine's
+    noise (``--device cpu --sizes 1e6``, two runs:
     float32 17.7-19.5 / 23.4-26.6 / 21.2-24.7 ms with 1 / 2 / 3 ahead, float64 17.8-18.8 / 18.2-28.5 /
     19.6-28.2 ms)."""
     if cpu:
@@ -321,7 +327,8 @@ class Solver:
     # "search" (after the edges, the face body and the condensed tails' kernels, which then run on the whole device
     # and not on the SM the interior leaves free); auto: ``fork_at_for``
     interior_registers = None  # CUDA: at most this many registers a thread of the march (``march_kernel``); None:
-    # the compiler's count (80 / 116, float32 / float64, on sm_90 with 3 / 2 ahead: benchmarks/kernel_registers.py)
+    # the compiler's count (64 / 118, float32 / float64, on sm_90 with 1 / 2 ahead and the prefetch:
+    # benchmarks/kernel_registers.py)
     interior_ahead = None  # nodes a thread of the march loads ahead (1 to 3, ``march_kernel``); None:
     # ``interior_ahead_for`` (by device and precision)
     interior_prefetch = None  # CUDA: rows ahead whose lines the march fetches into L2 (0: none, 2 to 64,
@@ -811,7 +818,7 @@ class Solver:
         dispatched first and keeps every SM busy to its end, so its branch and the search's ran one after the
         other (docs/performance.md, "Two streams on CUDA"). Instead the interior runs in blocks of the largest
         size (a multiple of 32 threads from 256 to 1024) of which one SM holds one at a time (by the kernel's
-        registers: 768 threads at the float32 march's 80 on sm_90, as many warps as an SM holds of it), at most one
+        registers: 1024 threads at the float32 march's 64 on sm_90, 512 at float64's 118), at most one
         block per SM but one (a grid-stride loop); whichever of the two is dispatched first, an SM stays free
         for the other's block."""
         key = (self.interior_registers, self.interior_ahead, self.interior_prefetch)
