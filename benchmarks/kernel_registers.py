@@ -36,7 +36,7 @@ EIATTR_REGCOUNT = 0x2F
 EIATTR_FRAME_SIZE = 0x11
 EIFMT_SVAL = 0x04
 # the builds of the march (``elastodynamics.march_kernel``): nodes loaded ahead (Solver.interior_ahead), a register
-# cap (Solver.interior_registers; 0: none)
+# cap (Solver.interior_registers; 0: none), rows ahead fetched into L2 (Solver.interior_prefetch; 0: none)
 MARCH_BUILDS = ((1, 0, 0), (2, 0, 0), (3, 0, 0), (3, 64, 0), (2, 80, 0), (1, 0, 4), (2, 0, 4))
 
 

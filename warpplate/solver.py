@@ -45,7 +45,8 @@ INTERIOR_ROWS_CUDA = 16
 INTERIOR_THREADS_CUDA = 1 << 16
 INTERIOR_AHEAD_CPU = 1  # nodes a thread of the march loads ahead (``interior_ahead_for``)
 INTERIOR_AHEAD_CUDA = {"float32": 1, "float64": 2}
-# rows ahead whose lines the march fetches into L2 (0: none; ``interior_ahead_for``)
+# rows ahead whose lines the march fetches into L2 on CUDA (0: none; measured with the nodes ahead:
+# ``interior_ahead_for``)
 INTERIOR_PREFETCH_CUDA = {"float32": 4, "float64": 4}
 INTERIOR_BLOCK = 256  # threads per block of the interior update
 ENERGY_ROWS_CUDA = 64  # rows of a column one thread of the energy's sums adds up on CUDA (one atomic add each)
@@ -71,7 +72,7 @@ def interior_ahead_for(cpu: bool, precision: str) -> int:
     before), float64 1.59 ms with 2p4 against 1.58 with 1p4 and 1.78 with 2 and none; the contact step at 1e8
     (``bench_step.py --interior march+1p4 march+2p4``) 958.2 against 978.5 us (float32) and 1.53 against 1.58
     ms (float64). Without the prefetch the best was float32 3, float64 2 (ninth session). CPU: 1, the fewest
-    registers and instructions (the prefetch is nothing there); the three are within this 2-core machine's
+    registers and instructions (the prefetch compiles to nothing there); the three are within this 2-core machine's
     noise (``--device cpu --sizes 1e6``, two runs:
     float32 17.7-19.5 / 23.4-26.6 / 21.2-24.7 ms with 1 / 2 / 3 ahead, float64 17.8-18.8 / 18.2-28.5 /
     19.6-28.2 ms)."""
