@@ -68,3 +68,17 @@ def test_the_free_sm_is_left_below_its_size():
     assert s.spare_sm is True
     s.spare_sm = False
     assert s.spare_sm is False and Solver.spare_sm == "auto"
+
+
+def test_the_benchmarks_interior_choices():
+    """``--interior`` of the benchmarks (``bench_step.interior_choice``): march[+K][pP][@R] maps to
+    (interior_ahead, interior_registers, interior_prefetch), None where the solver's own; out-of-range values are
+    refused (None), so the script's error names them."""
+    from benchmarks.bench_step import interior_choice
+
+    assert interior_choice("march") == (None, None, None)
+    assert interior_choice("march+1p4") == (1, None, 4)
+    assert interior_choice("march+2p0@80") == (2, 80, 0)
+    assert interior_choice("marchp4") == (None, None, 4)
+    for bad in ("march+4", "march+2p1", "march+2p65", "march@15", "march@256", "march@80p4", "lanes+2"):
+        assert interior_choice(bad) is None, bad
