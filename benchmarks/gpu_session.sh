@@ -123,6 +123,8 @@
 #                                            test, then the interior alone at 1.6e7 and 1e8 (march and lanes, 1-3 ahead,
 #                                            register caps) beside its memory traffic without the stencil (--ceiling)
 #                                            (s15 ran at 4eb2c6f, which had the lanes: Solver.interior_lanes)
+#   (from s16 on, march+K is the march with the solver's prefetch and march+Kp0 without it; the parts before ran
+#    at trees without the prefetch, where march+K was march+Kp0 of this tree)
 #   bash benchmarks/gpu_session.sh s16     the march fetching the lines rows ahead into L2: every march build's GPU test,
 #                                            the interior alone at 1.6e7 and 1e8 (2, 3 ahead; prefetch 4, 8, 16 rows)
 #                                            beside the stencil-free traffic, without and with prefetch (--ceiling 0 8)
@@ -458,7 +460,7 @@ axisymmetric and not random and not wide)" 16
     s16)
       device_tests 200 s16 "every_march_build" 10
       timeout 360 python3 benchmarks/interior_rows.py --device cuda --sizes 1.6e7 1e8 --ceiling 0 8 \
-        --interior march+2 march+3 march+2p4 march+2p8 march+2p16 march+3p4 march+3p8 march+3p16 2>&1 \
+        --interior march+2p0 march+3p0 march+2p4 march+2p8 march+2p16 march+3p4 march+3p8 march+3p16 2>&1 \
         | grep -v "^Module\|^Warp" | tee "$out/interior-rows16.log" | grep -E "^device|^\| [0-9]" ;;
     s16-rows)
       timeout 300 python3 benchmarks/interior_rows.py --device cuda --sizes 1e6 4e6 1.6e7 1e8 \

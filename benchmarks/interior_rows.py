@@ -19,6 +19,7 @@ at most 768 threads of the float32 march's 80 registers, 512 of float64's 116: `
 """
 
 import argparse
+import functools
 import os
 import sys
 from typing import Any
@@ -30,42 +31,39 @@ from benchmarks.bench_step import (INTERIOR_HELP, build_solver, configure_interi
 
 CHOICES = (1, 2, 4, 8, 16, 32)
 LAUNCHES = 10  # launches per timed call (one graph on CUDA)
-_STREAM = None
 
 
+@functools.cache
 def stream_kernel():
     """The march's memory traffic without its stencil (``--ceiling``): each thread down `rows` rows of its
     column, a node reading u, w, u_prev, w_prev and writing u_prev, w_prev (6 values: the bound's count) with no
     neighbours and no arithmetic to speak of: what this access pattern allows on the device; `prefetch` > 0:
     with the lines `prefetch` rows ahead fetched into L2 (``elastodynamics.prefetch_l2``, as the march's)."""
-    global _STREAM
-    if _STREAM is None:
-        import warp as wp
+    import warp as wp
 
-        from warpplate.kernels.elastodynamics import prefetch_l2
+    from warpplate.kernels.elastodynamics import prefetch_l2
 
-        def stream_rows(pu: wp.uint64, pw: wp.uint64, pu_prev: wp.uint64, pw_prev: wp.uint64, ny: int, nx: int,
-                        h: Any, first_row: int, last_row: int, rows: int, prefetch: int):
-            jb, ib = wp.tid()
-            u = wp.array(ptr=pu, shape=(ny, nx), dtype=type(h))
-            w = wp.array(ptr=pw, shape=(ny, nx), dtype=type(h))
-            u_prev = wp.array(ptr=pu_prev, shape=(ny, nx), dtype=type(h))
-            w_prev = wp.array(ptr=pw_prev, shape=(ny, nx), dtype=type(h))
-            i = 2 + ib
-            j0 = first_row + jb * rows
-            for j in range(j0, wp.min(j0 + rows, last_row)):
-                if prefetch > 0:
-                    jp = wp.min(j + prefetch, ny - 1)
-                    prefetch_l2(u, jp, i)
-                    prefetch_l2(w, jp, i)
-                    prefetch_l2(u_prev, jp, i)
-                    prefetch_l2(w_prev, jp, i)
-                # (level n+1 = 2 u^n - u^{n-1}: bounded under repeats, as the march's)
-                u_prev[j, i] = h.dtype(2.0) * u[j, i] - u_prev[j, i]
-                w_prev[j, i] = h.dtype(2.0) * w[j, i] - w_prev[j, i]
+    def stream_rows(pu: wp.uint64, pw: wp.uint64, pu_prev: wp.uint64, pw_prev: wp.uint64, ny: int, nx: int,
+                    h: Any, first_row: int, last_row: int, rows: int, prefetch: int):
+        jb, ib = wp.tid()
+        u = wp.array(ptr=pu, shape=(ny, nx), dtype=type(h))
+        w = wp.array(ptr=pw, shape=(ny, nx), dtype=type(h))
+        u_prev = wp.array(ptr=pu_prev, shape=(ny, nx), dtype=type(h))
+        w_prev = wp.array(ptr=pw_prev, shape=(ny, nx), dtype=type(h))
+        i = 2 + ib
+        j0 = first_row + jb * rows
+        for j in range(j0, wp.min(j0 + rows, last_row)):
+            if prefetch > 0:
+                jp = wp.min(j + prefetch, ny - 1)
+                prefetch_l2(u, jp, i)
+                prefetch_l2(w, jp, i)
+                prefetch_l2(u_prev, jp, i)
+                prefetch_l2(w_prev, jp, i)
+            # (level n+1 = 2 u^n - u^{n-1}: bounded under repeats, as the march's)
+            u_prev[j, i] = h.dtype(2.0) * u[j, i] - u_prev[j, i]
+            w_prev[j, i] = h.dtype(2.0) * w[j, i] - w_prev[j, i]
 
-        _STREAM = wp.kernel(stream_rows, module="unique", enable_backward=False)
-    return _STREAM
+    return wp.kernel(stream_rows, module="unique", enable_backward=False)
 
 
 def time_rows(wp, solver, rows: int, repeats: int, min_block: float, block_dim: int = 256,

@@ -300,8 +300,8 @@ def test_every_march_build_equals_the_solvers_on_gpu(precision):
         p, g = _punch_on_gpu(cells, nx, precision)
         assert interior_rows(False, g.ny - 4, g.nx - 4) == rows
         runs = []
-        for ahead, registers, prefetch in ((None, None, None), (1, None, None), (2, None, None), (3, None, None),
-                                           (3, 64, None), (3, None, 8), (2, None, 8), (3, None, 4), (2, None, 16),
+        for ahead, registers, prefetch in ((None, None, None), (1, None, 0), (2, None, 0), (3, None, 0),
+                                           (3, 64, 0), (3, None, 8), (2, None, 8), (3, None, 4), (2, None, 16),
                                            (1, None, 4), (2, None, 4)):
             s = Solver(p, g)
             s.use_active_region, s.interior_ahead, s.interior_registers = False, ahead, registers

@@ -67,7 +67,7 @@ def interior_ahead_for(cpu: bool, precision: str) -> int:
     """Nodes a thread of the interior march loads ahead of the one it updates (``elastodynamics.march_kernel``).
     CUDA: float32 1 and float64 2, with the lines 4 rows ahead fetched into L2 (``INTERIOR_PREFETCH_CUDA``), the
     fastest on an H200 (tenth session, docs/performance.md): the interior alone (``interior_rows.py --interior
-    march+2 march+3 march+1p4 march+2p2 march+2p3 march+2p4 march+2p6 march+3p2 ...``) at 1e8 points, 16 rows a
+    march+2p0 march+3p0 march+1p4 march+2p2 march+2p3 march+2p4 march+2p6 march+3p2 ...``) at 1e8 points, 16 rows a
     thread, float32 936.2 us with 1p4 against 956.7 with 2p4 and 1.02 ms with 3 and no prefetch (the defaults
     before), float64 1.59 ms with 2p4 against 1.58 with 1p4 and 1.78 with 2 and none; the contact step at 1e8
     (``bench_step.py --interior march+1p4 march+2p4``) 958.2 against 978.5 us (float32) and 1.53 against 1.58
@@ -376,7 +376,7 @@ class Solver:
         self._box = self.grid.shape
         self._face_threads = 1 if self.device.is_cpu else FACE_BLOCK
         self._two_streams, self._side, self._fork = self.device.is_cuda, None, None  # (``overlapped``)
-        self._spare = {}  # {(interior_registers, interior_ahead, interior_prefetch): ``_spare_sm``}
+        self._spare = {}  # {the march's build (``_march``): ``_spare_sm``}
         self._recorded = {}  # the threaded CPU interior's recorded launches (``_cpu_launches``)
         self._views = None  # (``_host_views``)
         with wp.ScopedDevice(self.device):
@@ -596,8 +596,8 @@ class Solver:
                 while self.use_graphs and graphs is None:
                     side = self.overlapped(not threaded)
                     # (captured again if dt or the launches changed)
-                    key = (box, threaded, self._dt2, self.log_energy, side, self.spare_sm, self.interior_registers,
-                           self.interior_ahead, self.interior_prefetch, self.fork_at, k)
+                    key = (box, threaded, self._dt2, self.log_energy, side, self.spare_sm, self._march(),
+                           self.fork_at, k)
                     if key not in self._graphs:
                         try:
                             self._graphs[key] = self._capture(box, interior=not threaded, steps=k)
@@ -763,8 +763,7 @@ class Solver:
         these generic kernels costs ~70 us (their argument types inferred and packed each time), which a step
         paid per launch, in part under the GIL."""
         s = self.state
-        key = (id(s.u), rows, cols, width, tuple(blocks), float(self._dt2), self.interior_registers,
-               self.interior_ahead, self.interior_prefetch, self._slot)
+        key = (id(s.u), rows, cols, width, tuple(blocks), float(self._dt2), self._march(), self._slot)
         if key not in self._recorded:
             if len(self._recorded) >= 4 * ACTIVE_CHUNKS:  # (boxes of a grown active region are not used again)
                 self._recorded.clear()
@@ -822,20 +821,19 @@ class Solver:
         registers: 1024 threads at the float32 march's 64 on sm_90, 512 at float64's 118), at most one
         block per SM but one (a grid-stride loop); whichever of the two is dispatched first, an SM stays free
         for the other's block."""
-        key = (self.interior_registers, self.interior_ahead, self.interior_prefetch)
-        if key not in self._spare:
+        kernel = self._march()
+        if kernel not in self._spare:
             wp = self._wp
-            self._spare[key] = (INTERIOR_BLOCK, 0)
-            kernel = self._march()
+            self._spare[kernel] = (INTERIOR_BLOCK, 0)
             args = self._interior_args() + [0, 0, 1, self._ctl, 0]
             overload = kernel.add_overload(kernel.infer_argument_types(args))
             regs = wp.get_cuda_kernel_properties(overload, self.device, INTERIOR_BLOCK)["register_count"]
             for block_dim in range(1024, INTERIOR_BLOCK - 1, -32):  # the largest block an SM holds once
                 if resident_blocks(regs, block_dim, self.device.arch) == 1:
                     wp.get_cuda_kernel_properties(overload, self.device, block_dim)  # (loaded for it)
-                    self._spare[key] = (block_dim, self.device.sm_count - 1)
+                    self._spare[kernel] = (block_dim, self.device.sm_count - 1)
                     break
-        return self._spare[key]
+        return self._spare[kernel]
 
     def _march(self):
         """The march's kernel (``march_kernel``): ``interior_ahead`` nodes ahead, at most ``interior_registers``,
