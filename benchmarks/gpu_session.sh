@@ -133,10 +133,11 @@
 #                                            the defaults before) and with it (1 and 2 ahead, 4 rows), 1e4 .. 1e8
 #   bash benchmarks/gpu_session.sh s16-tests every march build's GPU test and the spare-SM ones (the defaults' builds)
 #   bash benchmarks/gpu_session.sh s17     the search's stream at the higher priority (Solver.search_priority): its GPU
-#                                            test, then the contact step at 1.6e7 and 1e8 with the
+#                                            test, then the contact step at 1.6e7 with the
 #                                            interior leaving an SM free, over every SM, and over every SM prioritized
 #                                            (forked at the search), then prioritized and forked at the step's start
-#   bash benchmarks/gpu_session.sh s17-small the same contact steps at 1e4, 2e5, 1e6 and 4e6 points
+#   bash benchmarks/gpu_session.sh s17-1e8 the contact step at 1e8 over every SM, without and with the priority
+#   bash benchmarks/gpu_session.sh s17-small the spare, on and priority contact steps at 1e4, 2e5, 1e6 and 4e6 points
 #   bash benchmarks/gpu_session.sh runs6    where a whole run's time goes (run_profile.py: the sphere at 20, 40, 80 cells/H,
 #                                            graphs of several steps against one step a graph: captures, reads, checks)
 # (on the GPU host, warp importable: benchmarks/gpu_site.sh packs it into two upload parts; each part fits one 10-minute device call; .baseline is made here before the
@@ -480,11 +481,15 @@ axisymmetric and not random and not wide)" 16
     s17)
       device_tests 120 s17 "search_priority" 6
       timeout 240 python3 benchmarks/bench_step.py --device cuda --scene contact --repeats 3 --min-block 0.1 \
-        --eager-up-to 0 --sizes 1.6e7 1e8 --copy-mib 1024 --overlap spare on priority 2>&1 \
+        --eager-up-to 0 --sizes 1.6e7 --copy-mib 1024 --overlap spare on priority 2>&1 \
         | grep -v "^Module\|^Warp" | tee "$out/bench-contact17.log" | grep -E "^ +[0-9]"
       timeout 150 python3 benchmarks/bench_step.py --device cuda --scene contact --repeats 3 --min-block 0.1 \
-        --eager-up-to 0 --sizes 1.6e7 1e8 --copy-mib 1024 --overlap priority --fork start 2>&1 \
+        --eager-up-to 0 --sizes 1.6e7 --copy-mib 1024 --overlap priority --fork start 2>&1 \
         | grep -v "^Module\|^Warp" | tee "$out/bench-contact17-start.log" | grep -E "^ +[0-9]" ;;
+    s17-1e8)
+      timeout 300 python3 benchmarks/bench_step.py --device cuda --scene contact --repeats 3 --min-block 0.1 \
+        --eager-up-to 0 --sizes 1e8 --copy-mib 1024 --overlap on priority 2>&1 \
+        | grep -v "^Module\|^Warp" | tee "$out/bench-contact17-1e8.log" | grep -E "^ +[0-9]" ;;
     s17-small)
       timeout 330 python3 benchmarks/bench_step.py --device cuda --scene contact --repeats 3 --min-block 0.1 \
         --eager-up-to 0 --sizes 1e4 2e5 1e6 4e6 --copy-mib 1024 --overlap spare on priority 2>&1 \
