@@ -136,6 +136,8 @@
 #                                            test, then the contact step at 1.6e7 with the
 #                                            interior leaving an SM free, over every SM, and over every SM prioritized
 #                                            (forked at the search), then prioritized and forked at the step's start
+#   bash benchmarks/gpu_session.sh s17-lean the least of s17 (for a short device budget): the contact step at 1.6e7 over
+#                                            every SM without and with the priority, then the priority's GPU test
 #   bash benchmarks/gpu_session.sh s17-1e8 the contact step at 1e8 over every SM, without and with the priority
 #   bash benchmarks/gpu_session.sh s17-small the spare, on and priority contact steps at 1e4, 2e5, 1e6 and 4e6 points
 #   bash benchmarks/gpu_session.sh runs6    where a whole run's time goes (run_profile.py: the sphere at 20, 40, 80 cells/H,
@@ -486,6 +488,11 @@ axisymmetric and not random and not wide)" 16
       timeout 150 python3 benchmarks/bench_step.py --device cuda --scene contact --repeats 3 --min-block 0.1 \
         --eager-up-to 0 --sizes 1.6e7 --copy-mib 1024 --overlap priority --fork start 2>&1 \
         | grep -v "^Module\|^Warp" | tee "$out/bench-contact17-start.log" | grep -E "^ +[0-9]" ;;
+    s17-lean)
+      timeout 150 python3 benchmarks/bench_step.py --device cuda --scene contact --repeats 3 --min-block 0.1 \
+        --eager-up-to 0 --sizes 1.6e7 --copy-mib 1024 --overlap on priority 2>&1 \
+        | grep -v "^Module\|^Warp" | tee "$out/bench-contact17-lean.log" | grep -E "^ +[0-9]"
+      device_tests 120 s17 "search_priority" 6 ;;
     s17-1e8)
       timeout 300 python3 benchmarks/bench_step.py --device cuda --scene contact --repeats 3 --min-block 0.1 \
         --eager-up-to 0 --sizes 1e8 --copy-mib 1024 --overlap on priority 2>&1 \

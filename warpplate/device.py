@@ -8,7 +8,9 @@ from __future__ import annotations
 
 import os
 
-__all__ = ["select_device", "warp_dtype", "numpy_dtype", "prepare_kernels", "resident_blocks", "run_by_node_priority"]
+__all__ = [
+    "select_device", "warp_dtype", "numpy_dtype", "prepare_kernels", "resident_blocks", "run_by_node_priority",
+]
 
 _initialised = False
 

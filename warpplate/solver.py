@@ -651,8 +651,13 @@ class Solver:
                         self._step_body(box, interior=interior)
                         self.state.swap(self.dt)
                         swapped += 1
-                if prioritized:
-                    run_by_node_priority(cap.graph)
+                if prioritized and not run_by_node_priority(cap.graph):
+                    import warnings
+
+                    warnings.warn("warpplate: search_priority needs the CUDA driver library libcuda.so.1, not found "
+                                  "here; the step's graph runs at its launch stream's priority", RuntimeWarning,
+                                  stacklevel=3)
+                    self.search_priority = False
                 graphs[parity] = cap.graph
         finally:
             self.state.swap(self.dt, -swapped)
