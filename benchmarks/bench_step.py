@@ -397,9 +397,11 @@ INTERIOR_HELP = ("march (each thread down rows of a column, as the solver builds
 def interior_choice(name: str) -> tuple[int | None, int | None, int | None] | None:
     """(``Solver.interior_ahead``, ``Solver.interior_registers``, ``Solver.interior_prefetch``) for an
     ``--interior`` choice (None: the solver's own), or None where ``name`` is not one (``INTERIOR_HELP``)."""
+    from warpplate.kernels.elastodynamics import prefetch_allowed
+
     m = INTERIOR_CHOICE.fullmatch(name)
     if (m is None or (m[3] is not None and not 16 <= int(m[3]) <= 255)
-            or (m[2] is not None and int(m[2]) != 0 and not 2 <= int(m[2]) <= 64)):
+            or (m[2] is not None and not prefetch_allowed(int(m[2])))):
         return None
     return (int(m[1]) if m[1] else None), (int(m[3]) if m[3] else None), (int(m[2]) if m[2] else None)
 

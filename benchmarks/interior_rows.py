@@ -116,7 +116,9 @@ def main(argv=None) -> int:
     for name in a.interior:
         if interior_choice(name) is None:
             p.error(f"--interior {name!r} is out of range: allowed {INTERIOR_HELP}")
-    if any(c != 0 and not 2 <= c <= 64 for c in a.ceiling or []):
+    from warpplate.kernels.elastodynamics import prefetch_allowed
+
+    if not all(prefetch_allowed(c) for c in a.ceiling or []):
         p.error(f"--ceiling {a.ceiling}: allowed 0 (no prefetch) or 2 to 64 rows ahead")
     import warp as wp
 
@@ -140,9 +142,9 @@ def main(argv=None) -> int:
         for prec in a.precision:
             s = build_solver(int(size), prec, "axisymmetric", a.device)
             fill_random(s)
-            ceilings = [] if a.ceiling is None else [f"ceiling p{c}" for c in a.ceiling or [0]]
-            for interior, block in ((i, b) for i in a.interior + ceilings for b in a.block_dims):
-                ceiling = int(interior.split("p")[-1]) if interior.startswith("ceiling") else None
+            kernels = [(i, None) for i in a.interior]
+            kernels += [] if a.ceiling is None else [(f"ceiling p{c}", c) for c in a.ceiling or [0]]
+            for (interior, ceiling), block in ((k, b) for k in kernels for b in a.block_dims):
                 configure_interior(s, "march" if ceiling is not None else interior)
                 times = {}
                 for r in CHOICES:

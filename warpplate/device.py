@@ -97,7 +97,7 @@ CU_GRAPH_INSTANTIATE_FLAGS = 1 | 8  # CUDA_GRAPH_INSTANTIATE_FLAG_AUTO_FREE_ON_L
 
 
 def run_by_node_priority(graph) -> bool:
-    """Instantiate a captured CUDA ``graph`` (``wp.ScopedCapture(...).graph``) so that each kernel node runs at
+    """Instantiate a captured CUDA ``graph`` (``wp.ScopedCapture(...).graph``, not yet launched) so that each kernel node runs at
     the priority of the stream it was captured on: Warp instantiates a graph to run at its launch stream's
     priority, and the driver's USE_NODE_PRIORITY flag makes the block scheduler dispatch a higher-priority node's
     blocks ahead of a lower one's that are waiting. Returns False (the graph left to Warp) where the CUDA driver
@@ -117,7 +117,5 @@ def run_by_node_priority(graph) -> bool:
         result = instantiate(ctypes.byref(executable), graph.graph, CU_GRAPH_INSTANTIATE_FLAGS)
     if result != 0:
         raise RuntimeError(f"cuGraphInstantiateWithFlags failed (CUresult {result})")
-    if graph.graph_exec is not None:  # (Warp's own, were it made already: destroyed with the graph otherwise)
-        wp._src.context.runtime.core.wp_cuda_graph_exec_destroy(graph.device.context, graph.graph_exec)
-    graph.graph_exec = executable  # (Warp launches it, and destroys it with the graph)
-    return True
+    graph.graph_exec = executable  # (before its first launch, where Warp would make its own: Warp launches this
+    return True  # one, and destroys it with the graph)

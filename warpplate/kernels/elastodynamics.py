@@ -455,6 +455,11 @@ def march_rows(u: wp.array2d(dtype=Any), w: wp.array2d(dtype=Any), u_prev: wp.ar
         w_prev[j, i] = w_new
 
 
+def prefetch_allowed(prefetch: int) -> bool:
+    # the march's L2 prefetch distance in rows: 0 (none) or 2 to 64 (``march_kernel``)
+    return prefetch == 0 or 2 <= prefetch <= 64
+
+
 @functools.cache
 def march_kernel(ahead: int, max_registers: int = 0, prefetch: int = 0):
     """The interior update (``march_rows``) with ``ahead`` (1 to 3) nodes a thread loaded ahead, the lines of
@@ -463,7 +468,7 @@ def march_kernel(ahead: int, max_registers: int = 0, prefetch: int = 0):
     on the CPU): a module of its own for each."""
     if ahead not in (1, 2, 3):
         raise ValueError(f"ahead = {ahead}: allowed 1, 2 or 3 nodes")
-    if prefetch != 0 and not 2 <= prefetch <= 64:
+    if not prefetch_allowed(prefetch):
         raise ValueError(f"prefetch = {prefetch}: allowed 0 (none) or 2 to 64 rows ahead")
 
     def advance_interior(pu: wp.uint64, pw: wp.uint64, pu_prev: wp.uint64, pw_prev: wp.uint64, ny: int, nx: int,
