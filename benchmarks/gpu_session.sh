@@ -140,8 +140,9 @@
 #                                            every SM without and with the priority, then the priority's GPU test
 #   bash benchmarks/gpu_session.sh s17-1e8 the contact step at 1e8 over every SM, without and with the priority
 #   bash benchmarks/gpu_session.sh s17-small the spare, on and priority contact steps at 1e4, 2e5, 1e6 and 4e6 points
-#   bash benchmarks/gpu_session.sh s18     the contact step at 1.6e7 over every SM without and with the priority, the
-#                                            condensed tail's chunks of 4, 8, 16, 32 nodes at 2e5 (float64), the priority test
+#   bash benchmarks/gpu_session.sh s18     the contact step at 1.6e7 over every SM without and with the priority; at
+#                                            2e5 the search's phases (float64 direct) and the step here and in .baseline
+#                                            (the tail's summary in groups), the tail's chunks of 4 to 32 nodes; the priority test
 #   bash benchmarks/gpu_session.sh runs6    where a whole run's time goes (run_profile.py: the sphere at 20, 40, 80 cells/H,
 #                                            graphs of several steps against one step a graph: captures, reads, checks)
 # (on the GPU host, warp importable: benchmarks/gpu_site.sh packs it into two upload parts; each part fits one 10-minute device call; .baseline is made here before the
@@ -507,7 +508,16 @@ axisymmetric and not random and not wide)" 16
       timeout 150 python3 benchmarks/bench_step.py --device cuda --scene contact --repeats 3 --min-block 0.1 \
         --eager-up-to 0 --sizes 1.6e7 --copy-mib 1024 --overlap on priority 2>&1 \
         | grep -v "^Module\|^Warp" | tee "$out/bench-contact18-priority.log" | grep -E "^ +[0-9]"
-      timeout 120 python3 benchmarks/bench_step.py --device cuda --scene contact --repeats 3 --min-block 0.1 \
+      for tree in "$here" "$here/.baseline"; do
+        tag=$([ "$tree" = "$here" ] && echo here || echo baseline)
+        (cd "$tree" && PYTHONPATH=$PWD:${PYTHONPATH:-} timeout 100 python3 benchmarks/search_phases.py --device cuda \
+          --sizes 2e5 --precision float64 --face-solve direct --steps 30 2>&1) | grep -v "^Module\|^Warp" \
+          | tee "$out/search-phases18-$tag.log" | grep -E "^ +[0-9]"
+        (cd "$tree" && PYTHONPATH=$PWD:${PYTHONPATH:-} timeout 100 python3 benchmarks/bench_step.py --device cuda \
+          --scene contact --repeats 3 --min-block 0.1 --eager-up-to 0 --sizes 2e5 --copy-mib 1024 2>&1) \
+          | grep -v "^Module\|^Warp" | tee "$out/bench-contact18-2e5-$tag.log" | grep -E "^ +[0-9]"
+      done
+      timeout 100 python3 benchmarks/bench_step.py --device cuda --scene contact --repeats 3 --min-block 0.1 \
         --eager-up-to 0 --sizes 2e5 --precision float64 --copy-mib 1024 --tail on@4 on@8 on@16 on@32 2>&1 \
         | grep -v "^Module\|^Warp" | tee "$out/bench-contact18-tail.log" | grep -E "^ +[0-9]"
       device_tests 120 s18 "search_priority" 6 ;;

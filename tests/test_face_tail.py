@@ -56,6 +56,36 @@ def test_tail_solve_equals_a_dense_solve(case, poisson, head, chunk):
     assert err < 1e-12
 
 
+def test_a_tail_nodes_chunk_is_found_by_arithmetic():
+    """The kernels find a tail node's chunk as floor(((t + 1) P - 1) / n) (``surfaces.tail_chunk``), not from a
+    table: it must be the chunk whose ``starts`` range holds the node, for every node, for tails of many lengths
+    cut into chunks of 2 to 64 nodes (2 to 92 chunks)."""
+    import warp as wp
+
+    from warpplate.kernels import surfaces
+
+    @wp.kernel(module="unique")
+    def chunk_of(nodes: int, chunks: int, out: wp.array(dtype=wp.int32)):
+        t = wp.tid()
+        out[t] = surfaces.tail_chunk(t, nodes, chunks)
+
+    _, s = _solver(cells=40)
+    band = s._band.numpy()[0].astype(np.float64)
+    m = s.grid.nx - 1
+    counts = set()
+    for head in (2, 3, 40, 101):
+        for chunk in (2, 3, 5, 16, 64):
+            if m - head < 2 * chunk:
+                continue
+            tail = FaceTail(band, head, m, chunk_nodes=chunk)
+            out = wp.zeros(tail.nodes, dtype=wp.int32, device="cpu")
+            wp.launch(chunk_of, dim=tail.nodes, inputs=[tail.nodes, tail.chunks, out], device="cpu")
+            expected = np.repeat(np.arange(tail.chunks), np.diff(tail.starts))
+            np.testing.assert_array_equal(out.numpy(), expected)
+            counts.add(tail.chunks)
+    assert min(counts) == 2 and max(counts) > 64 and len(counts) > 10
+
+
 def test_short_tails_are_refused():
     _, s = _solver()
     band = s._band.numpy()[0].astype(np.float64)

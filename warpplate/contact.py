@@ -86,7 +86,6 @@ class _DeviceTail:
         with wp.ScopedDevice(solver.device):
             self.coef = wp.array(tail.coef, dtype=wp.float64)
             self.starts = wp.array(tail.starts.astype(np.int32), dtype=wp.int32)
-            self.chunk_of = wp.array(tail.chunk_of, dtype=wp.int32)
             self.rinv = wp.array(tail.rinv, dtype=wp.float64)
             self.y = wp.zeros((tail.nodes, 2), dtype=wp.float64)
             self.g = wp.zeros(4 * tail.chunks, dtype=wp.float64)  # y at the chunks' ends (first, last)
@@ -223,7 +222,6 @@ class Contact:
             self._table = (wp.zeros(1, dtype=wp.float64) if self.drive.impact
                            else s.time_table(self.drive.penetration))
             self._no_tail_y = wp.zeros((1, 2), dtype=wp.float64)  # (arguments not read without a tail)
-            self._no_chunks = wp.zeros(1, dtype=wp.int32)
         self._head = _face_tail.tail_start(x, p.observe)  # the condensed tail's first node (``tail``)
         self._tails = {}  # {(face nodes the solve moves, chunk nodes): its _DeviceTail}
 
@@ -252,8 +250,7 @@ class Contact:
                       s._k2, self._in_contact, self._shape, self._ind, self._table, wp.float64(dt2_m),
                       int(self.drive.impact), self._stress, self._gap, self._verdict, self._cnt, self._seen, self._x,
                       wp.float64(s.problem.observe), wp.float64(self.mirror_factor), self._clock,
-                      0 if tail is None else tail.head, self._no_tail_y if tail is None else tail.y,
-                      self._no_chunks if tail is None else tail.chunk_of])
+                      0 if tail is None else tail.head, self._no_tail_y if tail is None else tail.y])
 
     def face_body(self, u, w):
         """The launches before the one-block search: the body's part of the face forces
@@ -273,7 +270,7 @@ class Contact:
                 self.tail_interfaces(t)
             if tail.bottom is not None:
                 b = tail.bottom
-                wp.launch(ks.tail_write, dim=b.y.shape[0], inputs=[u, w, b.coef, b.chunk_of, b.y, b.z, 1, s._ctl,
+                wp.launch(ks.tail_write, dim=b.y.shape[0], inputs=[u, w, b.coef, b.y, b.z, 1, s._ctl,
                                                                       s._slot])
         return tail
 

@@ -53,7 +53,8 @@ def tail_start(x: np.ndarray, observe: float) -> int:
 
 class FaceTail:
     """The set-up of the condensed tail [head, m) of a face: ``coef`` (per tail node, ``COEF`` float64), the
-    chunks (``starts``, P + 1 node offsets from ``head``, and ``chunk_of`` each tail node) and ``rinv`` (R^-1,
+    chunks (``starts``, P + 1 node offsets from ``head``: chunk c is [floor(c n / P), floor((c + 1) n / P)), so
+    that a kernel finds a node's chunk by arithmetic, ``surfaces.tail_chunk``) and ``rinv`` (R^-1,
     4P x 4P; P: as many chunks of at least ``chunk_nodes`` nodes as fit, at most MAX_CHUNKS), from the face's
     band (``Solver._band[side]``, float64) and the widths. ``head`` = 0: the whole face (a free bottom, which no contact touches: T is its solution, S = 0), with ``fixed`` = the components of node
     0 that are prescribed (the axis' or mirror's u; both on a full-width grid's fixed first node), held at 0."""
@@ -69,7 +70,6 @@ class FaceTail:
         self.head, self.m, self.nodes = head, m, n
         p = self.chunks = max(1, min(MAX_CHUNKS, n // chunk_nodes))
         self.starts = (np.arange(p + 1) * n) // p  # chunk c: tail nodes [starts[c], starts[c+1]), chunk_nodes+ each
-        self.chunk_of = np.repeat(np.arange(p), np.diff(self.starts)).astype(np.int32)
         # the tail's blocks (the coupling to the fixed node m removed: its value is in d)
         k = np.arange(head, m)
         blk = lambda d: np.stack([np.stack([band[k, 6 * o + 3 * c + d] for c in (0, 1)], -1)  # noqa: E731

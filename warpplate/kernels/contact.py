@@ -32,6 +32,9 @@ from .surfaces import DISPLACEMENT, TRACTION, band_force, face_body_in_block, fa
 
 wp.set_module_options({"enable_backward": False})  # no adjoints: compile the forward kernels only
 
+SUMMARY_AHEAD = wp.constant(2)  # tail nodes a thread of the search writes, then tests, at once (nodes `threads` apart)
+SummaryGroup = wp.types.vector(length=2, dtype=wp.float64)  # a value of each node of such a group
+
 # ind slots
 P = wp.constant(0)  # penetration at level n
 P_PREV = wp.constant(1)  # at level n - 1
@@ -177,7 +180,6 @@ def search_contact_kernel(direct: bool, timed: bool = False, held: int = 0, cond
         clock: wp.array(dtype=wp.int64),
         head: int,
         tail_y: wp.array2d(dtype=wp.float64),
-        chunk_of: wp.array(dtype=wp.int32),
     ):
         # The contact part of one step in one block (dim = block_dim; one thread on the CPU), after face_body_force
         # (body_here = 1: the face body computed here first, ``face_body_in_block``).
@@ -414,39 +416,58 @@ def search_contact_kernel(direct: bool, timed: bool = False, held: int = 0, cond
         # (the accepted set is the last trial's: its summary is that trial's)
         beyond = int(0)
         if closed == 1 and failed == 0:  # the tail from x_{head-1}, then its nodes' part of the summary
+            # (SUMMARY_AHEAD nodes a thread at a time, t0 + q threads: the group's loads are issued before its stores,
+            # which the compiler may not move them past, so that a group waits for memory once, not once a node)
             x0 = wp.float64(u[0, head - 1])
             x1 = wp.float64(w[0, head - 1])
-            t = lane
-            while t < tail_y.shape[0]:
-                v0, v1 = tail_value(tail, chunk_of, tail_y, tail_z, t, x0, x1)
-                u[0, head + t] = h.dtype(v0)
-                w[0, head + t] = h.dtype(v1)
-                if not (wp.isfinite(v0) and wp.isfinite(v1)):
-                    failed = 1
-                t = t + threads
+            n_tail = tail_y.shape[0]
+            t0 = lane
+            while t0 < n_tail:
+                v0s = SummaryGroup()
+                v1s = SummaryGroup()
+                for q in range(SUMMARY_AHEAD):
+                    v0, v1 = tail_value(tail, tail_y, tail_z, wp.min(t0 + q * threads, n_tail - 1), x0, x1)
+                    v0s[q] = v0
+                    v1s[q] = v1
+                for q in range(SUMMARY_AHEAD):
+                    t = t0 + q * threads
+                    if t < n_tail:
+                        u[0, head + t] = h.dtype(v0s[q])
+                        w[0, head + t] = h.dtype(v1s[q])
+                        if not (wp.isfinite(v0s[q]) and wp.isfinite(v1s[q])):
+                            failed = 1
+                t0 = t0 + SUMMARY_AHEAD * threads
             block_sync()
             big = h.dtype(1.0e30)
             sxx = -big
             at = int(1 << 30)
             over = -big
             pen = int(0)
-            i = head - 1 + lane
-            while i < nx:
-                if i < nx - 1:
+            i0 = head - 1 + lane
+            while i0 < nx:
+                sxxs = SummaryGroup()
+                gaps = SummaryGroup()
+                for q in range(SUMMARY_AHEAD):
+                    i = wp.min(i0 + q * threads, nx - 2)  # (the far edge's fixed node nx - 1 has neither)
                     a, b, c, d = stress_at(u, w, 0, i, k2, h, axisymmetric, mirror)
-                    if a > sxx:
-                        sxx = a
-                        at = i
-                if i >= head:
-                    g = -big
+                    sxxs[q] = wp.float64(a)
+                    gaps[q] = wp.float64(h.dtype(p_new - wp.float64(shape[i])) - w[0, i])
+                for q in range(SUMMARY_AHEAD):
+                    i = i0 + q * threads
                     if i < nx - 1:
-                        g = h.dtype(p_new - wp.float64(shape[i])) - w[0, i]
-                        over = wp.max(over, g)
-                        if g > tol_gap:
-                            pen = pen + 1
-                    stress[i] = zero
-                    gap[i] = g
-                i = i + threads
+                        if h.dtype(sxxs[q]) > sxx:
+                            sxx = h.dtype(sxxs[q])
+                            at = i
+                    if i >= head and i < nx:
+                        g = -big
+                        if i < nx - 1:
+                            g = h.dtype(gaps[q])
+                            over = wp.max(over, g)
+                            if g > tol_gap:
+                                pen = pen + 1
+                        stress[i] = zero
+                        gap[i] = g
+                i0 = i0 + SUMMARY_AHEAD * threads
             part = vec12d(wp.float64(0.0), wp.float64(0.0), wp.float64(failed), wp.float64(0.0), wp.float64(-1.0e30),
                           wp.float64(-1.0e30), wp.float64(over), wp.float64(sxx), wp.float64(0.0), wp.float64(at),
                           wp.float64(pen), wp.float64(0.0))

@@ -1003,11 +1003,18 @@ def tail_interfaces(
 
 
 @wp.func
-def tail_value(coef: wp.array2d(dtype=wp.float64), chunk_of: wp.array(dtype=wp.int32), y: wp.array2d(dtype=wp.float64),
-               z: wp.array(dtype=wp.float64), t: int, x0: wp.float64, x1: wp.float64):
+def tail_chunk(t: int, nodes: int, chunks: int):
+    # the chunk of tail node t: chunk c holds [floor(c n / P), floor((c + 1) n / P)) (``FaceTail.starts``), so
+    # c = floor(((t + 1) P - 1) / n), computed rather than loaded (a load here would delay the loads after it)
+    return ((t + 1) * chunks - 1) // nodes
+
+
+@wp.func
+def tail_value(coef: wp.array2d(dtype=wp.float64), y: wp.array2d(dtype=wp.float64), z: wp.array(dtype=wp.float64),
+               t: int, x0: wp.float64, x1: wp.float64):
     # x of tail node t from the partitioned solve and the head's last node (x0, x1):
     #   x_k = y_k - V_k l_{c-1} - W_k f_{c+1} + S_k x_{M-1}   (l_{-1} = 0, f_P = 0: in T; x_{M-1} in S)
-    c = chunk_of[t]
+    c = tail_chunk(t, y.shape[0], z.shape[0] // 4)
     v0 = y[t, 0]
     v1 = y[t, 1]
     if c > 0:
@@ -1027,7 +1034,6 @@ def tail_write(
     u: wp.array2d(dtype=Any),
     w: wp.array2d(dtype=Any),
     coef: wp.array2d(dtype=wp.float64),
-    chunk_of: wp.array(dtype=wp.int32),
     y: wp.array2d(dtype=wp.float64),
     z: wp.array(dtype=wp.float64),
     side: int,
@@ -1039,7 +1045,7 @@ def tail_write(
     if skipped(ctl, slot):
         return
     t = wp.tid()
-    x0, x1 = tail_value(coef, chunk_of, y, z, t, wp.float64(0.0), wp.float64(0.0))
+    x0, x1 = tail_value(coef, y, z, t, wp.float64(0.0), wp.float64(0.0))
     j = face_row(side, u.shape[0])
     u[j, t] = u.dtype(x0)
     w[j, t] = w.dtype(x1)
