@@ -142,7 +142,7 @@
 #   bash benchmarks/gpu_session.sh s17-small the spare, on and priority contact steps at 1e4, 2e5, 1e6 and 4e6 points
 #   bash benchmarks/gpu_session.sh s18     the contact step at 1.6e7 over every SM without and with the priority; at
 #                                            2e5 the search's phases (float64 direct) and the step here and in .baseline
-#                                            (the tail's summary in groups), the tail's chunks of 4 to 32 nodes; the priority test
+#                                            (the tail's summary in groups; the phases at 1.6e7 too), the tail's chunks of 4 to 32 nodes; the priority test
 #   bash benchmarks/gpu_session.sh runs6    where a whole run's time goes (run_profile.py: the sphere at 20, 40, 80 cells/H,
 #                                            graphs of several steps against one step a graph: captures, reads, checks)
 # (on the GPU host, warp importable: benchmarks/gpu_site.sh packs it into two upload parts; each part fits one 10-minute device call; .baseline is made here before the
@@ -346,7 +346,7 @@ for part in "$@"; do
     tests5)
       device_tests 300 tests5 "agree_on_contact or wide_faces or condensed" 30 ;;
     measure5)
-      timeout 100 python3 benchmarks/search_phases.py --device cuda --sizes 1e4 2e5 --steps 30 2>&1 \
+      timeout 150 python3 benchmarks/search_phases.py --device cuda --sizes 1e4 2e5 --steps 30 2>&1 \
         | grep -v "^Module\|^Warp" | tee "$out/search-phases5.log" | tail -20
       timeout 120 python3 benchmarks/step_anatomy.py --device cuda --sizes 1e4 2e5 1.6e7 2>&1 \
         | grep -v "^Module\|^Warp" | tee "$out/step-anatomy5.log" | tail -9
@@ -397,7 +397,7 @@ axisymmetric and not random and not wide)" 16
     s9)
       device_tests 200 s9 "agree_on_contact or wide_faces or condensed or direct_solve_and_sweeps or \
 (cpu_and_gpu_agree and direct and not random)" 12
-      timeout 100 python3 benchmarks/search_phases.py --device cuda --sizes 1e4 2e5 --steps 30 2>&1 \
+      timeout 150 python3 benchmarks/search_phases.py --device cuda --sizes 1e4 2e5 --steps 30 2>&1 \
         | grep -v "^Module\|^Warp" | tee "$out/search-phases9.log" | tail -14
       (cd "$here/.baseline" && PYTHONPATH=$PWD:${PYTHONPATH:-} timeout 60 python3 benchmarks/search_phases.py \
         --device cuda --sizes 1e4 2e5 --steps 30 2>&1) | grep -v "^Module\|^Warp" | tee "$out/search-phases9-baseline.log" \
@@ -510,8 +510,8 @@ axisymmetric and not random and not wide)" 16
         | grep -v "^Module\|^Warp" | tee "$out/bench-contact18-priority.log" | grep -E "^ +[0-9]"
       for tree in "$here" "$here/.baseline"; do
         tag=$([ "$tree" = "$here" ] && echo here || echo baseline)
-        (cd "$tree" && PYTHONPATH=$PWD:${PYTHONPATH:-} timeout 100 python3 benchmarks/search_phases.py --device cuda \
-          --sizes 2e5 --precision float64 --face-solve direct --steps 30 2>&1) | grep -v "^Module\|^Warp" \
+        (cd "$tree" && PYTHONPATH=$PWD:${PYTHONPATH:-} timeout 150 python3 benchmarks/search_phases.py --device cuda \
+          --sizes 2e5 1.6e7 --precision float64 --face-solve direct --steps 30 2>&1) | grep -v "^Module\|^Warp" \
           | tee "$out/search-phases18-$tag.log" | grep -E "^ +[0-9]"
         (cd "$tree" && PYTHONPATH=$PWD:${PYTHONPATH:-} timeout 100 python3 benchmarks/bench_step.py --device cuda \
           --scene contact --repeats 3 --min-block 0.1 --eager-up-to 0 --sizes 2e5 --copy-mib 1024 2>&1) \
