@@ -9,7 +9,7 @@ the solver's defaults) this captures graphs of ``--steps`` (32) copies of each o
     conditional   the same, each copy inside a conditional node (``wp.capture_if`` on the device's running flag),
                   as the solver captured its steps before the go slots (the node's cost, for the record)
     search        the contact search alone (``Contact.search``: the face body, the tails if condensed, the
-                  one-block search), one stream
+                  one-block search, and after it a condensed tail's write, test and close), one stream
     body          what of it comes before the one-block search (``Contact.face_body``: the face body's kernel on
                   wide faces, the condensed tails' solves); on a step forked at the search, edges + body is what
                   runs before the fork
@@ -20,6 +20,9 @@ the solver's defaults) this captures graphs of ``--steps`` (32) copies of each o
     chunks        the top tail's chunk solves alone (``tail_chunks``, in blocks of ``TAIL_CHUNK_BLOCK`` threads on
                   CUDA, as the solver launches it), and "chunks 256" the same in one block of 256 (Warp's default
                   block: before, all P <= 256 chunks on one SM)
+    tail finish   the condensed top tail's launches after the search alone (``Contact.tail_finish``: its write, a
+                  thread a node, its test over many blocks, and their part joined to the log row; an empty graph
+                  without a condensed tail)
     edges         the edge kernel alone (``Solver._launch_edges``, with row 2)
     interior      the whole grid's update alone, one stream (``Solver.advance_interior``: the edge kernel and the
                   interior's)
@@ -116,8 +119,9 @@ def anatomy(size: float, precision: str, device_name: str, copies: int, repeats:
         parts["chunks"] = (lambda: c.tail_chunks(s.u_prev, s.w_prev, 0, tail), False)
         parts["chunks 256"] = (lambda: c.tail_chunks(s.u_prev, s.w_prev, 0, tail, block_dim=256), False)
         parts["interfaces"] = (lambda: c.tail_interfaces(tail), False)
+        parts["tail finish"] = (lambda: c.tail_finish(s.u_prev, s.w_prev, tail, close), True)
     else:
-        parts["interfaces"] = parts["chunks"] = parts["chunks 256"] = (lambda: None, False)
+        parts["interfaces"] = parts["chunks"] = parts["chunks 256"] = parts["tail finish"] = (lambda: None, False)
     out = {"nx": solver.grid.nx, "ny": solver.grid.ny, "solve": solver.face_solve, "streams": 2 if side else 1,
            "fork": solver.fork_at if side else "-", "tail": "-" if tail is None else str(tail.chunks)}
     for name, (body, swap) in parts.items():
@@ -142,8 +146,8 @@ def main(argv=None) -> None:
     device = wp.get_device(a.device)
     print(f"step anatomy: {device.name} ({device}), "
           f"warp {wp.config.version}; graphs of {a.steps} copies, median of {a.repeats} blocks; us a copy")
-    names = ("go", "conditional", "search", "body", "face force", "chunks", "chunks 256", "interfaces", "edges",
-             "interior", "empty")
+    names = ("go", "conditional", "search", "body", "face force", "chunks", "chunks 256", "interfaces",
+             "tail finish", "edges", "interior", "empty")
     print(f"{'points':>9} {'nx x ny':>11} {'prec':>8} {'solve':>7} str   fork tail | "
           + " ".join(f"{n:>13}" for n in names))
     for size in a.sizes:

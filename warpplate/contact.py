@@ -77,13 +77,21 @@ def search_kernel(solver, tail=None, timed: bool = False):
 
 
 class _DeviceTail:
-    """A ``face_tail.FaceTail``'s arrays on the solver's device, and the work arrays of its solve (y, z)."""
+    """A ``face_tail.FaceTail``'s arrays on the solver's device, the work arrays of its solve (y, z) and of its
+    test's reduction (``partial``, a vec12d a block of ``contact.tail_test``)."""
 
     def __init__(self, solver, tail):
+        from .kernels import contact as kernels
+
         wp = solver._wp
-        self.head, self.chunks = tail.head, tail.chunks
+        self.head, self.chunks, self.nodes = tail.head, tail.chunks, tail.nodes
         self.bottom = None  # (the top's: a free bottom condensed whole, ``Contact.tail``)
+        # tail_test's blocks over the nodes head - 1 .. nx - 1 (the top's; a node a thread), of the one-block
+        # kernels' threads (FACE_BLOCK on CUDA, 1 on the CPU)
+        self.test_block = solver._face_threads
+        tested = solver.grid.nx - tail.head + 1
         with wp.ScopedDevice(solver.device):
+            self.partial = wp.zeros(-(-tested // self.test_block), dtype=kernels.vec12d)
             self.coef = wp.array(tail.coef, dtype=wp.float64)
             self.starts = wp.array(tail.starts.astype(np.int32), dtype=wp.int32)
             self.rinv = wp.array(tail.rinv, dtype=wp.float64)
@@ -221,7 +229,6 @@ class Contact:
             self._clock = wp.zeros(k.STAMPS, dtype=wp.int64)  # a timed search's phase stamps (``timed``)
             self._table = (wp.zeros(1, dtype=wp.float64) if self.drive.impact
                            else s.time_table(self.drive.penetration))
-            self._no_tail_y = wp.zeros((1, 2), dtype=wp.float64)  # (arguments not read without a tail)
         self._head = _face_tail.tail_start(x, p.observe)  # the condensed tail's first node (``tail``)
         self._tails = {}  # {(face nodes the solve moves, chunk nodes): its _DeviceTail}
 
@@ -246,11 +253,28 @@ class Contact:
             before()
         kernel = search_kernel(s, tail, self.timed)
         wp.launch(kernel, dim=s._face_threads, block_dim=s._face_threads,
-                  inputs=s.face_solve_args(u, w, close, tail) + [
+                  inputs=s.face_solve_args(u, w, 0 if tail is not None else close, tail) + [
                       s._k2, self._in_contact, self._shape, self._ind, self._table, wp.float64(dt2_m),
                       int(self.drive.impact), self._stress, self._gap, self._verdict, self._cnt, self._seen, self._x,
                       wp.float64(s.problem.observe), wp.float64(self.mirror_factor), self._clock,
-                      0 if tail is None else tail.head, self._no_tail_y if tail is None else tail.y])
+                      0 if tail is None else tail.head])
+        if tail is not None:
+            self.tail_finish(u, w, tail, close)
+
+    def tail_finish(self, u, w, tail, close: int) -> None:
+        """The launches after the search where the top face's tail is condensed: the tail written from the head's
+        last node (``surfaces.tail_write``, a thread a node), its nodes tested (``contact.tail_test``, a node a
+        thread, each block's part into ``partial``) and their part joined to the step's log row
+        (``contact.tail_close``, one block; ``close`` = 1: it closes the step)."""
+        s = self.solver
+        wp = s._wp
+        wp.launch(s._k_surf.tail_write, dim=tail.nodes, inputs=[u, w, tail.coef, tail.y, tail.z, 0, tail.head, s._ctl,
+                                                                s._slot])
+        wp.launch_tiled(self._k.tail_test, dim=[tail.partial.shape[0]], block_dim=tail.test_block,
+                        inputs=[u, w, self._shape, self._stress, self._gap, self._ind, s._k2, s._h, *s._flags,
+                                tail.head, tail.partial, s._ctl, s._slot])
+        wp.launch_tiled(self._k.tail_close, dim=[1], block_dim=s._face_threads,
+                        inputs=[tail.partial, s._ctl, s._running, s._log, s._energy, close, s._slot])
 
     def face_body(self, u, w):
         """The launches before the one-block search: the body's part of the face forces
@@ -270,7 +294,7 @@ class Contact:
                 self.tail_interfaces(t)
             if tail.bottom is not None:
                 b = tail.bottom
-                wp.launch(ks.tail_write, dim=b.y.shape[0], inputs=[u, w, b.coef, b.y, b.z, 1, s._ctl,
+                wp.launch(ks.tail_write, dim=b.nodes, inputs=[u, w, b.coef, b.y, b.z, 1, 0, s._ctl,
                                                                       s._slot])
         return tail
 

@@ -12,7 +12,10 @@ this step (found by two 20-bit hashes of its members, sums exact in float64) mea
 two sets is kept (``CHATTER``). One step is the solver's face_body_force, then one launch of one block
 (``search_contact``): the indenter's prediction, the first trial set, the whole iteration with its surface solves
 (the face forces are banded during it, so it touches only the face rows), the accepted set's summary, the face's
-largest sigma_xx, and the step's log row.
+largest sigma_xx, and the step's log row. Where the top face's traction-free tail is condensed out of the search
+(``warpplate.face_tail``), three launches over many blocks follow it: the tail written from the head's last node
+(``surfaces.tail_write``), its nodes tested (``tail_test``: the face's largest sigma_xx, and (b), which a tail
+node that fails is a contact beyond observe) and their part joined to the log row (``tail_close``).
 
 ``ind`` (float64): the indenter, ``cnt`` (int32): the contact's state between steps.
 """
@@ -28,12 +31,9 @@ from .control import (BOUNDARY_NOT_CONVERGED, CONTACT_BEYOND_OBSERVE, CONTACT_NO
                       STEP_SWEEPS, SWEEPS, block_sync, close_step, global_ns, pass_on_skip, skipped, sm_clock)
 from .diagnostics import stress_at
 from .elastodynamics import lateral_weight
-from .surfaces import DISPLACEMENT, TRACTION, band_force, face_body_in_block, face_solve, tail_value
+from .surfaces import DISPLACEMENT, TRACTION, band_force, face_body_in_block, face_solve
 
 wp.set_module_options({"enable_backward": False})  # no adjoints: compile the forward kernels only
-
-SUMMARY_AHEAD = wp.constant(2)  # tail nodes a thread of the search writes, then tests, at once (nodes `threads` apart)
-SummaryGroup = wp.types.vector(length=2, dtype=wp.float64)  # a value of each node of such a group
 
 # ind slots
 P = wp.constant(0)  # penetration at level n
@@ -111,7 +111,7 @@ STAMP_BODY = wp.constant(1)  # the face body (narrow faces)
 STAMP_SET = wp.constant(2)  # the prediction and the first set imposed
 TRIAL_STAMPS = wp.constant(3)  # + 0: the face solve, 1: (a) and (b) and their reduction, 2: the tally, 3: the move
 TIMED_TRIALS = wp.constant(8)
-STAMP_SUMMARY = wp.constant(35)  # the accepted set's summary and its reductions
+STAMP_SUMMARY = wp.constant(35)  # the accepted set's summary (a condensed tail's nodes: in tail_test, after)
 STAMP_END = wp.constant(36)  # the log row and the step's close
 STAMP_NS = wp.constant(37)  # the global timer (ns) at the start and at the end: 37, 38 (cycles -> seconds)
 STAMPS = 39
@@ -179,7 +179,6 @@ def search_contact_kernel(direct: bool, timed: bool = False, held: int = 0, cond
         mirror_factor: wp.float64,
         clock: wp.array(dtype=wp.int64),
         head: int,
-        tail_y: wp.array2d(dtype=wp.float64),
     ):
         # The contact part of one step in one block (dim = block_dim; one thread on the CPU), after face_body_force
         # (body_here = 1: the face body computed here first, ``face_body_in_block``).
@@ -197,9 +196,10 @@ def search_contact_kernel(direct: bool, timed: bool = False, held: int = 0, cond
         # row; the indenter moves on. Thread `lane`
         # owns nodes lane + k threads. The arguments up to `tail_z` are solve_faces' (close = 1: the kernel also
         # closes the step, ``close_step``). head > 0: the top face from node `head` on is its condensed tail
-        # (``warpplate.face_tail``: tail_chunks and tail_interfaces ran before, into tail_y and tail_z): the
-        # trials solve and test [0, head), and the accepted set's x_{head-1} then gives the tail, whose nodes are
-        # tested after (a penetrating one: a contact beyond observe) and join the summary.
+        # (``warpplate.face_tail``: tail_chunks and tail_interfaces ran before, into tail_z): the trials solve and
+        # test [0, head), and the accepted set's x_{head-1} then gives the tail, which the launches after this
+        # one write (``surfaces.tail_write``) and test (``tail_test``, ``tail_close``: a penetrating node is a
+        # contact beyond observe), over many blocks; the last of them closes the step.
         lane = wp.tid()
         if skipped(ctl, slot):  # a step after the device stopped
             if lane == 0 and close == 1:
@@ -413,72 +413,8 @@ def search_contact_kernel(direct: bool, timed: bool = False, held: int = 0, cond
                 i = i + threads
             if wp.static(timed):
                 stamp_trial(clock, trial - 1, 3, lane, sm_clock())
-        # (the accepted set is the last trial's: its summary is that trial's)
-        beyond = int(0)
-        if closed == 1 and failed == 0:  # the tail from x_{head-1}, then its nodes' part of the summary
-            # (SUMMARY_AHEAD nodes a thread at a time, t0 + q threads: the group's loads are issued before its stores,
-            # which the compiler may not move them past, so that a group waits for memory once, not once a node)
-            x0 = wp.float64(u[0, head - 1])
-            x1 = wp.float64(w[0, head - 1])
-            n_tail = tail_y.shape[0]
-            t0 = lane
-            while t0 < n_tail:
-                v0s = SummaryGroup()
-                v1s = SummaryGroup()
-                for q in range(SUMMARY_AHEAD):
-                    v0, v1 = tail_value(tail, tail_y, tail_z, wp.min(t0 + q * threads, n_tail - 1), x0, x1)
-                    v0s[q] = v0
-                    v1s[q] = v1
-                for q in range(SUMMARY_AHEAD):
-                    t = t0 + q * threads
-                    if t < n_tail:
-                        u[0, head + t] = h.dtype(v0s[q])
-                        w[0, head + t] = h.dtype(v1s[q])
-                        if not (wp.isfinite(v0s[q]) and wp.isfinite(v1s[q])):
-                            failed = 1
-                t0 = t0 + SUMMARY_AHEAD * threads
-            block_sync()
-            big = h.dtype(1.0e30)
-            sxx = -big
-            at = int(1 << 30)
-            over = -big
-            pen = int(0)
-            i0 = head - 1 + lane
-            while i0 < nx:
-                sxxs = SummaryGroup()
-                gaps = SummaryGroup()
-                for q in range(SUMMARY_AHEAD):
-                    i = wp.min(i0 + q * threads, nx - 2)  # (the far edge's fixed node nx - 1 has neither)
-                    a, b, c, d = stress_at(u, w, 0, i, k2, h, axisymmetric, mirror)
-                    sxxs[q] = wp.float64(a)
-                    gaps[q] = wp.float64(h.dtype(p_new - wp.float64(shape[i])) - w[0, i])
-                for q in range(SUMMARY_AHEAD):
-                    i = i0 + q * threads
-                    if i < nx - 1:
-                        if h.dtype(sxxs[q]) > sxx:
-                            sxx = h.dtype(sxxs[q])
-                            at = i
-                    if i >= head and i < nx:
-                        g = -big
-                        if i < nx - 1:
-                            g = h.dtype(gaps[q])
-                            over = wp.max(over, g)
-                            if g > tol_gap:
-                                pen = pen + 1
-                        stress[i] = zero
-                        gap[i] = g
-                i0 = i0 + SUMMARY_AHEAD * threads
-            part = vec12d(wp.float64(0.0), wp.float64(0.0), wp.float64(failed), wp.float64(0.0), wp.float64(-1.0e30),
-                          wp.float64(-1.0e30), wp.float64(over), wp.float64(sxx), wp.float64(0.0), wp.float64(at),
-                          wp.float64(pen), wp.float64(0.0))
-            red = wp.tile_extract(wp.tile_reduce(trial_join, wp.tile(part, preserve_type=True)), 0)
-            failed = int(red[2])
-            overlap = wp.max(overlap, h.dtype(red[6]))
-            if h.dtype(red[7]) > sxx_max:  # (the tail's nodes come after the head's: equal values keep the head's)
-                sxx_max = h.dtype(red[7])
-                sxx_at = int(red[9])
-            if red[10] > wp.float64(0.0):
-                beyond = 1
+        # (the accepted set is the last trial's: its summary is that trial's; a condensed tail's nodes join it in
+        # tail_test and tail_close, after this kernel)
         if wp.static(timed):
             stamp(clock, STAMP_SUMMARY, lane, sm_clock())
         if lane == 0:
@@ -488,9 +424,6 @@ def search_contact_kernel(direct: bool, timed: bool = False, held: int = 0, cond
                     ctl[ERROR_STEP] = n
                 elif unresolved == 1:
                     ctl[ERROR] = CONTACT_NOT_RESOLVED
-                    ctl[ERROR_STEP] = n
-                elif beyond == 1:  # a tail node penetrates: the contact would reach beyond observe
-                    ctl[ERROR] = CONTACT_BEYOND_OBSERVE
                     ctl[ERROR_STEP] = n
             ctl[SWEEPS] = sweeps
             ctl[STEP_SWEEPS] = ctl[STEP_SWEEPS] + total
@@ -532,3 +465,100 @@ def search_contact_kernel(direct: bool, timed: bool = False, held: int = 0, cond
             stamp(clock, STAMP_NS + 1, lane, global_ns())
 
     return search_contact
+
+
+@wp.kernel
+def tail_test(
+    u: wp.array2d(dtype=Any),
+    w: wp.array2d(dtype=Any),
+    shape: wp.array(dtype=Any),
+    stress: wp.array(dtype=Any),
+    gap: wp.array(dtype=Any),
+    ind: wp.array(dtype=wp.float64),
+    k2: Any,
+    h: Any,
+    axisymmetric: int,
+    mirror: int,
+    head: int,
+    partial: wp.array(dtype=vec12d),
+    ctl: wp.array(dtype=wp.int32),
+    slot: int,
+):
+    # a condensed tail's part of the step's summary (launch_tiled, a node i = head - 1 + block x threads + lane
+    # a thread; after the tail is written): sigma_xx at i < nx - 1 (node head - 1's reads the tail's first node,
+    # so the search left it out), and outside contact the gap f - w (test (b), against 1e-9 |p^{n+1}|), which the
+    # search leaves as stress = 0, gap = f - w; the block's part of trial_join into partial[block]
+    b, lane = wp.tid()
+    if skipped(ctl, slot):
+        return
+    nx = u.shape[1]
+    i = head - 1 + b * wp.block_dim() + lane
+    p_new = ind[P]
+    tol_gap = h.dtype(wp.float64(1.0e-9) * wp.max(wp.abs(p_new), wp.float64(1.0e-30)))
+    big = h.dtype(1.0e30)
+    sxx = -big
+    at = int(1 << 30)
+    over = -big
+    pen = int(0)
+    if i < nx:
+        if i < nx - 1:
+            a, s_yy, s_xy, s_tt = stress_at(u, w, 0, i, k2, h, axisymmetric, mirror)
+            if a > sxx:
+                sxx = a
+                at = i
+        if i >= head:
+            g = -big
+            if i < nx - 1:
+                g = h.dtype(p_new - wp.float64(shape[i])) - w[0, i]
+                over = g
+                if g > tol_gap:
+                    pen = 1
+            stress[i] = h.dtype(0.0)
+            gap[i] = g
+    part = vec12d(wp.float64(0.0), wp.float64(0.0), wp.float64(0.0), wp.float64(0.0), wp.float64(-1.0e30),
+                  wp.float64(-1.0e30), wp.float64(over), wp.float64(sxx), wp.float64(0.0), wp.float64(at),
+                  wp.float64(pen), wp.float64(0.0))
+    red = wp.tile_extract(wp.tile_reduce(trial_join, wp.tile(part, preserve_type=True)), 0)
+    if lane == 0:
+        partial[b] = red
+
+
+@wp.kernel
+def tail_close(
+    partial: wp.array(dtype=vec12d),
+    ctl: wp.array(dtype=wp.int32),
+    running: wp.array(dtype=wp.int32),
+    log: wp.array2d(dtype=wp.float64),
+    energy: wp.array(dtype=wp.float64),
+    close: int,
+    slot: int,
+):
+    # a condensed tail's part of the summary joined to the step's log row, which the search wrote (launch_tiled,
+    # one block): the overlap, the face's largest sigma_xx (a tail node's only where larger: equal values keep the
+    # head's) and a penetrating tail node (a contact beyond observe: the step's error unless it has one); close = 1:
+    # then the step's close (``close_step``)
+    b, lane = wp.tid()
+    if skipped(ctl, slot):
+        if lane == 0 and close == 1:
+            pass_on_skip(ctl, slot)
+        return
+    low = wp.float64(-1.0e30)
+    zero = wp.float64(0.0)
+    acc = vec12d(zero, zero, zero, zero, low, low, low, low, zero, wp.float64(1 << 30), zero, zero)
+    q = lane
+    while q < partial.shape[0]:
+        acc = trial_join(acc, partial[q])
+        q = q + wp.block_dim()
+    red = wp.tile_extract(wp.tile_reduce(trial_join, wp.tile(acc, preserve_type=True)), 0)
+    if lane == 0:
+        n = ctl[STEP] + 1
+        row = (n - 1) % log.shape[0]
+        log[row, LOG_OVERLAP] = wp.max(log[row, LOG_OVERLAP], red[6])
+        if red[7] > log[row, LOG_SXX]:
+            log[row, LOG_SXX] = red[7]
+            log[row, LOG_SXX_NODE] = red[9]
+        if red[10] > zero and ctl[ERROR] == 0:
+            ctl[ERROR] = CONTACT_BEYOND_OBSERVE
+            ctl[ERROR_STEP] = n
+        if close == 1:
+            close_step(ctl, running, log, energy, 0, slot)

@@ -1037,19 +1037,26 @@ def tail_write(
     y: wp.array2d(dtype=wp.float64),
     z: wp.array(dtype=wp.float64),
     side: int,
+    head: int,
     ctl: wp.array(dtype=wp.int32),
     slot: int,
 ):
-    # a whole condensed face (a free bottom, head = 0): its solution T written, a thread a node; a value not
-    # finite is the step's solve failure
+    # a condensed tail written, a thread a node: x_k = T_k + S_k x_{head-1} at node head + t of the face, from the
+    # head's last node as solved (the top's, after the search), or T (head = 0: a free bottom whole, before it);
+    # a value not finite is the step's solve failure, unless it has an error already
     if skipped(ctl, slot):
         return
     t = wp.tid()
-    x0, x1 = tail_value(coef, y, z, t, wp.float64(0.0), wp.float64(0.0))
     j = face_row(side, u.shape[0])
-    u[j, t] = u.dtype(x0)
-    w[j, t] = w.dtype(x1)
-    if not (wp.isfinite(x0) and wp.isfinite(x1)) and ctl[ERROR] == 0:
+    x0 = wp.float64(0.0)
+    x1 = wp.float64(0.0)
+    if head > 0:
+        x0 = wp.float64(u[j, head - 1])
+        x1 = wp.float64(w[j, head - 1])
+    v0, v1 = tail_value(coef, y, z, t, x0, x1)
+    u[j, head + t] = u.dtype(v0)
+    w[j, head + t] = w.dtype(v1)
+    if not (wp.isfinite(v0) and wp.isfinite(v1)) and ctl[ERROR] == 0:
         ctl[ERROR] = BOUNDARY_NOT_CONVERGED
         ctl[ERROR_STEP] = ctl[STEP] + 1
 
