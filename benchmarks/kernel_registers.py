@@ -170,7 +170,7 @@ def main(argv=None) -> int:
           "of 64 per SM) / bytes of stack frame a thread where not 0 (spills and run-time indexed arrays)")
     print(f"{'module':<15} {'kernel':<24} {'float32':>8} {'float64':>8}")
     units = [(m.__name__.rsplit(".", 1)[1], m, lambda name, m=m: getattr(m, name), "")
-             for m in (elastodynamics, surfaces, control, diagnostics)]  # (contact's kernel: from its factory)
+             for m in (elastodynamics, surfaces, control, diagnostics, contact)]  # (and the search: its factory's)
     for short, factory in (("surfaces", surfaces.solve_faces_kernel), ("contact", contact.search_contact_kernel)):
         for direct, held in ((True, 1), (True, 2), (True, 0), (False, 0)):  # the one-block kernels, built for
             k = factory(direct, held=held)  # each face solve in a module of their own
