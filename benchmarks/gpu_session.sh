@@ -144,7 +144,7 @@
 #                                            2e5 the search's phases (float64 direct) and the step here and in .baseline
 #                                            (the tail's summary in groups; the phases at 1.6e7 too), the tail's chunks of 4 to 32 nodes; the priority test
 #   bash benchmarks/gpu_session.sh s19     the condensed tail written and tested after the search over many blocks: its
-#                                            GPU tests, the contact step at 2e5, 1e6, 1.6e7 here and in .baseline, the anatomy
+#                                            GPU tests, the contact step at 2e5, 1e6, 1.6e7 here (chunks of 16 and 4) and in .baseline, the anatomy
 #   bash benchmarks/gpu_session.sh runs6    where a whole run's time goes (run_profile.py: the sphere at 20, 40, 80 cells/H,
 #                                            graphs of several steps against one step a graph: captures, reads, checks)
 # (on the GPU host, warp importable: benchmarks/gpu_site.sh packs it into two upload parts; each part fits one 10-minute device call; .baseline is made here before the
@@ -527,9 +527,10 @@ axisymmetric and not random and not wide)" 16
       device_tests 200 s19 "condensed_tail or overlapped or captured or advance_equals" 12
       for tree in "$here" "$here/.baseline"; do
         tag=$([ "$tree" = "$here" ] && echo here || echo baseline)
-        (cd "$tree" && PYTHONPATH=$PWD:${PYTHONPATH:-} timeout 150 python3 benchmarks/bench_step.py --device cuda \
-          --scene contact --repeats 3 --min-block 0.1 --eager-up-to 0 --sizes 2e5 1e6 1.6e7 --copy-mib 1024 2>&1) \
-          | grep -v "^Module\|^Warp" | tee "$out/bench-contact19-$tag.log" | grep -E "^ +[0-9]"
+        tails=$([ "$tree" = "$here" ] && echo "auto on@4" || echo auto)
+        (cd "$tree" && PYTHONPATH=$PWD:${PYTHONPATH:-} timeout 200 python3 benchmarks/bench_step.py --device cuda \
+          --scene contact --repeats 3 --min-block 0.1 --eager-up-to 0 --sizes 2e5 1e6 1.6e7 --copy-mib 1024 \
+          --tail $tails 2>&1) | grep -v "^Module\|^Warp" | tee "$out/bench-contact19-$tag.log" | grep -E "^ +[0-9]"
       done
       timeout 150 python3 benchmarks/step_anatomy.py --device cuda --sizes 2e5 1.6e7 2>&1 \
         | grep -v "^Module\|^Warp" | tee "$out/step-anatomy19.log" | tail -5 ;;
