@@ -132,17 +132,9 @@
 #   bash benchmarks/gpu_session.sh s16-step the contact step, the march without the prefetch (float32 3 ahead, float64 2:
 #                                            the defaults before) and with it (1 and 2 ahead, 4 rows), 1e4 .. 1e8
 #   bash benchmarks/gpu_session.sh s16-tests every march build's GPU test and the spare-SM ones (the defaults' builds)
-#   bash benchmarks/gpu_session.sh s17     the search's stream at the higher priority (Solver.search_priority): its GPU
-#                                            test, then the contact step at 1.6e7 with the
-#                                            interior leaving an SM free, over every SM, and over every SM prioritized
-#                                            (forked at the search), then prioritized and forked at the step's start
-#   bash benchmarks/gpu_session.sh s17-lean the least of s17 (for a short device budget): the contact step at 1.6e7 over
-#                                            every SM without and with the priority, then the priority's GPU test
-#   bash benchmarks/gpu_session.sh s17-1e8 the contact step at 1e8 over every SM, without and with the priority
-#   bash benchmarks/gpu_session.sh s17-small the spare, on and priority contact steps at 1e4, 2e5, 1e6 and 4e6 points
-#   bash benchmarks/gpu_session.sh s18     the contact step at 1.6e7 over every SM without and with the priority; at
-#                                            2e5 the search's phases (float64 direct) and the step here and in .baseline
-#                                            (the tail's summary in groups; the phases at 1.6e7 too), the tail's chunks of 4 to 32 nodes; the priority test
+#   bash benchmarks/gpu_session.sh s18     at 2e5 and 1.6e7 the search's phases (float64 direct), at 2e5 the step here and
+#                                            in .baseline (ran at 1408a9f: the tail's summary in groups), the tail's chunks
+#                                            of 4 to 32 nodes
 #   bash benchmarks/gpu_session.sh s19     the condensed tail written and tested after the search over many blocks: its
 #                                            GPU tests, the contact step at 2e5, 1e6, 1.6e7 here (chunks of 16 and 4) and in .baseline, the anatomy
 #   bash benchmarks/gpu_session.sh runs6    where a whole run's time goes (run_profile.py: the sphere at 20, 40, 80 cells/H,
@@ -485,31 +477,8 @@ axisymmetric and not random and not wide)" 16
         march+2p4 2>&1 | grep -v "^Module\|^Warp" | tee "$out/bench-contact16.log" | grep -E "^ +[0-9]" ;;
     s16-tests)
       device_tests 200 s16b "every_march_build or leaving_an_sm" 8 ;;
-    s17)
-      device_tests 120 s17 "search_priority" 6
-      timeout 240 python3 benchmarks/bench_step.py --device cuda --scene contact --repeats 3 --min-block 0.1 \
-        --eager-up-to 0 --sizes 1.6e7 --copy-mib 1024 --overlap spare on priority 2>&1 \
-        | grep -v "^Module\|^Warp" | tee "$out/bench-contact17.log" | grep -E "^ +[0-9]"
-      timeout 150 python3 benchmarks/bench_step.py --device cuda --scene contact --repeats 3 --min-block 0.1 \
-        --eager-up-to 0 --sizes 1.6e7 --copy-mib 1024 --overlap priority --fork start 2>&1 \
-        | grep -v "^Module\|^Warp" | tee "$out/bench-contact17-start.log" | grep -E "^ +[0-9]" ;;
-    s17-lean)
-      timeout 150 python3 benchmarks/bench_step.py --device cuda --scene contact --repeats 3 --min-block 0.1 \
-        --eager-up-to 0 --sizes 1.6e7 --copy-mib 1024 --overlap on priority 2>&1 \
-        | grep -v "^Module\|^Warp" | tee "$out/bench-contact17-lean.log" | grep -E "^ +[0-9]"
-      device_tests 120 s17 "search_priority" 6 ;;
-    s17-1e8)
-      timeout 300 python3 benchmarks/bench_step.py --device cuda --scene contact --repeats 3 --min-block 0.1 \
-        --eager-up-to 0 --sizes 1e8 --copy-mib 1024 --overlap on priority 2>&1 \
-        | grep -v "^Module\|^Warp" | tee "$out/bench-contact17-1e8.log" | grep -E "^ +[0-9]" ;;
-    s17-small)
-      timeout 330 python3 benchmarks/bench_step.py --device cuda --scene contact --repeats 3 --min-block 0.1 \
-        --eager-up-to 0 --sizes 1e4 2e5 1e6 4e6 --copy-mib 1024 --overlap spare on priority 2>&1 \
-        | grep -v "^Module\|^Warp" | tee "$out/bench-contact17-small.log" | grep -E "^ +[0-9]" ;;
-    s18)
-      timeout 150 python3 benchmarks/bench_step.py --device cuda --scene contact --repeats 3 --min-block 0.1 \
-        --eager-up-to 0 --sizes 1.6e7 --copy-mib 1024 --overlap on priority 2>&1 \
-        | grep -v "^Module\|^Warp" | tee "$out/bench-contact18-priority.log" | grep -E "^ +[0-9]"
+    s18)  # (ran at 1408a9f with, first, the 1.6e7 step --overlap on priority and at the end the priority's GPU
+      # test: that option is removed since, docs/performance.md, "On an H100 on 2026-12-24")
       for tree in "$here" "$here/.baseline"; do
         tag=$([ "$tree" = "$here" ] && echo here || echo baseline)
         (cd "$tree" && PYTHONPATH=$PWD:${PYTHONPATH:-} timeout 150 python3 benchmarks/search_phases.py --device cuda \
@@ -521,8 +490,7 @@ axisymmetric and not random and not wide)" 16
       done
       timeout 100 python3 benchmarks/bench_step.py --device cuda --scene contact --repeats 3 --min-block 0.1 \
         --eager-up-to 0 --sizes 2e5 --precision float64 --copy-mib 1024 --tail on@4 on@8 on@16 on@32 2>&1 \
-        | grep -v "^Module\|^Warp" | tee "$out/bench-contact18-tail.log" | grep -E "^ +[0-9]"
-      device_tests 120 s18 "search_priority" 6 ;;
+        | grep -v "^Module\|^Warp" | tee "$out/bench-contact18-tail.log" | grep -E "^ +[0-9]" ;;
     s19)
       device_tests 200 s19 "condensed_tail or overlapped or captured or advance_equals" 12
       for tree in "$here" "$here/.baseline"; do
