@@ -137,6 +137,9 @@
 #                                            of 4 to 32 nodes
 #   bash benchmarks/gpu_session.sh s19     the condensed tail written and tested after the search over many blocks: its
 #                                            GPU tests, the contact step at 2e5, 1e6, 1.6e7 here (chunks of 16 and 4) and in .baseline, the anatomy
+#   bash benchmarks/gpu_session.sh s20     the second stream forked before the tails' solves (after the face body), chunks
+#                                            of 8: the contact step at 2e5, 1e6, 1.6e7 here (chunks of 8 and 16) and in
+#                                            .baseline, then the condensed and overlapped GPU tests
 #   bash benchmarks/gpu_session.sh runs6    where a whole run's time goes (run_profile.py: the sphere at 20, 40, 80 cells/H,
 #                                            graphs of several steps against one step a graph: captures, reads, checks)
 # (on the GPU host, warp importable: benchmarks/gpu_site.sh packs it into two upload parts; each part fits one 10-minute device call; .baseline is made here before the
@@ -502,6 +505,15 @@ axisymmetric and not random and not wide)" 16
       done
       timeout 150 python3 benchmarks/step_anatomy.py --device cuda --sizes 2e5 1.6e7 2>&1 \
         | grep -v "^Module\|^Warp" | tee "$out/step-anatomy19.log" | tail -5 ;;
+    s20)
+      for tree in "$here" "$here/.baseline"; do
+        tag=$([ "$tree" = "$here" ] && echo here || echo baseline)
+        tails=$([ "$tree" = "$here" ] && echo "auto on@16" || echo auto)
+        (cd "$tree" && PYTHONPATH=$PWD:${PYTHONPATH:-} timeout 200 python3 benchmarks/bench_step.py --device cuda \
+          --scene contact --repeats 3 --min-block 0.1 --eager-up-to 0 --sizes 2e5 1e6 1.6e7 --copy-mib 1024 \
+          --tail $tails 2>&1) | grep -v "^Module\|^Warp" | tee "$out/bench-contact20-$tag.log" | grep -E "^ +[0-9]"
+      done
+      device_tests 200 s20 "condensed_tail or overlapped" 8 ;;
     runs6)
       timeout 150 python3 benchmarks/run_profile.py --device cuda --cells 20 40 80 --graph-steps many one 2>&1 \
         | grep -v "^Module\|^Warp" | tee "$out/run-profile6.log" | head -12 ;;

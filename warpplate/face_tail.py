@@ -39,7 +39,9 @@ __all__ = ["FaceTail", "tail_start", "TAIL_MARGIN", "MAX_CHUNKS", "CHUNK_NODES"]
 TAIL_MARGIN = 2  # nodes between the last node within observe and the tail: the head holds every node a contact
 # can reach and its neighbour (the stress test of a contact node reads its neighbours)
 MAX_CHUNKS = 256  # chunks of the partitioned solve at most (R^-1 is (4 P)^2 float64: 8 MiB at 256)
-CHUNK_NODES = 16  # nodes a chunk at least (fewer chunks on short tails)
+CHUNK_NODES = 8  # nodes a chunk at least (fewer chunks on short tails): a thread's recurrence is its chunk's
+# length, the interfaces' product grows as the chunks squared; the contact step, side by side with 4, 8 and 16
+# (docs/performance.md, the twelfth session's section): 8 faster than 16 at 2e5 and 1e6 points in both precisions
 # layout of FaceTail.coef[t, :]: the factors of the chunk's block LU, its responses and S, each a row-major 2 x 2
 G, BINV, C_, V, W, S = 0, 4, 8, 12, 16, 20
 MASK = 24  # then the right-hand side's factor for u and w (0 for a prescribed component, whose value is 0)
