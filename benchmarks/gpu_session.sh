@@ -481,7 +481,7 @@ axisymmetric and not random and not wide)" 16
     s16-tests)
       device_tests 200 s16b "every_march_build or leaving_an_sm" 8 ;;
     s18)  # (ran at 1408a9f with, first, the 1.6e7 step --overlap on priority and at the end the priority's GPU
-      # test: that option is removed since, docs/performance.md, "On an H100 on 2026-12-24")
+      # test: that option is removed since, docs/performance.md, "On an H100 and an H200 on 2026-12-24")
       for tree in "$here" "$here/.baseline"; do
         tag=$([ "$tree" = "$here" ] && echo here || echo baseline)
         (cd "$tree" && PYTHONPATH=$PWD:${PYTHONPATH:-} timeout 150 python3 benchmarks/search_phases.py --device cuda \
