@@ -244,11 +244,13 @@ class Contact:
         body's part of the face forces and the condensed tails (``face_body``), then one launch of one block
         (``kernels.contact.search_contact``): the rigid body's prediction, the first trial set, the whole
         contact-edge iteration with its surface solves, the summary and the log row (``close`` = 1: and the
-        step's close; ``before``: called after the face body's kernel, before the tails' solves)."""
+        step's close; ``before``: called just before that launch)."""
         s = self.solver
         wp = s._wp
         dt2_m = s.dt * s.dt / self.drive.mass if self.drive.impact else 0.0
-        tail = self.face_body(u, w, before)
+        tail = self.face_body(u, w)
+        if before is not None:  # (after the tails' solves: forked before them, so that they ran beside the
+            before()  # interior, they made the step 93-120 us slower at 1.6e7 points on an H200, docs/performance.md)
         kernel = search_kernel(s, tail, self.timed)
         wp.launch(kernel, dim=s._face_threads, block_dim=s._face_threads,
                   inputs=s.face_solve_args(u, w, 0 if tail is not None else close, tail) + [
@@ -274,19 +276,15 @@ class Contact:
         wp.launch_tiled(self._k.tail_close, dim=[1], block_dim=s._face_threads,
                         inputs=[tail.partial, s._ctl, s._running, s._log, s._energy, close, s._slot])
 
-    def face_body(self, u, w, before=None):
+    def face_body(self, u, w):
         """The launches before the one-block search: the body's part of the face forces
         (``Solver.face_body_force``) and, where the top face's tail is condensed, the tails' partitioned solves
         (``warpplate.face_tail``, over many threads; a free bottom, whole, is then written: the search solves the
-        top face's head only; ``before``: called between the two, where an overlapped step forks at the search,
-        so that the interior needs only the edges and the face body before it, and the tails' kernels run beside
-        it). Returns the tail (``tail``)."""
+        top face's head only). Returns the tail (``tail``)."""
         s = self.solver
         wp = s._wp
         tail = self.tail()
         s.face_body_force(u, w, every=tail is not None)
-        if before is not None:
-            before()
         if tail is not None:
             ks = s._k_surf
             for side, t in enumerate((tail, tail.bottom)):
