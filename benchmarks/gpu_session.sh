@@ -137,8 +137,8 @@
 #                                            of 4 to 32 nodes
 #   bash benchmarks/gpu_session.sh s19     the condensed tail written and tested after the search over many blocks: its
 #                                            GPU tests, the contact step at 2e5, 1e6, 1.6e7 here (chunks of 16 and 4) and in .baseline, the anatomy
-#   bash benchmarks/gpu_session.sh s20     the second stream forked before the tails' solves (after the face body), chunks
-#                                            of 8: the contact step at 2e5, 1e6, 1.6e7 here (chunks of 8 and 16) and in
+#   bash benchmarks/gpu_session.sh s20     (ran at ec1b84e: the second stream forked before the tails' solves, chunks of
+#                                            8) the contact step at 2e5, 1e6, 1.6e7 here (chunks of 8 and 16) and in
 #                                            .baseline, then the condensed and overlapped GPU tests
 #   bash benchmarks/gpu_session.sh runs6    where a whole run's time goes (run_profile.py: the sphere at 20, 40, 80 cells/H,
 #                                            graphs of several steps against one step a graph: captures, reads, checks)
