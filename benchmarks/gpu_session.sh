@@ -159,6 +159,15 @@ both_trees() {  # the contact step at 1e4 and 2e5, both solves, here and in .bas
       --face-solve direct sweeps 2>&1) | grep -v "^Module\|^Warp" | tee "$out/bench-$2-$tag.log" | grep -E "^ +[0-9]"
   done
 }
+tails_both_trees() {  # the contact step at 2e5, 1e6, 1.6e7 here (--tail TAILS) and in .baseline (auto): TAG TAILS
+  for tree in "$here" "$here/.baseline"; do
+    tag=$([ "$tree" = "$here" ] && echo here || echo baseline)
+    tails=$([ "$tree" = "$here" ] && echo "$2" || echo auto)
+    (cd "$tree" && PYTHONPATH=$PWD:${PYTHONPATH:-} timeout 200 python3 benchmarks/bench_step.py --device cuda \
+      --scene contact --repeats 3 --min-block 0.1 --eager-up-to 0 --sizes 2e5 1e6 1.6e7 --copy-mib 1024 \
+      --tail $tails 2>&1) | grep -v "^Module\|^Warp" | tee "$out/bench-contact$1-$tag.log" | grep -E "^ +[0-9]"
+  done
+}
 device_tests() {  # tests/test_devices.py's tests that match FILTER, logged: device_tests TIMEOUT TAG FILTER TAIL
   timeout "$1" python3 -m pytest -q -p no:cacheprovider tests/test_devices.py -rA -k "$3" 2>&1 \
     | grep -v "^Module\|^Warp" | tee "$out/devices-$2.log" | tail -"$4"
@@ -496,23 +505,11 @@ axisymmetric and not random and not wide)" 16
         | grep -v "^Module\|^Warp" | tee "$out/bench-contact18-tail.log" | grep -E "^ +[0-9]" ;;
     s19)
       device_tests 200 s19 "condensed_tail or overlapped or captured or advance_equals" 12
-      for tree in "$here" "$here/.baseline"; do
-        tag=$([ "$tree" = "$here" ] && echo here || echo baseline)
-        tails=$([ "$tree" = "$here" ] && echo "auto on@4" || echo auto)
-        (cd "$tree" && PYTHONPATH=$PWD:${PYTHONPATH:-} timeout 200 python3 benchmarks/bench_step.py --device cuda \
-          --scene contact --repeats 3 --min-block 0.1 --eager-up-to 0 --sizes 2e5 1e6 1.6e7 --copy-mib 1024 \
-          --tail $tails 2>&1) | grep -v "^Module\|^Warp" | tee "$out/bench-contact19-$tag.log" | grep -E "^ +[0-9]"
-      done
+      tails_both_trees 19 "auto on@4"
       timeout 150 python3 benchmarks/step_anatomy.py --device cuda --sizes 2e5 1.6e7 2>&1 \
         | grep -v "^Module\|^Warp" | tee "$out/step-anatomy19.log" | tail -5 ;;
     s20)
-      for tree in "$here" "$here/.baseline"; do
-        tag=$([ "$tree" = "$here" ] && echo here || echo baseline)
-        tails=$([ "$tree" = "$here" ] && echo "auto on@16" || echo auto)
-        (cd "$tree" && PYTHONPATH=$PWD:${PYTHONPATH:-} timeout 200 python3 benchmarks/bench_step.py --device cuda \
-          --scene contact --repeats 3 --min-block 0.1 --eager-up-to 0 --sizes 2e5 1e6 1.6e7 --copy-mib 1024 \
-          --tail $tails 2>&1) | grep -v "^Module\|^Warp" | tee "$out/bench-contact20-$tag.log" | grep -E "^ +[0-9]"
-      done
+      tails_both_trees 20 "auto on@16"
       device_tests 200 s20 "condensed_tail or overlapped" 8 ;;
     runs6)
       timeout 150 python3 benchmarks/run_profile.py --device cuda --cells 20 40 80 --graph-steps many one 2>&1 \
