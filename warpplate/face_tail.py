@@ -26,8 +26,9 @@ is set up here, and z = R^-1 g is one parallel product. Then T_k = y_k - V_k l_{
 chunk ends' values in z), and T_M = f_0. All of it in float64. A free bottom, which no contact touches, is
 condensed whole the same way (head 0, S = 0: T is its solution).
 
-Everything here is set-up (numpy); the step's work is ``kernels.surfaces.tail_chunks``, ``tail_interfaces`` and
-``tail_write`` (the bottom), and the top tail's write in ``kernels.contact.search_contact``.
+Everything here is set-up (numpy); the step's work is ``kernels.surfaces.tail_chunks`` and ``tail_interfaces``
+before the search, and ``tail_write`` (the bottom's before it, the top's after it, from its x_{M-1}), then the top
+tail's test, ``kernels.contact.tail_test`` and ``tail_close``.
 """
 
 from __future__ import annotations
