@@ -169,6 +169,37 @@ def _condensed_against_whole(case, bottom, precision, face_solve, monkeypatch, t
     assert whole.max_tension[1:] == cond.max_tension[1:] or precision == "float32" or face_solve == "sweeps"
 
 
+def test_the_tail_written_in_its_test_equals_the_tail_written_first(monkeypatch):
+    """``Solver.tail_written_in_test``: the test's blocks write the tail, each its own nodes and the ones just
+    beyond its ends. On random face rows, tail solutions and head values, in blocks of 4 cooperative CPU threads
+    (the CPU runs the blocks one after another, so a block's last stress reads its right neighbour's node before
+    that block writes it, unless the block wrote it too), the written tail, the gaps and every block's part of the
+    summary (its largest sigma_rr, often at a block's end) equal those of the tail written by its own launch."""
+    import warp as wp
+
+    monkeypatch.setattr(wp.config, "enable_cpu_blocks", True)
+    monkeypatch.setattr(Solver, "condense_tail_from", 2 * CHUNK_NODES)
+    p, _ = _solver("sphere", "clamped", cells=40)
+    s = Solver(p)
+    s.use_active_region, s._face_threads = False, 4
+    tail = s.contact.tail()
+    assert tail is not None and tail.partial.shape[0] > 20
+    rng = np.random.default_rng(3)
+    u, w = s.state.u_prev, s.state.w_prev
+    start = {a: rng.standard_normal(a.shape) for a in (u, w, tail.y, tail.z)}
+    results = []
+    for inside in (False, True):
+        for a, values in start.items():
+            a.assign(values.astype(a.numpy().dtype))
+        s.tail_written_in_test = inside
+        s.contact.tail_finish(u, w, tail, 0)
+        results.append([a.numpy().copy() for a in (u, w, tail.partial, s.contact._gap)])  # (copies: on the CPU a view)
+    for first, inside in zip(*results):
+        np.testing.assert_array_equal(inside, first)
+    ends = results[0][2][:, 9] == tail.head - 1 + 4 * np.arange(tail.partial.shape[0]) + 3
+    assert ends.sum() > 3  # (blocks whose largest sigma_rr is at their last node: the right end's write counts)
+
+
 def test_contact_beyond_observe_is_caught_at_the_same_step(monkeypatch):
     """A sphere driven past its observed region: the condensed search reports the same error at the same step
     (the contact reaches the head's nodes beyond observe first)."""

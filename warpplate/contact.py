@@ -263,16 +263,18 @@ class Contact:
 
     def tail_finish(self, u, w, tail, close: int) -> None:
         """The launches after the search where the top face's tail is condensed: the tail written from the head's
-        last node (``surfaces.tail_write``, a thread a node), its nodes tested (``contact.tail_test``, a node a
-        thread, each block's part into ``partial``) and their part joined to the step's log row
-        (``contact.tail_close``, one block; ``close`` = 1: it closes the step)."""
+        last node (``surfaces.tail_write``, a thread a node; or by the test's blocks, ``Solver.tail_written_in_test``),
+        its nodes tested (``contact.tail_test``, a node a thread, each block's part into ``partial``) and their part
+        joined to the step's log row (``contact.tail_close``, one block; ``close`` = 1: it closes the step)."""
         s = self.solver
         wp = s._wp
-        wp.launch(s._k_surf.tail_write, dim=tail.nodes, inputs=[u, w, tail.coef, tail.y, tail.z, 0, tail.head, s._ctl,
-                                                                s._slot])
+        inside = s.tail_written_in_test  # (then the test's blocks write it: one launch fewer)
+        if not inside:
+            wp.launch(s._k_surf.tail_write, dim=tail.nodes, inputs=[u, w, tail.coef, tail.y, tail.z, 0, tail.head,
+                                                                    s._ctl, s._slot])
         wp.launch_tiled(self._k.tail_test, dim=[tail.partial.shape[0]], block_dim=tail.test_block,
                         inputs=[u, w, self._shape, self._stress, self._gap, self._ind, s._k2, s._h, *s._flags,
-                                tail.head, tail.partial, s._ctl, s._slot])
+                                tail.head, tail.partial, s._ctl, s._slot, int(inside), tail.coef, tail.y, tail.z])
         wp.launch_tiled(self._k.tail_close, dim=[1], block_dim=s._face_threads,
                         inputs=[tail.partial, s._ctl, s._running, s._log, s._energy, close, s._slot])
 

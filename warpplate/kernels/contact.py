@@ -31,7 +31,7 @@ from .control import (BOUNDARY_NOT_CONVERGED, CONTACT_BEYOND_OBSERVE, CONTACT_NO
                       STEP_SWEEPS, SWEEPS, block_sync, close_step, global_ns, pass_on_skip, skipped, sm_clock)
 from .diagnostics import stress_at
 from .elastodynamics import lateral_weight
-from .surfaces import DISPLACEMENT, TRACTION, band_force, face_body_in_block, face_solve
+from .surfaces import DISPLACEMENT, TRACTION, band_force, face_body_in_block, face_solve, tail_value
 
 wp.set_module_options({"enable_backward": False})  # no adjoints: compile the forward kernels only
 
@@ -483,16 +483,37 @@ def tail_test(
     partial: wp.array(dtype=vec12d),
     ctl: wp.array(dtype=wp.int32),
     slot: int,
+    write: int,
+    coef: wp.array2d(dtype=wp.float64),
+    tail_y: wp.array2d(dtype=wp.float64),
+    tail_z: wp.array(dtype=wp.float64),
 ):
     # a condensed tail's part of the step's summary (launch_tiled, a node i = head - 1 + block x threads + lane
-    # a thread; after the tail is written): sigma_xx at i < nx - 1 (node head - 1's reads the tail's first node,
-    # so the search left it out), and outside contact the gap f - w (test (b), against 1e-9 |p^{n+1}|), which the
-    # search leaves as stress = 0, gap = f - w; the block's part of trial_join into partial[block]
+    # a thread; after the tail is written, or write = 1: the block writes its nodes of the tail here, as
+    # surfaces.tail_write would, and the nodes just outside its ends, which their blocks write too with the same
+    # bits, so that its stresses read no other block's write): sigma_xx at i < nx - 1 (node head - 1's reads the
+    # tail's first node, so the search left it out), and outside contact the gap f - w (test (b), against 1e-9
+    # |p^{n+1}|), which the search leaves as stress = 0, gap = f - w; the block's part of trial_join into
+    # partial[block]
     b, lane = wp.tid()
     if skipped(ctl, slot):
         return
     nx = u.shape[1]
     i = head - 1 + b * wp.block_dim() + lane
+    if write == 1:
+        x0 = wp.float64(u[0, head - 1])
+        x1 = wp.float64(w[0, head - 1])
+        for e in range(-1, 2):  # its own node, and lane 0 / the last lane the one beyond the block's end
+            t = i + e - head
+            mine = e == 0 or (e == -1 and lane == 0) or (e == 1 and lane == wp.block_dim() - 1)
+            if mine and t >= 0 and t < tail_y.shape[0]:
+                v0, v1 = tail_value(coef, tail_y, tail_z, t, x0, x1)
+                u[0, head + t] = u.dtype(v0)
+                w[0, head + t] = w.dtype(v1)
+                if e == 0 and not (wp.isfinite(v0) and wp.isfinite(v1)) and ctl[ERROR] == 0:
+                    ctl[ERROR] = BOUNDARY_NOT_CONVERGED
+                    ctl[ERROR_STEP] = ctl[STEP] + 1
+        block_sync()
     p_new = ind[P]
     tol_gap = h.dtype(wp.float64(1.0e-9) * wp.max(wp.abs(p_new), wp.float64(1.0e-30)))
     big = h.dtype(1.0e30)
