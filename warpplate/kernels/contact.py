@@ -31,7 +31,7 @@ from .control import (BOUNDARY_NOT_CONVERGED, CONTACT_BEYOND_OBSERVE, CONTACT_NO
                       STEP_SWEEPS, SWEEPS, block_sync, close_step, global_ns, pass_on_skip, skipped, sm_clock)
 from .diagnostics import stress_at
 from .elastodynamics import lateral_weight
-from .surfaces import DISPLACEMENT, TRACTION, band_force, face_body_in_block, face_solve, tail_value
+from .surfaces import DISPLACEMENT, TRACTION, band_force, face_body_in_block, face_solve, write_tail_node
 
 wp.set_module_options({"enable_backward": False})  # no adjoints: compile the forward kernels only
 
@@ -507,12 +507,7 @@ def tail_test(
             t = i + e - head
             mine = e == 0 or (e == -1 and lane == 0) or (e == 1 and lane == wp.block_dim() - 1)
             if mine and t >= 0 and t < tail_y.shape[0]:
-                v0, v1 = tail_value(coef, tail_y, tail_z, t, x0, x1)
-                u[0, head + t] = u.dtype(v0)
-                w[0, head + t] = w.dtype(v1)
-                if e == 0 and not (wp.isfinite(v0) and wp.isfinite(v1)) and ctl[ERROR] == 0:
-                    ctl[ERROR] = BOUNDARY_NOT_CONVERGED
-                    ctl[ERROR_STEP] = ctl[STEP] + 1
+                write_tail_node(u, w, coef, tail_y, tail_z, 0, head, t, x0, x1, ctl, int(e == 0))
         block_sync()
     p_new = ind[P]
     tol_gap = h.dtype(wp.float64(1.0e-9) * wp.max(wp.abs(p_new), wp.float64(1.0e-30)))

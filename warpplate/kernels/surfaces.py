@@ -1029,6 +1029,20 @@ def tail_value(coef: wp.array2d(dtype=wp.float64), y: wp.array2d(dtype=wp.float6
     return v0 + s0, v1 + s1
 
 
+@wp.func
+def write_tail_node(u: wp.array2d(dtype=Any), w: wp.array2d(dtype=Any), coef: wp.array2d(dtype=wp.float64),
+                    y: wp.array2d(dtype=wp.float64), z: wp.array(dtype=wp.float64), j: int, head: int, t: int,
+                    x0: wp.float64, x1: wp.float64, ctl: wp.array(dtype=wp.int32), report: int):
+    # tail node t of face row j written (``tail_value``); report = 1: a value not finite is the step's solve
+    # failure, unless it has an error already
+    v0, v1 = tail_value(coef, y, z, t, x0, x1)
+    u[j, head + t] = u.dtype(v0)
+    w[j, head + t] = w.dtype(v1)
+    if report == 1 and not (wp.isfinite(v0) and wp.isfinite(v1)) and ctl[ERROR] == 0:
+        ctl[ERROR] = BOUNDARY_NOT_CONVERGED
+        ctl[ERROR_STEP] = ctl[STEP] + 1
+
+
 @wp.kernel
 def tail_write(
     u: wp.array2d(dtype=Any),
@@ -1053,12 +1067,7 @@ def tail_write(
     if head > 0:
         x0 = wp.float64(u[j, head - 1])
         x1 = wp.float64(w[j, head - 1])
-    v0, v1 = tail_value(coef, y, z, t, x0, x1)
-    u[j, head + t] = u.dtype(v0)
-    w[j, head + t] = w.dtype(v1)
-    if not (wp.isfinite(v0) and wp.isfinite(v1)) and ctl[ERROR] == 0:
-        ctl[ERROR] = BOUNDARY_NOT_CONVERGED
-        ctl[ERROR_STEP] = ctl[STEP] + 1
+    write_tail_node(u, w, coef, y, z, j, head, t, x0, x1, ctl, 1)
 
 
 @wp.func
