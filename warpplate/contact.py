@@ -86,10 +86,10 @@ class _DeviceTail:
         wp = solver._wp
         self.head, self.chunks, self.nodes = tail.head, tail.chunks, tail.nodes
         self.bottom = None  # (the top's: a free bottom condensed whole, ``Contact.tail``)
-        # tail_test's blocks over the nodes head - 1 .. nx - 1 (the top's; a node a thread), of the one-block
-        # kernels' threads (FACE_BLOCK on CUDA, 1 on the CPU)
+        # the top's tail_test: blocks over the nodes head - 1 .. nx - 1 (a node a thread), of the one-block
+        # kernels' threads (FACE_BLOCK on CUDA, 1 on the CPU); a free bottom (head 0) is not tested
         self.test_block = solver._face_threads
-        tested = solver.grid.nx - tail.head + 1
+        tested = solver.grid.nx - tail.head + 1 if tail.head > 0 else 0
         with wp.ScopedDevice(solver.device):
             self.partial = wp.zeros(-(-tested // self.test_block), dtype=kernels.vec12d)
             self.coef = wp.array(tail.coef, dtype=wp.float64)
