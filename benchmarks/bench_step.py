@@ -293,6 +293,7 @@ def run_case(wp, size: int, precision: str, geometry: str, device, device_name: 
         s.overlap = overlap != "off"
         if overlap != "auto":
             s.spare_sm = overlap == "spare"
+            s.search_priority = overlap == "priority"
         configure_interior(s, interior)
         if fork != "auto":
             s.fork_at = fork
@@ -329,7 +330,8 @@ def run_case(wp, size: int, precision: str, geometry: str, device, device_name: 
         t_step, c_step, calls = time_per_call(solver.step, sync, repeats, min_block)
         row["step_s"], row["step_cpu_s"], row["step_calls"] = t_step, c_step, calls
         row["sweeps"] = (solver.total_sweeps - sweeps0) / (solver.state.step - steps0)
-        row["streams"] = ("2s" if solver.spare_sm else "2") if solver.overlapped() else "1"
+        row["streams"] = ("2" + "s" * bool(solver.spare_sm) + "p" * bool(solver.search_priority)
+                          if solver.overlapped() else "1")
         # the same steps as Solver.advance takes them in a run: BATCH at a time (graphs of several steps)
         t_batch = time_per_call(lambda: solver.advance(BATCH), sync, repeats, min_block)[0]
         row["batch_s"] = t_batch / BATCH
@@ -423,12 +425,13 @@ def parse_args(argv=None):
     p.add_argument("--geometry", choices=("plane", "axisymmetric"), default="axisymmetric")
     p.add_argument("--face-solve", nargs="+", choices=("direct", "sweeps"), default=["direct"],
                    help="the surface solve(s) to time, side by side (default direct)")
-    p.add_argument("--overlap", nargs="+", choices=("auto", "on", "spare", "off"), default=["auto"],
+    p.add_argument("--overlap", nargs="+", choices=("auto", "on", "spare", "priority", "off"), default=["auto"],
                    help="spare: the interior below row 2 on a second CUDA stream beside the face solve, in blocks "
                         "that leave one SM free for it (Solver.overlap and Solver.spare_sm); on: the same over "
-                        "every SM (spare_sm off); auto: the solver's default (spare below SPARE_SM_BELOW grid "
-                        "points, on from there); off: one stream; several: side by side (column 'str', the "
-                        "streams the step used, 2s for spare; always 1 on the CPU)")
+                        "every SM (spare_sm off); priority: over every SM, the face solve's stream at the higher "
+                        "priority (Solver.search_priority); auto: the solver's defaults; off: one stream; "
+                        "several: side by side (column 'str', the streams the step used, 2s for spare, 2p for "
+                        "priority; always 1 on the CPU)")
     p.add_argument("--interior", nargs="+", default=["march"],
                    help=f"the interior update: {INTERIOR_HELP}; several: side by side (column 'intr')")
     p.add_argument("--fork", nargs="+", choices=("auto", "start", "search"), default=["auto"],
@@ -596,7 +599,8 @@ def main(argv=None) -> int:
           "(interior + load or contact-edge iteration + face sweeps to tolerance), captured as a graph where the "
           "device can;")
     print("str: the CUDA streams of the step (2: the interior below row 2 beside the face solve, Solver.overlapped; "
-          "2s: in blocks that leave one SM free for it, Solver.spare_sm);")
+          "2s: in blocks that leave one SM free for it, Solver.spare_sm; 2p: the face solve's stream at the higher "
+          "priority, Solver.search_priority);")
     print(f"host (CUDA): the host's time to issue one step (Solver.step() of {ISSUED} steps back to back, not waiting for "
           "the device): near step, the host sets the pace;")
     print(f"batch: the time per step of Solver.advance({BATCH}), as a run takes its steps (graphs of "

@@ -286,6 +286,59 @@ def test_interior_leaving_an_sm_free_equals_every_sm_on_gpu(precision, registers
         assert f == f0 and n == n0
 
 
+def _kernel_node_priorities(graph) -> list[int]:
+    """The priority attribute of each kernel node of a captured CUDA graph, through the driver's API."""
+    import ctypes
+
+    cuda = ctypes.CDLL("libcuda.so.1")
+    count = ctypes.c_size_t(0)
+    assert cuda.cuGraphGetNodes(graph.graph, None, ctypes.byref(count)) == 0
+    nodes = (ctypes.c_void_p * count.value)()
+    assert cuda.cuGraphGetNodes(graph.graph, nodes, ctypes.byref(count)) == 0
+    priorities = []
+    for node in nodes:
+        kind = ctypes.c_int(-1)
+        assert cuda.cuGraphNodeGetType(ctypes.c_void_p(node), ctypes.byref(kind)) == 0
+        if kind.value == 0:  # CU_GRAPH_NODE_TYPE_KERNEL
+            value = (ctypes.c_int * 16)()  # CUlaunchAttributeValue (64 bytes); priority: its first int
+            assert cuda.cuGraphKernelNodeGetAttribute(ctypes.c_void_p(node), 8, value) == 0  # _PRIORITY
+            priorities.append(value[0])
+    return priorities
+
+
+@pytest.mark.skipif(not _cuda_available(), reason="no CUDA device here (CI has none; run on a GPU machine)")
+@pytest.mark.parametrize("precision", ["float64", "float32"])
+def test_search_priority_keeps_the_bits_and_ranks_the_interior_below(precision):
+    """``Solver.search_priority``: the step captured on the higher-priority stream gives the same contact history
+    and field bit for bit as without it (only the block scheduler's order changes), and its graph's kernel nodes
+    carry the priorities: the interior's launch (the second stream's one node) the lower, every other node the
+    higher."""
+    p, g = _punch_on_gpu(200, 12000, precision)
+    results = []
+    for priority in (True, False):
+        s = Solver(p, g)
+        s.use_active_region, s.spare_sm, s.search_priority, s.steps_per_graph = False, False, priority, (1,)
+        for _ in range(30):
+            s.step()
+        s.sync()
+        assert s.overlapped()
+        graph = list(s._graphs.values())[-1][0]
+        ranks = _kernel_node_priorities(graph)
+        low = [r for r in ranks if r == max(ranks)]
+        if priority:
+            assert len(low) == 1 and min(ranks) < max(ranks), ranks
+        else:
+            assert len(set(ranks)) == 1, ranks
+        results.append((s.displacement(), [r.force for r in s.contact.history],
+                        [r.contact_nodes for r in s.contact.history]))
+    (u0, w0), f0, n0 = results[0]
+    (u1, w1), f1, n1 = results[1]
+    assert np.abs(w0).max() > 0 and n0[-1] > 0
+    np.testing.assert_array_equal(u0, u1)
+    np.testing.assert_array_equal(w0, w1)
+    assert f0 == f1 and n0 == n1
+
+
 @pytest.mark.skipif(not _cuda_available(), reason="no CUDA device here (CI has none; run on a GPU machine)")
 @pytest.mark.parametrize("precision", ["float64", "float32"])
 def test_every_march_build_equals_the_solvers_on_gpu(precision):

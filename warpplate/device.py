@@ -8,7 +8,9 @@ from __future__ import annotations
 
 import os
 
-__all__ = ["select_device", "warp_dtype", "numpy_dtype", "prepare_kernels", "resident_blocks"]
+__all__ = [
+    "select_device", "warp_dtype", "numpy_dtype", "prepare_kernels", "resident_blocks", "run_by_node_priority",
+]
 
 _initialised = False
 
@@ -89,3 +91,31 @@ def resident_blocks(registers: int, block_dim: int, arch: int = 90) -> int:
     # the register file is four quarters of 16384, one a scheduler, and a warp's registers lie in one quarter
     # (a block of 25 warps of 80 registers, 64000 of 65536, does not launch: CUDA error 701 on an H200)
     return min(4 * (16384 // per_warp) // warps, (1536 if small else 2048) // block_dim, 16 if small else 32)
+
+
+CU_GRAPH_INSTANTIATE_FLAGS = 1 | 8  # CUDA_GRAPH_INSTANTIATE_FLAG_AUTO_FREE_ON_LAUNCH | _USE_NODE_PRIORITY
+
+
+def run_by_node_priority(graph) -> bool:
+    """Instantiate a captured CUDA ``graph`` (``wp.ScopedCapture(...).graph``, not yet launched) so that each kernel node runs at
+    the priority of the stream it was captured on: Warp instantiates a graph to run at its launch stream's
+    priority, and the driver's USE_NODE_PRIORITY flag makes the block scheduler dispatch a higher-priority node's
+    blocks ahead of a lower one's that are waiting. Returns False (the graph left to Warp) where the CUDA driver
+    library is not found by that name (it is on Linux)."""
+    import ctypes
+
+    wp = _warp()
+    try:
+        cuda = ctypes.CDLL("libcuda.so.1")
+    except OSError:
+        return False
+    instantiate = cuda.cuGraphInstantiateWithFlags
+    instantiate.argtypes = [ctypes.POINTER(ctypes.c_void_p), ctypes.c_void_p, ctypes.c_ulonglong]
+    instantiate.restype = ctypes.c_int
+    executable = ctypes.c_void_p()
+    with wp.ScopedDevice(graph.device):
+        result = instantiate(ctypes.byref(executable), graph.graph, CU_GRAPH_INSTANTIATE_FLAGS)
+    if result != 0:
+        raise RuntimeError(f"cuGraphInstantiateWithFlags failed (CUresult {result})")
+    graph.graph_exec = executable  # (before its first launch, where Warp would make its own: Warp launches this
+    return True  # one, and destroys it with the graph)

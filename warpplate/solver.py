@@ -4,11 +4,12 @@ from __future__ import annotations
 
 import math
 import os
+from contextlib import nullcontext
 from dataclasses import dataclass
 
 import numpy as np
 
-from .device import numpy_dtype, prepare_kernels, resident_blocks, select_device, warp_dtype
+from .device import numpy_dtype, prepare_kernels, resident_blocks, run_by_node_priority, select_device, warp_dtype
 from .face_tail import CHUNK_NODES
 from .grid import Grid
 from .problem import Problem
@@ -324,6 +325,10 @@ class Solver:
     overlap = True  # CUDA: the interior below row 2 runs on a second stream beside the face solve (``overlapped``)
     spare_sm = "auto"  # CUDA, overlapped steps: the interior leaves an SM free for the one-block kernel
     # (``_spare_sm``), or runs over every SM (False); auto: ``spare_sm_for``
+    search_priority = False  # CUDA, overlapped steps: the step is captured on a stream of higher priority than
+    # the interior's and its graph run by its nodes' priorities (``device.run_by_node_priority``), so that the
+    # block scheduler dispatches the one-block kernel (search or face solve) ahead of the interior's waiting
+    # blocks
     fork_at = "auto"  # CUDA, overlapped steps: where the second stream forks: at the step's "start", or at the
     # "search" (after the edges, the face body and the condensed tails' kernels, which then run on the whole device
     # and not on the SM the interior leaves free); auto: ``fork_at_for``
@@ -379,6 +384,7 @@ class Solver:
         self._box = self.grid.shape
         self._face_threads = 1 if self.device.is_cpu else FACE_BLOCK
         self._two_streams, self._side, self._fork = self.device.is_cuda, None, None  # (``overlapped``)
+        self._priority = None  # (``_priority_stream``)
         self._spare = {}  # {the march's build (``_march``): ``_spare_sm``}
         self._recorded = {}  # the threaded CPU interior's recorded launches (``_cpu_launches``)
         self._views = None  # (``_host_views``)
@@ -599,8 +605,8 @@ class Solver:
                 while self.use_graphs and graphs is None:
                     side = self.overlapped(not threaded)
                     # (captured again if dt or the launches changed)
-                    key = (box, threaded, self._dt2, self.log_energy, side, self.spare_sm, self._march(),
-                           self.fork_at, k)
+                    key = (box, threaded, self._dt2, self.log_energy, side, self.spare_sm, self.search_priority,
+                           self._march(), self.fork_at, k)
                     if key not in self._graphs:
                         try:
                             self._graphs[key] = self._capture(box, interior=not threaded, steps=k)
@@ -635,17 +641,26 @@ class Solver:
         graphs = [None, None]
         if self.overlapped(interior) and self.spare_sm:
             self._spare_sm()  # (loads the interior for its block size before the capture)
+        prioritized = self.overlapped(interior) and self.search_priority
         swapped = 0
         try:
             for parity in (0, 1):
                 if self.state.step % 2 != parity:
                     self.state.swap(self.dt)
                     swapped += 1
-                with wp.ScopedCapture(device=self.device) as cap:
+                with (wp.ScopedStream(self._priority_stream()) if prioritized else nullcontext(),
+                      wp.ScopedCapture(device=self.device) as cap):
                     for _ in range(steps):
                         self._step_body(box, interior=interior)
                         self.state.swap(self.dt)
                         swapped += 1
+                if prioritized and not run_by_node_priority(cap.graph):
+                    import warnings
+
+                    warnings.warn("warpplate: search_priority needs the CUDA driver library libcuda.so.1, not found "
+                                  "here; the step's graph runs at its launch stream's priority", RuntimeWarning,
+                                  stacklevel=3)
+                    self.search_priority = False
                 graphs[parity] = cap.graph
         finally:
             self.state.swap(self.dt, -swapped)
@@ -853,6 +868,13 @@ class Solver:
         if self._side is None:
             self._side = self._wp.Stream(self.device)
         return self._side
+
+    def _priority_stream(self):
+        """The CUDA stream of ``search_priority`` steps, of the higher of Warp's two priorities (made at its first
+        use; the second stream has the default, the lower)."""
+        if self._priority is None:
+            self._priority = self._wp.Stream(self.device, priority=-1)
+        return self._priority
 
     def _fork_point(self):
         """Record ``_fork`` on the step's stream: where the second stream of an ``overlapped`` step starts."""
