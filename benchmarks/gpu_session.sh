@@ -141,8 +141,8 @@
 #                                            8) the contact step at 2e5, 1e6, 1.6e7 here (chunks of 8 and 16) and in
 #                                            .baseline, then the condensed and overlapped GPU tests
 #   bash benchmarks/gpu_session.sh s21     the tail written by its test's blocks (Solver.tail_written_in_test): its GPU
-#                                            test and the condensed ones, then the contact step at 2e5, 1e6, 1.6e7 and 1e8
-#                                            with --tail auto auto+t side by side
+#                                            test and the condensed ones, then the contact step at 1e4, 2e5, 1e6, 1.6e7
+#                                            and 1e8 with --tail auto auto+t side by side
 #   bash benchmarks/gpu_session.sh runs6    where a whole run's time goes (run_profile.py: the sphere at 20, 40, 80 cells/H,
 #                                            graphs of several steps against one step a graph: captures, reads, checks)
 # (on the GPU host, warp importable: benchmarks/gpu_site.sh packs it into two upload parts; each part fits one 10-minute device call; .baseline is made here before the
@@ -516,8 +516,8 @@ axisymmetric and not random and not wide)" 16
       device_tests 200 s20 "condensed_tail or overlapped" 8 ;;
     s21)
       device_tests 150 s21 "tail_written_in_its_test or condensed_tail" 8
-      timeout 240 python3 benchmarks/bench_step.py --device cuda --scene contact --repeats 3 --min-block 0.1 \
-        --eager-up-to 0 --sizes 2e5 1e6 1.6e7 1e8 --copy-mib 1024 --tail auto auto+t 2>&1 \
+      timeout 330 python3 benchmarks/bench_step.py --device cuda --scene contact --repeats 3 --min-block 0.1 \
+        --eager-up-to 0 --sizes 1e4 2e5 1e6 1.6e7 1e8 --copy-mib 1024 --tail auto auto+t 2>&1 \
         | grep -v "^Module\|^Warp" | tee "$out/bench-contact21.log" | grep -E "^ +[0-9]" ;;
     runs6)
       timeout 150 python3 benchmarks/run_profile.py --device cuda --cells 20 40 80 --graph-steps many one 2>&1 \
