@@ -143,6 +143,11 @@
 #   bash benchmarks/gpu_session.sh s21     the tail written by its test's blocks (Solver.tail_written_in_test): its GPU
 #                                            test and the condensed ones, then the contact step at 1e4, 2e5, 1e6, 1.6e7
 #                                            and 1e8 with --tail auto auto+t side by side
+#                                            (ran at 247fa89; since, the top's tail is always written by its test)
+#   bash benchmarks/gpu_session.sh s22     the search's chain at the higher priority with the fork at the step's start,
+#                                            and the tail's summary joined by its test's last block: their GPU tests and
+#                                            the condensed ones, then the contact step at 2e5 .. 1e8, --overlap auto
+#                                            priority x --fork auto start, and at 2e5 .. 1.6e7 --tail auto auto+c
 #   bash benchmarks/gpu_session.sh runs6    where a whole run's time goes (run_profile.py: the sphere at 20, 40, 80 cells/H,
 #                                            graphs of several steps against one step a graph: captures, reads, checks)
 # (on the GPU host, warp importable: benchmarks/gpu_site.sh packs it into two upload parts; each part fits one 10-minute device call; .baseline is made here before the
@@ -519,6 +524,14 @@ axisymmetric and not random and not wide)" 16
       timeout 330 python3 benchmarks/bench_step.py --device cuda --scene contact --repeats 3 --min-block 0.1 \
         --eager-up-to 0 --sizes 1e4 2e5 1e6 1.6e7 1e8 --copy-mib 1024 --tail auto auto+t 2>&1 \
         | grep -v "^Module\|^Warp" | tee "$out/bench-contact21.log" | grep -E "^ +[0-9]" ;;
+    s22)
+      device_tests 240 s22 "search_priority or tail_closed_in_its_test or condensed_tail" 14
+      timeout 200 python3 benchmarks/bench_step.py --device cuda --scene contact --repeats 3 --min-block 0.1 \
+        --eager-up-to 0 --sizes 2e5 1e6 1.6e7 1e8 --copy-mib 1024 --overlap auto priority --fork auto start 2>&1 \
+        | grep -v "^Module\|^Warp" | tee "$out/bench-contact22-priority.log" | grep -E "^ +[0-9]"
+      timeout 120 python3 benchmarks/bench_step.py --device cuda --scene contact --repeats 3 --min-block 0.1 \
+        --eager-up-to 0 --sizes 2e5 1e6 1.6e7 --copy-mib 1024 --tail auto auto+c 2>&1 \
+        | grep -v "^Module\|^Warp" | tee "$out/bench-contact22-tail.log" | grep -E "^ +[0-9]" ;;
     runs6)
       timeout 150 python3 benchmarks/run_profile.py --device cuda --cells 20 40 80 --graph-steps many one 2>&1 \
         | grep -v "^Module\|^Warp" | tee "$out/run-profile6.log" | head -12 ;;

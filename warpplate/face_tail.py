@@ -27,8 +27,8 @@ chunk ends' values in z), and T_M = f_0. All of it in float64. A free bottom, wh
 condensed whole the same way (head 0, S = 0: T is its solution).
 
 Everything here is set-up (numpy); the step's work is ``kernels.surfaces.tail_chunks`` and ``tail_interfaces``
-before the search, and ``tail_write`` (the bottom's before it, the top's after it, from its x_{M-1}), then the top
-tail's test, ``kernels.contact.tail_test`` and ``tail_close``.
+before the search, ``tail_write`` (the bottom's, before it), then the top tail's write from its x_{M-1} and its
+test, ``kernels.contact.tail_test`` (and ``tail_close``), after it.
 """
 
 from __future__ import annotations

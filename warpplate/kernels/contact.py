@@ -13,9 +13,10 @@ two sets is kept (``CHATTER``). One step is the solver's face_body_force, then o
 (``search_contact``): the indenter's prediction, the first trial set, the whole iteration with its surface solves
 (the face forces are banded during it, so it touches only the face rows), the accepted set's summary, the face's
 largest sigma_xx, and the step's log row. Where the top face's traction-free tail is condensed out of the search
-(``warpplate.face_tail``), three launches over many blocks follow it: the tail written from the head's last node
-(``surfaces.tail_write``), its nodes tested (``tail_test``: the face's largest sigma_xx, and (b), which a tail
-node that fails is a contact beyond observe) and their part joined to the log row (``tail_close``).
+(``warpplate.face_tail``), a launch over many blocks follows it (``tail_test``): the tail written from the head's
+last node and its nodes tested (the face's largest sigma_xx, and (b), which a tail node that fails is a contact
+beyond observe); their part is joined to the log row by its last block or by a launch of one block after it
+(``tail_close``).
 
 ``ind`` (float64): the indenter, ``cnt`` (int32): the contact's state between steps.
 """
@@ -198,8 +199,8 @@ def search_contact_kernel(direct: bool, timed: bool = False, held: int = 0, cond
         # closes the step, ``close_step``). head > 0: the top face from node `head` on is its condensed tail
         # (``warpplate.face_tail``: tail_chunks and tail_interfaces ran before, into tail_z): the trials solve and
         # test [0, head), and the accepted set's x_{head-1} then gives the tail, which the launches after this
-        # one write (``surfaces.tail_write``) and test (``tail_test``, ``tail_close``: a penetrating node is a
-        # contact beyond observe), over many blocks; the last of them closes the step.
+        # one write and test (``tail_test``, ``tail_close``: a penetrating node is a contact beyond observe), over
+        # many blocks; the last of them closes the step.
         lane = wp.tid()
         if skipped(ctl, slot):  # a step after the device stopped
             if lane == 0 and close == 1:
@@ -467,6 +468,51 @@ def search_contact_kernel(direct: bool, timed: bool = False, held: int = 0, cond
     return search_contact
 
 
+@wp.func_native("""
+#if defined(__CUDA_ARCH__)
+__threadfence();
+#endif
+""")
+def device_fence():
+    # this thread's earlier writes seen by every block before its later ones (__threadfence; the CPU runs the
+    # blocks one after another: nothing to do)
+    ...
+
+
+@wp.func
+def join_tail_parts(partial: wp.array(dtype=vec12d), ctl: wp.array(dtype=wp.int32),
+                    running: wp.array(dtype=wp.int32), log: wp.array2d(dtype=wp.float64),
+                    energy: wp.array(dtype=wp.float64), close: int, slot: int, lane: int, other_blocks: int):
+    # the blocks' parts of a condensed tail's summary joined to the step's log row, which the search wrote (a
+    # block): the overlap, the face's largest sigma_xx (a tail node's only where larger: equal values keep the
+    # head's) and a penetrating tail node (a contact beyond observe: the step's error unless it has one); close =
+    # 1: then the step's close (``close_step``). other_blocks = 1: parts written by other blocks of this launch,
+    # read through the L2 (an atomic add of zero), not a stale line of this SM's L1
+    low = wp.float64(-1.0e30)
+    zero = wp.float64(0.0)
+    acc = vec12d(zero, zero, zero, zero, low, low, low, low, zero, wp.float64(1 << 30), zero, zero)
+    q = lane
+    while q < partial.shape[0]:
+        if other_blocks == 1:
+            acc = trial_join(acc, wp.atomic_add(partial, q, vec12d()))
+        else:
+            acc = trial_join(acc, partial[q])
+        q = q + wp.block_dim()
+    red = wp.tile_extract(wp.tile_reduce(trial_join, wp.tile(acc, preserve_type=True)), 0)
+    if lane == 0:
+        n = ctl[STEP] + 1
+        row = (n - 1) % log.shape[0]
+        log[row, LOG_OVERLAP] = wp.max(log[row, LOG_OVERLAP], red[6])
+        if red[7] > log[row, LOG_SXX]:
+            log[row, LOG_SXX] = red[7]
+            log[row, LOG_SXX_NODE] = red[9]
+        if red[10] > zero and ctl[ERROR] == 0:
+            ctl[ERROR] = CONTACT_BEYOND_OBSERVE
+            ctl[ERROR_STEP] = n
+        if close == 1:
+            close_step(ctl, running, log, energy, 0, slot)
+
+
 @wp.kernel
 def tail_test(
     u: wp.array2d(dtype=Any),
@@ -483,32 +529,39 @@ def tail_test(
     partial: wp.array(dtype=vec12d),
     ctl: wp.array(dtype=wp.int32),
     slot: int,
-    write: int,
     coef: wp.array2d(dtype=wp.float64),
     tail_y: wp.array2d(dtype=wp.float64),
     tail_z: wp.array(dtype=wp.float64),
+    finished: wp.array(dtype=wp.int32),
+    running: wp.array(dtype=wp.int32),
+    log: wp.array2d(dtype=wp.float64),
+    energy: wp.array(dtype=wp.float64),
+    join: int,
+    close: int,
 ):
-    # a condensed tail's part of the step's summary (launch_tiled, a node i = head - 1 + block x threads + lane
-    # a thread; after the tail is written, or write = 1: the block writes its nodes of the tail here, as
-    # surfaces.tail_write would, and the nodes just outside its ends, which their blocks write too with the same
-    # bits, so that its stresses read no other block's write): sigma_xx at i < nx - 1 (node head - 1's reads the
-    # tail's first node, so the search left it out), and outside contact the gap f - w (test (b), against 1e-9
-    # |p^{n+1}|), which the search leaves as stress = 0, gap = f - w; the block's part of trial_join into
-    # partial[block]
+    # a condensed tail written and tested after the search (launch_tiled, a node i = head - 1 + block x threads
+    # + lane a thread): the block writes its nodes of the tail (as surfaces.tail_write would) and the nodes just
+    # outside its ends, which their blocks write too with the same bits, so that its stresses read no other
+    # block's write; then sigma_xx at i < nx - 1 (node head - 1's reads the tail's first node, so the search left
+    # it out), and outside contact the gap f - w (test (b), against 1e-9 |p^{n+1}|), which the search leaves as
+    # stress = 0, gap = f - w; the block's part of trial_join into partial[block]. join = 1: the last block to
+    # finish (``finished``, a count through a fence) joins the parts to the log row as ``tail_close`` does (and
+    # close = 1: closes the step); join = 0: tail_close is launched after
     b, lane = wp.tid()
     if skipped(ctl, slot):
+        if join == 1 and close == 1 and b == 0 and lane == 0:
+            pass_on_skip(ctl, slot)
         return
     nx = u.shape[1]
     i = head - 1 + b * wp.block_dim() + lane
-    if write == 1:
-        x0 = wp.float64(u[0, head - 1])
-        x1 = wp.float64(w[0, head - 1])
-        for e in range(-1, 2):  # its own node, and lane 0 / the last lane the one beyond the block's end
-            t = i + e - head
-            mine = e == 0 or (e == -1 and lane == 0) or (e == 1 and lane == wp.block_dim() - 1)
-            if mine and t >= 0 and t < tail_y.shape[0]:
-                write_tail_node(u, w, coef, tail_y, tail_z, 0, head, t, x0, x1, ctl, int(e == 0))
-        block_sync()
+    x0 = wp.float64(u[0, head - 1])
+    x1 = wp.float64(w[0, head - 1])
+    for e in range(-1, 2):  # its own node, and lane 0 / the last lane the one beyond the block's end
+        t = i + e - head
+        mine = e == 0 or (e == -1 and lane == 0) or (e == 1 and lane == wp.block_dim() - 1)
+        if mine and t >= 0 and t < tail_y.shape[0]:
+            write_tail_node(u, w, coef, tail_y, tail_z, 0, head, t, x0, x1, ctl, int(e == 0))
+    block_sync()
     p_new = ind[P]
     tol_gap = h.dtype(wp.float64(1.0e-9) * wp.max(wp.abs(p_new), wp.float64(1.0e-30)))
     big = h.dtype(1.0e30)
@@ -535,8 +588,17 @@ def tail_test(
                   wp.float64(-1.0e30), wp.float64(over), wp.float64(sxx), wp.float64(0.0), wp.float64(at),
                   wp.float64(pen), wp.float64(0.0))
     red = wp.tile_extract(wp.tile_reduce(trial_join, wp.tile(part, preserve_type=True)), 0)
+    last = int(0)
     if lane == 0:
         partial[b] = red
+        if join == 1:
+            device_fence()  # (partial[b] written before the count says so)
+            last = int(wp.atomic_add(finished, 0, 1) == partial.shape[0] - 1)
+    if join == 1:
+        if wp.tile_extract(wp.tile_max(wp.tile(last)), 0) == 1:  # (lane 0's answer, the block's)
+            join_tail_parts(partial, ctl, running, log, energy, close, slot, lane, 1)
+            if lane == 0:
+                finished[0] = 0
 
 
 @wp.kernel
@@ -549,32 +611,11 @@ def tail_close(
     close: int,
     slot: int,
 ):
-    # a condensed tail's part of the summary joined to the step's log row, which the search wrote (launch_tiled,
-    # one block): the overlap, the face's largest sigma_xx (a tail node's only where larger: equal values keep the
-    # head's) and a penetrating tail node (a contact beyond observe: the step's error unless it has one); close = 1:
-    # then the step's close (``close_step``)
+    # a condensed tail's part of the summary joined to the step's log row (launch_tiled, one block:
+    # ``join_tail_parts``; close = 1: it closes the step)
     b, lane = wp.tid()
     if skipped(ctl, slot):
         if lane == 0 and close == 1:
             pass_on_skip(ctl, slot)
         return
-    low = wp.float64(-1.0e30)
-    zero = wp.float64(0.0)
-    acc = vec12d(zero, zero, zero, zero, low, low, low, low, zero, wp.float64(1 << 30), zero, zero)
-    q = lane
-    while q < partial.shape[0]:
-        acc = trial_join(acc, partial[q])
-        q = q + wp.block_dim()
-    red = wp.tile_extract(wp.tile_reduce(trial_join, wp.tile(acc, preserve_type=True)), 0)
-    if lane == 0:
-        n = ctl[STEP] + 1
-        row = (n - 1) % log.shape[0]
-        log[row, LOG_OVERLAP] = wp.max(log[row, LOG_OVERLAP], red[6])
-        if red[7] > log[row, LOG_SXX]:
-            log[row, LOG_SXX] = red[7]
-            log[row, LOG_SXX_NODE] = red[9]
-        if red[10] > zero and ctl[ERROR] == 0:
-            ctl[ERROR] = CONTACT_BEYOND_OBSERVE
-            ctl[ERROR_STEP] = n
-        if close == 1:
-            close_step(ctl, running, log, energy, 0, slot)
+    join_tail_parts(partial, ctl, running, log, energy, close, slot, lane, 0)

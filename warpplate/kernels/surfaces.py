@@ -1056,7 +1056,8 @@ def tail_write(
     slot: int,
 ):
     # a condensed tail written, a thread a node: x_k = T_k + S_k x_{head-1} at node head + t of the face, from the
-    # head's last node as solved (the top's, after the search), or T (head = 0: a free bottom whole, before it);
+    # head's last node as solved (the top's: contact.tail_test writes it in the step), or T (head = 0: a free
+    # bottom whole, before the search);
     # a value not finite is the step's solve failure, unless it has an error already
     if skipped(ctl, slot):
         return
