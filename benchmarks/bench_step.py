@@ -297,12 +297,10 @@ def run_case(wp, size: int, precision: str, geometry: str, device, device_name: 
         configure_interior(s, interior)
         if fork != "auto":
             s.fork_at = fork
-        choice, _, joined = tail.partition("+")
-        name, _, chunk = choice.partition("@")
+        name, _, chunk = tail.partition("@")
         s.condense_tail_from = {"auto": s.condense_tail_from, "on": CONDENSE_TAIL_FROM, "off": None}[name]
         if chunk:
             s.tail_chunk_nodes = int(chunk)
-        s.tail_closed_in_test = joined == "c"
         s.steps_per_graph = {"auto": s.steps_per_graph, "many": GRAPH_STEPS, "one": (1,)}[graph_steps]
 
     t0 = time.perf_counter()
@@ -318,7 +316,7 @@ def run_case(wp, size: int, precision: str, geometry: str, device, device_name: 
     condensed = solver.contact.tail() if solver.contact is not None else None
     row = {"size": size, "nx": g.nx, "ny": g.ny, "points": g.points, "precision": precision, "setup_s": setup,
            "error": None, "face_solve": face_solve, "interior": interior,
-           "tail": "-" if condensed is None else str(condensed.chunks) + "c" * solver.tail_closed_in_test,
+           "tail": "-" if condensed is None else str(condensed.chunks),
            "fork": solver.fork_at if solver.overlapped() else "-"}
 
     # (b) the whole step (timed first, on the freshly filled state; warm-up steps excluded)
@@ -444,9 +442,8 @@ def parse_args(argv=None):
                         "chooses (auto: Solver.condense_tail_from: on CUDA from CONDENSE_TAIL_FROM tail nodes, from "
                         "CONDENSE_TAIL_FROM_FLOAT32_SWEEPS with the float32 sweeps; never on the CPU), from "
                         "CONDENSE_TAIL_FROM nodes on (on), or never (off); on@N: on, in chunks of at least N nodes "
-                        "(Solver.tail_chunk_nodes, 2 <= N; default face_tail.CHUNK_NODES); a suffix +c: the tail's "
-                        "summary joined by the last of its test's blocks (Solver.tail_closed_in_test); several: side "
-                        "by side (column 'tail': its chunks, then c for +c; - where not condensed)")
+                        "(Solver.tail_chunk_nodes, 2 <= N; default face_tail.CHUNK_NODES); several: side by side "
+                        "(column 'tail': its chunks, - where not condensed)")
     p.add_argument("--graph-steps", choices=("auto", "many", "one"), default="auto",
                    help="the steps a graph of Solver.advance (column 'batch') may hold: as the solver chooses "
                         "(auto: Solver.steps_per_graph, GRAPH_STEPS), GRAPH_STEPS (many), or one step a graph "
@@ -468,10 +465,9 @@ def parse_args(argv=None):
     if a.copy_mib is not None and a.copy_mib < 256:
         p.error("--copy-mib must be >= 256")
     for name in a.tail:
-        choice = re.fullmatch(r"(auto|on|off|on@(\d{1,5}))(\+c)?", name)
-        if choice is None or (choice[2] is not None and int(choice[2]) < 2):
-            p.error(f"--tail {name!r} is out of range: allowed auto, on, off or on@N with N >= 2 nodes a chunk, "
-                    "each with an optional +c")
+        chunked = re.fullmatch(r"on@(\d{1,5})", name)
+        if name not in ("auto", "on", "off") and not (chunked and int(chunked[1]) >= 2):
+            p.error(f"--tail {name!r} is out of range: allowed auto, on, off or on@N with N >= 2 nodes a chunk")
     for name in a.interior:
         if interior_choice(name) is None:
             p.error(f"--interior {name!r} is out of range: allowed {INTERIOR_HELP}")

@@ -148,6 +148,10 @@
 #                                            and the tail's summary joined by its test's last block: their GPU tests and
 #                                            the condensed ones, then the contact step at 2e5 .. 1e8, --overlap auto
 #                                            priority x --fork auto start, and at 2e5 .. 1.6e7 --tail auto auto+c
+#                                            (ran at cc70073; Solver.tail_closed_in_test, +c, removed since)
+#   bash benchmarks/gpu_session.sh s23     where the chain at the higher priority, forked at the start, starts to pay:
+#                                            the contact step at 2.5e7, 4e7, 6.4e7, --overlap on priority x --fork
+#                                            search start
 #   bash benchmarks/gpu_session.sh runs6    where a whole run's time goes (run_profile.py: the sphere at 20, 40, 80 cells/H,
 #                                            graphs of several steps against one step a graph: captures, reads, checks)
 # (on the GPU host, warp importable: benchmarks/gpu_site.sh packs it into two upload parts; each part fits one 10-minute device call; .baseline is made here before the
@@ -532,6 +536,10 @@ axisymmetric and not random and not wide)" 16
       timeout 120 python3 benchmarks/bench_step.py --device cuda --scene contact --repeats 3 --min-block 0.1 \
         --eager-up-to 0 --sizes 2e5 1e6 1.6e7 --copy-mib 1024 --tail auto auto+c 2>&1 \
         | grep -v "^Module\|^Warp" | tee "$out/bench-contact22-tail.log" | grep -E "^ +[0-9]" ;;
+    s23)
+      timeout 300 python3 benchmarks/bench_step.py --device cuda --scene contact --repeats 3 --min-block 0.1 \
+        --eager-up-to 0 --sizes 2.5e7 4e7 6.4e7 --copy-mib 1024 --overlap on priority --fork search start 2>&1 \
+        | grep -v "^Module\|^Warp" | tee "$out/bench-contact23.log" | grep -E "^ +[0-9]" ;;
     runs6)
       timeout 150 python3 benchmarks/run_profile.py --device cuda --cells 20 40 80 --graph-steps many one 2>&1 \
         | grep -v "^Module\|^Warp" | tee "$out/run-profile6.log" | head -12 ;;

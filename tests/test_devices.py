@@ -445,33 +445,6 @@ def test_advance_equals_single_steps_on_gpu(precision, monkeypatch):
 
 
 @pytest.mark.skipif(not _cuda_available(), reason="no CUDA device here (CI has none; run on a GPU machine)")
-@pytest.mark.parametrize("precision", ["float64", "float32"])
-def test_tail_closed_in_its_test_equals_the_tail_closed_after_on_gpu(precision):
-    """``Solver.tail_closed_in_test``: a condensed tail's summary joined to the log row by the last of its test's
-    blocks to finish (a fence, a count and reads through the L2) gives the contact history and field of the join
-    by its own launch after them, bit for bit, over many blocks and graphs of several steps."""
-    from warpplate.solver import CONDENSE_TAIL_FROM
-
-    p, g = _punch_on_gpu(100, 4000, precision)
-    results = []
-    for joined in (False, True):
-        s = Solver(p, g)
-        s.use_active_region, s.tail_closed_in_test = False, joined
-        s.condense_tail_from = CONDENSE_TAIL_FROM  # (float32 picks the sweeps here, condensed from more nodes)
-        assert s.contact.tail() is not None and s.contact.tail().partial.shape[0] > 8  # (condensed, many blocks)
-        s.advance(60)
-        s.sync()
-        assert s.contact.tail().finished.numpy()[0] == 0
-        results.append((s.displacement(), np.array([(c.force, c.contact_nodes, c.max_sigma_xx, c.overlap)
-                                                    for c in s.contact.history])))
-    ((u0, w0), h0), ((u1, w1), h1) = results
-    assert np.abs(w0).max() > 0 and h0[-1, 1] > 0 and len(h0) == 60
-    np.testing.assert_array_equal(h1, h0)
-    np.testing.assert_array_equal(u1, u0)
-    np.testing.assert_array_equal(w1, w0)
-
-
-@pytest.mark.skipif(not _cuda_available(), reason="no CUDA device here (CI has none; run on a GPU machine)")
 @pytest.mark.parametrize("level", ["u", "w"])
 def test_finite_flag_on_gpu(level):
     """``Solver.finite`` on CUDA (``diagnostics.flag_not_finite``, one value read back): a NaN or an infinity at

@@ -170,13 +170,12 @@ def _condensed_against_whole(case, bottom, precision, face_solve, monkeypatch, t
 
 
 def test_the_tail_written_in_its_test_equals_the_tail_written_first(monkeypatch):
-    """``contact.tail_test``: its blocks write the tail, each its own nodes and the ones just beyond its ends, and
-    the last block to finish joins their parts (``Solver.tail_closed_in_test``) or ``tail_close`` does. On random
-    face rows, tail solutions, head values and log rows, in blocks of 4 cooperative CPU threads (the CPU runs the
-    blocks one after another, so a block's last stress reads its right neighbour's node before that block writes
-    it, unless the block wrote it too), the written tail, the gaps, every block's part of the summary (its
-    largest sigma_rr, often at a block's end), the log and the step's state equal those of the tail written
-    first by its own launch (``surfaces.tail_write``), then tested and joined."""
+    """``contact.tail_test``: its blocks write the tail, each its own nodes and the ones just beyond its ends. On
+    random face rows, tail solutions, head values and log rows, in blocks of 4 cooperative CPU threads (the CPU
+    runs the blocks one after another, so a block's last stress reads its right neighbour's node before that
+    block writes it, unless the block wrote it too), the written tail, the gaps, every block's part of the
+    summary (its largest sigma_rr, often at a block's end), the log and the step's state equal those of the tail
+    written first by its own launch (``surfaces.tail_write``), then tested and joined."""
     import warp as wp
 
     monkeypatch.setattr(wp.config, "enable_cpu_blocks", True)
@@ -191,20 +190,17 @@ def test_the_tail_written_in_its_test_equals_the_tail_written_first(monkeypatch)
     start = {a: rng.standard_normal(a.shape) for a in (u, w, tail.y, tail.z, s._log)}
     start.update({a: a.numpy().copy() for a in (s._ctl, s._running, s._energy)})  # (the step's state as it is)
     results = []
-    for first, joined in ((True, False), (False, False), (False, True)):
+    for first in (True, False):
         for a, values in start.items():
             a.assign(values.astype(a.numpy().dtype))
         if first:
             wp.launch(s._k_surf.tail_write, dim=tail.nodes, inputs=[u, w, tail.coef, tail.y, tail.z, 0, tail.head,
                                                                    s._ctl, s._slot], device=s.device)
-        s.tail_closed_in_test = joined
         s.contact.tail_finish(u, w, tail, 1)
-        results.append([a.numpy().copy() for a in (u, w, tail.partial, s.contact._gap, s._log, s._ctl,
-                                                   tail.finished)])  # (copies: on the CPU a view)
-    for other in results[1:]:
-        for a, b in zip(results[0], other):
-            np.testing.assert_array_equal(b, a)
-    assert results[0][-1][0] == 0  # (the count of blocks done back to zero)
+        results.append([a.numpy().copy() for a in (u, w, tail.partial, s.contact._gap, s._log, s._ctl)])
+        # (copies: on the CPU a view)
+    for a, b in zip(*results):
+        np.testing.assert_array_equal(b, a)
     ends = results[0][2][:, 9] == tail.head - 1 + 4 * np.arange(tail.partial.shape[0]) + 3
     assert ends.sum() > 3  # (blocks whose largest sigma_rr is at their last node: the right end's write counts)
 

@@ -78,8 +78,7 @@ def search_kernel(solver, tail=None, timed: bool = False):
 
 class _DeviceTail:
     """A ``face_tail.FaceTail``'s arrays on the solver's device, the work arrays of its solve (y, z) and of its
-    test's reduction (``partial``, a vec12d a block of ``contact.tail_test``, and ``finished``, the count of its
-    blocks done)."""
+    test's reduction (``partial``, a vec12d a block of ``contact.tail_test``)."""
 
     def __init__(self, solver, tail):
         from .kernels import contact as kernels
@@ -93,7 +92,6 @@ class _DeviceTail:
         tested = solver.grid.nx - tail.head + 1 if tail.head > 0 else 0
         with wp.ScopedDevice(solver.device):
             self.partial = wp.zeros(-(-tested // self.test_block), dtype=kernels.vec12d)
-            self.finished = wp.zeros(1, dtype=wp.int32)  # (back to 0 by the block that counts last)
             self.coef = wp.array(tail.coef, dtype=wp.float64)
             self.starts = wp.array(tail.starts.astype(np.int32), dtype=wp.int32)
             self.rinv = wp.array(tail.rinv, dtype=wp.float64)
@@ -266,18 +264,15 @@ class Contact:
     def tail_finish(self, u, w, tail, close: int) -> None:
         """The launches after the search where the top face's tail is condensed: the tail written from the head's
         last node and its nodes tested (``contact.tail_test``, a node a thread, each block's part into
-        ``partial``), and their part joined to the step's log row (``close`` = 1: the step closed), by the last of
-        the test's blocks to finish (``Solver.tail_closed_in_test``) or by ``contact.tail_close`` (one block)."""
+        ``partial``), then their part joined to the step's log row (``contact.tail_close``, one block; ``close`` =
+        1: it closes the step)."""
         s = self.solver
         wp = s._wp
-        join = int(s.tail_closed_in_test)
         wp.launch_tiled(self._k.tail_test, dim=[tail.partial.shape[0]], block_dim=tail.test_block,
                         inputs=[u, w, self._shape, self._stress, self._gap, self._ind, s._k2, s._h, *s._flags,
-                                tail.head, tail.partial, s._ctl, s._slot, tail.coef, tail.y, tail.z, tail.finished,
-                                s._running, s._log, s._energy, join, close])
-        if not join:
-            wp.launch_tiled(self._k.tail_close, dim=[1], block_dim=s._face_threads,
-                            inputs=[tail.partial, s._ctl, s._running, s._log, s._energy, close, s._slot])
+                                tail.head, tail.partial, s._ctl, s._slot, tail.coef, tail.y, tail.z])
+        wp.launch_tiled(self._k.tail_close, dim=[1], block_dim=s._face_threads,
+                        inputs=[tail.partial, s._ctl, s._running, s._log, s._energy, close, s._slot])
 
     def face_body(self, u, w):
         """The launches before the one-block search: the body's part of the face forces

@@ -343,9 +343,6 @@ class Solver:
     # the top face's tail is condensed out of the search, and a free bottom whole (``warpplate.face_tail``); None:
     # never; auto: ``condense_tail_for``
     tail_chunk_nodes = CHUNK_NODES  # nodes a chunk of a condensed tail's partitioned solve at least (``face_tail``)
-    tail_closed_in_test = False  # a condensed top tail's summary joined to the log row by the last of its test's
-    # blocks to finish (a fence and a count), not by a launch of its own after them (``Contact.tail_finish``); not
-    # yet timed on a GPU, so off
     steps_per_graph = "auto"  # ``advance``: the steps one graph may hold (the largest that fits is launched), or
     # auto: ``graph_steps_for`` the box's steps left
 

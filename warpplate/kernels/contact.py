@@ -15,8 +15,7 @@ two sets is kept (``CHATTER``). One step is the solver's face_body_force, then o
 largest sigma_xx, and the step's log row. Where the top face's traction-free tail is condensed out of the search
 (``warpplate.face_tail``), a launch over many blocks follows it (``tail_test``): the tail written from the head's
 last node and its nodes tested (the face's largest sigma_xx, and (b), which a tail node that fails is a contact
-beyond observe); their part is joined to the log row by its last block or by a launch of one block after it
-(``tail_close``).
+beyond observe), then one of one block that joins their part to the log row (``tail_close``).
 
 ``ind`` (float64): the indenter, ``cnt`` (int32): the contact's state between steps.
 """
@@ -468,51 +467,6 @@ def search_contact_kernel(direct: bool, timed: bool = False, held: int = 0, cond
     return search_contact
 
 
-@wp.func_native("""
-#if defined(__CUDA_ARCH__)
-__threadfence();
-#endif
-""")
-def device_fence():
-    # this thread's earlier writes seen by every block before its later ones (__threadfence; the CPU runs the
-    # blocks one after another: nothing to do)
-    ...
-
-
-@wp.func
-def join_tail_parts(partial: wp.array(dtype=vec12d), ctl: wp.array(dtype=wp.int32),
-                    running: wp.array(dtype=wp.int32), log: wp.array2d(dtype=wp.float64),
-                    energy: wp.array(dtype=wp.float64), close: int, slot: int, lane: int, other_blocks: int):
-    # the blocks' parts of a condensed tail's summary joined to the step's log row, which the search wrote (a
-    # block): the overlap, the face's largest sigma_xx (a tail node's only where larger: equal values keep the
-    # head's) and a penetrating tail node (a contact beyond observe: the step's error unless it has one); close =
-    # 1: then the step's close (``close_step``). other_blocks = 1: parts written by other blocks of this launch,
-    # read through the L2 (an atomic add of zero), not a stale line of this SM's L1
-    low = wp.float64(-1.0e30)
-    zero = wp.float64(0.0)
-    acc = vec12d(zero, zero, zero, zero, low, low, low, low, zero, wp.float64(1 << 30), zero, zero)
-    q = lane
-    while q < partial.shape[0]:
-        if other_blocks == 1:
-            acc = trial_join(acc, wp.atomic_add(partial, q, vec12d()))
-        else:
-            acc = trial_join(acc, partial[q])
-        q = q + wp.block_dim()
-    red = wp.tile_extract(wp.tile_reduce(trial_join, wp.tile(acc, preserve_type=True)), 0)
-    if lane == 0:
-        n = ctl[STEP] + 1
-        row = (n - 1) % log.shape[0]
-        log[row, LOG_OVERLAP] = wp.max(log[row, LOG_OVERLAP], red[6])
-        if red[7] > log[row, LOG_SXX]:
-            log[row, LOG_SXX] = red[7]
-            log[row, LOG_SXX_NODE] = red[9]
-        if red[10] > zero and ctl[ERROR] == 0:
-            ctl[ERROR] = CONTACT_BEYOND_OBSERVE
-            ctl[ERROR_STEP] = n
-        if close == 1:
-            close_step(ctl, running, log, energy, 0, slot)
-
-
 @wp.kernel
 def tail_test(
     u: wp.array2d(dtype=Any),
@@ -532,25 +486,15 @@ def tail_test(
     coef: wp.array2d(dtype=wp.float64),
     tail_y: wp.array2d(dtype=wp.float64),
     tail_z: wp.array(dtype=wp.float64),
-    finished: wp.array(dtype=wp.int32),
-    running: wp.array(dtype=wp.int32),
-    log: wp.array2d(dtype=wp.float64),
-    energy: wp.array(dtype=wp.float64),
-    join: int,
-    close: int,
 ):
     # a condensed tail written and tested after the search (launch_tiled, a node i = head - 1 + block x threads
     # + lane a thread): the block writes its nodes of the tail (as surfaces.tail_write would) and the nodes just
     # outside its ends, which their blocks write too with the same bits, so that its stresses read no other
     # block's write; then sigma_xx at i < nx - 1 (node head - 1's reads the tail's first node, so the search left
     # it out), and outside contact the gap f - w (test (b), against 1e-9 |p^{n+1}|), which the search leaves as
-    # stress = 0, gap = f - w; the block's part of trial_join into partial[block]. join = 1: the last block to
-    # finish (``finished``, a count through a fence) joins the parts to the log row as ``tail_close`` does (and
-    # close = 1: closes the step); join = 0: tail_close is launched after
+    # stress = 0, gap = f - w; the block's part of trial_join into partial[block] (``tail_close`` joins them)
     b, lane = wp.tid()
     if skipped(ctl, slot):
-        if join == 1 and close == 1 and b == 0 and lane == 0:
-            pass_on_skip(ctl, slot)
         return
     nx = u.shape[1]
     i = head - 1 + b * wp.block_dim() + lane
@@ -588,17 +532,8 @@ def tail_test(
                   wp.float64(-1.0e30), wp.float64(over), wp.float64(sxx), wp.float64(0.0), wp.float64(at),
                   wp.float64(pen), wp.float64(0.0))
     red = wp.tile_extract(wp.tile_reduce(trial_join, wp.tile(part, preserve_type=True)), 0)
-    last = int(0)
     if lane == 0:
         partial[b] = red
-        if join == 1:
-            device_fence()  # (partial[b] written before the count says so)
-            last = int(wp.atomic_add(finished, 0, 1) == partial.shape[0] - 1)
-    if join == 1:
-        if wp.tile_extract(wp.tile_max(wp.tile(last)), 0) == 1:  # (lane 0's answer, the block's)
-            join_tail_parts(partial, ctl, running, log, energy, close, slot, lane, 1)
-            if lane == 0:
-                finished[0] = 0
 
 
 @wp.kernel
@@ -611,11 +546,32 @@ def tail_close(
     close: int,
     slot: int,
 ):
-    # a condensed tail's part of the summary joined to the step's log row (launch_tiled, one block:
-    # ``join_tail_parts``; close = 1: it closes the step)
+    # a condensed tail's part of the summary joined to the step's log row, which the search wrote (launch_tiled,
+    # one block): the overlap, the face's largest sigma_xx (a tail node's only where larger: equal values keep the
+    # head's) and a penetrating tail node (a contact beyond observe: the step's error unless it has one); close = 1:
+    # then the step's close (``close_step``)
     b, lane = wp.tid()
     if skipped(ctl, slot):
         if lane == 0 and close == 1:
             pass_on_skip(ctl, slot)
         return
-    join_tail_parts(partial, ctl, running, log, energy, close, slot, lane, 0)
+    low = wp.float64(-1.0e30)
+    zero = wp.float64(0.0)
+    acc = vec12d(zero, zero, zero, zero, low, low, low, low, zero, wp.float64(1 << 30), zero, zero)
+    q = lane
+    while q < partial.shape[0]:
+        acc = trial_join(acc, partial[q])
+        q = q + wp.block_dim()
+    red = wp.tile_extract(wp.tile_reduce(trial_join, wp.tile(acc, preserve_type=True)), 0)
+    if lane == 0:
+        n = ctl[STEP] + 1
+        row = (n - 1) % log.shape[0]
+        log[row, LOG_OVERLAP] = wp.max(log[row, LOG_OVERLAP], red[6])
+        if red[7] > log[row, LOG_SXX]:
+            log[row, LOG_SXX] = red[7]
+            log[row, LOG_SXX_NODE] = red[9]
+        if red[10] > zero and ctl[ERROR] == 0:
+            ctl[ERROR] = CONTACT_BEYOND_OBSERVE
+            ctl[ERROR_STEP] = n
+        if close == 1:
+            close_step(ctl, running, log, energy, 0, slot)
