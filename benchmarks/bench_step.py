@@ -287,7 +287,7 @@ def run_case(wp, size: int, precision: str, geometry: str, device, device_name: 
              min_block: float, scene: str = "load", eager_up_to: float = 0.0, profile: bool = False,
              face_solve: str = "direct", overlap: str = "auto", interior: str = "march", tail: str = "auto",
              fork: str = "auto", graph_steps: str = "auto") -> dict:
-    from warpplate.solver import CONDENSE_TAIL_FROM, GRAPH_STEPS, BoundaryNotConverged
+    from warpplate.solver import CONDENSE_TAIL_FROM, GRAPH_STEPS, BoundaryNotConverged, fork_at_for
 
     def configure(s):  # the case's choices, on the solver before its first step
         s.overlap = overlap != "off"
@@ -295,8 +295,7 @@ def run_case(wp, size: int, precision: str, geometry: str, device, device_name: 
             s.spare_sm = overlap == "spare"
             s.search_priority = overlap == "priority"
         configure_interior(s, interior)
-        if fork != "auto":
-            s.fork_at = fork
+        s.fork_at = fork_at_for(s.device.is_cuda, s.grid.points, s.search_priority) if fork == "auto" else fork
         name, _, chunk = tail.partition("@")
         s.condense_tail_from = {"auto": s.condense_tail_from, "on": CONDENSE_TAIL_FROM, "off": None}[name]
         if chunk:
@@ -426,15 +425,17 @@ def parse_args(argv=None):
     p.add_argument("--overlap", nargs="+", choices=("auto", "on", "spare", "priority", "off"), default=["auto"],
                    help="spare: the interior below row 2 on a second CUDA stream beside the face solve, in blocks "
                         "that leave one SM free for it (Solver.overlap and Solver.spare_sm); on: the same over "
-                        "every SM (spare_sm off); priority: over every SM, the face solve's stream at the higher "
-                        "priority (Solver.search_priority); auto: the solver's defaults; off: one stream; "
+                        "every SM (spare_sm off); priority: over every SM, the step's chain (the face solve's stream) "
+                        "at the higher priority (Solver.search_priority); auto: the solver's defaults (priority "
+                        "from PRIORITY_FROM grid points); off: one stream; "
                         "several: side by side (column 'str', the streams the step used, 2s for spare, 2p for "
                         "priority; always 1 on the CPU)")
     p.add_argument("--interior", nargs="+", default=["march"],
                    help=f"the interior update: {INTERIOR_HELP}; several: side by side (column 'intr')")
     p.add_argument("--fork", nargs="+", choices=("auto", "start", "search"), default=["auto"],
                    help="CUDA, two streams: where the second stream forks (Solver.fork_at): as the solver chooses "
-                        "(auto: at the search from FORK_AT_SEARCH_FROM grid points, else at the start), at the step's "
+                        "(auto: at the start where the chain has the higher priority, else at the search from "
+                        "FORK_AT_SEARCH_FROM grid points, else at the start), at the step's "
                         "start, or just before the one-block search (after the edges, face body and tails); "
                         "several: side by side (column 'fork')")
     p.add_argument("--tail", nargs="+", default=["auto"],

@@ -152,6 +152,10 @@
 #   bash benchmarks/gpu_session.sh s23     where the chain at the higher priority, forked at the start, starts to pay:
 #                                            the contact step at 2.5e7, 4e7, 6.4e7, --overlap on priority x --fork
 #                                            search start
+#   bash benchmarks/gpu_session.sh s24     the defaults with the chain at the higher priority from PRIORITY_FROM points: the
+#                                            contact step at 1e4 .. 1e8, --overlap auto on (on: over every SM, the fork
+#                                            at the search, the defaults before from 1e7 points), then the GPU tests
+#                                            of the step's graphs, streams, priority, condensed tail and contact
 #   bash benchmarks/gpu_session.sh runs6    where a whole run's time goes (run_profile.py: the sphere at 20, 40, 80 cells/H,
 #                                            graphs of several steps against one step a graph: captures, reads, checks)
 # (on the GPU host, warp importable: benchmarks/gpu_site.sh packs it into two upload parts; each part fits one 10-minute device call; .baseline is made here before the
@@ -540,6 +544,13 @@ axisymmetric and not random and not wide)" 16
       timeout 300 python3 benchmarks/bench_step.py --device cuda --scene contact --repeats 3 --min-block 0.1 \
         --eager-up-to 0 --sizes 2.5e7 4e7 6.4e7 --copy-mib 1024 --overlap on priority --fork search start 2>&1 \
         | grep -v "^Module\|^Warp" | tee "$out/bench-contact23.log" | grep -E "^ +[0-9]" ;;
+    s24)
+      timeout 240 python3 benchmarks/bench_step.py --device cuda --scene contact --repeats 3 --min-block 0.1 \
+        --eager-up-to 0 --sizes 1e4 2e5 1e6 1.6e7 2.5e7 4e7 6.4e7 1e8 --copy-mib 1024 --overlap auto on 2>&1 \
+        | grep -v "^Module\|^Warp" | tee "$out/bench-contact24.log" | grep -E "^ +[0-9]"
+      timeout 330 python3 -m pytest -q -p no:cacheprovider tests/test_devices.py -rA \
+        -k "captured or overlapped or condensed or advance or agree_on_contact or search_priority" 2>&1 \
+        | grep -v "^Module\|^Warp" | tee "$out/devices-s24.log" | tail -40 ;;
     runs6)
       timeout 150 python3 benchmarks/run_profile.py --device cuda --cells 20 40 80 --graph-steps many one 2>&1 \
         | grep -v "^Module\|^Warp" | tee "$out/run-profile6.log" | head -12 ;;

@@ -10,7 +10,8 @@ import pytest
 from warpplate.device import resident_blocks
 from warpplate.kernels import elastodynamics as E
 from warpplate.scenes import paper_case, run_contact
-from warpplate.solver import SPARE_SM_BELOW, Solver, interior_ahead_for, spare_sm_for
+from warpplate.solver import (FORK_AT_SEARCH_FROM, PRIORITY_FROM, SPARE_SM_BELOW, Solver, fork_at_for,
+                              interior_ahead_for, search_priority_for, spare_sm_for)
 
 
 def test_resident_blocks_by_registers_and_threads():
@@ -68,6 +69,20 @@ def test_the_free_sm_is_left_below_its_size():
     assert s.spare_sm is True
     s.spare_sm = False
     assert s.spare_sm is False and Solver.spare_sm == "auto"
+
+
+def test_the_chain_runs_at_the_higher_priority_from_its_size():
+    """``Solver.search_priority`` auto: on CUDA from PRIORITY_FROM[precision] grid points (float64 from fewer:
+    its interior is longer beside the same chain), never on the CPU; the fork (``fork_at_for``) is then at the
+    step's start, else at the search from FORK_AT_SEARCH_FROM points; a CPU solver resolves both when made."""
+    for precision, points in PRIORITY_FROM.items():
+        assert search_priority_for(True, points, precision) and not search_priority_for(True, points - 1, precision)
+        assert not search_priority_for(False, 10**9, precision)
+    assert PRIORITY_FROM["float64"] < PRIORITY_FROM["float32"]
+    assert fork_at_for(True, 10**8, priority=True) == "start" and fork_at_for(True, 10**8) == "search"
+    assert fork_at_for(True, FORK_AT_SEARCH_FROM - 1) == "start" and fork_at_for(False, 10**8) == "start"
+    s = Solver(paper_case("sphere", "free", cells_per_h=10, t_end=0.2, device="cpu"))
+    assert s.search_priority is False and s.fork_at == "start" and Solver.search_priority == "auto"
 
 
 def test_the_benchmarks_interior_choices():

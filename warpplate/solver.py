@@ -28,6 +28,8 @@ CONDENSE_TAIL_FROM_FLOAT32_SWEEPS = 4096  # ... and with the float32 sweeps (few
 # costs less, and the tails' kernels pay only on longer faces)
 SPARE_SM_BELOW = 10_000_000  # CUDA: grid points below which the interior leaves an SM free (``spare_sm_for``)
 FORK_AT_SEARCH_FROM = 100_000  # CUDA: grid points from which the second stream forks just before the search
+PRIORITY_FROM = {"float32": 40_000_000, "float64": 25_000_000}  # CUDA: grid points from which the step's chain
+# runs at the higher priority, the second stream forked at the start (``search_priority_for``)
 GRAPH_STEPS = (32, 8, 2)  # steps one graph of ``Solver.advance`` holds (the largest that fits is launched) ...
 GRAPH_AMORTIZE_CPU = 64  # ... where the box of the active region serves this many times more steps (CPU) ...
 GRAPH_AMORTIZE_CUDA = 256  # ... (CUDA; ``graph_steps_for``)
@@ -122,13 +124,27 @@ def condense_tail_for(cuda: bool, face_solve: str, precision: str) -> int | None
     return CONDENSE_TAIL_FROM_FLOAT32_SWEEPS if float32_sweeps else CONDENSE_TAIL_FROM
 
 
-def fork_at_for(cuda: bool, points: int) -> str:
-    """``Solver.fork_at`` for ``auto``: where the second stream forks. Just before the search from
+def fork_at_for(cuda: bool, points: int, priority: bool = False) -> str:
+    """``Solver.fork_at`` for ``auto``: where the second stream forks. At the step's start where the step's chain
+    runs at the higher priority (``priority``, ``search_priority_for``); else just before the search from
     FORK_AT_SEARCH_FROM grid points on CUDA (the kernels before it then have the whole device: on an H200 the
     contact step at 1.6e7 points, float64 direct, 508 against 678 us, float32 sweeps 345 against 442 us; at 1e6
     and 4e6 4-18% faster, at 2e5 within 6% either way), else at the step's start (at 1e4 points 1.2-2.4 us
     faster: 42.6 against 43.9 us, float32 direct)."""
+    if priority:
+        return "start"
     return "search" if cuda and points >= FORK_AT_SEARCH_FROM else "start"
+
+
+def search_priority_for(cuda: bool, points: int, precision: str) -> bool:
+    """``Solver.search_priority`` for ``auto``: from PRIORITY_FROM[precision] grid points on CUDA, the step's
+    chain (edges, face body, tails, search) is captured at the higher priority and the interior forked at the
+    step's start beside all of it. On an H100 (docs/performance.md, thirteenth session; the contact step,
+    side by side with the fork at the search) it paid from 4e7 points in float32 (434.4 against 464.8 us; at
+    1e8 1.04 against 1.09 ms) and from 2.5e7 in float64 (453.6 against 492.6 us; at 1e8 1.76 against 1.82 ms),
+    and cost at 2.5e7 in float32 (327.0 against 312.4 us) and 1.6e7 (267.2 against 223.7; float64 340.5
+    against 338.7): there the chain, slowed beside the interior's traffic, outlasts it."""
+    return cuda and points >= PRIORITY_FROM[precision]
 
 
 def spare_sm_for(points: int) -> bool:
@@ -325,10 +341,10 @@ class Solver:
     overlap = True  # CUDA: the interior below row 2 runs on a second stream beside the face solve (``overlapped``)
     spare_sm = "auto"  # CUDA, overlapped steps: the interior leaves an SM free for the one-block kernel
     # (``_spare_sm``), or runs over every SM (False); auto: ``spare_sm_for``
-    search_priority = False  # CUDA, overlapped steps: the step is captured on a stream of higher priority than
+    search_priority = "auto"  # CUDA, overlapped steps: the step is captured on a stream of higher priority than
     # the interior's and its graph run by its nodes' priorities (``device.run_by_node_priority``), so that the
-    # block scheduler dispatches the one-block kernel (search or face solve) ahead of the interior's waiting
-    # blocks
+    # block scheduler dispatches the chain's kernels (edges, face body, tails, search or face solve) ahead of the
+    # interior's waiting blocks; auto: ``search_priority_for`` (and then fork_at auto forks at the start)
     fork_at = "auto"  # CUDA, overlapped steps: where the second stream forks: at the step's "start", or at the
     # "search" (after the edges, the face body and the condensed tails' kernels, which then run on the whole device
     # and not on the SM the interior leaves free); auto: ``fork_at_for``
@@ -404,8 +420,10 @@ class Solver:
                                              self.grid.nx - 1)
             if self.condense_tail_from == "auto":
                 self.condense_tail_from = condense_tail_for(self.device.is_cuda, self.face_solve, num.precision)
+            if self.search_priority == "auto":
+                self.search_priority = search_priority_for(self.device.is_cuda, self.grid.points, num.precision)
             if self.fork_at == "auto":
-                self.fork_at = fork_at_for(self.device.is_cuda, self.grid.points)
+                self.fork_at = fork_at_for(self.device.is_cuda, self.grid.points, self.search_priority)
             if self.spare_sm == "auto":
                 self.spare_sm = spare_sm_for(self.grid.points)
             self.direct = self.face_solve == "direct"
