@@ -28,8 +28,9 @@ CONDENSE_TAIL_FROM_FLOAT32_SWEEPS = 4096  # ... and with the float32 sweeps (few
 # costs less, and the tails' kernels pay only on longer faces)
 SPARE_SM_BELOW = 10_000_000  # CUDA: grid points below which the interior leaves an SM free (``spare_sm_for``)
 FORK_AT_SEARCH_FROM = 100_000  # CUDA: grid points from which the second stream forks just before the search
-PRIORITY_FROM = {"float32": 40_000_000, "float64": 25_000_000}  # CUDA: grid points from which the step's chain
-# runs at the higher priority, the second stream forked at the start (``search_priority_for``)
+PRIORITY_FROM = {"float32": 39_000_000, "float64": 25_000_000}  # CUDA: grid points from which the step's chain
+# runs at the higher priority, the second stream forked at the start (``search_priority_for``; the benchmarks'
+# grid of 4e7 points has 12650 x 3162 = 39,999,300)
 GRAPH_STEPS = (32, 8, 2)  # steps one graph of ``Solver.advance`` holds (the largest that fits is launched) ...
 GRAPH_AMORTIZE_CPU = 64  # ... where the box of the active region serves this many times more steps (CPU) ...
 GRAPH_AMORTIZE_CUDA = 256  # ... (CUDA; ``graph_steps_for``)
@@ -140,10 +141,11 @@ def search_priority_for(cuda: bool, points: int, precision: str) -> bool:
     """``Solver.search_priority`` for ``auto``: from PRIORITY_FROM[precision] grid points on CUDA, the step's
     chain (edges, face body, tails, search) is captured at the higher priority and the interior forked at the
     step's start beside all of it. On an H100 (docs/performance.md, thirteenth session; the contact step,
-    side by side with the fork at the search) it paid from 4e7 points in float32 (434.4 against 464.8 us; at
-    1e8 1.04 against 1.09 ms) and from 2.5e7 in float64 (453.6 against 492.6 us; at 1e8 1.76 against 1.82 ms),
-    and cost at 2.5e7 in float32 (327.0 against 312.4 us) and 1.6e7 (267.2 against 223.7; float64 340.5
-    against 338.7): there the chain, slowed beside the interior's traffic, outlasts it."""
+    side by side with the fork at the search) it paid from 4e7 points in float32 (12650 x 3162: 434.4 against
+    464.8 us; at 1e8 1.04 against 1.09 ms) and from 2.5e7 in float64 (453.6 against 492.6 us; at 1e8 1.76
+    against 1.82 ms), and cost at 2.5e7 in float32 (327.0 against 312.4 us) and 1.6e7 (267.2 against 223.7;
+    float64 340.5 against 338.7): there the chain, slowed beside the interior's traffic, outlasts it. Measured
+    on an H100 only."""
     return cuda and points >= PRIORITY_FROM[precision]
 
 
