@@ -156,6 +156,9 @@
 #                                            contact step at 1e4 .. 1e8, --overlap auto on (on: over every SM, the fork
 #                                            at the search, the defaults before from 1e7 points), then the GPU tests
 #                                            of the step's graphs, streams, priority, condensed tail and contact
+#                                            (ran with PRIORITY_FROM float32 4e7, above the 4e7 grid's 39,999,300 points)
+#   bash benchmarks/gpu_session.sh s25     the float32 defaults from 2.5e7 to 6.4e7 points after PRIORITY_FROM float32 = 39e6,
+#                                            --overlap auto on
 #   bash benchmarks/gpu_session.sh runs6    where a whole run's time goes (run_profile.py: the sphere at 20, 40, 80 cells/H,
 #                                            graphs of several steps against one step a graph: captures, reads, checks)
 # (on the GPU host, warp importable: benchmarks/gpu_site.sh packs it into two upload parts; each part fits one 10-minute device call; .baseline is made here before the
@@ -551,6 +554,10 @@ axisymmetric and not random and not wide)" 16
       timeout 330 python3 -m pytest -q -p no:cacheprovider tests/test_devices.py -rA \
         -k "captured or overlapped or condensed or advance or agree_on_contact or search_priority" 2>&1 \
         | grep -v "^Module\|^Warp" | tee "$out/devices-s24.log" | tail -40 ;;
+    s25)
+      timeout 200 python3 benchmarks/bench_step.py --device cuda --scene contact --repeats 3 --min-block 0.1 \
+        --eager-up-to 0 --sizes 2.5e7 4e7 6.4e7 --precision float32 --copy-mib 1024 --overlap auto on 2>&1 \
+        | grep -v "^Module\|^Warp" | tee "$out/bench-contact25.log" | grep -E "^ +[0-9]" ;;
     runs6)
       timeout 150 python3 benchmarks/run_profile.py --device cuda --cells 20 40 80 --graph-steps many one 2>&1 \
         | grep -v "^Module\|^Warp" | tee "$out/run-profile6.log" | head -12 ;;
