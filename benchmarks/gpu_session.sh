@@ -159,6 +159,9 @@
 #                                            (ran with PRIORITY_FROM float32 4e7, above the 4e7 grid's 39,999,300 points)
 #   bash benchmarks/gpu_session.sh s25     the float32 defaults from 2.5e7 to 6.4e7 points after PRIORITY_FROM float32 = 39e6,
 #                                            --overlap auto on
+#   bash benchmarks/gpu_session.sh s26     whether the interior beside the search slows it: the search's phases at 1.6e7 and 2.5e7
+#                                            (direct), alone on the device and beside the interior (--streams one two),
+#                                            then step_anatomy at 1.6e7
 #   bash benchmarks/gpu_session.sh runs6    where a whole run's time goes (run_profile.py: the sphere at 20, 40, 80 cells/H,
 #                                            graphs of several steps against one step a graph: captures, reads, checks)
 # (on the GPU host, warp importable: benchmarks/gpu_site.sh packs it into two upload parts; each part fits one 10-minute device call; .baseline is made here before the
@@ -558,6 +561,11 @@ axisymmetric and not random and not wide)" 16
       timeout 200 python3 benchmarks/bench_step.py --device cuda --scene contact --repeats 3 --min-block 0.1 \
         --eager-up-to 0 --sizes 2.5e7 4e7 6.4e7 --precision float32 --copy-mib 1024 --overlap auto on 2>&1 \
         | grep -v "^Module\|^Warp" | tee "$out/bench-contact25.log" | grep -E "^ +[0-9]" ;;
+    s26)
+      timeout 240 python3 benchmarks/search_phases.py --device cuda --sizes 1.6e7 2.5e7 --face-solve direct \
+        --steps 20 --streams one two 2>&1 | grep -v "^Module\|^Warp" | tee "$out/search-phases26.log" | head -12
+      timeout 200 python3 benchmarks/step_anatomy.py --device cuda --sizes 1.6e7 2>&1 \
+        | grep -v "^Module\|^Warp" | tee "$out/step-anatomy26.log" | tail -8 ;;
     runs6)
       timeout 150 python3 benchmarks/run_profile.py --device cuda --cells 20 40 80 --graph-steps many one 2>&1 \
         | grep -v "^Module\|^Warp" | tee "$out/run-profile6.log" | head -12 ;;

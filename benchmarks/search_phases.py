@@ -23,6 +23,7 @@ On the CPU the stamps are zero; the script is for CUDA (``--device cuda``).
 Example::
 
     python benchmarks/search_phases.py --device cuda --sizes 1e4 2e5 1.6e7 --face-solve direct sweeps
+    python benchmarks/search_phases.py --device cuda --sizes 1.6e7 --face-solve direct --streams one two
 """
 
 from __future__ import annotations
@@ -47,11 +48,13 @@ PRIMITIVE_THREADS = 256
 PHASES = ("face body", "set", "solve", "(a),(b)", "tally", "move", "summary", "log row")
 
 
-def phase_table(solver, steps: int) -> dict:
-    """Median per phase (us) over ``steps`` timed steps, trials summed; the median trials and kernel time."""
+def phase_table(solver, steps: int, beside: bool = False) -> dict:
+    """Median per phase (us) over ``steps`` timed steps, trials summed; the median trials and kernel time.
+    ``beside``: the steps overlapped as the solver's defaults run them (the interior below row 2 on the second
+    stream, beside the search), else on one stream (the search alone on the device)."""
     c = solver.contact
     c.timed = True
-    solver.use_graphs, solver.overlap = False, False
+    solver.use_graphs, solver.overlap = False, beside
     solver.step()  # compiles the timed kernel
     wp.synchronize_device(solver.device)
     rows, trials, totals = [], [], []
@@ -227,6 +230,10 @@ def main(argv=None) -> int:
     p.add_argument("--face-solve", nargs="+", choices=("direct", "sweeps"), default=["direct", "sweeps"])
     p.add_argument("--steps", type=int, default=40, help="timed steps per case (median reported)")
     p.add_argument("--loops", type=int, default=2000, help="iterations of each primitive")
+    p.add_argument("--streams", nargs="+", choices=("one", "two"), default=["one"],
+                   help="one: the steps on one stream, the search alone on the device; two: overlapped as the "
+                        "solver's defaults (the interior beside the search, eager: the search's block issued "
+                        "first); several: side by side (column 'str')")
     args = p.parse_args(argv)
     wp.config.quiet = True
     wp.init()
@@ -236,7 +243,8 @@ def main(argv=None) -> int:
     print(f"search phases: {device.name} ({device}), warp {wp.__version__}; median of {args.steps} eager steps "
           "each; us")
     head = " ".join(f"{p:>9}" for p in PHASES)
-    print(f"{'points':>9} {'nx x ny':>11} {'prec':>7} {'solve':>6} | {head} | {'total':>7} trials sweeps")
+    print(f"{'points':>9} {'nx x ny':>11} {'prec':>7} {'solve':>6} {'str':>3} | {head} | {'total':>7} trials "
+          "sweeps")
     for size in args.sizes:
         for prec in args.precision:
             for solve in args.face_solve:
@@ -244,10 +252,12 @@ def main(argv=None) -> int:
                                          face_solve=solve)
                 for _ in range(5):
                     s.step()
-                r = phase_table(s, args.steps)
-                cells = " ".join(f"{r['phases'][p]:9.2f}" for p in PHASES)
-                print(f"{size:9.2e} {s.grid.nx:>5}x{s.grid.ny:<5} {prec:>7} {solve:>6} | {cells} | "
-                      f"{r['total']:7.2f} {r['trials']:6.1f} {r['sweeps']:6d}")
+                for streams in args.streams:
+                    r = phase_table(s, args.steps, beside=streams == "two")
+                    used = "2" if s.overlapped() else "1"
+                    cells = " ".join(f"{r['phases'][p]:9.2f}" for p in PHASES)
+                    print(f"{size:9.2e} {s.grid.nx:>5}x{s.grid.ny:<5} {prec:>7} {solve:>6} {used:>3} | {cells} | "
+                          f"{r['total']:7.2f} {r['trials']:6.1f} {r['sweeps']:6d}")
                 del s
     print(f"\nblock primitives, one block of {PRIMITIVE_THREADS} threads, {args.loops} iterations, median of 5:")
     for name, cyc, ns in primitives(device, args.loops):
