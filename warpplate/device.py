@@ -10,6 +10,7 @@ import os
 
 __all__ = [
     "select_device", "warp_dtype", "numpy_dtype", "prepare_kernels", "resident_blocks", "run_by_node_priority",
+    "node_priority_available",
 ]
 
 _initialised = False
@@ -96,6 +97,21 @@ def resident_blocks(registers: int, block_dim: int, arch: int = 90) -> int:
 CU_GRAPH_INSTANTIATE_FLAGS = 1 | 8  # CUDA_GRAPH_INSTANTIATE_FLAG_AUTO_FREE_ON_LAUNCH | _USE_NODE_PRIORITY
 
 
+def _driver():
+    """The CUDA driver library through ctypes, or None where it is not found by that name (it is on Linux)."""
+    import ctypes
+
+    try:
+        return ctypes.CDLL("libcuda.so.1")
+    except OSError:
+        return None
+
+
+def node_priority_available() -> bool:
+    """Whether ``run_by_node_priority`` can instantiate graphs here (the driver library is found)."""
+    return _driver() is not None
+
+
 def run_by_node_priority(graph) -> bool:
     """Instantiate a captured CUDA ``graph`` (``wp.ScopedCapture(...).graph``, not yet launched) so that each kernel node runs at
     the priority of the stream it was captured on: Warp instantiates a graph to run at its launch stream's
@@ -105,9 +121,8 @@ def run_by_node_priority(graph) -> bool:
     import ctypes
 
     wp = _warp()
-    try:
-        cuda = ctypes.CDLL("libcuda.so.1")
-    except OSError:
+    cuda = _driver()
+    if cuda is None:
         return False
     instantiate = cuda.cuGraphInstantiateWithFlags
     instantiate.argtypes = [ctypes.POINTER(ctypes.c_void_p), ctypes.c_void_p, ctypes.c_ulonglong]

@@ -9,7 +9,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from .device import numpy_dtype, prepare_kernels, resident_blocks, run_by_node_priority, select_device, warp_dtype
+from .device import (node_priority_available, numpy_dtype, prepare_kernels, resident_blocks, run_by_node_priority,
+                     select_device, warp_dtype)
 from .face_tail import CHUNK_NODES
 from .grid import Grid
 from .problem import Problem
@@ -423,7 +424,8 @@ class Solver:
             if self.condense_tail_from == "auto":
                 self.condense_tail_from = condense_tail_for(self.device.is_cuda, self.face_solve, num.precision)
             if self.search_priority == "auto":
-                self.search_priority = search_priority_for(self.device.is_cuda, self.grid.points, num.precision)
+                self.search_priority = (search_priority_for(self.device.is_cuda, self.grid.points, num.precision)
+                                        and node_priority_available())  # (else the fork at the start would cost)
             if self.fork_at == "auto":
                 self.fork_at = fork_at_for(self.device.is_cuda, self.grid.points, self.search_priority)
             if self.spare_sm == "auto":
