@@ -161,7 +161,10 @@
 #                                            --overlap auto on
 #   bash benchmarks/gpu_session.sh s26     whether the interior beside the search slows it: the search's phases at 1.6e7 and 2.5e7
 #                                            (direct), alone on the device and beside the interior (--streams one two),
-#                                            then step_anatomy at 1.6e7
+#                                            then step_anatomy at 1.6e7 (ran on an H200 with "| head -12", which
+#                                            stopped the search's phases after 1.6e7; now grep)
+#   bash benchmarks/gpu_session.sh s27     float32 with the solver's own choice on wide faces (the sweeps) against the direct
+#                                            solve (bench_step's default): the contact step at 2e5, 1.6e7, 4e7, 1e8
 #   bash benchmarks/gpu_session.sh runs6    where a whole run's time goes (run_profile.py: the sphere at 20, 40, 80 cells/H,
 #                                            graphs of several steps against one step a graph: captures, reads, checks)
 # (on the GPU host, warp importable: benchmarks/gpu_site.sh packs it into two upload parts; each part fits one 10-minute device call; .baseline is made here before the
@@ -563,9 +566,14 @@ axisymmetric and not random and not wide)" 16
         | grep -v "^Module\|^Warp" | tee "$out/bench-contact25.log" | grep -E "^ +[0-9]" ;;
     s26)
       timeout 240 python3 benchmarks/search_phases.py --device cuda --sizes 1.6e7 2.5e7 --face-solve direct \
-        --steps 20 --streams one two 2>&1 | grep -v "^Module\|^Warp" | tee "$out/search-phases26.log" | head -12
+        --steps 20 --streams one two 2>&1 | grep -v "^Module\|^Warp" | tee "$out/search-phases26.log" \
+        | grep -E "^ +[0-9]"
       timeout 200 python3 benchmarks/step_anatomy.py --device cuda --sizes 1.6e7 2>&1 \
         | grep -v "^Module\|^Warp" | tee "$out/step-anatomy26.log" | tail -8 ;;
+    s27)
+      timeout 200 python3 benchmarks/bench_step.py --device cuda --scene contact --repeats 3 --min-block 0.1 \
+        --eager-up-to 0 --sizes 2e5 1.6e7 4e7 1e8 --precision float32 --copy-mib 1024 --face-solve direct sweeps 2>&1 \
+        | grep -v "^Module\|^Warp" | tee "$out/bench-contact27.log" | grep -E "^ +[0-9]" ;;
     runs6)
       timeout 150 python3 benchmarks/run_profile.py --device cuda --cells 20 40 80 --graph-steps many one 2>&1 \
         | grep -v "^Module\|^Warp" | tee "$out/run-profile6.log" | head -12 ;;
