@@ -314,7 +314,7 @@ def run_case(wp, size: int, precision: str, geometry: str, device, device_name: 
     sync = lambda: wp.synchronize_device(device)  # noqa: E731
     condensed = solver.contact.tail() if solver.contact is not None else None
     row = {"size": size, "nx": g.nx, "ny": g.ny, "points": g.points, "precision": precision, "setup_s": setup,
-           "error": None, "face_solve": face_solve, "interior": interior,
+           "error": None, "face_solve": solver.face_solve, "interior": interior,
            "tail": "-" if condensed is None else str(condensed.chunks),
            "fork": solver.fork_at if solver.overlapped() else "-"}
 
@@ -420,8 +420,9 @@ def parse_args(argv=None):
     p.add_argument("--precision", nargs="+", choices=("float32", "float64"), default=["float32", "float64"])
     p.add_argument("--repeats", type=int, default=5, help="timed blocks per measurement (median reported)")
     p.add_argument("--geometry", choices=("plane", "axisymmetric"), default="axisymmetric")
-    p.add_argument("--face-solve", nargs="+", choices=("direct", "sweeps"), default=["direct"],
-                   help="the surface solve(s) to time, side by side (default direct)")
+    p.add_argument("--face-solve", nargs="+", choices=("direct", "sweeps", "auto"), default=["direct"],
+                   help="the surface solve(s) to time, side by side (default direct; auto: the solver's choice, "
+                        "solver.face_solve_for, shown in column 'solve' as the solve it picked)")
     p.add_argument("--overlap", nargs="+", choices=("auto", "on", "spare", "priority", "off"), default=["auto"],
                    help="spare: the interior below row 2 on a second CUDA stream beside the face solve, in blocks "
                         "that leave one SM free for it (Solver.overlap and Solver.spare_sm); on: the same over "

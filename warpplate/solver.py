@@ -95,7 +95,7 @@ def held_equations(faces: int, m: int, slots: int) -> int:
     return next((k for k in (1, 2) if faces * -(-m // k) <= slots), 0)
 
 
-def face_solve_for(face_solve: str, cuda: bool, precision: str, faces: int, m: int) -> str:
+def face_solve_for(face_solve: str, cuda: bool, precision: str, faces: int, m: int, points: int = 0) -> str:
     """The surface solve that runs: ``face_solve`` as given, or for ``auto`` the faster one where measured side by
     side (the contact step, ``bench_step.py --scene contact --face-solve direct sweeps``, docs/performance.md,
     "On an H100 on 2026-12-15 (eighth session)"): float64 direct (22.5 against 62.5 us at 1e4 points, 30.9
@@ -104,11 +104,16 @@ def face_solve_for(face_solve: str, cuda: bool, precision: str, faces: int, m: i
     with FACE_BLOCK threads: 20.7 against 25.0 us at 1e4 points, 200 columns; 24.9 / 24.9 / 25.3 against 26.3 /
     26.3 / 27.3 at 2e4 / 3e4 / 5e4, 282 / 345 / 446 columns), else the sweeps, which the cyclic reduction
     through ``system`` needed beyond makes the faster (32.7 against 40.9 us at 1e5 points, 633 columns; 307
-    against 327 us at 1.6e7); on the CPU direct (263-266 against 271-317 us at 1e4)."""
+    against 327 us at 1.6e7; in the thirteenth session 34.2 against 45.5 us at 2e5, 49.7 against 51.7 at 1e6,
+    221.3 against 226.7 at 1.6e7, even at 2.5e7), except from PRIORITY_FROM["float32"] grid ``points``, where
+    the step's chain runs at the higher priority beside the interior (``search_priority_for``) and direct was
+    the faster or even (438.9 against 472.3 us at 4e7, even at 6.4e7 and 1e8); on the CPU direct (263-266
+    against 271-317 us at 1e4)."""
     if face_solve != "auto":
         return face_solve
     wide = held_equations(faces, m, FACE_BLOCK) == 0
-    return "sweeps" if cuda and precision == "float32" and wide else "direct"
+    sweeps = cuda and precision == "float32" and wide and points < PRIORITY_FROM["float32"]
+    return "sweeps" if sweeps else "direct"
 
 
 def condense_tail_for(cuda: bool, face_solve: str, precision: str) -> int | None:
@@ -420,7 +425,7 @@ class Solver:
             if problem.load is not None:
                 self._profile = wp.array(problem.load.profile(self.grid.x).astype(self.np_dtype), dtype=dt_)
             self.face_solve = face_solve_for(num.face_solve, self.device.is_cuda, num.precision, self.free_faces,
-                                             self.grid.nx - 1)
+                                             self.grid.nx - 1, self.grid.points)
             if self.condense_tail_from == "auto":
                 self.condense_tail_from = condense_tail_for(self.device.is_cuda, self.face_solve, num.precision)
             if self.search_priority == "auto":
