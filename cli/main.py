@@ -296,7 +296,8 @@ def simulate(
                                                    "(block-tridiagonal cyclic reduction, exact), sweeps (the "
                                                    "paper's red-black Gauss-Seidel to a tolerance) or auto (the "
                                                    "default: sweeps for float32 on a GPU where the faces outgrow "
-                                                   "the direct solve's one block, else direct)."),
+                                                   "the direct solve's one block, below 39e6 grid points; else "
+                                                   "direct)."),
     boundary_tol: Optional[float] = typer.Option(None, "--boundary-tol", show_default=False,
                                                  help="With --face-solve sweeps: relative tolerance of the "
                                                  "sweeps, 0 < tol < 1e-2 (default 1e-12 float64, 1e-6 float32)."),
