@@ -150,8 +150,8 @@ def search_priority_for(cuda: bool, points: int, precision: str) -> bool:
     side by side with the fork at the search) it paid from 4e7 points in float32 (12650 x 3162: 434.4 against
     464.8 us; at 1e8 1.04 against 1.09 ms) and from 2.5e7 in float64 (453.6 against 492.6 us; at 1e8 1.76
     against 1.82 ms), and cost at 2.5e7 in float32 (327.0 against 312.4 us) and 1.6e7 (267.2 against 223.7;
-    float64 340.5 against 338.7): there the chain, slowed beside the interior's traffic, outlasts it. Measured
-    on an H100 only."""
+    float64 340.5 against 338.7): there the chain, its kernels starting among the interior's blocks, outlasts
+    it (the search itself is as fast beside the interior as alone). Measured on an H100 only."""
     return cuda and points >= PRIORITY_FROM[precision]
 
 
