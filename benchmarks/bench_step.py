@@ -420,9 +420,10 @@ def parse_args(argv=None):
     p.add_argument("--precision", nargs="+", choices=("float32", "float64"), default=["float32", "float64"])
     p.add_argument("--repeats", type=int, default=5, help="timed blocks per measurement (median reported)")
     p.add_argument("--geometry", choices=("plane", "axisymmetric"), default="axisymmetric")
-    p.add_argument("--face-solve", nargs="+", choices=("direct", "sweeps", "auto"), default=["direct"],
-                   help="the surface solve(s) to time, side by side (default direct; auto: the solver's choice, "
-                        "solver.face_solve_for, shown in column 'solve' as the solve it picked)")
+    p.add_argument("--face-solve", nargs="+", choices=("auto", "direct", "sweeps"), default=["auto"],
+                   help="the surface solve(s) to time, side by side (default auto: the solver's choice, "
+                        "solver.face_solve_for, shown in column 'solve' as the solve it picked; before the "
+                        "thirteenth session the default was direct)")
     p.add_argument("--overlap", nargs="+", choices=("auto", "on", "spare", "priority", "off"), default=["auto"],
                    help="spare: the interior below row 2 on a second CUDA stream beside the face solve, in blocks "
                         "that leave one SM free for it (Solver.overlap and Solver.spare_sm); on: the same over "
