@@ -123,6 +123,8 @@
 #                                            test, then the interior alone at 1.6e7 and 1e8 (march and lanes, 1-3 ahead,
 #                                            register caps) beside its memory traffic without the stencil (--ceiling)
 #                                            (s15 ran at 4eb2c6f, which had the lanes: Solver.interior_lanes)
+#   (bench_step.py's --face-solve defaults to auto, the solver's choice, from the thirteenth session's end; every part
+#    run before, s27 and earlier, timed the direct solve where it named none: add --face-solve direct to repeat them)
 #   (from s16 on, march+K is the march with the solver's prefetch and march+Kp0 without it; the parts before ran
 #    at trees without the prefetch, where march+K was march+Kp0 of this tree)
 #   bash benchmarks/gpu_session.sh s16     the march fetching the lines rows ahead into L2: every march build's GPU test,
