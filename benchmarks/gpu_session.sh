@@ -124,7 +124,8 @@
 #                                            register caps) beside its memory traffic without the stencil (--ceiling)
 #                                            (s15 ran at 4eb2c6f, which had the lanes: Solver.interior_lanes)
 #   (bench_step.py's --face-solve defaults to auto, the solver's choice, from the thirteenth session's end; every part
-#    run before, s27 and earlier, timed the direct solve where it named none: add --face-solve direct to repeat them)
+#    run before, s27 and earlier, timed the direct solve where it named none: s21 to s25 now name it, the parts
+#    before need --face-solve direct added to repeat them)
 #   (from s16 on, march+K is the march with the solver's prefetch and march+Kp0 without it; the parts before ran
 #    at trees without the prefetch, where march+K was march+Kp0 of this tree)
 #   bash benchmarks/gpu_session.sh s16     the march fetching the lines rows ahead into L2: every march build's GPU test,
@@ -145,12 +146,13 @@
 #   bash benchmarks/gpu_session.sh s21     the tail written by its test's blocks (Solver.tail_written_in_test): its GPU
 #                                            test and the condensed ones, then the contact step at 1e4, 2e5, 1e6, 1.6e7
 #                                            and 1e8 with --tail auto auto+t side by side
-#                                            (ran at 247fa89; since, the top's tail is always written by its test)
+#                                            (ran at 247fa89; since, the top's tail is always written by its test, and
+#                                            the part runs its condensed tests and the direct solve's defaults)
 #   bash benchmarks/gpu_session.sh s22     the search's chain at the higher priority with the fork at the step's start,
 #                                            and the tail's summary joined by its test's last block: their GPU tests and
 #                                            the condensed ones, then the contact step at 2e5 .. 1e8, --overlap auto
 #                                            priority x --fork auto start, and at 2e5 .. 1.6e7 --tail auto auto+c
-#                                            (ran at cc70073; Solver.tail_closed_in_test, +c, removed since)
+#                                            (ran at cc70073; Solver.tail_closed_in_test, +c, and its part removed since)
 #   bash benchmarks/gpu_session.sh s23     where the chain at the higher priority, forked at the start, starts to pay:
 #                                            the contact step at 2.5e7, 4e7, 6.4e7, --overlap on priority x --fork
 #                                            search start
@@ -539,32 +541,33 @@ axisymmetric and not random and not wide)" 16
       tails_both_trees 20 "auto on@16"
       device_tests 200 s20 "condensed_tail or overlapped" 8 ;;
     s21)
-      device_tests 150 s21 "tail_written_in_its_test or condensed_tail" 8
+      device_tests 150 s21 "condensed_tail" 8
       timeout 330 python3 benchmarks/bench_step.py --device cuda --scene contact --repeats 3 --min-block 0.1 \
-        --eager-up-to 0 --sizes 1e4 2e5 1e6 1.6e7 1e8 --copy-mib 1024 --tail auto auto+t 2>&1 \
+        --eager-up-to 0 --sizes 1e4 2e5 1e6 1.6e7 1e8 --copy-mib 1024 --face-solve direct 2>&1 \
         | grep -v "^Module\|^Warp" | tee "$out/bench-contact21.log" | grep -E "^ +[0-9]" ;;
     s22)
-      device_tests 240 s22 "search_priority or tail_closed_in_its_test or condensed_tail" 14
+      device_tests 240 s22 "search_priority or condensed_tail" 14
       timeout 200 python3 benchmarks/bench_step.py --device cuda --scene contact --repeats 3 --min-block 0.1 \
-        --eager-up-to 0 --sizes 2e5 1e6 1.6e7 1e8 --copy-mib 1024 --overlap auto priority --fork auto start 2>&1 \
-        | grep -v "^Module\|^Warp" | tee "$out/bench-contact22-priority.log" | grep -E "^ +[0-9]"
-      timeout 120 python3 benchmarks/bench_step.py --device cuda --scene contact --repeats 3 --min-block 0.1 \
-        --eager-up-to 0 --sizes 2e5 1e6 1.6e7 --copy-mib 1024 --tail auto auto+c 2>&1 \
-        | grep -v "^Module\|^Warp" | tee "$out/bench-contact22-tail.log" | grep -E "^ +[0-9]" ;;
+        --eager-up-to 0 --sizes 2e5 1e6 1.6e7 1e8 --copy-mib 1024 --overlap auto priority --fork auto start \
+        --face-solve direct 2>&1 \
+        | grep -v "^Module\|^Warp" | tee "$out/bench-contact22-priority.log" | grep -E "^ +[0-9]" ;;
     s23)
       timeout 300 python3 benchmarks/bench_step.py --device cuda --scene contact --repeats 3 --min-block 0.1 \
-        --eager-up-to 0 --sizes 2.5e7 4e7 6.4e7 --copy-mib 1024 --overlap on priority --fork search start 2>&1 \
+        --eager-up-to 0 --sizes 2.5e7 4e7 6.4e7 --copy-mib 1024 --overlap on priority --fork search start \
+        --face-solve direct 2>&1 \
         | grep -v "^Module\|^Warp" | tee "$out/bench-contact23.log" | grep -E "^ +[0-9]" ;;
     s24)
       timeout 240 python3 benchmarks/bench_step.py --device cuda --scene contact --repeats 3 --min-block 0.1 \
-        --eager-up-to 0 --sizes 1e4 2e5 1e6 1.6e7 2.5e7 4e7 6.4e7 1e8 --copy-mib 1024 --overlap auto on 2>&1 \
+        --eager-up-to 0 --sizes 1e4 2e5 1e6 1.6e7 2.5e7 4e7 6.4e7 1e8 --copy-mib 1024 --overlap auto on \
+        --face-solve direct 2>&1 \
         | grep -v "^Module\|^Warp" | tee "$out/bench-contact24.log" | grep -E "^ +[0-9]"
       timeout 330 python3 -m pytest -q -p no:cacheprovider tests/test_devices.py -rA \
         -k "captured or overlapped or condensed or advance or agree_on_contact or search_priority" 2>&1 \
         | grep -v "^Module\|^Warp" | tee "$out/devices-s24.log" | tail -40 ;;
     s25)
       timeout 200 python3 benchmarks/bench_step.py --device cuda --scene contact --repeats 3 --min-block 0.1 \
-        --eager-up-to 0 --sizes 2.5e7 4e7 6.4e7 --precision float32 --copy-mib 1024 --overlap auto on 2>&1 \
+        --eager-up-to 0 --sizes 2.5e7 4e7 6.4e7 --precision float32 --copy-mib 1024 --overlap auto on \
+        --face-solve direct 2>&1 \
         | grep -v "^Module\|^Warp" | tee "$out/bench-contact25.log" | grep -E "^ +[0-9]" ;;
     s26)
       timeout 240 python3 benchmarks/search_phases.py --device cuda --sizes 1.6e7 2.5e7 --face-solve direct \
