@@ -327,6 +327,7 @@ def run_case(wp, size: int, precision: str, geometry: str, device, device_name: 
         t_step, c_step, calls = time_per_call(solver.step, sync, repeats, min_block)
         row["step_s"], row["step_cpu_s"], row["step_calls"] = t_step, c_step, calls
         row["sweeps"] = (solver.total_sweeps - sweeps0) / (solver.state.step - steps0)
+        row["rows"] = getattr(solver, "interior_rows_used", None)  # the step's interior: rows a thread
         row["streams"] = ("2" + "s" * bool(solver.spare_sm) + "p" * bool(solver.search_priority)
                           if solver.overlapped() else "1")
         # the same steps as Solver.advance takes them in a run: BATCH at a time (graphs of several steps)
@@ -386,28 +387,32 @@ BATCH = 64  # steps of one Solver.advance call (column 'batch')
 ISSUED = 64  # steps issued back to back for the host's part of a CUDA step (column 'host')
 
 
-INTERIOR_CHOICE = re.compile(r"march(?:\+([1-3]))?(?:p(\d{1,2}))?(?:@(\d{1,3}))?")
+INTERIOR_CHOICE = re.compile(r"march(?:\+([1-3]))?(?:p(\d{1,2}))?(?:@(\d{1,3}))?(?:r(\d{1,2}))?")
 INTERIOR_HELP = ("march (each thread down rows of a column, as the solver builds it), optionally +K (K = 1 to 3 "
                  "nodes loaded ahead, Solver.interior_ahead), pP (the lines P = 2 to 64 rows ahead fetched into "
-                 "L2, p0 none: Solver.interior_prefetch) and @R (at most R registers a thread on CUDA, "
-                 "Solver.interior_registers, 16 <= R <= 255), in that order: e.g. march+3p8@80")
+                 "L2, p0 none: Solver.interior_prefetch), @R (at most R registers a thread on CUDA, "
+                 "Solver.interior_registers, 16 <= R <= 255) and rN (N = 1 to 64 rows a thread on CUDA, "
+                 "Solver.interior_rows; none: by the launch's waves), in that order: e.g. march+3p8@80r16")
 
 
-def interior_choice(name: str) -> tuple[int | None, int | None, int | None] | None:
-    """(``Solver.interior_ahead``, ``Solver.interior_registers``, ``Solver.interior_prefetch``) for an
-    ``--interior`` choice (None: the solver's own), or None where ``name`` is not one (``INTERIOR_HELP``)."""
+def interior_choice(name: str) -> tuple[int | None, int | None, int | None, int | None] | None:
+    """(``Solver.interior_ahead``, ``Solver.interior_registers``, ``Solver.interior_prefetch``,
+    ``Solver.interior_rows``) for an ``--interior`` choice (None: the solver's own), or None where ``name`` is not
+    one (``INTERIOR_HELP``)."""
     from warpplate.kernels.elastodynamics import prefetch_allowed
 
     m = INTERIOR_CHOICE.fullmatch(name)
     if (m is None or (m[3] is not None and not 16 <= int(m[3]) <= 255)
-            or (m[2] is not None and not prefetch_allowed(int(m[2])))):
+            or (m[2] is not None and not prefetch_allowed(int(m[2])))
+            or (m[4] is not None and not 1 <= int(m[4]) <= 64)):
         return None
-    return (int(m[1]) if m[1] else None), (int(m[3]) if m[3] else None), (int(m[2]) if m[2] else None)
+    return tuple(int(v) if v else None for v in (m[1], m[3], m[2], m[4]))
 
 
 def configure_interior(solver, name: str) -> None:
     """The march of ``--interior`` ``name`` on ``solver``."""
-    solver.interior_ahead, solver.interior_registers, solver.interior_prefetch = interior_choice(name)
+    (solver.interior_ahead, solver.interior_registers, solver.interior_prefetch,
+     solver.interior_rows) = interior_choice(name)
 
 
 # -- the driver ---------------------------------------------------------------------------------------------
@@ -572,7 +577,7 @@ def main(argv=None) -> int:
                   f"{row['step_calls']} calls per block", flush=True)
 
     print()
-    head = (f"{'points':>9} {'nx x ny':>13} {'prec':>7} {'solve':>6} {'str':>3} {'intr':>9} {'tail':>4} {'fork':>6} | {'interior':>10} {'Mpt/s':>9} {'%bound':>7} | "
+    head = (f"{'points':>9} {'nx x ny':>13} {'prec':>7} {'solve':>6} {'str':>3} {'intr':>9} {'R':>2} {'tail':>4} {'fork':>6} | {'interior':>10} {'Mpt/s':>9} {'%bound':>7} | "
             f"{'step':>10} {'Mpt/s':>9} {'%bound':>7} {'host':>8} {'batch':>8} {'%bound':>7} {'GS/step':>7} {'int/step':>8} {'us/sweep':>8} | {'bound Mpt/s':>11}"
             f" | {'eager step':>10} {'graph x':>7}")
     print(head)
@@ -584,7 +589,7 @@ def main(argv=None) -> int:
             continue
         pi = r["points"] / r["interior_s"]
         ps = r["points"] / r["step_s"]
-        print(f"{r['points']:>9.2e} {grid:>13} {r['precision']:>7} {r['face_solve']:>6} {r['streams']:>3} {r['interior']:>9} {r['tail']:>4} {r['fork']:>6} | "
+        print(f"{r['points']:>9.2e} {grid:>13} {r['precision']:>7} {r['face_solve']:>6} {r['streams']:>3} {r['interior']:>9} {r.get('rows') or '-':>2} {r['tail']:>4} {r['fork']:>6} | "
               f"{fmt_t(r['interior_s']):>10} {pi / 1e6:>9.1f} "
               f"{100 * pi / r['bound']:>6.1f}% | {fmt_t(r['step_s']):>10} {ps / 1e6:>9.1f} "
               f"{100 * ps / r['bound']:>6.1f}% {fmt_t(r['issue_s']) if 'issue_s' in r else '':>8} "
@@ -599,7 +604,7 @@ def main(argv=None) -> int:
           "device can;")
     print("str: the CUDA streams of the step (2: the interior below row 2 beside the face solve, Solver.overlapped; "
           "2s: in blocks that leave one SM free for it, Solver.spare_sm; 2p: the face solve's stream at the higher "
-          "priority, Solver.search_priority);")
+          "priority, Solver.search_priority); R: rows a thread of the step's interior launch (Solver.interior_rows);")
     print(f"host (CUDA): the host's time to issue one step (Solver.step() of {ISSUED} steps back to back, not waiting for "
           "the device): near step, the host sets the pace;")
     print(f"batch: the time per step of Solver.advance({BATCH}), as a run takes its steps (graphs of "

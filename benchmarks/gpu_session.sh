@@ -579,6 +579,19 @@ axisymmetric and not random and not wide)" 16
       timeout 200 python3 benchmarks/bench_step.py --device cuda --scene contact --repeats 3 --min-block 0.1 \
         --eager-up-to 0 --sizes 2e5 1.6e7 4e7 1e8 --precision float32 --copy-mib 1024 --face-solve direct sweeps 2>&1 \
         | grep -v "^Module\|^Warp" | tee "$out/bench-contact27.log" | grep -E "^ +[0-9]" ;;
+    s28)  # the rows a thread by the launch's waves (Solver.interior_rows None) against 16; the interior leaving an
+      # SM free with the fork at the start (the chain on that SM beside the interior on the others)
+      timeout 150 python3 benchmarks/interior_rows.py --device cuda --sizes 1.6e7 2.5e7 1e8 \
+        --rows 15 16 20 24 28 30 31 32 --repeats 3 2>&1 \
+        | grep -v "^Module\|^Warp" | tee "$out/interior-rows28.log" | grep -E "^\| [0-9]"
+      timeout 240 python3 benchmarks/bench_step.py --device cuda --scene contact --repeats 3 --min-block 0.1 \
+        --eager-up-to 0 --sizes 1.6e7 2.5e7 --copy-mib 1024 --interior march marchr16 --overlap auto spare \
+        --fork auto start 2>&1 | grep -v "^Module\|^Warp" | tee "$out/bench-contact28.log" | grep -E "^ +[0-9]"
+      timeout 150 python3 benchmarks/bench_step.py --device cuda --scene contact --repeats 3 --min-block 0.1 \
+        --eager-up-to 0 --sizes 1e4 1e6 4e7 1e8 --copy-mib 1024 --interior march marchr16 2>&1 \
+        | grep -v "^Module\|^Warp" | tee "$out/bench-contact28b.log" | grep -E "^ +[0-9]"
+      timeout 200 python3 -m pytest -q -p no:cacheprovider tests/test_devices.py -rA -k "every_march_build" 2>&1 \
+        | grep -v "^Module\|^Warp" | tee "$out/devices-s28.log" | tail -8 ;;
     runs6)
       timeout 150 python3 benchmarks/run_profile.py --device cuda --cells 20 40 80 --graph-steps many one 2>&1 \
         | grep -v "^Module\|^Warp" | tee "$out/run-profile6.log" | head -12 ;;

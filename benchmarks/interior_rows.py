@@ -107,10 +107,14 @@ def main(argv=None) -> int:
                    help="threads per block to time (default 256, Warp's default and the solver's)")
     p.add_argument("--interior", nargs="+", default=["march"],
                    help=f"{INTERIOR_HELP}; several: each timed (column 'interior')")
+    p.add_argument("--rows", nargs="+", type=int, default=list(CHOICES), metavar="R",
+                   help=f"rows a thread to time (default {' '.join(map(str, CHOICES))}; 1 to 64)")
     p.add_argument("--ceiling", nargs="*", type=int, default=None, metavar="P",
                    help="also time the march's memory traffic without its stencil (stream_kernel), each R, with "
                         "the lines P rows ahead fetched into L2 (each P given; none: P = 0, no prefetch)")
     a = p.parse_args(argv)
+    if any(not 1 <= r <= 64 for r in a.rows):
+        p.error(f"--rows {a.rows}: allowed 1 to 64 rows a thread")
     if any(b < 32 or b > 1024 or b % 32 for b in a.block_dims):
         p.error(f"--block-dims {a.block_dims}: allowed multiples of 32 from 32 to 1024")
     for name in a.interior:
@@ -134,7 +138,7 @@ def main(argv=None) -> int:
                                                        a.min_block).values())
     print(f"device: {dev.name} ({dev.alias}), warp {wp.config.version}; copy bandwidth {bandwidth / 1e9:.0f} GB/s "
           "(the bound: 24 / 48 B a point update, float32 / float64)")
-    head = ("| points | nx x ny | precision | interior | block | " + " | ".join(f"R = {r}" for r in CHOICES)
+    head = ("| points | nx x ny | precision | interior | block | " + " | ".join(f"R = {r}" for r in a.rows)
             + " | best | picked | Mpt/s best | % of bound |")
     print(head)
     print("|" + " --- |" * (head.count("|") - 1))
@@ -147,21 +151,25 @@ def main(argv=None) -> int:
             for (interior, ceiling), block in ((k, b) for k in kernels for b in a.block_dims):
                 configure_interior(s, "march" if ceiling is not None else interior)
                 times = {}
-                for r in CHOICES:
+                for r in a.rows:
                     try:
                         times[r] = time_rows(wp, s, r, a.repeats, a.min_block, block, ceiling)
                     except RuntimeError as err:  # too many threads for the kernel's registers
                         print(f"  (R = {r}, block {block}: {err})", flush=True)
                 best = min(times, key=times.get) if times else None
-                picked = interior_rows(s.device.is_cpu, s.grid.ny - 4, s.grid.nx - 4)
-                cells = " | ".join(f"{fmt_t(times[r])} ({-(-(s.grid.ny - 4) // r) * (s.grid.nx - 4)})"
-                                   if r in times else "-" for r in CHOICES)
+                wave = 0 if s.device.is_cpu else s._march_wave()  # blocks of 256 the device runs at once
+                picked = interior_rows(s.device.is_cpu, s.grid.ny - 4, s.grid.nx - 4, wave)
+                threads = {r: -(-(s.grid.ny - 4) // r) * (s.grid.nx - 4) for r in a.rows}
+                cells = " | ".join(f"{fmt_t(times[r])} ({threads[r]}"
+                                   + (f", {threads[r] / 256 / wave:.2f} waves)" if wave else ")")
+                                   if r in times else "-" for r in a.rows)
                 ratio = f"({times[picked] / times[best]:.2f}x best)" if picked in times else ""
                 rate = (s.grid.ny - 4) * (s.grid.nx - 4) / times[best] if best else float("nan")
                 bound = bandwidth / (24 if prec == "float32" else 48)
                 print(f"| {size:.0e} | {s.grid.nx} x {s.grid.ny} | {prec} | {interior} | {block} | {cells} | {best} | {picked} "
                       f"{ratio} | {rate / 1e6:.0f} | {100 * rate / bound:.1f} |", flush=True)
-    print("(each cell: time per interior update (threads launched))")
+    print("(each cell: time per interior update (threads launched, and on CUDA the waves of 256-thread blocks its "
+          "registers let every SM hold at once); picked: solver.interior_rows with those waves)")
     return 0
 
 

@@ -344,26 +344,34 @@ def test_search_priority_keeps_the_bits_and_ranks_the_interior_below(precision, 
 @pytest.mark.skipif(not _cuda_available(), reason="no CUDA device here (CI has none; run on a GPU machine)")
 @pytest.mark.parametrize("precision", ["float64", "float32"])
 def test_every_march_build_equals_the_solvers_on_gpu(precision):
-    """The march loading 1, 2 and 3 nodes ahead (``Solver.interior_ahead``), 3 ahead capped at 64 registers, and
-    with the lines 4, 8 and 16 rows ahead fetched into L2 (``Solver.interior_prefetch``), on the GPU: a flat punch
-    on a clamped plate over the whole grid (no active region), 41 x 164 points (one row a thread) and 201 x 8000
-    (16 rows a thread), 20 steps, gives the same contact history and field bit for bit as the solver's own
-    build."""
-    from warpplate.solver import interior_rows
+    """The march loading 1, 2 and 3 nodes ahead (``Solver.interior_ahead``), 3 ahead capped at 64 registers,
+    with the lines 4, 8 and 16 rows ahead fetched into L2 (``Solver.interior_prefetch``), and 13, 16 and 31 rows
+    a thread (``Solver.interior_rows``) on the GPU: a flat punch on a clamped plate over the whole grid (no active
+    region), 41 x 164 points (one row a thread) and 201 x 8000 (the rows a thread by the launch's waves), 20
+    steps, gives the same contact history and field bit for bit as the solver's own build."""
+    from warpplate.solver import INTERIOR_ROWS_RANGE_CUDA, interior_rows
 
-    for cells, nx, rows in ((40, 164, 1), (200, 8000, 16)):
+    for cells, nx in ((40, 164), (200, 8000)):
         p, g = _punch_on_gpu(cells, nx, precision)
-        assert interior_rows(False, g.ny - 4, g.nx - 4) == rows
         runs = []
-        for ahead, registers, prefetch in ((None, None, None), (1, None, 0), (2, None, 0), (3, None, 0),
-                                           (3, 64, 0), (3, None, 8), (2, None, 8), (3, None, 4), (2, None, 16),
-                                           (1, None, 4), (2, None, 4)):
+        for ahead, registers, prefetch, rows in ((None, None, None, None), (1, None, 0, None), (2, None, 0, None),
+                                                 (3, None, 0, None), (3, 64, 0, None), (3, None, 8, None),
+                                                 (2, None, 8, None), (3, None, 4, None), (2, None, 16, None),
+                                                 (1, None, 4, None), (2, None, 4, None), (None, None, None, 16),
+                                                 (None, None, None, 13), (1, None, 4, 31)):
             s = Solver(p, g)
             s.use_active_region, s.interior_ahead, s.interior_registers = False, ahead, registers
-            s.interior_prefetch = prefetch
+            s.interior_prefetch, s.interior_rows = prefetch, rows
             for _ in range(20):
                 s.step()
             s.sync()
+            if ahead is None and rows is None:  # the solver's own rows a thread: one, or by the waves
+                lo, hi = INTERIOR_ROWS_RANGE_CUDA
+                own = s.interior_rows_used
+                assert own == 1 if cells == 40 else lo <= own <= hi, own
+                assert interior_rows(False, g.ny - 4, g.nx - 4) == (1 if cells == 40 else 16)  # (without waves)
+            elif rows:
+                assert s.interior_rows_used == rows
             runs.append((s.displacement(), [r.force for r in s.contact.history]))
         (u0, w0), f0 = runs[0]
         assert np.abs(w0).max() > 0 and f0[-1] < 0

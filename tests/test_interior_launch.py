@@ -10,8 +10,8 @@ import pytest
 from warpplate.device import resident_blocks
 from warpplate.kernels import elastodynamics as E
 from warpplate.scenes import paper_case, run_contact
-from warpplate.solver import (FORK_AT_SEARCH_FROM, PRIORITY_FROM, SPARE_SM_BELOW, Solver, fork_at_for,
-                              interior_ahead_for, search_priority_for, spare_sm_for)
+from warpplate.solver import (FORK_AT_SEARCH_FROM, INTERIOR_ROWS_CPU, PRIORITY_FROM, SPARE_SM_BELOW, Solver,
+                              fork_at_for, interior_ahead_for, search_priority_for, spare_sm_for)
 
 
 def test_resident_blocks_by_registers_and_threads():
@@ -34,8 +34,9 @@ def test_resident_blocks_by_registers_and_threads():
 
 def test_every_march_build_equals_the_march_through_a_contact_run():
     """The paper's sphere on a free plate with the march loading 1, 2 and 3 nodes ahead, built with at most 64
-    registers a thread, and with the lines 8 rows ahead fetched into L2 (nothing on the CPU; built and run): the
-    contact history and the final field bit for bit against the solver's own march."""
+    registers a thread, with the lines 8 rows ahead fetched into L2 (nothing on the CPU; built and run), and
+    with 3 and 13 rows a thread (``Solver.interior_rows``): the contact history and the final field bit for bit
+    against the solver's own march."""
     assert E.march_kernel(1, 64) is E.march_kernel(1, 64) and E.march_kernel(1, 64) is not E.march_kernel(1)
     with pytest.raises(ValueError, match="ahead = 4: allowed 1, 2 or 3"):
         E.march_kernel(4)
@@ -43,13 +44,16 @@ def test_every_march_build_equals_the_march_through_a_contact_run():
         E.march_kernel(2, 0, 1)
     p = paper_case("sphere", "free", cells_per_h=14, t_end=1.0, device="cpu")
     runs = []
-    for ahead, registers, prefetch in ((None, None, None), (1, None, None), (2, None, None), (3, None, None),
-                                       (3, 64, None), (3, None, 8)):
+    for ahead, registers, prefetch, rows in ((None, None, None, None), (1, None, None, None), (2, None, None, None),
+                                             (3, None, None, None), (3, 64, None, None), (3, None, 8, None),
+                                             (None, None, None, 3), (2, None, None, 13)):
         s = Solver(p)
         s.interior_ahead, s.interior_registers, s.interior_prefetch = ahead, registers, prefetch
+        s.interior_rows = rows
         assert s._march() is E.march_kernel(ahead or interior_ahead_for(True, "float64"), registers or 0,
                                             prefetch or 0)
         run = run_contact(p, solver=s)[0]
+        assert s.interior_rows_used == (rows or INTERIOR_ROWS_CPU)
         runs.append((run, s.displacement()))
     (a, (ua, wa)) = runs[0]
     assert np.abs(a.force).max() > 0
@@ -86,14 +90,16 @@ def test_the_chain_runs_at_the_higher_priority_from_its_size():
 
 
 def test_the_benchmarks_interior_choices():
-    """``--interior`` of the benchmarks (``bench_step.interior_choice``): march[+K][pP][@R] maps to
-    (interior_ahead, interior_registers, interior_prefetch), None where the solver's own; out-of-range values are
+    """``--interior`` of the benchmarks (``bench_step.interior_choice``): march[+K][pP][@R][rN] maps to
+    (interior_ahead, interior_registers, interior_prefetch, interior_rows), None where the solver's own; out-of-range values are
     refused (None), so the script's error names them."""
     from benchmarks.bench_step import interior_choice
 
-    assert interior_choice("march") == (None, None, None)
-    assert interior_choice("march+1p4") == (1, None, 4)
-    assert interior_choice("march+2p0@80") == (2, 80, 0)
-    assert interior_choice("marchp4") == (None, None, 4)
-    for bad in ("march+4", "march+2p1", "march+2p65", "march@15", "march@256", "march@80p4", "lanes+2"):
+    assert interior_choice("march") == (None, None, None, None)
+    assert interior_choice("march+1p4") == (1, None, 4, None)
+    assert interior_choice("march+2p0@80") == (2, 80, 0, None)
+    assert interior_choice("marchp4") == (None, None, 4, None)
+    assert interior_choice("march+1p4r24") == (1, None, 4, 24) and interior_choice("marchr16")[3] == 16
+    for bad in ("march+4", "march+2p1", "march+2p65", "march@15", "march@256", "march@80p4", "lanes+2", "marchr0",
+                "marchr65", "marchr16p4"):
         assert interior_choice(bad) is None, bad
