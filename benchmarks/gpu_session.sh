@@ -592,6 +592,20 @@ axisymmetric and not random and not wide)" 16
         | grep -v "^Module\|^Warp" | tee "$out/bench-contact28b.log" | grep -E "^ +[0-9]"
       timeout 200 python3 -m pytest -q -p no:cacheprovider tests/test_devices.py -rA -k "every_march_build" 2>&1 \
         | grep -v "^Module\|^Warp" | tee "$out/devices-s28.log" | tail -8 ;;
+    s29)  # float32's 31 rows a thread (solver.interior_rows) on more grids; the chain at the higher priority
+      # beside an interior of shorter blocks (8 rows a thread)
+      timeout 150 python3 benchmarks/interior_rows.py --device cuda --sizes 1.2e7 2e7 3e7 5e7 8e7 \
+        --precision float32 --rows 16 24 30 31 32 --repeats 3 2>&1 \
+        | grep -v "^Module\|^Warp" | tee "$out/interior-rows29.log" | grep -E "^\| [0-9]"
+      timeout 200 python3 benchmarks/bench_step.py --device cuda --scene contact --repeats 3 --min-block 0.1 \
+        --eager-up-to 0 --sizes 1.2e7 1.6e7 2e7 2.5e7 3e7 --precision float32 --copy-mib 1024 \
+        --interior march marchr16 2>&1 | grep -v "^Module\|^Warp" | tee "$out/bench-contact29.log" \
+        | grep -E "^ +[0-9]"
+      timeout 200 python3 benchmarks/bench_step.py --device cuda --scene contact --repeats 3 --min-block 0.1 \
+        --eager-up-to 0 --sizes 1.6e7 2.5e7 4e7 --copy-mib 1024 --overlap priority --interior marchr8 marchr16 \
+        2>&1 | grep -v "^Module\|^Warp" | tee "$out/bench-contact29b.log" | grep -E "^ +[0-9]"
+      timeout 200 python3 -m pytest -q -p no:cacheprovider tests/test_devices.py -rA -k "every_march_build" 2>&1 \
+        | grep -v "^Module\|^Warp" | tee "$out/devices-s29.log" | tail -8 ;;
     runs6)
       timeout 150 python3 benchmarks/run_profile.py --device cuda --cells 20 40 80 --graph-steps many one 2>&1 \
         | grep -v "^Module\|^Warp" | tee "$out/run-profile6.log" | head -12 ;;

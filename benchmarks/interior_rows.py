@@ -16,6 +16,7 @@ at most 768 threads of the float32 march's 80 registers, 512 of float64's 116: `
     python benchmarks/interior_rows.py --device cuda --sizes 1e4 1e5 2e5 1e6 4e6 1.6e7
     python benchmarks/interior_rows.py --device cuda --sizes 1.6e7 --block-dims 128 256 512
     python benchmarks/interior_rows.py --device cuda --sizes 2e5 1.6e7 --interior march march@64
+    python benchmarks/interior_rows.py --device cuda --sizes 1.6e7 1e8 --rows 15 16 24 31 32
 """
 
 import argparse
@@ -157,19 +158,16 @@ def main(argv=None) -> int:
                     except RuntimeError as err:  # too many threads for the kernel's registers
                         print(f"  (R = {r}, block {block}: {err})", flush=True)
                 best = min(times, key=times.get) if times else None
-                wave = 0 if s.device.is_cpu else s._march_wave()  # blocks of 256 the device runs at once
-                picked = interior_rows(s.device.is_cpu, s.grid.ny - 4, s.grid.nx - 4, wave)
-                threads = {r: -(-(s.grid.ny - 4) // r) * (s.grid.nx - 4) for r in a.rows}
-                cells = " | ".join(f"{fmt_t(times[r])} ({threads[r]}"
-                                   + (f", {threads[r] / 256 / wave:.2f} waves)" if wave else ")")
+                picked = interior_rows(s.device.is_cpu, s.grid.ny - 4, s.grid.nx - 4, prec == "float32")
+                cells = " | ".join(f"{fmt_t(times[r])} ({-(-(s.grid.ny - 4) // r) * (s.grid.nx - 4)})"
                                    if r in times else "-" for r in a.rows)
                 ratio = f"({times[picked] / times[best]:.2f}x best)" if picked in times else ""
                 rate = (s.grid.ny - 4) * (s.grid.nx - 4) / times[best] if best else float("nan")
                 bound = bandwidth / (24 if prec == "float32" else 48)
                 print(f"| {size:.0e} | {s.grid.nx} x {s.grid.ny} | {prec} | {interior} | {block} | {cells} | {best} | {picked} "
                       f"{ratio} | {rate / 1e6:.0f} | {100 * rate / bound:.1f} |", flush=True)
-    print("(each cell: time per interior update (threads launched, and on CUDA the waves of 256-thread blocks its "
-          "registers let every SM hold at once); picked: solver.interior_rows with those waves)")
+    print("(each cell: time per interior update (threads launched); picked: solver.interior_rows, the chain not at "
+          "the higher priority)")
     return 0
 
 

@@ -347,9 +347,9 @@ def test_every_march_build_equals_the_solvers_on_gpu(precision):
     """The march loading 1, 2 and 3 nodes ahead (``Solver.interior_ahead``), 3 ahead capped at 64 registers,
     with the lines 4, 8 and 16 rows ahead fetched into L2 (``Solver.interior_prefetch``), and 13, 16 and 31 rows
     a thread (``Solver.interior_rows``) on the GPU: a flat punch on a clamped plate over the whole grid (no active
-    region), 41 x 164 points (one row a thread) and 201 x 8000 (the rows a thread by the launch's waves), 20
-    steps, gives the same contact history and field bit for bit as the solver's own build."""
-    from warpplate.solver import INTERIOR_ROWS_RANGE_CUDA, interior_rows
+    region), 41 x 164 points (one row a thread) and 201 x 8000 (16 rows a thread, 31 in float32), 20 steps,
+    gives the same contact history and field bit for bit as the solver's own build."""
+    from warpplate.solver import INTERIOR_ROWS_FLOAT32_CUDA, interior_rows
 
     for cells, nx in ((40, 164), (200, 8000)):
         p, g = _punch_on_gpu(cells, nx, precision)
@@ -365,11 +365,10 @@ def test_every_march_build_equals_the_solvers_on_gpu(precision):
             for _ in range(20):
                 s.step()
             s.sync()
-            if ahead is None and rows is None:  # the solver's own rows a thread: one, or by the waves
-                lo, hi = INTERIOR_ROWS_RANGE_CUDA
-                own = s.interior_rows_used
-                assert own == 1 if cells == 40 else lo <= own <= hi, own
-                assert interior_rows(False, g.ny - 4, g.nx - 4) == (1 if cells == 40 else 16)  # (without waves)
+            if ahead is None and rows is None:  # the solver's own rows a thread
+                long_rows = INTERIOR_ROWS_FLOAT32_CUDA if precision == "float32" else 16
+                assert s.interior_rows_used == (1 if cells == 40 else long_rows), s.interior_rows_used
+                assert interior_rows(False, g.ny - 4, g.nx - 4) == (1 if cells == 40 else 16)
             elif rows:
                 assert s.interior_rows_used == rows
             runs.append((s.displacement(), [r.force for r in s.contact.history]))

@@ -101,25 +101,19 @@ def test_interior_rows_fill_the_device():
         threads = width * -(-rows // r)
         assert r in (1, 2, 4, 8, 16) and (threads >= INTERIOR_THREADS_CUDA or r == 1)
         assert r == 16 or width * -(-rows // (2 * r)) < INTERIOR_THREADS_CUDA  # the largest R that fills it
-        assert interior_rows(False, rows, width, 528) == r or r == 16  # (the waves only where 16 fills it)
+        assert interior_rows(False, rows, width, True) == r or r == 16  # (longer rows only where 16 fill it)
 
 
-def test_interior_rows_by_the_waves():
-    """Where 16 rows a thread fill INTERIOR_THREADS_CUDA and the blocks a wave are known, the rows a thread come
-    from INTERIOR_ROWS_RANGE_CUDA, taking fuller waves: the contact benchmark's 8000 x 2000 grid in float32 on an
-    H100 (132 SMs x 4 blocks of 256 at 64 registers) makes 7.39 waves with 16 rows (the eighth 39% full) and
-    3.96 with the R picked; with one wave for the whole launch the fewest rows (one thread's chain the time)."""
-    from warpplate.solver import INTERIOR_ROWS_CPU, INTERIOR_ROWS_RANGE_CUDA, interior_rows
+def test_interior_rows_longer_in_float32():
+    """Where 16 rows a thread fill INTERIOR_THREADS_CUDA, a float32 step whose chain is not at the higher priority
+    (``long_rows``) takes INTERIOR_ROWS_FLOAT32_CUDA rows a thread; smaller launches, the CPU and the rest keep
+    the rule above."""
+    from warpplate.solver import INTERIOR_ROWS_CPU, INTERIOR_ROWS_FLOAT32_CUDA, interior_rows
 
-    lo, hi = INTERIOR_ROWS_RANGE_CUDA
-    rows, width, wave = 1996, 7996, 132 * 4
-    waves = lambda r: width * -(-rows // r) / 256 / wave  # noqa: E731
-    assert round(waves(16), 2) == 7.39
-    r = interior_rows(False, rows, width, wave)
-    assert lo <= r <= hi and r != 16 and waves(r) % 1 > 0.95, (r, waves(r))
-    assert interior_rows(False, rows, width, 10**6) == lo  # the whole launch one wave at any R
-    assert interior_rows(True, rows, width, wave) == INTERIOR_ROWS_CPU  # the CPU: no waves
-    assert interior_rows(False, rows, width) == 16  # no wave known
+    assert interior_rows(False, 1996, 7996, True) == INTERIOR_ROWS_FLOAT32_CUDA == 31
+    assert interior_rows(False, 1996, 7996) == 16
+    assert interior_rows(False, 496, 1996, True) == interior_rows(False, 496, 1996) == 8  # 1e6 points: halved
+    assert interior_rows(True, 1996, 7996, True) == INTERIOR_ROWS_CPU
 
 
 

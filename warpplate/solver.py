@@ -48,11 +48,8 @@ FACE_BLOCK = 256  # threads of the one block that solves the faces on CUDA (one 
 INTERIOR_ROWS_CPU = 8
 INTERIOR_ROWS_CUDA = 16
 INTERIOR_THREADS_CUDA = 1 << 16
-# rows a thread from which a CUDA launch of at least a wave picks the R whose waves are fullest
-# (``interior_rows`` with a wave): each wave takes about R + ROW_START_COST rows' time (a thread's start, its
-# first rows' loads before the first node)
-INTERIOR_ROWS_RANGE_CUDA = (12, 32)
-ROW_START_COST = 0.5
+INTERIOR_ROWS_FLOAT32_CUDA = 31  # ... and in float32 where 16 fill that and the step's chain is not at the higher
+# priority (``interior_rows``)
 INTERIOR_AHEAD_CPU = 1  # nodes a thread of the march loads ahead (``interior_ahead_for``)
 INTERIOR_AHEAD_CUDA = {"float32": 1, "float64": 2}
 # rows ahead whose lines the march fetches into L2 on CUDA (0: none; measured with the nodes ahead:
@@ -63,27 +60,25 @@ ENERGY_ROWS_CUDA = 64  # rows of a column one thread of the energy's sums adds u
 _POOL = None
 
 
-def interior_rows(cpu: bool, rows: int, width: int, wave: int = 0, block_dim: int = INTERIOR_BLOCK) -> int:
+def interior_rows(cpu: bool, rows: int, width: int, long_rows: bool = False) -> int:
     """Rows one thread of ``advance_interior`` marches down, for an update of ``rows`` x ``width`` nodes. On CUDA
-    16, halved while the launch would have fewer than INTERIOR_THREADS_CUDA threads. Where 16 fills that and
-    ``wave`` (blocks of ``block_dim`` threads the device runs at once; 0: not known) is given, the R of
-    INTERIOR_ROWS_RANGE_CUDA whose launch takes the least time if each wave, full or not, costs R +
-    ROW_START_COST rows: the blocks of a launch run in waves, and a last wave a third full costs nearly a full
-    one (at 1.6e7 points in float32, 16 rows a thread make 7.4 waves of the H100, 24 rows 4.97)."""
+    16, halved while the launch would have fewer than INTERIOR_THREADS_CUDA threads; where 16 fill that and
+    ``long_rows`` (the solver: float32, the step's chain not at the higher priority), INTERIOR_ROWS_FLOAT32_CUDA.
+    Measured on an H100 (docs/performance.md, fourteenth session; ``interior_rows.py --rows``, the interior
+    alone, float32): 31 rows took 168.5 / 260.4 us / 1.01 ms against 16's 171.3 / 266.0 us / 1.02 ms at 4000^2 /
+    5000^2 / 10000^2 points and never more than 1% above the best of 15 to 32 rows, where 20, 28 and 32 were up
+    to 9% slower on some grids; the contact step (``bench_step.py --interior march marchr16``, the chain beside
+    the interior forked at the search) 213.2 against 221.6 us at 1.6e7 points (30 rows) and 305.3 against 314.4
+    at 2.5e7. In float64 16 was the best or within 1% (287.6 / 448.0 us / 1.73 ms); with the chain at the
+    higher priority 16 was faster (float32 at 4e7 439.3 against 464.1 us with 27 rows, float64 at 2.5e7 462.2
+    against 499.1 with 31): the chain's kernels wait for the interior's blocks to end, and longer rows make
+    longer blocks."""
     if cpu:
         return INTERIOR_ROWS_CPU
     r = INTERIOR_ROWS_CUDA
     while r > 1 and width * -(-rows // r) < INTERIOR_THREADS_CUDA:
         r //= 2
-    if r < INTERIOR_ROWS_CUDA or wave <= 0:
-        return r
-
-    def cost(r: int) -> int:
-        blocks = -(-width * -(-rows // r) // block_dim)
-        return -(-blocks // wave) * (r + ROW_START_COST)
-
-    lo, hi = INTERIOR_ROWS_RANGE_CUDA
-    return min(range(lo, hi + 1), key=lambda r: (cost(r), abs(r - INTERIOR_ROWS_CUDA)))
+    return INTERIOR_ROWS_FLOAT32_CUDA if long_rows and r == INTERIOR_ROWS_CUDA else r
 
 
 def interior_ahead_for(cpu: bool, precision: str) -> int:
@@ -377,7 +372,7 @@ class Solver:
     interior_registers = None  # CUDA: at most this many registers a thread of the march (``march_kernel``); None:
     # the compiler's count (64 / 118, float32 / float64, on sm_90 with 1 / 2 ahead and the prefetch:
     # benchmarks/kernel_registers.py)
-    interior_rows = None  # rows a thread of the march goes down; None: ``interior_rows`` (CUDA: by the launch's waves)
+    interior_rows = None  # rows a thread of the march goes down; None: ``interior_rows`` (by device and precision)
     interior_ahead = None  # nodes a thread of the march loads ahead (1 to 3, ``march_kernel``); None:
     # ``interior_ahead_for`` (by device and precision)
     interior_prefetch = None  # CUDA: rows ahead whose lines the march fetches into L2 (0: none, 2 to 64,
@@ -426,7 +421,6 @@ class Solver:
         self._two_streams, self._side, self._fork = self.device.is_cuda, None, None  # (``overlapped``)
         self._priority = None  # (``_priority_stream``)
         self._spare = {}  # {the march's build (``_march``): ``_spare_sm``}
-        self._waves = {}  # {the march's build: ``_march_wave``}
         self._recorded = {}  # the threaded CPU interior's recorded launches (``_cpu_launches``)
         self._views = None  # (``_host_views``)
         with wp.ScopedDevice(self.device):
@@ -683,10 +677,8 @@ class Solver:
         steps after the device stopped (``kernels.control``)."""
         wp = self._wp
         graphs = [None, None]
-        if interior and not self.device.is_cpu:
-            self._march_wave()  # (loads the interior for its block sizes before the capture)
-            if self.overlapped(interior) and self.spare_sm:
-                self._spare_sm()
+        if self.overlapped(interior) and self.spare_sm:
+            self._spare_sm()  # (loads the interior for its block size before the capture)
         prioritized = self.overlapped(interior) and self.search_priority
         swapped = 0
         try:
@@ -871,8 +863,8 @@ class Solver:
             threads = width * -(-(j1 - j0) // interior_rows(cpu, j1 - j0, width))
             if spare_blocks and threads / spare_dim > spare_blocks:
                 block_dim, max_blocks = spare_dim, spare_blocks
-        rows = self.interior_rows or interior_rows(cpu, j1 - j0, width,
-                                                   max_blocks or (0 if cpu else self._march_wave()), block_dim)
+        long_rows = self.problem.numerics.precision == "float32" and not self.search_priority
+        rows = self.interior_rows or interior_rows(cpu, j1 - j0, width, long_rows)
         dim = [-(-(j1 - j0) // rows), width]
         self.interior_blocks = (block_dim, max_blocks)  # the last launch's (block size, cap; 0: none)
         self.interior_rows_used = rows  # the last launch's rows a thread
@@ -903,18 +895,6 @@ class Solver:
                     self._spare[kernel] = (block_dim, self.device.sm_count - 1)
                     break
         return self._spare[kernel]
-
-    def _march_wave(self) -> int:
-        """Blocks of INTERIOR_BLOCK threads of the march (``_march``) that the CUDA device runs at once, by its
-        registers: every SM's (``device.resident_blocks``)."""
-        kernel = self._march()
-        if kernel not in self._waves:
-            wp = self._wp
-            args = self._interior_args() + [0, 0, 1, self._ctl, 0]
-            overload = kernel.add_overload(kernel.infer_argument_types(args))
-            regs = wp.get_cuda_kernel_properties(overload, self.device, INTERIOR_BLOCK)["register_count"]
-            self._waves[kernel] = self.device.sm_count * resident_blocks(regs, INTERIOR_BLOCK, self.device.arch)
-        return self._waves[kernel]
 
     def _march(self):
         """The march's kernel (``march_kernel``): ``interior_ahead`` nodes ahead, at most ``interior_registers``,
