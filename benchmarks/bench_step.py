@@ -387,32 +387,35 @@ BATCH = 64  # steps of one Solver.advance call (column 'batch')
 ISSUED = 64  # steps issued back to back for the host's part of a CUDA step (column 'host')
 
 
-INTERIOR_CHOICE = re.compile(r"march(?:\+([1-3]))?(?:p(\d{1,2}))?(?:@(\d{1,3}))?(?:r(\d{1,2}))?")
-INTERIOR_HELP = ("march (each thread down rows of a column, as the solver builds it), optionally +K (K = 1 to 3 "
+INTERIOR_CHOICE = re.compile(r"(march|pairs)(?:\+([1-3]))?(?:p(\d{1,2}))?(?:@(\d{1,3}))?(?:r(\d{1,2}))?")
+INTERIOR_HELP = ("march (each thread down rows of a column, as the solver builds it) or pairs (two columns a thread, "
+                 "each row's two values one load: Solver.interior_pairs, grids of an even number of columns; one "
+                 "node ahead, no register cap), optionally +K (K = 1 to 3 "
                  "nodes loaded ahead, Solver.interior_ahead), pP (the lines P = 2 to 64 rows ahead fetched into "
                  "L2, p0 none: Solver.interior_prefetch), @R (at most R registers a thread on CUDA, "
                  "Solver.interior_registers, 16 <= R <= 255) and rN (N = 1 to 64 rows a thread on CUDA, "
                  "Solver.interior_rows; none: by the launch's waves), in that order: e.g. march+3p8@80r16")
 
 
-def interior_choice(name: str) -> tuple[int | None, int | None, int | None, int | None] | None:
+def interior_choice(name: str) -> tuple[int | None, int | None, int | None, int | None, bool] | None:
     """(``Solver.interior_ahead``, ``Solver.interior_registers``, ``Solver.interior_prefetch``,
-    ``Solver.interior_rows``) for an ``--interior`` choice (None: the solver's own), or None where ``name`` is not
-    one (``INTERIOR_HELP``)."""
+    ``Solver.interior_rows``, ``Solver.interior_pairs``) for an ``--interior`` choice (None: the solver's own), or
+    None where ``name`` is not one (``INTERIOR_HELP``)."""
     from warpplate.kernels.elastodynamics import prefetch_allowed
 
     m = INTERIOR_CHOICE.fullmatch(name)
-    if (m is None or (m[3] is not None and not 16 <= int(m[3]) <= 255)
-            or (m[2] is not None and not prefetch_allowed(int(m[2])))
-            or (m[4] is not None and not 1 <= int(m[4]) <= 64)):
+    if (m is None or (m[4] is not None and not 16 <= int(m[4]) <= 255)
+            or (m[3] is not None and not prefetch_allowed(int(m[3])))
+            or (m[5] is not None and not 1 <= int(m[5]) <= 64)
+            or (m[1] == "pairs" and (m[2] is not None or m[4] is not None))):
         return None
-    return tuple(int(v) if v else None for v in (m[1], m[3], m[2], m[4]))
+    return (*(int(v) if v else None for v in (m[2], m[4], m[3], m[5])), m[1] == "pairs")
 
 
 def configure_interior(solver, name: str) -> None:
     """The march of ``--interior`` ``name`` on ``solver``."""
-    (solver.interior_ahead, solver.interior_registers, solver.interior_prefetch,
-     solver.interior_rows) = interior_choice(name)
+    (solver.interior_ahead, solver.interior_registers, solver.interior_prefetch, solver.interior_rows,
+     solver.interior_pairs) = interior_choice(name)
 
 
 # -- the driver ---------------------------------------------------------------------------------------------

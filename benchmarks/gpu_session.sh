@@ -606,6 +606,16 @@ axisymmetric and not random and not wide)" 16
         2>&1 | grep -v "^Module\|^Warp" | tee "$out/bench-contact29b.log" | grep -E "^ +[0-9]"
       timeout 200 python3 -m pytest -q -p no:cacheprovider tests/test_devices.py -rA -k "every_march_build" 2>&1 \
         | grep -v "^Module\|^Warp" | tee "$out/devices-s29.log" | tail -8 ;;
+    s30)  # the march two columns a thread (Solver.interior_pairs): its GPU tests, the interior alone and the step
+      timeout 200 python3 -m pytest -q -p no:cacheprovider tests/test_devices.py -rA \
+        -k "every_march_build or leaving_an_sm_free" 2>&1 | grep -v "^Module\|^Warp" | tee "$out/devices-s30.log" \
+        | tail -12
+      timeout 150 python3 benchmarks/interior_rows.py --device cuda --sizes 1.6e7 2.5e7 1e8 --interior march pairs \
+        --rows 8 16 31 --repeats 3 2>&1 | grep -v "^Module\|^Warp" | tee "$out/interior-rows30.log" \
+        | grep -E "^\| [0-9]|odd"
+      timeout 240 python3 benchmarks/bench_step.py --device cuda --scene contact --repeats 3 --min-block 0.1 \
+        --eager-up-to 0 --sizes 1e4 1e6 1.6e7 2.5e7 4e7 1e8 --copy-mib 1024 --interior march pairs pairsr16 2>&1 \
+        | grep -v "^Module\|^Warp" | tee "$out/bench-contact30.log" | grep -E "^ +[0-9]" ;;
     runs6)
       timeout 150 python3 benchmarks/run_profile.py --device cuda --cells 20 40 80 --graph-steps many one 2>&1 \
         | grep -v "^Module\|^Warp" | tee "$out/run-profile6.log" | head -12 ;;

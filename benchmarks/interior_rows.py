@@ -74,8 +74,8 @@ def time_rows(wp, solver, rows: int, repeats: int, min_block: float, block_dim: 
     with that prefetch)."""
     g = solver.grid
     j0, j1, width = 2, g.ny - 2, g.nx - 4
-    args = solver._interior_args() + [j0, j1, rows, solver._ctl, solver._slot]
-    dim = (-(-(j1 - j0) // rows), width)
+    args = solver._march_inputs(solver._interior_args(), j0, j1, rows, width)
+    dim = (-(-(j1 - j0) // rows), -(-width // 2) if solver._pairs() else width)
     kernel = solver._march()
     if ceiling is not None:
         args = solver._interior_args()[:6] + [solver._h, j0, j1, rows, ceiling]
@@ -151,6 +151,8 @@ def main(argv=None) -> int:
             kernels += [] if a.ceiling is None else [(f"ceiling p{c}", c) for c in a.ceiling or [0]]
             for (interior, ceiling), block in ((k, b) for k in kernels for b in a.block_dims):
                 configure_interior(s, "march" if ceiling is not None else interior)
+                if interior.startswith("pairs") and not s._pairs():
+                    print(f"  ({interior} at {s.grid.nx} columns, an odd number: the march one column a thread)")
                 times = {}
                 for r in a.rows:
                     try:
@@ -158,8 +160,9 @@ def main(argv=None) -> int:
                     except RuntimeError as err:  # too many threads for the kernel's registers
                         print(f"  (R = {r}, block {block}: {err})", flush=True)
                 best = min(times, key=times.get) if times else None
-                picked = interior_rows(s.device.is_cpu, s.grid.ny - 4, s.grid.nx - 4, prec == "float32")
-                cells = " | ".join(f"{fmt_t(times[r])} ({-(-(s.grid.ny - 4) // r) * (s.grid.nx - 4)})"
+                columns = -(-(s.grid.nx - 4) // 2) if s._pairs() else s.grid.nx - 4  # threads a row of them
+                picked = interior_rows(s.device.is_cpu, s.grid.ny - 4, columns, prec == "float32")
+                cells = " | ".join(f"{fmt_t(times[r])} ({-(-(s.grid.ny - 4) // r) * columns})"
                                    if r in times else "-" for r in a.rows)
                 ratio = f"({times[picked] / times[best]:.2f}x best)" if picked in times else ""
                 rate = (s.grid.ny - 4) * (s.grid.nx - 4) / times[best] if best else float("nan")

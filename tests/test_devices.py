@@ -252,22 +252,24 @@ def _punch_on_gpu(cells: int, nx: int, precision: str):
 
 @pytest.mark.skipif(not _cuda_available(), reason="no CUDA device here (CI has none; run on a GPU machine)")
 @pytest.mark.parametrize("precision", ["float64", "float32"])
-@pytest.mark.parametrize("registers", [None, 64])
-def test_interior_leaving_an_sm_free_equals_every_sm_on_gpu(precision, registers):
+@pytest.mark.parametrize("registers,pairs", [(None, False), (64, False), (None, True)])
+def test_interior_leaving_an_sm_free_equals_every_sm_on_gpu(precision, registers, pairs):
     """An overlapped step whose interior runs in the blocks of ``Solver._spare_sm`` (one per SM but one, a
     grid-stride loop; a grid of 200 cells/H and 12000 columns, more interior threads than those blocks hold, also
     the 131 blocks of 1024 threads that a cap of 64 registers gives on an H100 or H200)
     gives the same contact history and field bit for bit as the interior over every SM and as one stream; the
     march as compiled and with a register cap (``Solver.interior_registers``), each against the march as
-    compiled on one stream."""
-    # 12000 columns: 13 x 11996 interior threads, more than the 131 blocks of 1024 threads that a cap of 64
-    # registers gives on an H100 or H200 hold (8000 columns were fewer: the cap did not apply, and the test failed)
+    compiled on one stream; and the march two columns a thread (``Solver.interior_pairs``) against one."""
+    # 12000 columns at 16 rows a thread: 13 x 11996 interior threads, more than the 131 blocks of 1024 threads
+    # that a cap of 64 registers gives on an H100 or H200 hold (8000 columns were fewer: the cap did not apply,
+    # and the test failed); two columns a thread at 4 rows: 50 x 5998
     p, g = _punch_on_gpu(200, 12000, precision)
     results = []
-    for overlap, spare, regs in ((True, True, registers), (True, False, registers), (False, False, registers),
-                                 (False, False, None)):
+    for overlap, spare, regs, two in ((True, True, registers, pairs), (True, False, registers, pairs),
+                                      (False, False, registers, pairs), (False, False, None, False)):
         s = Solver(p, g)
         s.use_active_region, s.overlap, s.spare_sm, s.interior_registers = False, overlap, spare, regs
+        s.interior_pairs, s.interior_rows = two, (4 if two else 16)
         for _ in range(30):
             s.step()
         s.sync()
@@ -345,8 +347,8 @@ def test_search_priority_keeps_the_bits_and_ranks_the_interior_below(precision, 
 @pytest.mark.parametrize("precision", ["float64", "float32"])
 def test_every_march_build_equals_the_solvers_on_gpu(precision):
     """The march loading 1, 2 and 3 nodes ahead (``Solver.interior_ahead``), 3 ahead capped at 64 registers,
-    with the lines 4, 8 and 16 rows ahead fetched into L2 (``Solver.interior_prefetch``), and 13, 16 and 31 rows
-    a thread (``Solver.interior_rows``) on the GPU: a flat punch on a clamped plate over the whole grid (no active
+    with the lines 4, 8 and 16 rows ahead fetched into L2 (``Solver.interior_prefetch``), 13, 16 and 31 rows
+    a thread (``Solver.interior_rows``) and two columns a thread (``Solver.interior_pairs``) on the GPU: a flat punch on a clamped plate over the whole grid (no active
     region), 41 x 164 points (one row a thread) and 201 x 8000 (16 rows a thread, 31 in float32), 20 steps,
     gives the same contact history and field bit for bit as the solver's own build."""
     from warpplate.solver import INTERIOR_ROWS_FLOAT32_CUDA, interior_rows
@@ -354,18 +356,21 @@ def test_every_march_build_equals_the_solvers_on_gpu(precision):
     for cells, nx in ((40, 164), (200, 8000)):
         p, g = _punch_on_gpu(cells, nx, precision)
         runs = []
-        for ahead, registers, prefetch, rows in ((None, None, None, None), (1, None, 0, None), (2, None, 0, None),
-                                                 (3, None, 0, None), (3, 64, 0, None), (3, None, 8, None),
-                                                 (2, None, 8, None), (3, None, 4, None), (2, None, 16, None),
-                                                 (1, None, 4, None), (2, None, 4, None), (None, None, None, 16),
-                                                 (None, None, None, 13), (1, None, 4, 31)):
+        for ahead, registers, prefetch, rows, pairs in (
+                (None, None, None, None, False), (1, None, 0, None, False), (2, None, 0, None, False),
+                (3, None, 0, None, False), (3, 64, 0, None, False), (3, None, 8, None, False),
+                (2, None, 8, None, False), (3, None, 4, None, False), (2, None, 16, None, False),
+                (1, None, 4, None, False), (2, None, 4, None, False), (None, None, None, 16, False),
+                (None, None, None, 13, False), (1, None, 4, 31, False), (None, None, None, None, True),
+                (None, None, 0, 7, True), (None, None, 8, 31, True)):
             s = Solver(p, g)
             s.use_active_region, s.interior_ahead, s.interior_registers = False, ahead, registers
-            s.interior_prefetch, s.interior_rows = prefetch, rows
+            s.interior_prefetch, s.interior_rows, s.interior_pairs = prefetch, rows, pairs
             for _ in range(20):
                 s.step()
             s.sync()
-            if ahead is None and rows is None:  # the solver's own rows a thread
+            assert s._pairs() is pairs
+            if ahead is None and rows is None and not pairs:  # the solver's own rows a thread
                 long_rows = INTERIOR_ROWS_FLOAT32_CUDA if precision == "float32" else 16
                 assert s.interior_rows_used == (1 if cells == 40 else long_rows), s.interior_rows_used
                 assert interior_rows(False, g.ny - 4, g.nx - 4) == (1 if cells == 40 else 16)

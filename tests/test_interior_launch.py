@@ -90,16 +90,88 @@ def test_the_chain_runs_at_the_higher_priority_from_its_size():
 
 
 def test_the_benchmarks_interior_choices():
-    """``--interior`` of the benchmarks (``bench_step.interior_choice``): march[+K][pP][@R][rN] maps to
-    (interior_ahead, interior_registers, interior_prefetch, interior_rows), None where the solver's own; out-of-range values are
+    """``--interior`` of the benchmarks (``bench_step.interior_choice``): march|pairs[+K][pP][@R][rN] maps to
+    (interior_ahead, interior_registers, interior_prefetch, interior_rows, interior_pairs), None where the solver's own; out-of-range values are
     refused (None), so the script's error names them."""
     from benchmarks.bench_step import interior_choice
 
-    assert interior_choice("march") == (None, None, None, None)
-    assert interior_choice("march+1p4") == (1, None, 4, None)
-    assert interior_choice("march+2p0@80") == (2, 80, 0, None)
-    assert interior_choice("marchp4") == (None, None, 4, None)
-    assert interior_choice("march+1p4r24") == (1, None, 4, 24) and interior_choice("marchr16")[3] == 16
+    assert interior_choice("march") == (None, None, None, None, False)
+    assert interior_choice("march+1p4") == (1, None, 4, None, False)
+    assert interior_choice("march+2p0@80") == (2, 80, 0, None, False)
+    assert interior_choice("marchp4") == (None, None, 4, None, False)
+    assert interior_choice("march+1p4r24") == (1, None, 4, 24, False) and interior_choice("marchr16")[3] == 16
+    assert interior_choice("pairs") == (None, None, None, None, True)
+    assert interior_choice("pairsp4r31") == (None, None, 4, 31, True)
     for bad in ("march+4", "march+2p1", "march+2p65", "march@15", "march@256", "march@80p4", "lanes+2", "marchr0",
-                "marchr65", "marchr16p4"):
+                "marchr65", "marchr16p4", "pairs+2", "pairs@64"):
         assert interior_choice(bad) is None, bad
+
+
+@pytest.mark.parametrize("precision", ["float64", "float32"])
+@pytest.mark.parametrize("geometry", ["axisymmetric", "plane"])
+def test_the_march_two_columns_a_thread_equals_one_column(precision, geometry):
+    """``Solver.interior_pairs`` (``march_pairs_kernel``: two columns a thread, each row's pair one load) on the
+    CPU: one interior launch over random levels n and n-1 (an absorbing layer reaching into the interior), for
+    even and odd widths (the last thread's second column then not its own) and row ranges not a whole number of
+    threads' rows, gives level n+1 bit for bit as the march one column a thread, and leaves every node outside
+    the launch's rows and columns as it was; on a grid of an odd number of columns it falls back to that march."""
+    import dataclasses
+
+    from warpplate.grid import Grid
+    from warpplate.problem import AbsorbingLayer, Numerics, Plate, Problem
+
+    p = Problem(geometry=geometry, plate=Plate(bottom="halfspace"), t_end=1.0,
+                absorbing=AbsorbingLayer(width=0.5), numerics=Numerics(cells_per_h=20, precision=precision,
+                                                                         device="cpu"))
+    g = dataclasses.replace(Grid.for_problem(p), nx=90, ny=40, reason="a test's grid")
+    rng = np.random.default_rng(7)
+    levels = [rng.random(g.shape) - 0.5 for _ in range(4)]
+    results = {}
+    for pairs in (False, True):
+        s = Solver(p, g)
+        s.interior_pairs, s.interior_rows = pairs, 5
+        assert s._pairs() is pairs and s._march() is (E.march_pairs_kernel(precision) if pairs else
+                                                       E.march_kernel(1))
+        for j0, j1, width in ((2, 38, 86), (3, 31, 85), (2, 9, 17), (2, 38, 1)):
+            for a, v in zip((s.state.u, s.state.w, s.state.u_prev, s.state.w_prev), levels):
+                a.assign(v.astype(s.np_dtype))
+            s._launch_rows(s._interior_args(), j0, j1, width)
+            results[pairs, j0, j1, width] = (s.state.u_prev.numpy().copy(), s.state.w_prev.numpy().copy())
+    for (pairs, j0, j1, width), (u, w) in results.items():
+        if not pairs:
+            continue
+        u1, w1 = results[False, j0, j1, width]
+        np.testing.assert_array_equal(u, u1)
+        np.testing.assert_array_equal(w, w1)
+        inside = np.zeros(g.shape, bool)
+        inside[j0:j1, 2:2 + width] = True
+        before = levels[2].astype(u.dtype)
+        assert (u[~inside] == before[~inside]).all() and (u[inside] != before[inside]).all()
+    odd = Solver(p, dataclasses.replace(g, nx=91))
+    odd.interior_pairs = True
+    assert not odd._pairs() and odd._march() is E.march_kernel(1)
+
+
+def test_a_contact_run_two_columns_a_thread_equals_one_column():
+    """The paper's sphere on a free plate over a grid of 400 columns (even: ``Solver.interior_pairs`` applies)
+    with the active region growing: the contact history and the final field bit for bit as the march one column a
+    thread (the CPU's two threads of row blocks)."""
+    import dataclasses
+
+    from warpplate.grid import Grid
+
+    p = paper_case("sphere", "free", cells_per_h=60, t_end=0.6, device="cpu")
+    g = dataclasses.replace(Grid.for_problem(p), nx=400, reason="a test's grid")
+    runs = []
+    for pairs in (False, True):
+        s = Solver(p, g)
+        s.interior_pairs = pairs
+        run = run_contact(p, solver=s)[0]
+        assert s._pairs() is pairs and s.use_active_region
+        runs.append((run, s.displacement()))
+    (a, (ua, wa)), (b, (ub, wb)) = runs
+    assert np.abs(a.force).max() > 0
+    for name in ("force", "contact_radius", "trials"):
+        np.testing.assert_array_equal(getattr(a, name), getattr(b, name))
+    np.testing.assert_array_equal(ua, ub)
+    np.testing.assert_array_equal(wa, wb)

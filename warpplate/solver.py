@@ -372,6 +372,8 @@ class Solver:
     interior_registers = None  # CUDA: at most this many registers a thread of the march (``march_kernel``); None:
     # the compiler's count (64 / 118, float32 / float64, on sm_90 with 1 / 2 ahead and the prefetch:
     # benchmarks/kernel_registers.py)
+    interior_pairs = False  # the march two columns a thread, each row's two values one load (``march_pairs_kernel``;
+    # grids of an even number of columns; one node ahead, no register cap)
     interior_rows = None  # rows a thread of the march goes down; None: ``interior_rows`` (by device and precision)
     interior_ahead = None  # nodes a thread of the march loads ahead (1 to 3, ``march_kernel``); None:
     # ``interior_ahead_for`` (by device and precision)
@@ -857,20 +859,30 @@ class Solver:
         ``wp.Launch``)."""
         wp = self._wp
         cpu = self.device.is_cpu
+        long_rows = self.problem.numerics.precision == "float32" and not self.search_priority
+        columns = -(-width // 2) if self._pairs() else width  # threads a row of threads
+        rows = self.interior_rows or interior_rows(cpu, j1 - j0, columns, long_rows)
+        dim = [-(-(j1 - j0) // rows), columns]
         block_dim, max_blocks = INTERIOR_BLOCK, 0
         if stream is not None and self.spare_sm:
             spare_dim, spare_blocks = self._spare_sm()
-            threads = width * -(-(j1 - j0) // interior_rows(cpu, j1 - j0, width))
-            if spare_blocks and threads / spare_dim > spare_blocks:
+            if spare_blocks and dim[0] * dim[1] / spare_dim > spare_blocks:
                 block_dim, max_blocks = spare_dim, spare_blocks
-        long_rows = self.problem.numerics.precision == "float32" and not self.search_priority
-        rows = self.interior_rows or interior_rows(cpu, j1 - j0, width, long_rows)
-        dim = [-(-(j1 - j0) // rows), width]
         self.interior_blocks = (block_dim, max_blocks)  # the last launch's (block size, cap; 0: none)
         self.interior_rows_used = rows  # the last launch's rows a thread
         with wp.ScopedDevice(self.device):
-            return wp.launch(self._march(), dim=dim, inputs=args + [j0, j1, rows, self._ctl, self._slot],
+            return wp.launch(self._march(), dim=dim, inputs=self._march_inputs(args, j0, j1, rows, width),
                              stream=stream, block_dim=block_dim, max_blocks=max_blocks, record_cmd=record)
+
+    def _march_inputs(self, args: list, j0: int, j1: int, rows: int, width: int) -> list:
+        """The inputs of the march's launch (``_march``) over rows [j0, j1) and ``width`` columns from column 2,
+        ``rows`` rows a thread, after ``args`` (``_interior_args``)."""
+        return args + [j0, j1, rows] + [width] * self._pairs() + [self._ctl, self._slot]
+
+    def _pairs(self) -> bool:
+        """Whether the march goes two columns a thread (``interior_pairs``, on a grid of an even number of
+        columns)."""
+        return bool(self.interior_pairs) and self.grid.nx % 2 == 0
 
     def _spare_sm(self) -> tuple[int, int]:
         """(threads per block, blocks) of an interior launch that leaves one SM free, or (256, 0) where none
@@ -886,7 +898,7 @@ class Solver:
         if kernel not in self._spare:
             wp = self._wp
             self._spare[kernel] = (INTERIOR_BLOCK, 0)
-            args = self._interior_args() + [0, 0, 1, self._ctl, 0]
+            args = self._march_inputs(self._interior_args(), 0, 0, 1, 0)
             overload = kernel.add_overload(kernel.infer_argument_types(args))
             regs = wp.get_cuda_kernel_properties(overload, self.device, INTERIOR_BLOCK)["register_count"]
             for block_dim in range(1024, INTERIOR_BLOCK - 1, -32):  # the largest block an SM holds once
@@ -904,6 +916,8 @@ class Solver:
         prefetch = self.interior_prefetch
         if prefetch is None:
             prefetch = 0 if self.device.is_cpu else INTERIOR_PREFETCH_CUDA[precision]
+        if self._pairs():
+            return self._k_elasto.march_pairs_kernel(precision, prefetch)
         return self._k_elasto.march_kernel(ahead, self.interior_registers or 0, prefetch)
 
     def _side_stream(self):

@@ -497,6 +497,96 @@ def march_kernel(ahead: int, max_registers: int = 0, prefetch: int = 0):
 
 
 @wp.func
+def pair_values(u: wp.array2d(dtype=Any), w: wp.array2d(dtype=Any), u2: wp.array2d(dtype=Any),
+                w2: wp.array2d(dtype=Any), j: int, i: int):
+    # u and w of row j at columns i - 1, i, i + 1, i + 2 (i even): columns i, i + 1 as one two-value load of the
+    # same row seen as pairs (u2, w2), the two beside as single values
+    a = u2[j, i // 2]
+    b = w2[j, i // 2]
+    return u[j, i - 1], a[0], a[1], u[j, i + 2], w[j, i - 1], b[0], b[1], w[j, i + 2]
+
+
+@wp.func
+def march_pairs(u: wp.array2d(dtype=Any), w: wp.array2d(dtype=Any), u2: wp.array2d(dtype=Any),
+                w2: wp.array2d(dtype=Any), u_prev: wp.array2d(dtype=Any), w_prev: wp.array2d(dtype=Any),
+                u_prev2: wp.array2d(dtype=Any), w_prev2: wp.array2d(dtype=Any), j0: int, j1: int, i: int,
+                both: int, k2: Any, h: Any, dt2: Any, axisymmetric: int, layer_i: int, layer_j: int,
+                layer_cells: Any, layer_gamma: Any, prefetch: int):
+    # march_rows for the two columns i, i + 1 (i even) of one thread, each row's values of both as one load of
+    # twice the width (u2 .. w_prev2: the arrays' rows as pairs), the node one row ahead loaded (march_rows'
+    # ahead = 1); each node's update is interior_update with its own 3 x 3 neighbourhood, as march_rows'.
+    # both == 0: column i + 1 is not the thread's (the last of an odd width), only column i is written
+    ua, ub, uc, ud, wa, wb, wc, wd = pair_values(u, w, u2, w2, j0 - 1, i)
+    ma, mb, mc, md, na, nb, nc, nd = pair_values(u, w, u2, w2, j0, i)
+    da, db, dc, dd, ea, eb, ec, ed = pair_values(u, w, u2, w2, j0 + 1, i)
+    uo = u_prev2[j0, i // 2]
+    wo = w_prev2[j0, i // 2]
+    last = u.shape[0] - 1
+    for j in range(j0, j1):
+        if prefetch > 0:
+            jp = wp.min(j + prefetch, last)
+            prefetch_l2(u, jp, i)
+            prefetch_l2(w, jp, i)
+            prefetch_l2(u_prev, jp - 1, i)
+            prefetch_l2(w_prev, jp - 1, i)
+        u0, w0 = interior_update(ua, ub, uc, wa, wb, wc, ma, mb, mc, na, nb, nc, da, db, dc, ea, eb, ec,
+                                 uo[0], wo[0], j, i, k2, h, dt2, axisymmetric, layer_i, layer_j, layer_cells,
+                                 layer_gamma)
+        u1, w1 = interior_update(ub, uc, ud, wb, wc, wd, mb, mc, md, nb, nc, nd, db, dc, dd, eb, ec, ed,
+                                 uo[1], wo[1], j, i + 1, k2, h, dt2, axisymmetric, layer_i, layer_j, layer_cells,
+                                 layer_gamma)
+        ua, ub, uc, ud, wa, wb, wc, wd = ma, mb, mc, md, na, nb, nc, nd
+        ma, mb, mc, md, na, nb, nc, nd = da, db, dc, dd, ea, eb, ec, ed
+        da, db, dc, dd, ea, eb, ec, ed = pair_values(u, w, u2, w2, j + 2, i)
+        uo = u_prev2[j + 1, i // 2]
+        wo = w_prev2[j + 1, i // 2]
+        if both == 1:
+            u_prev2[j, i // 2] = type(uo)(u0, u1)
+            w_prev2[j, i // 2] = type(wo)(w0, w1)
+        else:
+            u_prev[j, i] = u0
+            w_prev[j, i] = w0
+
+
+@functools.cache
+def march_pairs_kernel(precision: str, prefetch: int = 0):
+    """The interior update two columns a thread (``march_pairs``), for grids of an even number of columns (each
+    row's pairs then start at an even index: two-value loads aligned), the lines ``prefetch`` rows ahead fetched
+    into L2 (0: none; 2 to 64): a module of its own for each precision and prefetch. The same nodes, arithmetic
+    and arguments as ``march_kernel``'s with one node ahead, and the interior's width after its rows."""
+    if not prefetch_allowed(prefetch):
+        raise ValueError(f"prefetch = {prefetch}: allowed 0 (none) or 2 to 64 rows ahead")
+    scalar = {"float32": wp.float32, "float64": wp.float64}[precision]
+    pair = wp.types.vector(2, scalar)
+
+    def advance_interior_pairs(pu: wp.uint64, pw: wp.uint64, pu_prev: wp.uint64, pw_prev: wp.uint64, ny: int,
+                               nx: int, k2: scalar, h: scalar, dt2: scalar, axisymmetric: int, layer_i: int,
+                               layer_j: int, layer_cells: scalar, layer_gamma: scalar, first_row: int,
+                               last_row: int, rows: int, width: int, ctl: wp.array(dtype=wp.int32), slot: int):
+        # advance_interior over (ceil((last_row - first_row) / rows), ceil(width / 2)) threads: thread (jb, ib)
+        # marches columns 2 + 2 ib and 3 + 2 ib (the second only while < 2 + width) down `rows` rows; nx even
+        if skipped(ctl, slot):  # (a step after the device stopped)
+            return
+        jb, ib = wp.tid()
+        j0 = first_row + jb * rows
+        i = 2 + 2 * ib
+        both = 0
+        if i + 1 < 2 + width:
+            both = 1
+        march_pairs(wp.array(ptr=pu, shape=(ny, nx), dtype=scalar), wp.array(ptr=pw, shape=(ny, nx), dtype=scalar),
+                    wp.array(ptr=pu, shape=(ny, nx // 2), dtype=pair),
+                    wp.array(ptr=pw, shape=(ny, nx // 2), dtype=pair),
+                    wp.array(ptr=pu_prev, shape=(ny, nx), dtype=scalar),
+                    wp.array(ptr=pw_prev, shape=(ny, nx), dtype=scalar),
+                    wp.array(ptr=pu_prev, shape=(ny, nx // 2), dtype=pair),
+                    wp.array(ptr=pw_prev, shape=(ny, nx // 2), dtype=pair), j0, wp.min(j0 + rows, last_row), i,
+                    both, k2, h, dt2, axisymmetric, layer_i, layer_j, layer_cells, layer_gamma,
+                    wp.static(prefetch))
+
+    return wp.kernel(advance_interior_pairs, module="unique", enable_backward=False)
+
+
+@wp.func
 def edge_node(k: int, rows: int, cols: int, ny: int, nx: int):
     # the k-th node of the box rows x cols outside the interior [2, ny-2) x [2, nx-2): the top rows 0, 1, the
     # bottom rows from ny-2, then the columns 0, 1 and those from nx-2 of the rows in between
