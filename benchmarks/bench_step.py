@@ -181,8 +181,9 @@ def march_launch_overhead(wp, device, device_name: str, repeats: int, min_block:
     19 arguments, generic) over one node: the host's cost of a launch the step does not capture (the CPU's
     threaded interior, which replays recorded launches: ``Solver._cpu_launches``)."""
     solver = build_contact_solver(1e4, "float32", "axisymmetric", device_name)
+    solver.interior_pairs = False  # (the one-column march, as the CPU's)
     sync = lambda: wp.synchronize_device(device)  # noqa: E731
-    args = solver._interior_args() + [2, 3, 1, solver._ctl, solver._slot]
+    args = solver._march_inputs(solver._interior_args(), 2, 3, 1, 1)
     kernel = solver._march()
     launch = lambda: wp.launch(kernel, dim=[1, 1], inputs=args, device=device)  # noqa: E731
     launch()
@@ -285,7 +286,7 @@ def kernel_profile(wp, solver, steps: int = 20) -> dict[str, float]:
 
 def run_case(wp, size: int, precision: str, geometry: str, device, device_name: str, repeats: int,
              min_block: float, scene: str = "load", eager_up_to: float = 0.0, profile: bool = False,
-             face_solve: str = "direct", overlap: str = "auto", interior: str = "march", tail: str = "auto",
+             face_solve: str = "direct", overlap: str = "auto", interior: str = "auto", tail: str = "auto",
              fork: str = "auto", graph_steps: str = "auto") -> dict:
     from warpplate.solver import CONDENSE_TAIL_FROM, GRAPH_STEPS, BoundaryNotConverged, fork_at_for
 
@@ -387,8 +388,8 @@ BATCH = 64  # steps of one Solver.advance call (column 'batch')
 ISSUED = 64  # steps issued back to back for the host's part of a CUDA step (column 'host')
 
 
-INTERIOR_CHOICE = re.compile(r"(march|pairs)(?:\+([1-3]))?(?:p(\d{1,2}))?(?:@(\d{1,3}))?(?:r(\d{1,2}))?")
-INTERIOR_HELP = ("march (each thread down rows of a column, as the solver builds it) or pairs (two columns a thread, "
+INTERIOR_CHOICE = re.compile(r"(auto|march|pairs)(?:\+([1-3]))?(?:p(\d{1,2}))?(?:@(\d{1,3}))?(?:r(\d{1,2}))?")
+INTERIOR_HELP = ("auto (the solver's own), march (each thread down rows of a column) or pairs (two columns a thread, "
                  "each row's two values one load: Solver.interior_pairs, grids of an even number of columns; one "
                  "node ahead, no register cap), optionally +K (K = 1 to 3 "
                  "nodes loaded ahead, Solver.interior_ahead), pP (the lines P = 2 to 64 rows ahead fetched into "
@@ -407,9 +408,10 @@ def interior_choice(name: str) -> tuple[int | None, int | None, int | None, int 
     if (m is None or (m[4] is not None and not 16 <= int(m[4]) <= 255)
             or (m[3] is not None and not prefetch_allowed(int(m[3])))
             or (m[5] is not None and not 1 <= int(m[5]) <= 64)
-            or (m[1] == "pairs" and (m[2] is not None or m[4] is not None))):
+            or (m[1] != "march" and (m[2] is not None or m[4] is not None))):
         return None
-    return (*(int(v) if v else None for v in (m[2], m[4], m[3], m[5])), m[1] == "pairs")
+    return (*(int(v) if v else None for v in (m[2], m[4], m[3], m[5])), {"auto": "auto", "march": False,
+                                                                         "pairs": True}[m[1]])
 
 
 def configure_interior(solver, name: str) -> None:
@@ -440,7 +442,7 @@ def parse_args(argv=None):
                         "from PRIORITY_FROM grid points); off: one stream; "
                         "several: side by side (column 'str', the streams the step used, 2s for spare, 2p for "
                         "priority; always 1 on the CPU)")
-    p.add_argument("--interior", nargs="+", default=["march"],
+    p.add_argument("--interior", nargs="+", default=["auto"],
                    help=f"the interior update: {INTERIOR_HELP}; several: side by side (column 'intr')")
     p.add_argument("--fork", nargs="+", choices=("auto", "start", "search"), default=["auto"],
                    help="CUDA, two streams: where the second stream forks (Solver.fork_at): as the solver chooses "

@@ -106,7 +106,7 @@ def main(argv=None) -> int:
     p.add_argument("--min-block", type=float, default=0.1)
     p.add_argument("--block-dims", nargs="+", type=int, default=[256],
                    help="threads per block to time (default 256, Warp's default and the solver's)")
-    p.add_argument("--interior", nargs="+", default=["march"],
+    p.add_argument("--interior", nargs="+", default=["auto"],
                    help=f"{INTERIOR_HELP}; several: each timed (column 'interior')")
     p.add_argument("--rows", nargs="+", type=int, default=list(CHOICES), metavar="R",
                    help=f"rows a thread to time (default {' '.join(map(str, CHOICES))}; 1 to 64)")

@@ -259,7 +259,8 @@ def test_interior_leaving_an_sm_free_equals_every_sm_on_gpu(precision, registers
     the 131 blocks of 1024 threads that a cap of 64 registers gives on an H100 or H200)
     gives the same contact history and field bit for bit as the interior over every SM and as one stream; the
     march as compiled and with a register cap (``Solver.interior_registers``), each against the march as
-    compiled on one stream; and the march two columns a thread (``Solver.interior_pairs``) against one."""
+    compiled on one stream; and the march two columns a thread (``Solver.interior_pairs``) likewise, against the
+    one-column march on one stream to rounding (``test_every_march_build_equals_the_solvers_on_gpu``)."""
     # 12000 columns at 16 rows a thread: 13 x 11996 interior threads, more than the 131 blocks of 1024 threads
     # that a cap of 64 registers gives on an H100 or H200 hold (8000 columns were fewer: the cap did not apply,
     # and the test failed); two columns a thread at 4 rows: 50 x 5998
@@ -282,10 +283,17 @@ def test_interior_leaving_an_sm_free_equals_every_sm_on_gpu(precision, registers
                         [r.contact_nodes for r in s.contact.history]))
     (u0, w0), f0, n0 = results[0]
     assert np.abs(w0).max() > 0 and n0[-1] > 0
-    for (u, w), f, n in results[1:]:
+    for (u, w), f, n in results[1:3] + ([] if pairs else results[3:]):
         np.testing.assert_array_equal(u, u0)
         np.testing.assert_array_equal(w, w0)
         assert f == f0 and n == n0
+    if pairs:
+        (u, w), f, n = results[3]
+        rounding = {"float64": 1e-12, "float32": 1e-5}[precision] * np.abs(w0).max()
+        np.testing.assert_allclose(u, u0, rtol=0, atol=rounding)
+        np.testing.assert_allclose(w, w0, rtol=0, atol=rounding)
+        np.testing.assert_allclose(f, f0, rtol=1e-4 if precision == "float32" else 1e-11)
+        assert n == n0
 
 
 def _kernel_node_priorities(graph) -> list[int]:
@@ -347,15 +355,21 @@ def test_search_priority_keeps_the_bits_and_ranks_the_interior_below(precision, 
 @pytest.mark.parametrize("precision", ["float64", "float32"])
 def test_every_march_build_equals_the_solvers_on_gpu(precision):
     """The march loading 1, 2 and 3 nodes ahead (``Solver.interior_ahead``), 3 ahead capped at 64 registers,
-    with the lines 4, 8 and 16 rows ahead fetched into L2 (``Solver.interior_prefetch``), 13, 16 and 31 rows
-    a thread (``Solver.interior_rows``) and two columns a thread (``Solver.interior_pairs``) on the GPU: a flat punch on a clamped plate over the whole grid (no active
+    with the lines 4, 8 and 16 rows ahead fetched into L2 (``Solver.interior_prefetch``), and 13, 16 and 31 rows a
+    thread (``Solver.interior_rows``), on the GPU: a flat punch on a clamped plate over the whole grid (no active
     region), 41 x 164 points (one row a thread) and 201 x 8000 (16 rows a thread, 31 in float32), 20 steps,
-    gives the same contact history and field bit for bit as the solver's own build."""
-    from warpplate.solver import INTERIOR_ROWS_FLOAT32_CUDA, interior_rows
+    gives the same contact history and field bit for bit as the march one column a thread as the solver builds
+    it. Two columns a thread (``Solver.interior_pairs``, the float32 default; with other rows and prefetches)
+    gives the same bits as its own default build, and the one-column march's field to rounding (the compiler
+    fuses the two nodes' multiplies and adds into FMAs in its own way: on the CPU the bits are the same,
+    tests/test_interior_launch.py) with the same contact nodes."""
+    from warpplate.solver import INTERIOR_ROWS_FLOAT32_CUDA, interior_pairs_for, interior_rows
 
+    assert interior_pairs_for(True, precision) is (precision == "float32")
+    rounding = {"float64": 1e-12, "float32": 1e-5}[precision]
     for cells, nx in ((40, 164), (200, 8000)):
         p, g = _punch_on_gpu(cells, nx, precision)
-        runs = []
+        runs = {False: [], True: []}
         for ahead, registers, prefetch, rows, pairs in (
                 (None, None, None, None, False), (1, None, 0, None, False), (2, None, 0, None, False),
                 (3, None, 0, None, False), (3, 64, 0, None, False), (3, None, 8, None, False),
@@ -370,19 +384,28 @@ def test_every_march_build_equals_the_solvers_on_gpu(precision):
                 s.step()
             s.sync()
             assert s._pairs() is pairs
-            if ahead is None and rows is None and not pairs:  # the solver's own rows a thread
+            if ahead is None and rows is None and prefetch is None:  # the solver's own rows a thread
                 long_rows = INTERIOR_ROWS_FLOAT32_CUDA if precision == "float32" else 16
                 assert s.interior_rows_used == (1 if cells == 40 else long_rows), s.interior_rows_used
                 assert interior_rows(False, g.ny - 4, g.nx - 4) == (1 if cells == 40 else 16)
             elif rows:
                 assert s.interior_rows_used == rows
-            runs.append((s.displacement(), [r.force for r in s.contact.history]))
-        (u0, w0), f0 = runs[0]
+            runs[pairs].append((s.displacement(), [r.force for r in s.contact.history],
+                                [r.contact_nodes for r in s.contact.history]))
+        (u0, w0), f0, n0 = runs[False][0]
         assert np.abs(w0).max() > 0 and f0[-1] < 0
-        for (u, w), f in runs[1:]:
-            np.testing.assert_array_equal(u, u0)
-            np.testing.assert_array_equal(w, w0)
-            assert f == f0
+        for group in runs.values():  # each against its group's first, bit for bit
+            (ur, wr), fr, nr = group[0]
+            for (u, w), f, n in group[1:]:
+                np.testing.assert_array_equal(u, ur)
+                np.testing.assert_array_equal(w, wr)
+                assert f == fr and n == nr
+        (u1, w1), f1, n1 = runs[True][0]
+        scale = np.abs(w0).max()
+        np.testing.assert_allclose(u1, u0, rtol=0, atol=rounding * scale)
+        np.testing.assert_allclose(w1, w0, rtol=0, atol=rounding * scale)
+        np.testing.assert_allclose(f1, f0, rtol=rounding * 10)
+        assert n1 == n0
 
 
 @pytest.mark.skipif(not _cuda_available(), reason="no CUDA device here (CI has none; run on a GPU machine)")

@@ -90,7 +90,7 @@ def test_the_chain_runs_at_the_higher_priority_from_its_size():
 
 
 def test_the_benchmarks_interior_choices():
-    """``--interior`` of the benchmarks (``bench_step.interior_choice``): march|pairs[+K][pP][@R][rN] maps to
+    """``--interior`` of the benchmarks (``bench_step.interior_choice``): auto|march|pairs[+K][pP][@R][rN] maps to
     (interior_ahead, interior_registers, interior_prefetch, interior_rows, interior_pairs), None where the solver's own; out-of-range values are
     refused (None), so the script's error names them."""
     from benchmarks.bench_step import interior_choice
@@ -102,8 +102,9 @@ def test_the_benchmarks_interior_choices():
     assert interior_choice("march+1p4r24") == (1, None, 4, 24, False) and interior_choice("marchr16")[3] == 16
     assert interior_choice("pairs") == (None, None, None, None, True)
     assert interior_choice("pairsp4r31") == (None, None, 4, 31, True)
+    assert interior_choice("auto") == (None, None, None, None, "auto") and interior_choice("autor8")[3] == 8
     for bad in ("march+4", "march+2p1", "march+2p65", "march@15", "march@256", "march@80p4", "lanes+2", "marchr0",
-                "marchr65", "marchr16p4", "pairs+2", "pairs@64"):
+                "marchr65", "marchr16p4", "pairs+2", "pairs@64", "auto+1"):
         assert interior_choice(bad) is None, bad
 
 
