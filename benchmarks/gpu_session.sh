@@ -622,7 +622,7 @@ axisymmetric and not random and not wide)" 16
         2>&1 | grep -v "^Module\|^Warp" | tee "$out/devices-s31.log" | tail -24
       timeout 120 python3 benchmarks/bench_step.py --device cuda --scene contact --repeats 3 --min-block 0.1 \
         --eager-up-to 0 --sizes 1e4 1e6 4e7 6.4e7 --precision float32 --copy-mib 1024 \
-        --interior march auto autor8 2>&1 | grep -v "^Module\|^Warp" | tee "$out/bench-contact31.log" \
+        --interior march auto autor16 2>&1 | grep -v "^Module\|^Warp" | tee "$out/bench-contact31.log" \
         | grep -E "^ +[0-9]" ;;
     runs6)
       timeout 150 python3 benchmarks/run_profile.py --device cuda --cells 20 40 80 --graph-steps many one 2>&1 \

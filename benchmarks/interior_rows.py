@@ -161,7 +161,7 @@ def main(argv=None) -> int:
                         print(f"  (R = {r}, block {block}: {err})", flush=True)
                 best = min(times, key=times.get) if times else None
                 columns = -(-(s.grid.nx - 4) // 2) if s._pairs() else s.grid.nx - 4  # threads a row of them
-                picked = interior_rows(s.device.is_cpu, s.grid.ny - 4, columns, prec == "float32")
+                picked = interior_rows(s.device.is_cpu, s.grid.ny - 4, columns, prec == "float32", s._pairs())
                 cells = " | ".join(f"{fmt_t(times[r])} ({-(-(s.grid.ny - 4) // r) * columns})"
                                    if r in times else "-" for r in a.rows)
                 ratio = f"({times[picked] / times[best]:.2f}x best)" if picked in times else ""

@@ -357,7 +357,8 @@ def test_every_march_build_equals_the_solvers_on_gpu(precision):
     """The march loading 1, 2 and 3 nodes ahead (``Solver.interior_ahead``), 3 ahead capped at 64 registers,
     with the lines 4, 8 and 16 rows ahead fetched into L2 (``Solver.interior_prefetch``), and 13, 16 and 31 rows a
     thread (``Solver.interior_rows``), on the GPU: a flat punch on a clamped plate over the whole grid (no active
-    region), 41 x 164 points (one row a thread) and 201 x 8000 (16 rows a thread, 31 in float32), 20 steps,
+    region), 41 x 164 points (one row a thread) and 201 x 8000 (16 rows a thread, 31 in float32, 8 with two
+    columns a thread), 20 steps,
     gives the same contact history and field bit for bit as the march one column a thread as the solver builds
     it. Two columns a thread (``Solver.interior_pairs``, the float32 default; with other rows and prefetches)
     gives the same bits as its own default build, and the one-column march's field to rounding (the compiler
@@ -385,8 +386,8 @@ def test_every_march_build_equals_the_solvers_on_gpu(precision):
             s.sync()
             assert s._pairs() is pairs
             if ahead is None and rows is None and prefetch is None:  # the solver's own rows a thread
-                long_rows = INTERIOR_ROWS_FLOAT32_CUDA if precision == "float32" else 16
-                assert s.interior_rows_used == (1 if cells == 40 else long_rows), s.interior_rows_used
+                own = 8 if pairs else INTERIOR_ROWS_FLOAT32_CUDA if precision == "float32" else 16
+                assert s.interior_rows_used == (1 if cells == 40 else own), s.interior_rows_used
                 assert interior_rows(False, g.ny - 4, g.nx - 4) == (1 if cells == 40 else 16)
             elif rows:
                 assert s.interior_rows_used == rows

@@ -114,6 +114,9 @@ def test_interior_rows_longer_in_float32():
     assert interior_rows(False, 1996, 7996) == 16
     assert interior_rows(False, 496, 1996, True) == interior_rows(False, 496, 1996) == 8  # 1e6 points: halved
     assert interior_rows(True, 1996, 7996, True) == INTERIOR_ROWS_CPU
+    # two columns a thread: 8 rows where 16 fill the device (3998 threads' columns at 8000 columns)
+    assert interior_rows(False, 1996, 3998, True, True) == interior_rows(False, 1996, 3998, False, True) == 8
+    assert interior_rows(False, 496, 998, True, True) == 4  # 1e6 points: halved from 16 as one column's
 
 
 

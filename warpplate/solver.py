@@ -49,7 +49,8 @@ INTERIOR_ROWS_CPU = 8
 INTERIOR_ROWS_CUDA = 16
 INTERIOR_THREADS_CUDA = 1 << 16
 INTERIOR_ROWS_FLOAT32_CUDA = 31  # ... and in float32 where 16 fill that and the step's chain is not at the higher
-# priority (``interior_rows``)
+# priority (``interior_rows``) ...
+INTERIOR_ROWS_PAIRS_CUDA = 8  # ... and two columns a thread (``Solver.interior_pairs``) where 16 fill it
 INTERIOR_AHEAD_CPU = 1  # nodes a thread of the march loads ahead (``interior_ahead_for``)
 INTERIOR_AHEAD_CUDA = {"float32": 1, "float64": 2}
 # rows ahead whose lines the march fetches into L2 on CUDA (0: none; measured with the nodes ahead:
@@ -60,10 +61,14 @@ ENERGY_ROWS_CUDA = 64  # rows of a column one thread of the energy's sums adds u
 _POOL = None
 
 
-def interior_rows(cpu: bool, rows: int, width: int, long_rows: bool = False) -> int:
-    """Rows one thread of ``advance_interior`` marches down, for an update of ``rows`` x ``width`` nodes. On CUDA
-    16, halved while the launch would have fewer than INTERIOR_THREADS_CUDA threads; where 16 fill that and
-    ``long_rows`` (the solver: float32, the step's chain not at the higher priority), INTERIOR_ROWS_FLOAT32_CUDA.
+def interior_rows(cpu: bool, rows: int, width: int, long_rows: bool = False, pairs: bool = False) -> int:
+    """Rows one thread of ``advance_interior`` marches down, for an update of ``rows`` x ``width`` threads' columns
+    (``pairs``: each thread two columns, ``Solver.interior_pairs``). On CUDA 16, halved while the launch would
+    have fewer than INTERIOR_THREADS_CUDA threads; where 16 fill that, INTERIOR_ROWS_PAIRS_CUDA with ``pairs``
+    (two columns of 8 rows are the work of one column of 16: on an H100 the interior alone was fastest with 8 at
+    4000^2, 5000^2 and 10000^2 points, 157.9 / 240.8 / 929.1 us against 160.5 / 250.4 / 983.3 with 16 and 165.9
+    / 243.5 / 947.5 with 31, ``interior_rows.py --interior pairs --rows 8 16 31``), else with ``long_rows``
+    (the solver: float32, the step's chain not at the higher priority) INTERIOR_ROWS_FLOAT32_CUDA.
     Measured on an H100 (docs/performance.md, fourteenth session; ``interior_rows.py --rows``, the interior
     alone, float32): 31 rows took 168.5 / 260.4 us / 1.01 ms against 16's 171.3 / 266.0 us / 1.02 ms at 4000^2 /
     5000^2 / 10000^2 points and never more than 1% above the best of 15 to 32 rows, where 20, 28 and 32 were up
@@ -78,7 +83,9 @@ def interior_rows(cpu: bool, rows: int, width: int, long_rows: bool = False) -> 
     r = INTERIOR_ROWS_CUDA
     while r > 1 and width * -(-rows // r) < INTERIOR_THREADS_CUDA:
         r //= 2
-    return INTERIOR_ROWS_FLOAT32_CUDA if long_rows and r == INTERIOR_ROWS_CUDA else r
+    if r < INTERIOR_ROWS_CUDA:
+        return r
+    return INTERIOR_ROWS_PAIRS_CUDA if pairs else INTERIOR_ROWS_FLOAT32_CUDA if long_rows else r
 
 
 def interior_ahead_for(cpu: bool, precision: str) -> int:
@@ -871,8 +878,9 @@ class Solver:
         wp = self._wp
         cpu = self.device.is_cpu
         long_rows = self.problem.numerics.precision == "float32" and not self.search_priority
-        columns = -(-width // 2) if self._pairs() else width  # threads a row of threads
-        rows = self.interior_rows or interior_rows(cpu, j1 - j0, columns, long_rows)
+        pairs = self._pairs()
+        columns = -(-width // 2) if pairs else width  # threads a row of threads
+        rows = self.interior_rows or interior_rows(cpu, j1 - j0, columns, long_rows, pairs)
         dim = [-(-(j1 - j0) // rows), columns]
         block_dim, max_blocks = INTERIOR_BLOCK, 0
         if stream is not None and self.spare_sm:
