@@ -620,8 +620,8 @@ axisymmetric and not random and not wide)" 16
       timeout 150 python3 -m pytest -q -p no:cacheprovider tests/test_devices.py -rA \
         -k "every_march_build or leaving_an_sm_free or overlapped" \
         2>&1 | grep -v "^Module\|^Warp" | tee "$out/devices-s31.log" | tail -24
-      timeout 120 python3 benchmarks/bench_step.py --device cuda --scene contact --repeats 3 --min-block 0.1 \
-        --eager-up-to 0 --sizes 1e4 1e6 4e7 6.4e7 --precision float32 --copy-mib 1024 \
+      timeout 150 python3 benchmarks/bench_step.py --device cuda --scene contact --repeats 3 --min-block 0.1 \
+        --eager-up-to 0 --sizes 1e4 1e6 1.6e7 2.5e7 4e7 6.4e7 --precision float32 --copy-mib 1024 \
         --interior march auto autor16 2>&1 | grep -v "^Module\|^Warp" | tee "$out/bench-contact31.log" \
         | grep -E "^ +[0-9]" ;;
     runs6)
