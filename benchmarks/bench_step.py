@@ -410,14 +410,16 @@ def interior_choice(name: str) -> tuple[int | None, int | None, int | None, int 
             or (m[5] is not None and not 1 <= int(m[5]) <= 64)
             or (m[1] != "march" and (m[2] is not None or m[4] is not None))):
         return None
-    return (*(int(v) if v else None for v in (m[2], m[4], m[3], m[5])), {"auto": "auto", "march": False,
+    return (*(int(v) if v else None for v in (m[2], m[4], m[3], m[5])), {"auto": None, "march": False,
                                                                          "pairs": True}[m[1]])
 
 
 def configure_interior(solver, name: str) -> None:
     """The march of ``--interior`` ``name`` on ``solver``."""
-    (solver.interior_ahead, solver.interior_registers, solver.interior_prefetch, solver.interior_rows,
-     solver.interior_pairs) = interior_choice(name)
+    *march, pairs = interior_choice(name)
+    solver.interior_ahead, solver.interior_registers, solver.interior_prefetch, solver.interior_rows = march
+    if pairs is not None:
+        solver.interior_pairs = pairs
 
 
 # -- the driver ---------------------------------------------------------------------------------------------

@@ -616,13 +616,15 @@ axisymmetric and not random and not wide)" 16
       timeout 240 python3 benchmarks/bench_step.py --device cuda --scene contact --repeats 3 --min-block 0.1 \
         --eager-up-to 0 --sizes 1e4 1e6 1.6e7 2.5e7 4e7 1e8 --copy-mib 1024 --interior march pairs pairsr16 2>&1 \
         | grep -v "^Module\|^Warp" | tee "$out/bench-contact30.log" | grep -E "^ +[0-9]" ;;
-    s31)  # two columns a thread the float32 default (interior_pairs_for): its GPU tests, and the step at three sizes
-      timeout 120 python3 -m pytest -q -p no:cacheprovider tests/test_devices.py -rA \
+    s31)  # (for the next lease) two columns a thread (Solver.interior_pairs, off): its GPU tests as they now stand
+      # (to rounding against the one column; the spare SM's registers of a non-generic kernel), then the step
+      # with it (8 rows a thread, INTERIOR_ROWS_PAIRS_CUDA) against one column and against 16 rows
+      timeout 200 python3 -m pytest -q -p no:cacheprovider tests/test_devices.py -rA \
         -k "every_march_build or leaving_an_sm_free" \
         2>&1 | grep -v "^Module\|^Warp" | tee "$out/devices-s31.log" | tail -14
-      timeout 90 python3 benchmarks/bench_step.py --device cuda --scene contact --repeats 3 --min-block 0.1 \
-        --eager-up-to 0 --sizes 1e4 1.6e7 4e7 --precision float32 --copy-mib 1024 \
-        --interior march auto 2>&1 | grep -v "^Module\|^Warp" | tee "$out/bench-contact31.log" \
+      timeout 240 python3 benchmarks/bench_step.py --device cuda --scene contact --repeats 3 --min-block 0.1 \
+        --eager-up-to 0 --sizes 1e4 1e6 1.6e7 2.5e7 4e7 6.4e7 1e8 --precision float32 --copy-mib 1024 \
+        --interior march pairs pairsr16 2>&1 | grep -v "^Module\|^Warp" | tee "$out/bench-contact31.log" \
         | grep -E "^ +[0-9]" ;;
     runs6)
       timeout 150 python3 benchmarks/run_profile.py --device cuda --cells 20 40 80 --graph-steps many one 2>&1 \

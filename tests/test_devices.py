@@ -360,13 +360,12 @@ def test_every_march_build_equals_the_solvers_on_gpu(precision):
     region), 41 x 164 points (one row a thread) and 201 x 8000 (16 rows a thread, 31 in float32, 8 with two
     columns a thread), 20 steps,
     gives the same contact history and field bit for bit as the march one column a thread as the solver builds
-    it. Two columns a thread (``Solver.interior_pairs``, the float32 default; with other rows and prefetches)
+    it. Two columns a thread (``Solver.interior_pairs``, off by default; with other rows and prefetches)
     gives the same bits as its own default build, and the one-column march's field to rounding (the compiler
     fuses the two nodes' multiplies and adds into FMAs in its own way: on the CPU the bits are the same,
     tests/test_interior_launch.py) with the same contact nodes."""
-    from warpplate.solver import INTERIOR_ROWS_FLOAT32_CUDA, interior_pairs_for, interior_rows
+    from warpplate.solver import INTERIOR_ROWS_FLOAT32_CUDA, interior_rows
 
-    assert interior_pairs_for(True, precision) is (precision == "float32")
     rounding = {"float64": 1e-12, "float32": 1e-5}[precision]
     for cells, nx in ((40, 164), (200, 8000)):
         p, g = _punch_on_gpu(cells, nx, precision)

@@ -102,7 +102,7 @@ def test_the_benchmarks_interior_choices():
     assert interior_choice("march+1p4r24") == (1, None, 4, 24, False) and interior_choice("marchr16")[3] == 16
     assert interior_choice("pairs") == (None, None, None, None, True)
     assert interior_choice("pairsp4r31") == (None, None, 4, 31, True)
-    assert interior_choice("auto") == (None, None, None, None, "auto") and interior_choice("autor8")[3] == 8
+    assert interior_choice("auto") == (None, None, None, None, None) and interior_choice("autor8")[3] == 8
     for bad in ("march+4", "march+2p1", "march+2p65", "march@15", "march@256", "march@80p4", "lanes+2", "marchr0",
                 "marchr65", "marchr16p4", "pairs+2", "pairs@64", "auto+1"):
         assert interior_choice(bad) is None, bad

@@ -106,16 +106,6 @@ def interior_ahead_for(cpu: bool, precision: str) -> int:
     return INTERIOR_AHEAD_CUDA[precision]
 
 
-def interior_pairs_for(cuda: bool, precision: str) -> bool:
-    """``Solver.interior_pairs`` for ``auto``: two columns a thread on CUDA in float32. On an H100
-    (docs/performance.md, fourteenth session; ``interior_rows.py --interior march pairs``, the interior alone) it
-    took 157.9 / 240.8 / 929.1 us against the march's 171.5 / 265.8 / 1020 at 4000^2 / 5000^2 / 10000^2 points
-    (80.7-85.8% of the bound against 74.3-77.8%): a warp's load of a row's pairs is 256 bytes, as float64's, and
-    float64's access pattern reached 88-92%. In float64 (16-byte loads) it was 3-8% slower. The CPU keeps one
-    column a thread (even at 1e6 points within this 2-core machine's noise)."""
-    return cuda and precision == "float32"
-
-
 def held_equations(faces: int, m: int, slots: int) -> int:
     """Equations a thread of a one-block direct solve of ``slots`` threads takes where ``faces`` faces of ``m``
     moving nodes fit it one (1) or two (2) to a thread (in registers: ``surfaces.solve_held_system``,
@@ -389,9 +379,10 @@ class Solver:
     interior_registers = None  # CUDA: at most this many registers a thread of the march (``march_kernel``); None:
     # the compiler's count (64 / 118, float32 / float64, on sm_90 with 1 / 2 ahead and the prefetch:
     # benchmarks/kernel_registers.py)
-    interior_pairs = "auto"  # the march two columns a thread, each row's two values one load
-    # (``march_pairs_kernel``; grids of an even number of columns; one node ahead, no register cap); auto:
-    # ``interior_pairs_for``
+    interior_pairs = False  # the march two columns a thread, each row's two values one load
+    # (``march_pairs_kernel``; grids of an even number of columns; one node ahead, no register cap). Off: on an
+    # H100 the float32 interior was 8-10% faster with it, but its GPU tests have not yet passed in this form
+    # (docs/performance.md, fourteenth session)
     interior_rows = None  # rows a thread of the march goes down; None: ``interior_rows`` (by device and precision)
     interior_ahead = None  # nodes a thread of the march loads ahead (1 to 3, ``march_kernel``); None:
     # ``interior_ahead_for`` (by device and precision)
@@ -901,10 +892,7 @@ class Solver:
     def _pairs(self) -> bool:
         """Whether the march goes two columns a thread (``interior_pairs``, on a grid of an even number of
         columns)."""
-        pairs = self.interior_pairs
-        if pairs == "auto":
-            pairs = interior_pairs_for(self.device.is_cuda, self.problem.numerics.precision)
-        return bool(pairs) and self.grid.nx % 2 == 0
+        return bool(self.interior_pairs) and self.grid.nx % 2 == 0
 
     def _spare_sm(self) -> tuple[int, int]:
         """(threads per block, blocks) of an interior launch that leaves one SM free, or (256, 0) where none
