@@ -176,3 +176,24 @@ def test_a_contact_run_two_columns_a_thread_equals_one_column():
         np.testing.assert_array_equal(getattr(a, name), getattr(b, name))
     np.testing.assert_array_equal(ua, ub)
     np.testing.assert_array_equal(wa, wb)
+
+
+def test_two_columns_a_thread_by_default_in_float32_on_the_cpu():
+    """``Solver.interior_pairs`` auto (``solver.interior_pairs_for``): two columns a thread in float32 on the CPU
+    (on a grid of an even number of columns), one column in float64 and on CUDA; a value given stands."""
+    import dataclasses
+
+    from warpplate.grid import Grid
+    from warpplate.solver import interior_pairs_for
+
+    assert interior_pairs_for(False, "float32") and not interior_pairs_for(False, "float64")
+    assert not interior_pairs_for(True, "float32") and not interior_pairs_for(True, "float64")
+    p = paper_case("sphere", "free", cells_per_h=10, t_end=0.2, device="cpu")
+    p32 = dataclasses.replace(p, numerics=dataclasses.replace(p.numerics, precision="float32"))
+    even = dataclasses.replace(Grid.for_problem(p32), nx=40, reason="a test's grid")
+    assert Solver(p32, even)._pairs() and Solver(p32, even)._march() is E.march_pairs_kernel("float32")
+    assert not Solver(p32, dataclasses.replace(even, nx=41))._pairs()
+    assert not Solver(p, dataclasses.replace(even, nx=40))._pairs()
+    s = Solver(p32, even)
+    s.interior_pairs = False
+    assert not s._pairs() and Solver.interior_pairs == "auto"

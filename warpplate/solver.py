@@ -106,6 +106,21 @@ def interior_ahead_for(cpu: bool, precision: str) -> int:
     return INTERIOR_AHEAD_CUDA[precision]
 
 
+def interior_pairs_for(cuda: bool, precision: str) -> bool:
+    """``Solver.interior_pairs`` for ``auto``: two columns a thread in float32 on the CPU, where the field is the
+    same bits as one column's (tests/test_interior_launch.py) and this 2-core machine ran the interior alone
+    (``interior_rows.py --device cpu --sizes 1e5 1e6 --interior march pairs march pairs --rows 8``, process CPU
+    time) in 1.71 / 1.71 ms against 1.91 / 1.85 at 1e5 points and 17.10 / 16.98 against 18.44 / 20.74 ms at
+    1e6, and the contact step (``bench_step.py --device cpu --scene contact --sizes 1e5 1e6 --precision float32
+    --interior march pairs march pairs``) in 1.50 / 1.64 against 1.75 / 1.82 ms and 10.69 / 10.95 against 12.69
+    / 13.08 ms; float64 even (18.81 / 19.03 against 18.56 / 18.68 ms at 1e6). On CUDA off for now: on an H100 the
+    float32 interior was 8-10% faster with it and the step 2.8-7.8% faster at 1.6e7, 2.5e7 and 1e8 points but
+    slower at 4e7, and its GPU tests as they now stand (to rounding against one column: the compiler fuses the
+    two nodes' operations its own way) have not run (docs/performance.md, fourteenth session;
+    ``gpu_session.sh s31``)."""
+    return not cuda and precision == "float32"
+
+
 def held_equations(faces: int, m: int, slots: int) -> int:
     """Equations a thread of a one-block direct solve of ``slots`` threads takes where ``faces`` faces of ``m``
     moving nodes fit it one (1) or two (2) to a thread (in registers: ``surfaces.solve_held_system``,
@@ -379,10 +394,9 @@ class Solver:
     interior_registers = None  # CUDA: at most this many registers a thread of the march (``march_kernel``); None:
     # the compiler's count (64 / 118, float32 / float64, on sm_90 with 1 / 2 ahead and the prefetch:
     # benchmarks/kernel_registers.py)
-    interior_pairs = False  # the march two columns a thread, each row's two values one load
-    # (``march_pairs_kernel``; grids of an even number of columns; one node ahead, no register cap). Off: on an
-    # H100 the float32 interior was 8-10% faster with it, but its GPU tests have not yet passed in this form
-    # (docs/performance.md, fourteenth session)
+    interior_pairs = "auto"  # the march two columns a thread, each row's two values one load
+    # (``march_pairs_kernel``; grids of an even number of columns; one node ahead, no register cap); auto:
+    # ``interior_pairs_for``
     interior_rows = None  # rows a thread of the march goes down; None: ``interior_rows`` (by device and precision)
     interior_ahead = None  # nodes a thread of the march loads ahead (1 to 3, ``march_kernel``); None:
     # ``interior_ahead_for`` (by device and precision)
@@ -892,7 +906,10 @@ class Solver:
     def _pairs(self) -> bool:
         """Whether the march goes two columns a thread (``interior_pairs``, on a grid of an even number of
         columns)."""
-        return bool(self.interior_pairs) and self.grid.nx % 2 == 0
+        pairs = self.interior_pairs
+        if pairs == "auto":
+            pairs = interior_pairs_for(self.device.is_cuda, self.problem.numerics.precision)
+        return bool(pairs) and self.grid.nx % 2 == 0
 
     def _spare_sm(self) -> tuple[int, int]:
         """(threads per block, blocks) of an interior launch that leaves one SM free, or (256, 0) where none
