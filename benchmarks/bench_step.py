@@ -315,7 +315,8 @@ def run_case(wp, size: int, precision: str, geometry: str, device, device_name: 
     sync = lambda: wp.synchronize_device(device)  # noqa: E731
     condensed = solver.contact.tail() if solver.contact is not None else None
     row = {"size": size, "nx": g.nx, "ny": g.ny, "points": g.points, "precision": precision, "setup_s": setup,
-           "error": None, "face_solve": solver.face_solve, "interior": interior,
+           "error": None, "face_solve": solver.face_solve,
+           "interior": interior.replace("auto", "pairs" if solver._pairs() else "march", 1),  # (as run)
            "tail": "-" if condensed is None else str(condensed.chunks),
            "fork": solver.fork_at if solver.overlapped() else "-"}
 

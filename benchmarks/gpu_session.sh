@@ -616,7 +616,7 @@ axisymmetric and not random and not wide)" 16
       timeout 240 python3 benchmarks/bench_step.py --device cuda --scene contact --repeats 3 --min-block 0.1 \
         --eager-up-to 0 --sizes 1e4 1e6 1.6e7 2.5e7 4e7 1e8 --copy-mib 1024 --interior march pairs pairsr16 2>&1 \
         | grep -v "^Module\|^Warp" | tee "$out/bench-contact30.log" | grep -E "^ +[0-9]" ;;
-    s31)  # (for the next lease) two columns a thread (Solver.interior_pairs, off): its GPU tests as they now stand
+    s31)  # (for the next lease) two columns a thread (Solver.interior_pairs, off on CUDA): its GPU tests as they stand
       # (to rounding against the one column; the spare SM's registers of a non-generic kernel), then the step
       # with it (8 rows a thread, INTERIOR_ROWS_PAIRS_CUDA) against one column and against 16 rows
       timeout 200 python3 -m pytest -q -p no:cacheprovider tests/test_devices.py -rA \

@@ -167,7 +167,8 @@ def main(argv=None) -> int:
                 ratio = f"({times[picked] / times[best]:.2f}x best)" if picked in times else ""
                 rate = (s.grid.ny - 4) * (s.grid.nx - 4) / times[best] if best else float("nan")
                 bound = bandwidth / (24 if prec == "float32" else 48)
-                print(f"| {size:.0e} | {s.grid.nx} x {s.grid.ny} | {prec} | {interior} | {block} | {cells} | {best} | {picked} "
+                label = interior.replace("auto", "pairs" if s._pairs() else "march", 1)  # (as run)
+                print(f"| {size:.0e} | {s.grid.nx} x {s.grid.ny} | {prec} | {label} | {block} | {cells} | {best} | {picked} "
                       f"{ratio} | {rate / 1e6:.0f} | {100 * rate / bound:.1f} |", flush=True)
     print("(each cell: time per interior update (threads launched); picked: solver.interior_rows, the chain not at "
           "the higher priority)")
