@@ -124,6 +124,7 @@ def instantiate() -> None:
         s = Solver(dataclasses.replace(p, numerics=dataclasses.replace(p.numerics, face_solve=face_solve)))
         for _ in range(3):
             s.step()
+        s.interior_pairs = False  # (one column a thread: the float32 default on the CPU is two)
         for ahead, cap, prefetch in MARCH_BUILDS:  # each build of the march (Solver.interior_ahead,
             s.interior_ahead, s.interior_registers, s.interior_prefetch = ahead, cap, prefetch  # registers, prefetch)
             s.advance_interior()
@@ -183,6 +184,9 @@ def main(argv=None) -> int:
         k = elastodynamics.march_kernel(ahead, cap, prefetch)
         units.append(("elastodynamics", k.module, lambda name, k=k: k,
                       f" (+{ahead}" + (f" p{prefetch}" if prefetch else "") + (f" <= {cap})" if cap else ")")))
+    for precision, prefetch in (("float32", 4), ("float64", 4), ("float32", 0)):  # two columns a thread: one
+        k = elastodynamics.march_pairs_kernel(precision, prefetch)  # module a precision (a non-generic kernel)
+        units.append(("elastodynamics", k.module, lambda name, k=k: k, f" (pairs {precision} p{prefetch})"))
     for short, module, kernel_named, suffix in units:
         try:
             paths = wp.compile_aot_module(module, arch=args.arch, use_ptx=False)

@@ -394,6 +394,16 @@ def prefetch_l2(a: wp.array2d(dtype=wp.float64), j: int, i: int):
 
 
 @wp.func
+def prefetch_rows(u: wp.array2d(dtype=Any), w: wp.array2d(dtype=Any), u_prev: wp.array2d(dtype=Any),
+                  w_prev: wp.array2d(dtype=Any), jp: int, i: int):
+    # the lines of node (jp, i) of level n and of (jp - 1, i) of level n-1 fetched into L2 (prefetch_l2)
+    prefetch_l2(u, jp, i)
+    prefetch_l2(w, jp, i)
+    prefetch_l2(u_prev, jp - 1, i)
+    prefetch_l2(w_prev, jp - 1, i)
+
+
+@wp.func
 def march_rows(u: wp.array2d(dtype=Any), w: wp.array2d(dtype=Any), u_prev: wp.array2d(dtype=Any),
                w_prev: wp.array2d(dtype=Any), j0: int, j1: int, i: int, k2: Any, h: Any, dt2: Any,
                axisymmetric: int, layer_i: int, layer_j: int, layer_cells: Any, layer_gamma: Any, ahead: int,
@@ -426,11 +436,7 @@ def march_rows(u: wp.array2d(dtype=Any), w: wp.array2d(dtype=Any), u_prev: wp.ar
         wo_p = w_prev[wp.min(j0 + 2, last), i]
     for j in range(j0, j1):
         if prefetch > 0:
-            jp = wp.min(j + prefetch, last)
-            prefetch_l2(u, jp, i)
-            prefetch_l2(w, jp, i)
-            prefetch_l2(u_prev, jp - 1, i)
-            prefetch_l2(w_prev, jp - 1, i)
+            prefetch_rows(u, w, u_prev, w_prev, wp.min(j + prefetch, last), i)
         u_new, w_new = interior_update(ua, ub, uc_, wa, wb, wc_, um, uc, up, wm, wc, wq, da, db, dc, ea, eb, ec,
                                        uo, wo, j, i, k2, h, dt2, axisymmetric, layer_i, layer_j, layer_cells,
                                        layer_gamma)
@@ -524,11 +530,7 @@ def march_pairs(u: wp.array2d(dtype=Any), w: wp.array2d(dtype=Any), u2: wp.array
     last = u.shape[0] - 1
     for j in range(j0, j1):
         if prefetch > 0:
-            jp = wp.min(j + prefetch, last)
-            prefetch_l2(u, jp, i)
-            prefetch_l2(w, jp, i)
-            prefetch_l2(u_prev, jp - 1, i)
-            prefetch_l2(w_prev, jp - 1, i)
+            prefetch_rows(u, w, u_prev, w_prev, wp.min(j + prefetch, last), i)
         u0, w0 = interior_update(ua, ub, uc, wa, wb, wc, ma, mb, mc, na, nb, nc, da, db, dc, ea, eb, ec,
                                  uo[0], wo[0], j, i, k2, h, dt2, axisymmetric, layer_i, layer_j, layer_cells,
                                  layer_gamma)
