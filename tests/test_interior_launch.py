@@ -148,6 +148,9 @@ def test_the_march_two_columns_a_thread_equals_one_column(precision, geometry):
         inside[j0:j1, 2:2 + width] = True
         before = levels[2].astype(u.dtype)
         assert (u[~inside] == before[~inside]).all() and (u[inside] != before[inside]).all()
+    with pytest.raises(ValueError, match=r"Solver.interior_rows = 0: allowed 1 to 1024 rows a thread"):
+        s.interior_rows = 0
+        s._launch_rows(s._interior_args(), 2, 38, 86)
     odd = Solver(p, dataclasses.replace(g, nx=91))
     odd.interior_pairs = True
     assert not odd._pairs() and odd._march() is E.march_kernel(1)

@@ -885,6 +885,9 @@ class Solver:
         long_rows = self.problem.numerics.precision == "float32" and not self.search_priority
         pairs = self._pairs()
         columns = -(-width // 2) if pairs else width  # threads a row of threads
+        if self.interior_rows is not None and not 1 <= self.interior_rows <= 1024:
+            raise ValueError(f"Solver.interior_rows = {self.interior_rows}: allowed 1 to 1024 rows a thread, or "
+                             "None (the solver's choice)")
         rows = self.interior_rows or interior_rows(cpu, j1 - j0, columns, long_rows, pairs)
         dim = [-(-(j1 - j0) // rows), columns]
         block_dim, max_blocks = INTERIOR_BLOCK, 0
