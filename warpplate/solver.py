@@ -474,6 +474,8 @@ class Solver:
                 self.fork_at = fork_at_for(self.device.is_cuda, self.grid.points, self.search_priority)
             if self.spare_sm == "auto":
                 self.spare_sm = spare_sm_for(self.grid.points)
+            if self.interior_pairs == "auto":
+                self.interior_pairs = interior_pairs_for(self.device.is_cuda, num.precision)
             self.direct = self.face_solve == "direct"
             if _time_step is None:  # (before the first launch; a probe for the stability limit: its solver's)
                 self._prepare_kernels()
@@ -909,10 +911,7 @@ class Solver:
     def _pairs(self) -> bool:
         """Whether the march goes two columns a thread (``interior_pairs``, on a grid of an even number of
         columns)."""
-        pairs = self.interior_pairs
-        if pairs == "auto":
-            pairs = interior_pairs_for(self.device.is_cuda, self.problem.numerics.precision)
-        return bool(pairs) and self.grid.nx % 2 == 0
+        return bool(self.interior_pairs) and self.grid.nx % 2 == 0
 
     def _spare_sm(self) -> tuple[int, int]:
         """(threads per block, blocks) of an interior launch that leaves one SM free, or (256, 0) where none
