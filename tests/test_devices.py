@@ -117,7 +117,7 @@ def test_overlapped_step_equals_one_stream_step_on_gpu(precision, graphs):
 
     problem = paper_case("sphere", "free", cells_per_h=16, t_end=3.0, device="cuda", precision=precision)
     runs, fields = [], []
-    for overlap, fork_at in ((True, "start"), (True, "search"), (False, "start")):  # (fork_at: Solver.fork_at)
+    for overlap, fork_at in ((True, "start"), (True, "search"), (False, "start"), (True, "resident")):
         s = Solver(problem)
         s.use_graphs, s.overlap, s.fork_at = graphs, overlap, fork_at
         runs.append(run_contact(problem, solver=s)[0])
@@ -125,7 +125,7 @@ def test_overlapped_step_equals_one_stream_step_on_gpu(precision, graphs):
         if graphs:
             assert any(g for k, g in s._graphs.items() if k[4] == overlap)  # (key[4]: the step's two streams)
         fields.append(s.displacement())
-    for other in (1, 2):
+    for other in (1, 2, 3):
         for name in ("force", "sweeps", "trials", "contact_radius"):
             np.testing.assert_array_equal(getattr(runs[0], name), getattr(runs[other], name))
         np.testing.assert_array_equal(fields[0][0], fields[other][0])
@@ -318,7 +318,7 @@ def _kernel_node_priorities(graph) -> list[int]:
 
 @pytest.mark.skipif(not _cuda_available(), reason="no CUDA device here (CI has none; run on a GPU machine)")
 @pytest.mark.parametrize("precision", ["float64", "float32"])
-@pytest.mark.parametrize("fork", ["search", "start"])
+@pytest.mark.parametrize("fork", ["search", "start", "resident"])
 def test_search_priority_keeps_the_bits_and_ranks_the_interior_below(precision, fork):
     """``Solver.search_priority``: the step captured on the higher-priority stream gives the same contact history
     and field bit for bit as without it (only the block scheduler's order changes), and its graph's kernel nodes

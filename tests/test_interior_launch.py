@@ -87,6 +87,10 @@ def test_the_chain_runs_at_the_higher_priority_from_its_size():
     assert fork_at_for(True, FORK_AT_SEARCH_FROM - 1) == "start" and fork_at_for(False, 10**8) == "start"
     s = Solver(paper_case("sphere", "free", cells_per_h=10, t_end=0.2, device="cpu"))
     assert s.search_priority is False and s.fork_at == "start" and Solver.search_priority == "auto"
+    s.fork_at = "middle"  # one clear error, before any launch
+    with pytest.raises(ValueError, match=r"Solver.fork_at = 'middle': allowed 'start', 'search', 'resident'"):
+        s.step()
+    assert s.state.step == 0
 
 
 def test_the_benchmarks_interior_choices():

@@ -28,6 +28,7 @@ CONDENSE_TAIL_FROM = 512  # CUDA: tail nodes from which the top face's tail is c
 CONDENSE_TAIL_FROM_FLOAT32_SWEEPS = 4096  # ... and with the float32 sweeps (few sweeps a step, so a whole face
 # costs less, and the tails' kernels pay only on longer faces)
 SPARE_SM_BELOW = 10_000_000  # CUDA: grid points below which the interior leaves an SM free (``spare_sm_for``)
+FORK_AT = ("start", "search", "resident")  # where an overlapped step's second stream forks (``Solver.fork_at``)
 FORK_AT_SEARCH_FROM = 100_000  # CUDA: grid points from which the second stream forks just before the search
 PRIORITY_FROM = {"float32": 39_000_000, "float64": 25_000_000}  # CUDA: grid points from which the step's chain
 # runs at the higher priority, the second stream forked at the start (``search_priority_for``; the benchmarks'
@@ -390,7 +391,9 @@ class Solver:
     # interior's waiting blocks; auto: ``search_priority_for`` (and then fork_at auto forks at the start)
     fork_at = "auto"  # CUDA, overlapped steps: where the second stream forks: at the step's "start", or at the
     # "search" (after the edges, the face body and the condensed tails' kernels, which then run on the whole device
-    # and not on the SM the interior leaves free); auto: ``fork_at_for``
+    # and not on the SM the interior leaves free), or "resident": at the start, and the one-block kernel launched
+    # then too, on a third stream, its block waiting on an SM for the body (``control.wait_for_body``), so that
+    # the interior's blocks cannot keep it from one; auto: ``fork_at_for``
     interior_registers = None  # CUDA: at most this many registers a thread of the march (``march_kernel``); None:
     # the compiler's count (64 / 118, float32 / float64, on sm_90 with 1 / 2 ahead and the prefetch:
     # benchmarks/kernel_registers.py)
@@ -444,7 +447,7 @@ class Solver:
         self._box = self.grid.shape
         self._face_threads = 1 if self.device.is_cpu else FACE_BLOCK
         self._two_streams, self._side, self._fork = self.device.is_cuda, None, None  # (``overlapped``)
-        self._priority = None  # (``_priority_stream``)
+        self._priority = self._resident = None  # (``_priority_stream``, ``_resident_stream``)
         self._spare = {}  # {the march's build (``_march``): ``_spare_sm``}
         self._recorded = {}  # the threaded CPU interior's recorded launches (``_cpu_launches``)
         self._views = None  # (``_host_views``)
@@ -645,6 +648,9 @@ class Solver:
         wp = self._wp
         s = self.state
         tabled = self._load_factor is not None or (self.contact is not None and not self.contact.drive.impact)
+        if self.fork_at not in FORK_AT:
+            raise ValueError(f"Solver.fork_at = {self.fork_at!r}: allowed {', '.join(map(repr, FORK_AT))}, or 'auto' "
+                             f"before the solver is made")
         while steps > 0 and not self.stopped:
             if s.step >= self.n_steps and tabled:  # a prescribed history is tabulated to t_end
                 raise ValueError(f"step {s.step + 1} is out of range: allowed up to n_steps = {self.n_steps} "
@@ -758,19 +764,27 @@ class Solver:
         s = self.state
         ctl = self._k_ctl
         side = self.overlapped(interior)
-        if side and self.fork_at == "start":  # the rows below row 2 need nothing of this step (level n, and their
-            self._fork_point()  # own nodes of n-1): they wait for its start only (or, fork_at = "search", for the
-        if interior:  # kernels before the one-block search: those then have the whole device), but are issued
-            self.advance_interior(side)  # after the face solve, so that the solve's block is dispatched first
+        close = int(not self.log_energy)  # the one-block kernel closes the step, unless the energies come after
+        resident = self._resident_stream() if side and self.fork_at == "resident" else None
+        # The rows below row 2 need nothing of this step (level n, and their own nodes of n-1): they wait for its
+        # start only (or, fork_at = "search", for the kernels before the one-block kernel: those then have the
+        # whole device). They are issued after the one-block kernel, so that its block is dispatched first; with
+        # fork_at = "resident" that kernel is issued first of all, on a third stream, and waits for the body.
+        if side and self.fork_at != "search":
+            self._fork_point()
+        if resident is not None:
+            resident.wait_event(self._fork)
+            self._launch_one_block(s.u_prev, s.w_prev, close, resident)
+        if interior:
+            self.advance_interior(side)
         if self._load_factor is not None:
             wp.launch(ctl.load_at_step, dim=self.grid.nx,
                       inputs=[self.top_value, self._profile, self._load_factor, self._ctl, self._slot])
-        close = int(not self.log_energy)  # the one-block kernel closes the step, unless the energies come after
         late = self._fork_point if side and self.fork_at == "search" else None
         if self.contact is not None:
-            self.contact.search(s.u_prev, s.w_prev, close, before=late)
+            self.contact.search(s.u_prev, s.w_prev, close, before=late, resident=resident)
         else:
-            self.surface_solve(s.u_prev, s.w_prev, close, before=late)
+            self.surface_solve(s.u_prev, s.w_prev, close, before=late, resident=resident)
         if side:
             j0, j1 = self._row_blocks[0]
             self._launch_rows(self._interior_args(), j0 + 1, j1, self._interior_width(box[1]),
@@ -955,6 +969,13 @@ class Solver:
             self._side = self._wp.Stream(self.device)
         return self._side
 
+    def _resident_stream(self):
+        """The third CUDA stream of ``fork_at`` = "resident" steps, the one-block kernel's (made at its first use;
+        of the higher priority with ``search_priority``)."""
+        if self._resident is None:
+            self._resident = self._wp.Stream(self.device, priority=-1 if self.search_priority else 0)
+        return self._resident
+
     def _priority_stream(self):
         """The CUDA stream of ``search_priority`` steps, of the higher of Warp's two priorities (made at its first
         use; the second stream has the default, the lower)."""
@@ -978,35 +999,61 @@ class Solver:
         """The step's stream waits for the second one (the end of an ``overlapped`` step)."""
         self._wp.wait_stream(self._side_stream())
 
-    def surface_solve(self, u, w, close: int = 0, before=None) -> None:
+    def surface_solve(self, u, w, close: int = 0, before=None, resident=None) -> None:
         """Red-black Gauss-Seidel sweeps of the surface conditions on (u, w) until the largest change is at most
         ``tolerance`` times the largest surface displacement: the body's part of the face forces, then all sweeps
         in one launch of one block (``solve_faces``), its sweeps and a failure counted in the control array
         (``close`` = 1: the last of a step's launches, which closes the step; ``before``: called just before
-        that launch)."""
+        that launch; ``resident``: the stream on which that launch was made already, waiting for the body,
+        ``fork_at`` = "resident": the body is posted to it instead)."""
         self.face_body_force(u, w)
+        if resident is not None:
+            self.post_body(resident)
+            return
         if before is not None:
             before()
-        self._wp.launch(self._face_kernel(), dim=self._face_threads,
-                        block_dim=self._face_threads, inputs=self.face_solve_args(u, w, close))
+        self._launch_solve(u, w, close)
+
+    def _launch_solve(self, u, w, close: int, stream=None, wait: int = 0) -> None:
+        """The one-block launch of ``solve_faces`` on ``stream`` (None: the current one; ``wait`` = 1: it waits
+        first for the step's body, ``kernels.control.wait_for_body``)."""
+        self._wp.launch(self._face_kernel(), dim=self._face_threads, block_dim=self._face_threads, stream=stream,
+                        inputs=self.face_solve_args(u, w, close, wait=wait))
+
+    def _launch_one_block(self, u, w, close: int, stream) -> None:
+        """The step's one-block kernel (the contact search, or the surface solve) on ``stream``, launched before
+        the step's body and waiting for it (``fork_at`` = "resident")."""
+        if self.contact is not None:
+            self.contact.launch_search(u, w, close, stream, wait=1)
+        else:
+            self._launch_solve(u, w, close, stream, wait=1)
+
+    def post_body(self, resident) -> None:
+        """After the step's launches before its one-block kernel, on their stream: post that they are done
+        (``control.post_body``) to the one-block kernel waiting on the stream ``resident``, and wait for that
+        stream."""
+        wp = self._wp
+        wp.launch(self._k_ctl.post_body, dim=1, inputs=[self._ctl])
+        wp.wait_stream(resident)
 
     def _face_kernel(self):
         """The build of ``surfaces.solve_faces`` for this solver's face solve and its box (``held``)."""
         return self._k_surf.solve_faces_kernel(self.direct, self.held())
 
-    def face_solve_args(self, u, w, close: int, tail=None) -> list:
+    def face_solve_args(self, u, w, close: int, tail=None, wait: int = 0) -> list:
         """The arguments of ``solve_faces``, which ``search_contact`` takes first too: the faces of (u, w), the
         top condition, the band and body forces, the sweep parameters, the control array, what closing the
         step needs (``close`` = 1: the kernel closes it, ``kernels.control.close_step``), the stencil with
         whether the kernel computes the face body itself (``face_body_force``), and the condensed tail's
         coefficients and chunk ends (``tail``, a ``Contact`` tail, with which the kernel solves the top face
-        only: a free bottom is condensed whole; or None: arrays that are not read)."""
+        only: a free bottom is condensed whole; or None: arrays that are not read), and whether it waits for the
+        step's body first (``wait`` = 1, ``kernels.control.wait_for_body``)."""
         axi, mirror = self._flags
         coef, z = self._no_tail if tail is None else (tail.coef, tail.z)
         return [u, w, self.top_mode, self.top_value, self._band, self._body, self._h, axi, mirror,
                 self.free_faces if tail is None else 1, self._box[1], self.dtype(self.tolerance), self.max_sweeps,
                 self._ctl, self._running, self._log, self._energy, int(close), self._slot, self._stencil,
-                int(tail is None and self._body_here()), self._system, coef, z]
+                int(tail is None and self._body_here()), self._system, coef, z, int(wait)]
 
     def held(self, tail=None) -> int:
         """How many equations a thread of the one-block kernel the direct solve's faces (the top face's head,
