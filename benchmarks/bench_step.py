@@ -447,13 +447,12 @@ def parse_args(argv=None):
                         "priority; always 1 on the CPU)")
     p.add_argument("--interior", nargs="+", default=["auto"],
                    help=f"the interior update: {INTERIOR_HELP}; several: side by side (column 'intr')")
-    p.add_argument("--fork", nargs="+", choices=("auto", "start", "search", "resident"), default=["auto"],
+    p.add_argument("--fork", nargs="+", choices=("auto", "start", "search"), default=["auto"],
                    help="CUDA, two streams: where the second stream forks (Solver.fork_at): as the solver chooses "
                         "(auto: at the start where the chain has the higher priority, else at the search from "
                         "FORK_AT_SEARCH_FROM grid points, else at the start), at the step's "
-                        "start, just before the one-block search (after the edges, face body and tails), or at "
-                        "the start with the one-block kernel launched first and waiting on its SM for the body "
-                        "(resident); several: side by side (column 'fork')")
+                        "start, or just before the one-block search (after the edges, face body and tails); "
+                        "several: side by side (column 'fork')")
     p.add_argument("--tail", nargs="+", default=["auto"],
                    help="contact: the top face's traction-free tail condensed out of the search as the solver "
                         "chooses (auto: Solver.condense_tail_from: on CUDA from CONDENSE_TAIL_FROM tail nodes, from "

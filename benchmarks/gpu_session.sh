@@ -616,21 +616,26 @@ axisymmetric and not random and not wide)" 16
       timeout 240 python3 benchmarks/bench_step.py --device cuda --scene contact --repeats 3 --min-block 0.1 \
         --eager-up-to 0 --sizes 1e4 1e6 1.6e7 2.5e7 4e7 1e8 --copy-mib 1024 --interior march pairs pairsr16 2>&1 \
         | grep -v "^Module\|^Warp" | tee "$out/bench-contact30.log" | grep -E "^ +[0-9]" ;;
-    s31)  # the one-block kernel resident from the step's start (Solver.fork_at = "resident"): its GPU tests (bits
-      # against the other forks, with and without the chain's priority, a stop inside a graph), the pairs' GPU
-      # tests (to rounding against the one column; the spare SM's registers of a non-generic kernel), then the
-      # contact step from 1.6e7 to 1e8 with the fork as the solver picks and resident, at both priorities
-      timeout 260 python3 -m pytest -q -p no:cacheprovider tests/test_devices.py tests/test_advance.py -rA \
-        -k "overlapped_step_equals or search_priority_keeps or stop_inside or every_march_build or leaving_an_sm_free" \
-        2>&1 | grep -v "^Module\|^Warp" | tee "$out/devices-s31.log" | tail -24
-      timeout 300 python3 benchmarks/bench_step.py --device cuda --scene contact --repeats 3 --min-block 0.1 \
-        --eager-up-to 0 --sizes 1.6e7 2.5e7 4e7 --copy-mib 1024 --overlap auto priority --fork auto resident \
-        2>&1 | grep -v "^Module\|^Warp" | tee "$out/bench-contact31.log" | grep -E "^ +[0-9]" ;;
-    s32)  # after s31 on the same machine: the resident search with two columns a thread, and at small grids
-      timeout 300 python3 benchmarks/bench_step.py --device cuda --scene contact --repeats 3 --min-block 0.1 \
-        --eager-up-to 0 --sizes 1e4 2e5 1e6 1.6e7 2.5e7 --copy-mib 1024 --overlap auto priority \
-        --fork auto resident --interior auto pairs 2>&1 | grep -v "^Module\|^Warp" \
-        | tee "$out/bench-contact32.log" | grep -E "^ +[0-9]" ;;
+    s31)  # two columns a thread (Solver.interior_pairs) on the GPU: its tests (to rounding against the one column;
+      # the spare SM's registers of a non-generic kernel), then the float32 step with it against one column, its
+      # rows a thread, and with the chain at the higher priority (the resident search, measured first in this
+      # lease at 65c9a1f, "git show 65c9a1f", is not in the tree: slower)
+      timeout 420 python3 -m pytest -q -p no:cacheprovider tests/test_devices.py -rA \
+        -k "every_march_build or leaving_an_sm_free" 2>&1 | grep -v "^Module\|^Warp" | tee "$out/devices-s31b.log" \
+        | tail -16
+      for args in "--sizes 1.6e7 2.5e7 4e7 1e8 --interior march pairs" \
+                  "--sizes 1e4 2e5 1e6 1.6e7 2.5e7 --interior march pairs pairsr12 pairsr16" \
+                  "--sizes 4e6 8e6 1.6e7 2.5e7 --overlap auto priority --interior march pairs" \
+                  "--sizes 1.8e7 2e7 2.2e7 2.5e7 3e7 --overlap auto priority --interior pairs"; do
+        timeout 300 python3 benchmarks/bench_step.py --device cuda --scene contact --repeats 3 --min-block 0.1 \
+          --eager-up-to 0 --precision float32 --copy-mib 1024 $args 2>&1 | grep -v "^Module\|^Warp" \
+          | tee -a "$out/bench-contact31.log" | grep -E "^ +[0-9]"
+      done ;;
+    s32)  # the solver's defaults (two columns a thread in float32 from PAIRS_FROM_CUDA points, the chain at the
+      # higher priority from PRIORITY_FROM), 1e4 to 1e8 points, both precisions
+      timeout 330 python3 benchmarks/bench_step.py --device cuda --scene contact --repeats 3 --min-block 0.1 \
+        --eager-up-to 0 --sizes 1e4 2e5 1e6 1.6e7 2.5e7 4e7 1e8 --copy-mib 1024 2>&1 | grep -v "^Module\|^Warp" \
+        | tee "$out/bench-contact32-defaults.log" | grep -E "^ +[0-9]" ;;
     runs6)
       timeout 150 python3 benchmarks/run_profile.py --device cuda --cells 20 40 80 --graph-steps many one 2>&1 \
         | grep -v "^Module\|^Warp" | tee "$out/run-profile6.log" | head -12 ;;

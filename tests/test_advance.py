@@ -61,8 +61,7 @@ def _cuda_available() -> bool:
 def test_a_stop_inside_a_graph_skips_its_later_steps(stop, device):
     """A device stop (the requested stop at separation; a contact beyond observe, an error) inside a graph of
     several steps: the graph's later steps do nothing (``kernels.control``'s go slots), so the run ends at the
-    same step, with the same field and history, as one step a call (on the GPU also with the one-block kernel
-    waiting from the step's start, ``Solver.fork_at`` = "resident")."""
+    same step, with the same field and history, as one step a call."""
     import dataclasses
 
     from warpplate.contact import ContactNotResolved
@@ -71,11 +70,9 @@ def test_a_stop_inside_a_graph_skips_its_later_steps(stop, device):
     if stop == "error":
         problem = dataclasses.replace(problem, observe=0.4)
     runs = []
-    resident = ((True, "resident"),) if device == "cuda" else ()  # (the one-block kernel waiting from the start)
-    for batched, fork in ((False, None), (True, None)) + resident:
+    for batched in (False, True):
         s = Solver(problem)
         s.steps_per_graph = GRAPH_STEPS if batched else "auto"
-        s.fork_at = fork or s.fork_at
         s.contact.stop_at_separation()
         error = None
         try:
@@ -130,50 +127,3 @@ def test_graph_sizes_follow_the_steps_a_box_serves(monkeypatch):
     for key in s._graphs:  # each box's graphs as its steps left when it was first used allow
         box, k = key[0], key[-1]
         assert k == 1 or k in graph_steps_for(False, s._box_end(box) - regions.index(box))
-
-
-@pytest.mark.parametrize("scene", ["contact", "load"])
-def test_a_one_block_kernel_waiting_for_the_body_goes_on_once_it_is_posted(scene, monkeypatch):
-    """``kernels.control.wait_for_body`` (``Solver.fork_at`` = "resident" launches the one-block kernel at the
-    step's start on a stream of its own, waiting): the contact search and the surface solve launched with
-    wait = 1 right after ``post_body`` take the same steps as with wait = 0, bit for bit, and the post names the
-    step (BODY_DONE = the steps done, after its close). On the CPU the launches run in order, so this checks the
-    wait's exit and the post's value; the overlap itself runs on a GPU only (tests/test_devices.py)."""
-    from warpplate.contact import Contact
-    from warpplate.kernels import control
-    from warpplate.scenes import lamb_problem
-
-    if scene == "contact":
-        problem = paper_case("sphere", "clamped", cells_per_h=12, t_end=1.5, device="cpu")
-        owner, name = Contact, "launch_search"
-    else:
-        problem = lamb_problem(cells_per_h=12, t_end=1.0, device="cpu")
-        owner, name = Solver, "_launch_solve"
-    plain = Solver(problem)
-    plain.use_graphs = False  # (each step's launches issued from here, so that each post is read after it)
-    for _ in range(plain.n_steps):
-        plain.step()
-    launch = getattr(owner, name)
-    posted = []
-
-    def waiting(self, u, w, close, stream=None, wait=0):
-        solver = self if isinstance(self, Solver) else self.solver
-        solver._wp.launch(control.post_body, dim=1, inputs=[solver._ctl])
-        posted.append(int(solver._ctl.numpy()[control.BODY_DONE]))
-        launch(self, u, w, close, stream, wait=1)
-
-    monkeypatch.setattr(owner, name, waiting)
-    s = Solver(problem)
-    s.use_graphs = False
-    for _ in range(s.n_steps):
-        s.step()
-    assert posted == list(range(1, s.n_steps + 1))
-    ctl = s._ctl.numpy()
-    assert ctl[control.BODY_DONE] == ctl[control.STEP] == s.n_steps
-    for a, b in zip(s.displacement(), plain.displacement()):
-        np.testing.assert_array_equal(a, b)
-    if scene == "contact":
-        np.testing.assert_array_equal(_history(s), _history(plain))
-        assert np.abs(_history(s)[:, 0]).max() > 0
-    else:
-        assert np.abs(s.displacement()[1]).max() > 0

@@ -117,7 +117,7 @@ def test_overlapped_step_equals_one_stream_step_on_gpu(precision, graphs):
 
     problem = paper_case("sphere", "free", cells_per_h=16, t_end=3.0, device="cuda", precision=precision)
     runs, fields = [], []
-    for overlap, fork_at in ((True, "start"), (True, "search"), (False, "start"), (True, "resident")):
+    for overlap, fork_at in ((True, "start"), (True, "search"), (False, "start")):  # (fork_at: Solver.fork_at)
         s = Solver(problem)
         s.use_graphs, s.overlap, s.fork_at = graphs, overlap, fork_at
         runs.append(run_contact(problem, solver=s)[0])
@@ -125,7 +125,7 @@ def test_overlapped_step_equals_one_stream_step_on_gpu(precision, graphs):
         if graphs:
             assert any(g for k, g in s._graphs.items() if k[4] == overlap)  # (key[4]: the step's two streams)
         fields.append(s.displacement())
-    for other in (1, 2, 3):
+    for other in (1, 2):
         for name in ("force", "sweeps", "trials", "contact_radius"):
             np.testing.assert_array_equal(getattr(runs[0], name), getattr(runs[other], name))
         np.testing.assert_array_equal(fields[0][0], fields[other][0])
@@ -259,8 +259,9 @@ def test_interior_leaving_an_sm_free_equals_every_sm_on_gpu(precision, registers
     the 131 blocks of 1024 threads that a cap of 64 registers gives on an H100 or H200)
     gives the same contact history and field bit for bit as the interior over every SM and as one stream; the
     march as compiled and with a register cap (``Solver.interior_registers``), each against the march as
-    compiled on one stream; and the march two columns a thread (``Solver.interior_pairs``) likewise, against the
-    one-column march on one stream to rounding (``test_every_march_build_equals_the_solvers_on_gpu``)."""
+    compiled on one stream; and the march two columns a thread (``Solver.interior_pairs``) likewise over every SM,
+    and to rounding on one stream (where the march, not the edge kernel, does row 2) and against the one-column
+    march on one stream (``test_every_march_build_equals_the_solvers_on_gpu``)."""
     # 12000 columns at 16 rows a thread: 13 x 11996 interior threads, more than the 131 blocks of 1024 threads
     # that a cap of 64 registers gives on an H100 or H200 hold (8000 columns were fewer: the cap did not apply,
     # and the test failed); two columns a thread at 4 rows: 50 x 5998
@@ -283,12 +284,13 @@ def test_interior_leaving_an_sm_free_equals_every_sm_on_gpu(precision, registers
                         [r.contact_nodes for r in s.contact.history]))
     (u0, w0), f0, n0 = results[0]
     assert np.abs(w0).max() > 0 and n0[-1] > 0
-    for (u, w), f, n in results[1:3] + ([] if pairs else results[3:]):
+    # (two columns a thread: on one stream the march does row 2 as well, which an overlapped step's edge kernel
+    # does: the same formula, rounded otherwise, so those runs agree to rounding)
+    for (u, w), f, n in results[1:2] + ([] if pairs else results[2:]):
         np.testing.assert_array_equal(u, u0)
         np.testing.assert_array_equal(w, w0)
         assert f == f0 and n == n0
-    if pairs:
-        (u, w), f, n = results[3]
+    for (u, w), f, n in results[2:] if pairs else []:
         rounding = {"float64": 1e-12, "float32": 1e-5}[precision] * np.abs(w0).max()
         np.testing.assert_allclose(u, u0, rtol=0, atol=rounding)
         np.testing.assert_allclose(w, w0, rtol=0, atol=rounding)
@@ -318,7 +320,7 @@ def _kernel_node_priorities(graph) -> list[int]:
 
 @pytest.mark.skipif(not _cuda_available(), reason="no CUDA device here (CI has none; run on a GPU machine)")
 @pytest.mark.parametrize("precision", ["float64", "float32"])
-@pytest.mark.parametrize("fork", ["search", "start", "resident"])
+@pytest.mark.parametrize("fork", ["search", "start"])
 def test_search_priority_keeps_the_bits_and_ranks_the_interior_below(precision, fork):
     """``Solver.search_priority``: the step captured on the higher-priority stream gives the same contact history
     and field bit for bit as without it (only the block scheduler's order changes), and its graph's kernel nodes

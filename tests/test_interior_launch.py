@@ -76,21 +76,15 @@ def test_the_free_sm_is_left_below_its_size():
 
 
 def test_the_chain_runs_at_the_higher_priority_from_its_size():
-    """``Solver.search_priority`` auto: on CUDA from PRIORITY_FROM[precision] grid points (float64 from fewer:
-    its interior is longer beside the same chain), never on the CPU; the fork (``fork_at_for``) is then at the
+    """``Solver.search_priority`` auto: on CUDA from PRIORITY_FROM[precision] grid points, never on the CPU; the fork (``fork_at_for``) is then at the
     step's start, else at the search from FORK_AT_SEARCH_FROM points; a CPU solver resolves both when made."""
     for precision, points in PRIORITY_FROM.items():
         assert search_priority_for(True, points, precision) and not search_priority_for(True, points - 1, precision)
         assert not search_priority_for(False, 10**9, precision)
-    assert PRIORITY_FROM["float64"] < PRIORITY_FROM["float32"]
     assert fork_at_for(True, 10**8, priority=True) == "start" and fork_at_for(True, 10**8) == "search"
     assert fork_at_for(True, FORK_AT_SEARCH_FROM - 1) == "start" and fork_at_for(False, 10**8) == "start"
     s = Solver(paper_case("sphere", "free", cells_per_h=10, t_end=0.2, device="cpu"))
     assert s.search_priority is False and s.fork_at == "start" and Solver.search_priority == "auto"
-    s.fork_at = "middle"  # one clear error, before any launch
-    with pytest.raises(ValueError, match=r"Solver.fork_at = 'middle': allowed 'start', 'search', 'resident'"):
-        s.step()
-    assert s.state.step == 0
 
 
 def test_the_benchmarks_interior_choices():
@@ -185,16 +179,19 @@ def test_a_contact_run_two_columns_a_thread_equals_one_column():
     np.testing.assert_array_equal(wa, wb)
 
 
-def test_two_columns_a_thread_by_default_in_float32_on_the_cpu():
+def test_two_columns_a_thread_by_default_in_float32():
     """``Solver.interior_pairs`` auto (``solver.interior_pairs_for``): two columns a thread in float32 on the CPU
-    (on a grid of an even number of columns), one column in float64 and on CUDA; a value given stands."""
+    and on CUDA from PAIRS_FROM_CUDA grid points (on a grid of an even number of columns), one column in float64
+    and on smaller CUDA grids; a value given stands."""
     import dataclasses
 
     from warpplate.grid import Grid
-    from warpplate.solver import interior_pairs_for
+    from warpplate.solver import PAIRS_FROM_CUDA, interior_pairs_for
 
     assert interior_pairs_for(False, "float32") and not interior_pairs_for(False, "float64")
-    assert not interior_pairs_for(True, "float32") and not interior_pairs_for(True, "float64")
+    assert interior_pairs_for(True, "float32", PAIRS_FROM_CUDA) and not interior_pairs_for(True, "float32",
+                                                                                            PAIRS_FROM_CUDA - 1)
+    assert not interior_pairs_for(True, "float64", 10**9)
     p = paper_case("sphere", "free", cells_per_h=10, t_end=0.2, device="cpu")
     p32 = dataclasses.replace(p, numerics=dataclasses.replace(p.numerics, precision="float32"))
     even = dataclasses.replace(Grid.for_problem(p32), nx=40, reason="a test's grid")

@@ -239,40 +239,27 @@ class Contact:
         self._cnt.assign(cnt)
 
     # -- one time level (launches only) ---------------------------------------------------------------------
-    def search(self, u, w, close: int, before=None, resident=None) -> None:
+    def search(self, u, w, close: int, before=None) -> None:
         """Find the contact at the new level (u, w hold the interior at level n+1) and advance the indenter: the
         body's part of the face forces and the condensed tails (``face_body``), then one launch of one block
-        (``launch_search``), then the condensed tail's launches after it (``tail_finish``; ``close`` = 1: the
-        last of them closes the step; ``before``: called just before the one-block launch). ``resident``: the
-        stream on which the one-block kernel was launched already, at the step's start, waiting for the body
-        (``Solver.fork_at`` = "resident"): the body is posted to it instead, and the step's stream waits for it."""
-        s = self.solver
-        tail = self.face_body(u, w)
-        if resident is not None:
-            s.post_body(resident)
-        else:
-            if before is not None:  # (after the tails' solves: forked before them, so that they ran beside the
-                before()  # interior, they made the step 93-120 us slower at 1.6e7 points on an H200, docs/performance.md)
-            self.launch_search(u, w, close)
-        if tail is not None:
-            self.tail_finish(u, w, tail, close)
-
-    def launch_search(self, u, w, close: int, stream=None, wait: int = 0) -> None:
-        """The one-block launch of ``kernels.contact.search_contact`` on ``stream`` (None: the current one): the
-        rigid body's prediction, the first trial set, the whole contact-edge iteration with its surface solves,
-        the summary and the log row (and the step's close, where ``close`` = 1 and no condensed tail follows);
-        ``wait`` = 1: it waits first for the step's body (``kernels.control.wait_for_body``)."""
+        (``kernels.contact.search_contact``): the rigid body's prediction, the first trial set, the whole
+        contact-edge iteration with its surface solves, the summary and the log row (``close`` = 1: and the
+        step's close; ``before``: called just before that launch)."""
         s = self.solver
         wp = s._wp
         dt2_m = s.dt * s.dt / self.drive.mass if self.drive.impact else 0.0
-        tail = self.tail()
+        tail = self.face_body(u, w)
+        if before is not None:  # (after the tails' solves: forked before them, so that they ran beside the
+            before()  # interior, they made the step 93-120 us slower at 1.6e7 points on an H200, docs/performance.md)
         kernel = search_kernel(s, tail, self.timed)
-        wp.launch(kernel, dim=s._face_threads, block_dim=s._face_threads, stream=stream,
-                  inputs=s.face_solve_args(u, w, 0 if tail is not None else close, tail, wait) + [
+        wp.launch(kernel, dim=s._face_threads, block_dim=s._face_threads,
+                  inputs=s.face_solve_args(u, w, 0 if tail is not None else close, tail) + [
                       s._k2, self._in_contact, self._shape, self._ind, self._table, wp.float64(dt2_m),
                       int(self.drive.impact), self._stress, self._gap, self._verdict, self._cnt, self._seen, self._x,
                       wp.float64(s.problem.observe), wp.float64(self.mirror_factor), self._clock,
                       0 if tail is None else tail.head])
+        if tail is not None:
+            self.tail_finish(u, w, tail, close)
 
     def tail_finish(self, u, w, tail, close: int) -> None:
         """The launches after the search where the top face's tail is condensed: the tail written from the head's

@@ -28,9 +28,10 @@ CONDENSE_TAIL_FROM = 512  # CUDA: tail nodes from which the top face's tail is c
 CONDENSE_TAIL_FROM_FLOAT32_SWEEPS = 4096  # ... and with the float32 sweeps (few sweeps a step, so a whole face
 # costs less, and the tails' kernels pay only on longer faces)
 SPARE_SM_BELOW = 10_000_000  # CUDA: grid points below which the interior leaves an SM free (``spare_sm_for``)
-FORK_AT = ("start", "search", "resident")  # where an overlapped step's second stream forks (``Solver.fork_at``)
 FORK_AT_SEARCH_FROM = 100_000  # CUDA: grid points from which the second stream forks just before the search
-PRIORITY_FROM = {"float32": 39_000_000, "float64": 25_000_000}  # CUDA: grid points from which the step's chain
+DIRECT_FROM_FLOAT32 = 39_000_000  # CUDA: grid points from which float32's wide faces take the direct solve
+PAIRS_FROM_CUDA = 8_000_000  # CUDA: grid points from which float32's march goes two columns a thread
+PRIORITY_FROM = {"float32": 23_000_000, "float64": 25_000_000}  # CUDA: grid points from which the step's chain
 # runs at the higher priority, the second stream forked at the start (``search_priority_for``; the benchmarks'
 # grid of 4e7 points has 12650 x 3162 = 39,999,300)
 GRAPH_STEPS = (32, 8, 2)  # steps one graph of ``Solver.advance`` holds (the largest that fits is launched) ...
@@ -107,19 +108,21 @@ def interior_ahead_for(cpu: bool, precision: str) -> int:
     return INTERIOR_AHEAD_CUDA[precision]
 
 
-def interior_pairs_for(cuda: bool, precision: str) -> bool:
-    """``Solver.interior_pairs`` for ``auto``: two columns a thread in float32 on the CPU, where the field is the
-    same bits as one column's (tests/test_interior_launch.py) and this 2-core machine ran the interior alone
+def interior_pairs_for(cuda: bool, precision: str, points: int = 0) -> bool:
+    """``Solver.interior_pairs`` for ``auto``: two columns a thread in float32, on the CPU and on CUDA from
+    PAIRS_FROM_CUDA grid ``points``. On the CPU the field is the same bits as one column's
+    (tests/test_interior_launch.py) and this 2-core machine ran the interior alone
     (``interior_rows.py --device cpu --sizes 1e5 1e6 --interior march pairs march pairs --rows 8``, process CPU
     time) in 1.71 / 1.71 ms against 1.91 / 1.85 at 1e5 points and 17.10 / 16.98 against 18.44 / 20.74 ms at
     1e6, and the contact step (``bench_step.py --device cpu --scene contact --sizes 1e5 1e6 --precision float32
     --interior march pairs march pairs``) in 1.50 / 1.64 against 1.75 / 1.82 ms and 10.69 / 10.95 against 12.69
-    / 13.08 ms; float64 even (18.81 / 19.03 against 18.56 / 18.68 ms at 1e6). On CUDA off for now: on an H100 the
-    float32 interior was 8-10% faster with it and the step 2.8-7.8% faster at 1.6e7, 2.5e7 and 1e8 points but
-    slower at 4e7, and its GPU tests as they now stand (to rounding against one column: the compiler fuses the
-    two nodes' operations its own way) have not run (docs/performance.md, fourteenth session;
-    ``gpu_session.sh s31``)."""
-    return not cuda and precision == "float32"
+    / 13.08 ms; float64 even (18.81 / 19.03 against 18.56 / 18.68 ms at 1e6). On an H100 (docs/performance.md,
+    fifteenth session, ``bench_step.py --interior march pairs``) the float32 contact step took 208.9-209.1
+    against 215.6 us at 1.6e7 points, 293.8-297.4 against 307.3-308.1 at 2.5e7, 411.6 against 438.8 at 4e7 and
+    944 against 1040 at 1e8; even at 8e6 (139.7 against 140.9), 2e5 and 1e4, slower at 4e6 (179.7 against 177.2)
+    and 1e6 (52.6 against 50.7). Its GPU tests pass (to rounding against one column: the compiler fuses the two
+    nodes' operations its own way)."""
+    return precision == "float32" and (not cuda or points >= PAIRS_FROM_CUDA)
 
 
 def held_equations(faces: int, m: int, slots: int) -> int:
@@ -141,14 +144,14 @@ def face_solve_for(face_solve: str, cuda: bool, precision: str, faces: int, m: i
     26.3 / 27.3 at 2e4 / 3e4 / 5e4, 282 / 345 / 446 columns), else the sweeps, which the cyclic reduction
     through ``system`` needed beyond makes the faster (32.7 against 40.9 us at 1e5 points, 633 columns; 307
     against 327 us at 1.6e7; in the thirteenth session 34.2 against 45.5 us at 2e5, 49.7 against 51.7 at 1e6,
-    221.3 against 226.7 at 1.6e7, even at 2.5e7), except from PRIORITY_FROM["float32"] grid ``points``, where
+    221.3 against 226.7 at 1.6e7, even at 2.5e7), except from DIRECT_FROM_FLOAT32 grid ``points``, where
     the step's chain runs at the higher priority beside the interior (``search_priority_for``) and direct was
     the faster or even (438.9 against 472.3 us at 4e7, even at 6.4e7 and 1e8); on the CPU direct (263-266
     against 271-317 us at 1e4)."""
     if face_solve != "auto":
         return face_solve
     wide = held_equations(faces, m, FACE_BLOCK) == 0
-    sweeps = cuda and precision == "float32" and wide and points < PRIORITY_FROM["float32"]
+    sweeps = cuda and precision == "float32" and wide and points < DIRECT_FROM_FLOAT32
     return "sweeps" if sweeps else "direct"
 
 
@@ -187,7 +190,10 @@ def search_priority_for(cuda: bool, points: int, precision: str) -> bool:
     464.8 us; at 1e8 1.04 against 1.09 ms) and from 2.5e7 in float64 (453.6 against 492.6 us; at 1e8 1.76
     against 1.82 ms), and cost at 2.5e7 in float32 (327.0 against 312.4 us) and 1.6e7 (267.2 against 223.7;
     float64 340.5 against 338.7): there the chain, its kernels starting among the interior's blocks, outlasts
-    it (the search itself is as fast beside the interior as alone). Measured on an H100 only."""
+    it (the search itself is as fast beside the interior as alone). With float32's march two columns a thread
+    (``interior_pairs_for``, fifteenth session) the interior is shorter and the chain's priority pays from fewer
+    points: 274.0-282.4 against 293.8-297.4 us at 2.5e7, even at 2.2e7 (264.5 against 264.4), and it costs at
+    1.6e7 (219.3 against 209.1); so float32 from 2.3e7. Measured on an H100 only."""
     return cuda and points >= PRIORITY_FROM[precision]
 
 
@@ -391,9 +397,7 @@ class Solver:
     # interior's waiting blocks; auto: ``search_priority_for`` (and then fork_at auto forks at the start)
     fork_at = "auto"  # CUDA, overlapped steps: where the second stream forks: at the step's "start", or at the
     # "search" (after the edges, the face body and the condensed tails' kernels, which then run on the whole device
-    # and not on the SM the interior leaves free), or "resident": at the start, and the one-block kernel launched
-    # then too, on a third stream, its block waiting on an SM for the body (``control.wait_for_body``), so that
-    # the interior's blocks cannot keep it from one; auto: ``fork_at_for``
+    # and not on the SM the interior leaves free); auto: ``fork_at_for``
     interior_registers = None  # CUDA: at most this many registers a thread of the march (``march_kernel``); None:
     # the compiler's count (64 / 118, float32 / float64, on sm_90 with 1 / 2 ahead and the prefetch:
     # benchmarks/kernel_registers.py)
@@ -447,7 +451,7 @@ class Solver:
         self._box = self.grid.shape
         self._face_threads = 1 if self.device.is_cpu else FACE_BLOCK
         self._two_streams, self._side, self._fork = self.device.is_cuda, None, None  # (``overlapped``)
-        self._priority = self._resident = None  # (``_priority_stream``, ``_resident_stream``)
+        self._priority = None  # (``_priority_stream``)
         self._spare = {}  # {the march's build (``_march``): ``_spare_sm``}
         self._recorded = {}  # the threaded CPU interior's recorded launches (``_cpu_launches``)
         self._views = None  # (``_host_views``)
@@ -478,7 +482,7 @@ class Solver:
             if self.spare_sm == "auto":
                 self.spare_sm = spare_sm_for(self.grid.points)
             if self.interior_pairs == "auto":
-                self.interior_pairs = interior_pairs_for(self.device.is_cuda, num.precision)
+                self.interior_pairs = interior_pairs_for(self.device.is_cuda, num.precision, self.grid.points)
             self.direct = self.face_solve == "direct"
             if _time_step is None:  # (before the first launch; a probe for the stability limit: its solver's)
                 self._prepare_kernels()
@@ -648,9 +652,6 @@ class Solver:
         wp = self._wp
         s = self.state
         tabled = self._load_factor is not None or (self.contact is not None and not self.contact.drive.impact)
-        if self.fork_at not in FORK_AT:
-            raise ValueError(f"Solver.fork_at = {self.fork_at!r}: allowed {', '.join(map(repr, FORK_AT))}, or 'auto' "
-                             f"before the solver is made")
         while steps > 0 and not self.stopped:
             if s.step >= self.n_steps and tabled:  # a prescribed history is tabulated to t_end
                 raise ValueError(f"step {s.step + 1} is out of range: allowed up to n_steps = {self.n_steps} "
@@ -764,27 +765,19 @@ class Solver:
         s = self.state
         ctl = self._k_ctl
         side = self.overlapped(interior)
-        close = int(not self.log_energy)  # the one-block kernel closes the step, unless the energies come after
-        resident = self._resident_stream() if side and self.fork_at == "resident" else None
-        # The rows below row 2 need nothing of this step (level n, and their own nodes of n-1): they wait for its
-        # start only (or, fork_at = "search", for the kernels before the one-block kernel: those then have the
-        # whole device). They are issued after the one-block kernel, so that its block is dispatched first; with
-        # fork_at = "resident" that kernel is issued first of all, on a third stream, and waits for the body.
-        if side and self.fork_at != "search":
-            self._fork_point()
-        if resident is not None:
-            resident.wait_event(self._fork)
-            self._launch_one_block(s.u_prev, s.w_prev, close, resident)
-        if interior:
-            self.advance_interior(side)
+        if side and self.fork_at == "start":  # the rows below row 2 need nothing of this step (level n, and their
+            self._fork_point()  # own nodes of n-1): they wait for its start only (or, fork_at = "search", for the
+        if interior:  # kernels before the one-block search: those then have the whole device), but are issued
+            self.advance_interior(side)  # after the face solve, so that the solve's block is dispatched first
         if self._load_factor is not None:
             wp.launch(ctl.load_at_step, dim=self.grid.nx,
                       inputs=[self.top_value, self._profile, self._load_factor, self._ctl, self._slot])
+        close = int(not self.log_energy)  # the one-block kernel closes the step, unless the energies come after
         late = self._fork_point if side and self.fork_at == "search" else None
         if self.contact is not None:
-            self.contact.search(s.u_prev, s.w_prev, close, before=late, resident=resident)
+            self.contact.search(s.u_prev, s.w_prev, close, before=late)
         else:
-            self.surface_solve(s.u_prev, s.w_prev, close, before=late, resident=resident)
+            self.surface_solve(s.u_prev, s.w_prev, close, before=late)
         if side:
             j0, j1 = self._row_blocks[0]
             self._launch_rows(self._interior_args(), j0 + 1, j1, self._interior_width(box[1]),
@@ -969,13 +962,6 @@ class Solver:
             self._side = self._wp.Stream(self.device)
         return self._side
 
-    def _resident_stream(self):
-        """The third CUDA stream of ``fork_at`` = "resident" steps, the one-block kernel's (made at its first use;
-        of the higher priority with ``search_priority``)."""
-        if self._resident is None:
-            self._resident = self._wp.Stream(self.device, priority=-1 if self.search_priority else 0)
-        return self._resident
-
     def _priority_stream(self):
         """The CUDA stream of ``search_priority`` steps, of the higher of Warp's two priorities (made at its first
         use; the second stream has the default, the lower)."""
@@ -999,61 +985,35 @@ class Solver:
         """The step's stream waits for the second one (the end of an ``overlapped`` step)."""
         self._wp.wait_stream(self._side_stream())
 
-    def surface_solve(self, u, w, close: int = 0, before=None, resident=None) -> None:
+    def surface_solve(self, u, w, close: int = 0, before=None) -> None:
         """Red-black Gauss-Seidel sweeps of the surface conditions on (u, w) until the largest change is at most
         ``tolerance`` times the largest surface displacement: the body's part of the face forces, then all sweeps
         in one launch of one block (``solve_faces``), its sweeps and a failure counted in the control array
         (``close`` = 1: the last of a step's launches, which closes the step; ``before``: called just before
-        that launch; ``resident``: the stream on which that launch was made already, waiting for the body,
-        ``fork_at`` = "resident": the body is posted to it instead)."""
+        that launch)."""
         self.face_body_force(u, w)
-        if resident is not None:
-            self.post_body(resident)
-            return
         if before is not None:
             before()
-        self._launch_solve(u, w, close)
-
-    def _launch_solve(self, u, w, close: int, stream=None, wait: int = 0) -> None:
-        """The one-block launch of ``solve_faces`` on ``stream`` (None: the current one; ``wait`` = 1: it waits
-        first for the step's body, ``kernels.control.wait_for_body``)."""
-        self._wp.launch(self._face_kernel(), dim=self._face_threads, block_dim=self._face_threads, stream=stream,
-                        inputs=self.face_solve_args(u, w, close, wait=wait))
-
-    def _launch_one_block(self, u, w, close: int, stream) -> None:
-        """The step's one-block kernel (the contact search, or the surface solve) on ``stream``, launched before
-        the step's body and waiting for it (``fork_at`` = "resident")."""
-        if self.contact is not None:
-            self.contact.launch_search(u, w, close, stream, wait=1)
-        else:
-            self._launch_solve(u, w, close, stream, wait=1)
-
-    def post_body(self, resident) -> None:
-        """After the step's launches before its one-block kernel, on their stream: post that they are done
-        (``control.post_body``) to the one-block kernel waiting on the stream ``resident``, and wait for that
-        stream."""
-        wp = self._wp
-        wp.launch(self._k_ctl.post_body, dim=1, inputs=[self._ctl])
-        wp.wait_stream(resident)
+        self._wp.launch(self._face_kernel(), dim=self._face_threads,
+                        block_dim=self._face_threads, inputs=self.face_solve_args(u, w, close))
 
     def _face_kernel(self):
         """The build of ``surfaces.solve_faces`` for this solver's face solve and its box (``held``)."""
         return self._k_surf.solve_faces_kernel(self.direct, self.held())
 
-    def face_solve_args(self, u, w, close: int, tail=None, wait: int = 0) -> list:
+    def face_solve_args(self, u, w, close: int, tail=None) -> list:
         """The arguments of ``solve_faces``, which ``search_contact`` takes first too: the faces of (u, w), the
         top condition, the band and body forces, the sweep parameters, the control array, what closing the
         step needs (``close`` = 1: the kernel closes it, ``kernels.control.close_step``), the stencil with
         whether the kernel computes the face body itself (``face_body_force``), and the condensed tail's
         coefficients and chunk ends (``tail``, a ``Contact`` tail, with which the kernel solves the top face
-        only: a free bottom is condensed whole; or None: arrays that are not read), and whether it waits for the
-        step's body first (``wait`` = 1, ``kernels.control.wait_for_body``)."""
+        only: a free bottom is condensed whole; or None: arrays that are not read)."""
         axi, mirror = self._flags
         coef, z = self._no_tail if tail is None else (tail.coef, tail.z)
         return [u, w, self.top_mode, self.top_value, self._band, self._body, self._h, axi, mirror,
                 self.free_faces if tail is None else 1, self._box[1], self.dtype(self.tolerance), self.max_sweeps,
                 self._ctl, self._running, self._log, self._energy, int(close), self._slot, self._stencil,
-                int(tail is None and self._body_here()), self._system, coef, z, int(wait)]
+                int(tail is None and self._body_here()), self._system, coef, z]
 
     def held(self, tail=None) -> int:
         """How many equations a thread of the one-block kernel the direct solve's faces (the top face's head,

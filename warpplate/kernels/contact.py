@@ -28,8 +28,7 @@ import warp as wp
 from .control import (BOUNDARY_NOT_CONVERGED, CONTACT_BEYOND_OBSERVE, CONTACT_NOT_RESOLVED, ERROR, ERROR_STEP,
                       LOG_FORCE, LOG_INNER, LOG_NODES, LOG_OUTCOME, LOG_OVERLAP, LOG_PENETRATION, LOG_PREVIOUS,
                       LOG_RELEASED, LOG_SXX, LOG_SXX_NODE, LOG_TENSION, LOG_TRIALS, LOG_WORK, LOG_ZONES, STEP,
-                      STEP_SWEEPS, SWEEPS, block_sync, close_step, global_ns, pass_on_skip, skipped, sm_clock,
-                      wait_for_body)
+                      STEP_SWEEPS, SWEEPS, block_sync, close_step, global_ns, pass_on_skip, skipped, sm_clock)
 from .diagnostics import stress_at
 from .elastodynamics import lateral_weight
 from .surfaces import DISPLACEMENT, TRACTION, band_force, face_body_in_block, face_solve, write_tail_node
@@ -163,7 +162,6 @@ def search_contact_kernel(direct: bool, timed: bool = False, held: int = 0, cond
         system: wp.array3d(dtype=Any),
         tail: wp.array2d(dtype=wp.float64),
         tail_z: wp.array(dtype=wp.float64),
-        wait: int,
         k2: Any,
         in_contact: wp.array(dtype=wp.int32),
         shape: wp.array(dtype=Any),
@@ -203,7 +201,6 @@ def search_contact_kernel(direct: bool, timed: bool = False, held: int = 0, cond
         # one write and test (``tail_test``, ``tail_close``: a penetrating node is a contact beyond observe), over
         # many blocks; the last of them closes the step.
         lane = wp.tid()
-        wait_for_body(ctl, wait, lane)  # (wait = 1: resident from the step's start, until its body is done)
         if skipped(ctl, slot):  # a step after the device stopped
             if lane == 0 and close == 1:
                 pass_on_skip(ctl, slot)

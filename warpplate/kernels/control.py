@@ -25,8 +25,7 @@ ERROR = wp.constant(3)  # 0, or the first error code
 ERROR_STEP = wp.constant(4)  # the step that raised it
 GO = wp.constant(5)  # GO + p, p = the level count's parity: whether a step of that parity runs (1) or is skipped
 ALWAYS = wp.constant(7)  # a slot that stays 1: the go slot of launches outside a step (diagnostics, a lone solve)
-BODY_DONE = wp.constant(8)  # the step (STEP + 1) whose launches before the one-block kernel have all finished
-CTL_SIZE = 9
+CTL_SIZE = 8
 
 BOUNDARY_NOT_CONVERGED = wp.constant(1)
 CONTACT_NOT_RESOLVED = wp.constant(2)
@@ -78,54 +77,6 @@ def block_sync():
     # all threads of the block wait here and see each other's earlier writes (__syncthreads; the CPU's blocks
     # of cooperative threads alike)
     ...
-
-
-@wp.kernel
-def post_body(ctl: wp.array(dtype=wp.int32)):
-    # (one thread, after the step's launches before its one-block kernel, on their stream) the step's body is done:
-    # BODY_DONE = STEP + 1, for the one-block kernel resident from the step's start (``wait_for_body``); posted
-    # in a skipped step too, whose kernel waits as well
-    ctl[BODY_DONE] = ctl[STEP] + 1
-
-
-@wp.func_native("""
-#if defined(__CUDA_ARCH__)
-__nanosleep(64);
-#else
-__asm__ __volatile__("" ::: "memory");
-#endif
-""")
-def nap():
-    # a short sleep of a spinning thread (CUDA); on the CPU a compiler barrier, so that a spin loop is not
-    # assumed to end (C++ may drop a loop without side effects) and waits there as on the GPU
-    ...
-
-
-@wp.func_native("""
-#if defined(__CUDA_ARCH__)
-__threadfence();
-#endif
-""")
-def fence():
-    # the thread's later loads are ordered after its earlier ones, device-wide (__threadfence; the CPU's one
-    # thread needs none)
-    ...
-
-
-@wp.func
-def wait_for_body(ctl: wp.array(dtype=wp.int32), wait: int, lane: int):
-    # a one-block kernel launched at the step's start on a stream of its own (wait = 1, ``Solver.fork_at`` =
-    # "resident"), so that its block holds an SM before the interior's blocks fill them: thread 0 waits until the
-    # launches before it in the step have posted BODY_DONE = STEP + 1 (``post_body``: they never wait for this
-    # kernel, so the wait ends), the block after it; the atomic read is not cached or hoisted, the fence orders
-    # the body's results after it
-    if wait == 1:
-        if lane == 0:
-            target = ctl[STEP] + 1
-            while wp.atomic_add(ctl, BODY_DONE, 0) != target:
-                nap()
-            fence()
-        block_sync()
 
 
 @wp.func_native("""

@@ -48,7 +48,7 @@ from typing import Any
 import warp as wp
 
 from .control import (BOUNDARY_NOT_CONVERGED, ERROR, ERROR_STEP, STEP, STEP_SWEEPS, SWEEPS, block_sync, close_step,
-                      pass_on_skip, skipped, wait_for_body)
+                      pass_on_skip, skipped)
 from .elastodynamics import edge_index, lateral_weight, stencil_row
 
 wp.set_module_options({"enable_backward": False})  # no adjoints: compile the forward kernels only
@@ -1169,14 +1169,12 @@ def solve_faces_kernel(direct: bool, held: int = 0):
         system: wp.array3d(dtype=Any),
         tail: wp.array2d(dtype=wp.float64),
         tail_z: wp.array(dtype=wp.float64),
-        wait: int,
     ):
         # the whole surface solve in one block (launched with dim = block_dim; one thread on the CPU), after
         # face_body_force (body_here = 1: the body computed here first); its sweeps and a failure counted in ctl;
         # close = 1: then the step's close (``close_step``); the tail's arrays are not read (whole faces); a step
         # after the device stopped does nothing (``skipped``)
         lane = wp.tid()
-        wait_for_body(ctl, wait, lane)  # (wait = 1: resident from the step's start, until its body is done)
         if skipped(ctl, slot):
             if lane == 0 and close == 1:
                 pass_on_skip(ctl, slot)
