@@ -76,8 +76,9 @@ def test_the_free_sm_is_left_below_its_size():
 
 
 def test_the_chain_runs_at_the_higher_priority_from_its_size():
-    """``Solver.search_priority`` auto: on CUDA from PRIORITY_FROM[precision] grid points, never on the CPU; the fork (``fork_at_for``) is then at the
-    step's start, else at the search from FORK_AT_SEARCH_FROM points; a CPU solver resolves both when made."""
+    """``Solver.search_priority`` auto: on CUDA from PRIORITY_FROM[precision] grid points, never on the CPU; the
+    fork (``fork_at_for``) is then at the step's start, else at the search from FORK_AT_SEARCH_FROM points; a CPU
+    solver resolves both when made."""
     for precision, points in PRIORITY_FROM.items():
         assert search_priority_for(True, points, precision) and not search_priority_for(True, points - 1, precision)
         assert not search_priority_for(False, 10**9, precision)

@@ -262,11 +262,11 @@ def test_material_scales_convert_si_once():
 def test_face_solve_auto_picks_the_measured_faster_one():
     """``face_solve = 'auto'`` (the default): the sweeps for float32 on a CUDA device where the faces' nodes
     outgrow the one block's solve in registers, two equations a thread (``held_equations`` with FACE_BLOCK
-    threads), below the grid points where the chain runs at the higher priority (``PRIORITY_FROM``), where they
-    were faster on an H100 (docs/performance.md), else the direct solve; an explicit
+    threads), below DIRECT_FROM_FLOAT32 grid points, where they were faster on an H100 (docs/performance.md),
+    else the direct solve; an explicit
     choice is kept; the sweeps' controls are refused unless the sweeps are asked for by name."""
     from warpplate.problem import Numerics
-    from warpplate.solver import FACE_BLOCK, PRIORITY_FROM, face_solve_for, held_equations
+    from warpplate.solver import DIRECT_FROM_FLOAT32, FACE_BLOCK, face_solve_for, held_equations
 
     assert Numerics().face_solve == "auto"
     for faces in (1, 2):
@@ -274,7 +274,7 @@ def test_face_solve_auto_picks_the_measured_faster_one():
         assert held_equations(faces, fits, FACE_BLOCK) == 2 and held_equations(faces, fits + 1, FACE_BLOCK) == 0
         assert held_equations(faces, FACE_BLOCK // faces, FACE_BLOCK) == 1
         assert face_solve_for("auto", True, "float32", faces, fits + 1) == "sweeps"
-        big = PRIORITY_FROM["float32"]  # (from there direct: the chain beside the interior, search_priority_for)
+        big = DIRECT_FROM_FLOAT32  # (from there direct: the chain at the higher priority beside the interior)
         assert face_solve_for("auto", True, "float32", faces, fits + 1, big - 1) == "sweeps"
         assert face_solve_for("auto", True, "float32", faces, fits + 1, big) == "direct"
         assert face_solve_for("auto", True, "float32", faces, fits) == "direct"

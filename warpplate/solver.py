@@ -117,8 +117,8 @@ def interior_pairs_for(cuda: bool, precision: str, points: int = 0) -> bool:
     1e6, and the contact step (``bench_step.py --device cpu --scene contact --sizes 1e5 1e6 --precision float32
     --interior march pairs march pairs``) in 1.50 / 1.64 against 1.75 / 1.82 ms and 10.69 / 10.95 against 12.69
     / 13.08 ms; float64 even (18.81 / 19.03 against 18.56 / 18.68 ms at 1e6). On an H100 (docs/performance.md,
-    fifteenth session, ``bench_step.py --interior march pairs``) the float32 contact step took 208.9-209.1
-    against 215.6 us at 1.6e7 points, 293.8-297.4 against 307.3-308.1 at 2.5e7, 411.6 against 438.8 at 4e7 and
+    fifteenth session, ``bench_step.py --interior march pairs``) the float32 contact step took 206.7-209.1
+    against 214.7-215.6 us at 1.6e7 points, 293.8-297.4 against 307.3-308.1 at 2.5e7, 411.6 against 438.8 at 4e7 and
     944 against 1040 at 1e8; even at 8e6 (139.7 against 140.9), 2e5 and 1e4, slower at 4e6 (179.7 against 177.2)
     and 1e6 (52.6 against 50.7). Its GPU tests pass (to rounding against one column: the compiler fuses the two
     nodes' operations its own way)."""
