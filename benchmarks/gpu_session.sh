@@ -636,6 +636,11 @@ axisymmetric and not random and not wide)" 16
       timeout 330 python3 benchmarks/bench_step.py --device cuda --scene contact --repeats 3 --min-block 0.1 \
         --eager-up-to 0 --sizes 1e4 2e5 1e6 1.6e7 2.5e7 4e7 1e8 --copy-mib 1024 2>&1 | grep -v "^Module\|^Warp" \
         | tee "$out/bench-contact32-defaults.log" | grep -E "^ +[0-9]" ;;
+    s33)  # (for the next lease) float32 from 1e6 to 8e6 points: the top face's tail condensed (on) against the
+      # solver's choice (whole below CONDENSE_TAIL_FROM_FLOAT32_SWEEPS tail nodes: 177 us at 4e6 against 140 at 8e6)
+      timeout 300 python3 benchmarks/bench_step.py --device cuda --scene contact --repeats 3 --min-block 0.1 \
+        --eager-up-to 0 --sizes 1e6 2e6 4e6 6e6 8e6 --precision float32 --copy-mib 1024 --tail auto on 2>&1 \
+        | grep -v "^Module\|^Warp" | tee "$out/bench-contact33-tail.log" | grep -E "^ +[0-9]" ;;
     runs6)
       timeout 150 python3 benchmarks/run_profile.py --device cuda --cells 20 40 80 --graph-steps many one 2>&1 \
         | grep -v "^Module\|^Warp" | tee "$out/run-profile6.log" | head -12 ;;
