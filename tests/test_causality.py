@@ -116,6 +116,45 @@ def test_causality_sized_domain_is_enough(geometry):
     assert diff_small > 1e-6 * wmax
 
 
+def test_a_float32_mirror_grid_has_an_even_number_of_columns_and_the_same_answer():
+    """Grid.for_problem gives a float32 grid with a mirror (symmetric scenes, the axis) an even nx, on which the
+    march takes two columns a thread (``Solver.interior_pairs``): at most one cell wider than float64's, the same
+    h, depth and nodes up to there; full-width grids (2 ncell + 1 columns) are left as they are. The cell
+    added lies beyond the causality-sized domain, so the observed surface is the same as on the grid one column
+    narrower (the one-column march there): to 3e-8 of max|w| over every step, as for the doubled domain above
+    (float32; measured 2.1e-9)."""
+    for symmetric in (True, False):
+        p64 = dataclasses.replace(lamb("axisymmetric" if symmetric else "plane"), symmetric=symmetric)
+        for cells in (15, 16):  # (one of the two gives float64 an odd nx)
+            p64 = dataclasses.replace(p64, numerics=dataclasses.replace(p64.numerics, cells_per_h=cells))
+            p32 = dataclasses.replace(p64, numerics=dataclasses.replace(p64.numerics, precision="float32"))
+            g64, g32 = Grid.for_problem(p64), Grid.for_problem(p32)
+            assert (g32.h, g32.ny, g32.x0) == (g64.h, g64.ny, g64.x0)
+            if symmetric:
+                assert g32.nx % 2 == 0 and g32.nx - g64.nx in (0, 1)
+            else:
+                assert g32.nx == g64.nx and g64.nx % 2 == 1
+    assert any(Grid.for_problem(dataclasses.replace(lamb("axisymmetric"), numerics=Numerics(
+        cells_per_h=c, device="cpu"))).nx % 2 for c in (15, 16))  # (float64: some odd)
+    p32 = dataclasses.replace(lamb("axisymmetric"), numerics=dataclasses.replace(lamb("axisymmetric").numerics,
+                                                                                 precision="float32"))
+    g = Grid.for_problem(p32)
+    narrower = dataclasses.replace(g, nx=g.nx - 1)
+    wide, narrow = Solver(p32, g), Solver(p32, narrower)
+    assert wide._pairs() and not narrow._pairs()
+    n_obs = int((g.x <= p32.observe + 1e-9).sum())
+    diff = wmax = 0.0
+    for _ in range(wide.n_steps):
+        wide.step()
+        narrow.step()
+        for a, b in ((wide.state.u, narrow.state.u), (wide.state.w, narrow.state.w)):
+            a, b = a.numpy()[0, :n_obs], b.numpy()[0, :n_obs]
+            diff = max(diff, np.abs(a - b).max())
+        wmax = max(wmax, np.abs(wide.state.w.numpy()[0]).max())
+    print(f"float32, one column more: {diff / wmax:.2e} of max|w|")
+    assert wmax > 0 and diff <= 3e-8 * wmax, diff / wmax
+
+
 @pytest.mark.parametrize("bottom", ["clamped", "free"])
 @pytest.mark.parametrize("geometry", ["plane", "axisymmetric"])
 def test_plate_equals_halfspace_until_bottom_echo(geometry, bottom):

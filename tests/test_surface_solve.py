@@ -181,7 +181,8 @@ def test_held_faces_solve_as_the_general_kernel(precision, cells, monkeypatch):
 
     s = solver()
     m = min(s._box[1], s.grid.nx - 1)
-    assert s.free_faces == 2 and m > 8 and m % 2 == cells % 2  # (odd m: a face's last thread has no odd node)
+    odd = 1 if precision == "float32" else cells % 2  # (a float32 mirror grid has an even nx, Grid.for_problem)
+    assert s.free_faces == 2 and m > 8 and m % 2 == odd  # (odd m: a face's last thread has no odd node)
     need = 2 * ((m + 1) // 2)  # threads for two equations a thread: one a pair of nodes of each face
     for threads, per_thread in ((1, 0), (need - 1, 0), (need, 2), (2 * m - 1, 2), (2 * m, 1), (256, 1)):
         s._face_threads = threads

@@ -8,7 +8,8 @@ Sizing (c1 = 1 is the fastest physical speed). A wave leaving a loaded point x_s
 edge x = L reaches an observed point x_o <= X_o after travelling (L - x_s) + (L - x_o) >= 2 L - X_s - X_o, so the
 observed region is exact until t_end when L >= (t_end + X_s + X_o) / 2. A half-space's artificial bottom at
 depth D returns a reflection after at least 2 D, so D >= t_end / 2. Both get a margin of ``MARGIN_CELLS`` cells
-for the stencil's reach (the scheme's numerical signal is exponentially small ahead of c1 t).
+for the stencil's reach (the scheme's numerical signal is exponentially small ahead of c1 t). A float32 mirror
+grid gets one cell more where that makes nx even (the march then takes two columns a thread).
 """
 
 from __future__ import annotations
@@ -59,6 +60,9 @@ class Grid:
         ny = int(round(depth / h)) + 1 if problem.plate.bottom != "halfspace" else int(math.ceil(depth / h)) + 1
         ncell = int(math.ceil(lateral / h))
         mirror = problem.symmetric
+        if mirror and n.precision == "float32" and ncell % 2 == 0:  # one cell more: an even number of columns, on
+            ncell += 1  # which float32's march takes two columns a thread (``Solver.interior_pairs``)
+            lateral_why += ", one cell more for an even nx (float32)"
         if mirror:
             nx, x0 = ncell + 1, 0.0
         else:
