@@ -362,7 +362,8 @@ def test_every_march_build_equals_the_solvers_on_gpu(precision):
     region), 41 x 164 points (one row a thread) and 201 x 8000 (16 rows a thread, 31 in float32, 8 with two
     columns a thread), 20 steps,
     gives the same contact history and field bit for bit as the march one column a thread as the solver builds
-    it. Two columns a thread (``Solver.interior_pairs``, off by default; with other rows and prefetches)
+    it. Two columns a thread (``Solver.interior_pairs``, on CUDA by default from 8e6 points in float32; here
+    asked for, with other rows and prefetches)
     gives the same bits as its own default build, and the one-column march's field to rounding (the compiler
     fuses the two nodes' multiplies and adds into FMAs in its own way: on the CPU the bits are the same,
     tests/test_interior_launch.py) with the same contact nodes."""
