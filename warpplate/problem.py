@@ -322,8 +322,8 @@ class Numerics:
     conditions are solved at each time level: ``direct`` (block-tridiagonal cyclic reduction, exact to rounding),
     ``sweeps`` (the paper's red-black Gauss-Seidel to a tolerance), or ``auto`` (the default: the faster of the
     two where measured, ``solver.face_solve_for``: the sweeps for float32 on a CUDA device where the faces have
-    more nodes than the one block of the direct solve holds, below the grids of ``solver.PRIORITY_FROM``
-    points, else direct).
+    more nodes than the one block of the direct solve holds, below ``solver.DIRECT_FROM_FLOAT32`` grid points,
+    else direct).
     ``boundary_tol``: relative tolerance of the sweeps; ``boundary_max_sweeps``: a solve that needs more is an
     error (both only with ``face_solve = 'sweeps'``).
     """
