@@ -169,6 +169,11 @@
 #                                            stopped the search's phases after 1.6e7; now grep)
 #   bash benchmarks/gpu_session.sh s27     float32 with the solver's own choice on wide faces (the sweeps) against the direct
 #                                            solve (bench_step's default): the contact step at 2e5, 1.6e7, 4e7, 1e8
+#   bash benchmarks/gpu_session.sh s34-test  the block reductions' GPU test and the contact scenes' CPU-against-GPU tests
+#   bash benchmarks/gpu_session.sh s34-here  the contact step at the defaults, 1e4 .. 1.6e7, both precisions (s34-base:
+#                                            the same in .baseline); s34-phases: search_phases.py with the primitives
+#   bash benchmarks/gpu_session.sh s35-here  the same with 2e6 and 4e6 points (s35-base: in .baseline); s35-small-here,
+#                                            s35-small-base: 1e4, 5e4, 2e5 only
 #   bash benchmarks/gpu_session.sh runs6    where a whole run's time goes (run_profile.py: the sphere at 20, 40, 80 cells/H,
 #                                            graphs of several steps against one step a graph: captures, reads, checks)
 # (on the GPU host, warp importable: benchmarks/gpu_site.sh packs it into two upload parts; each part fits one 10-minute device call; .baseline is made here before the
@@ -641,6 +646,36 @@ axisymmetric and not random and not wide)" 16
       timeout 300 python3 benchmarks/bench_step.py --device cuda --scene contact --repeats 3 --min-block 0.1 \
         --eager-up-to 0 --sizes 1e6 2e6 4e6 6e6 8e6 --precision float32 --copy-mib 1024 --tail auto on 2>&1 \
         | grep -v "^Module\|^Warp" | tee "$out/bench-contact33-tail.log" | grep -E "^ +[0-9]" ;;
+    s34-test)  # block reductions by warp shuffles (kernels.control.block_reduction), which replaced Warp's tile
+      # reductions in the one-block kernels: their GPU test, and the contact scenes' CPU-against-GPU tests
+      timeout 400 python3 -m pytest -q -p no:cacheprovider tests/test_block_reduction.py tests/test_devices.py -rA \
+        -k "block_reductions or agree_on_contact or condensed_tail" 2>&1 | grep -v "^Module\|^Warp" \
+        | tee "$out/devices-s34.log" | tail -14 ;;
+    s34-here|s34-base)  # the contact step, the solver's defaults, 1e4 to 1.6e7 points, both precisions, in this
+      # tree (here) or in .baseline (base: the tree before the block reductions, 76ac119)
+      tree=$([ "$part" = s34-here ] && echo "$here" || echo "$here/.baseline")
+      (cd "$tree" && PYTHONPATH=$PWD:${PYTHONPATH:-} timeout 500 python3 benchmarks/bench_step.py --device cuda \
+        --scene contact --repeats 3 --min-block 0.1 --eager-up-to 0 --sizes 1e4 2e5 1e6 1.6e7 --copy-mib 1024 \
+        --precision float32 float64 2>&1) | grep -v "^Module\|^Warp" | tee -a "$out/bench-contact34-$part.log" \
+        | grep -E "^ +[0-9]" ;;
+    s34-phases)  # the search phase by phase at 1e4 and 2e5, and the block primitives (block_max beside tile_max,
+      # block_trial_join beside tile_reduce)
+      timeout 400 python3 benchmarks/search_phases.py --device cuda --sizes 1e4 2e5 --precision float32 float64 \
+        --face-solve direct sweeps --steps 20 2>&1 | grep -v "^Module\|^Warp" | tee "$out/search-phases34.log" ;;
+    s35-here|s35-base)  # the same after the reductions' second stage became butterflies too, and with float32's
+      # tail condensed from 2048 nodes (CONDENSE_TAIL_FROM_FLOAT32_SWEEPS, from s33), 2e6 and 4e6 points added
+      tree=$([ "$part" = s35-here ] && echo "$here" || echo "$here/.baseline")
+      (cd "$tree" && PYTHONPATH=$PWD:${PYTHONPATH:-} timeout 500 python3 benchmarks/bench_step.py --device cuda \
+        --scene contact --repeats 3 --min-block 0.1 --eager-up-to 0 --sizes 1e4 2e5 1e6 2e6 4e6 1.6e7 \
+        --copy-mib 1024 --precision float32 float64 2>&1) | grep -v "^Module\|^Warp" \
+        | tee -a "$out/bench-contact35-$part.log" | grep -E "^ +[0-9]" ;;
+    s35-small-here|s35-small-base)  # the contact step at 1e4, 5e4 and 2e5 points (the small-grid target), both
+      # precisions, here or in .baseline
+      tree=$([ "$part" = s35-small-here ] && echo "$here" || echo "$here/.baseline")
+      (cd "$tree" && PYTHONPATH=$PWD:${PYTHONPATH:-} timeout 300 python3 benchmarks/bench_step.py --device cuda \
+        --scene contact --repeats 3 --min-block 0.1 --eager-up-to 0 --sizes 1e4 5e4 2e5 --copy-mib 1024 \
+        --precision float32 float64 2>&1) | grep -v "^Module\|^Warp" | tee -a "$out/bench-contact35-$part.log" \
+        | grep -E "^ +[0-9]" ;;
     runs6)
       timeout 150 python3 benchmarks/run_profile.py --device cuda --cells 20 40 80 --graph-steps many one 2>&1 \
         | grep -v "^Module\|^Warp" | tee "$out/run-profile6.log" | head -12 ;;

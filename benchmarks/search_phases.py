@@ -12,8 +12,9 @@ what is left before the log row (nothing since the summary went into the trials)
 summed), the median trials per step, and the kernel's whole duration from the stamps.
 
 (2) Primitives, one block of ``--threads`` threads looping ``--loops`` times (cycles per iteration from clock64,
-ns from the global timer): a barrier (``block_sync``), a scalar block maximum (``tile_max``, as a colour's
-check), a trial's vec12d reduction (``trial_join``), a round trip through global memory (store, barrier,
+ns from the global timer): a barrier (``block_sync``), a scalar block maximum (Warp's ``tile_max``, and
+``block_max``, which a colour's check uses), a trial's vec12d reduction (``tile_reduce`` of ``trial_join``, and
+``block_trial_join``, which the trials use), a round trip through global memory (store, barrier,
 load a neighbour's value: a reduction level of the direct solve or a colour pass with its data in memory), and
 the same through a shared-memory tile (``tile_scatter_masked`` with its barrier, then a neighbour's element),
 and a level of the direct solve's parallel cyclic reduction on held equations (float64 and float32).
@@ -40,8 +41,9 @@ sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), os.p
 import warp as wp  # noqa: E402
 
 from warpplate.kernels.contact import (STAMP_BODY, STAMP_END, STAMP_NS, STAMP_SET, STAMP_START,  # noqa: E402
-                                       STAMP_SUMMARY, TIMED_TRIALS, TRIAL_STAMPS, trial_join, vec12d)
-from warpplate.kernels.control import block_sync, global_ns, sm_clock  # noqa: E402
+                                       STAMP_SUMMARY, TIMED_TRIALS, TRIAL_STAMPS, block_trial_join, trial_join,
+                                       vec12d)
+from warpplate.kernels.control import block_max, block_sync, global_ns, sm_clock  # noqa: E402
 from warpplate.kernels.surfaces import PCR_SLOTS, Equation, normalized, reduce_reduced  # noqa: E402
 
 PRIMITIVE_THREADS = 256
@@ -136,6 +138,40 @@ def loop_trial(loops: int, clock: wp.array(dtype=wp.int64), sink: wp.array(dtype
 
 
 @wp.kernel
+def loop_block_max(loops: int, clock: wp.array(dtype=wp.int64), sink: wp.array(dtype=wp.float64)):
+    # the same with warpplate's block_max (warp shuffles, then a shared buffer)
+    lane = wp.tid()
+    n = wp.block_dim()
+    x = wp.float64(lane)
+    block_sync()
+    t0 = sm_clock()
+    g0 = global_ns()
+    for _ in range(loops):
+        x = block_max(x, lane, n) - wp.float64(lane)
+    loop_end(lane, clock, t0, g0)
+    if lane == 0:
+        sink[0] = x
+
+
+@wp.kernel
+def loop_block_trial(loops: int, clock: wp.array(dtype=wp.int64), sink: wp.array(dtype=wp.float64)):
+    # the same with warpplate's block_trial_join
+    lane = wp.tid()
+    n = wp.block_dim()
+    x = vec12d()
+    x[0] = wp.float64(lane)
+    block_sync()
+    t0 = sm_clock()
+    g0 = global_ns()
+    for _ in range(loops):
+        r = block_trial_join(x, lane, n)
+        x[0] = r[0] - wp.float64(lane)
+    loop_end(lane, clock, t0, g0)
+    if lane == 0:
+        sink[0] = x[0]
+
+
+@wp.kernel
 def loop_global(loops: int, clock: wp.array(dtype=wp.int64), data: wp.array(dtype=wp.float64)):
     lane = wp.tid()
     n = wp.block_dim()
@@ -205,7 +241,9 @@ def primitives(device, loops: int) -> list[tuple[str, float, float]]:
     out = []
     for name, kernel, extra in (("barrier (block_sync)", loop_sync, []),
                                 ("scalar block max (tile_max)", loop_max, [sink]),
+                                ("scalar block max (block_max)", loop_block_max, [sink]),
                                 ("a trial's reduction (trial_join)", loop_trial, [sink]),
+                                ("a trial's reduction (block_trial_join)", loop_block_trial, [sink]),
                                 ("global store, barrier, load", loop_global, [sink]),
                                 ("shared scatter (barrier), load", loop_shared, [sink]),
                                 ("a PCR level, float64 (reduce_reduced)", loop_pcr, [sink, wp.float64(0.005)]),

@@ -25,7 +25,7 @@ ACTIVE_CHUNKS = 8  # the active region grows in steps of 1/8 of the grid (one ca
 ACTIVE_MIN_POINTS = 20000  # below this the captures of the region's sizes cost more than the region saves
 LOG_ROWS = 256  # steps the device log holds between two host reads
 CONDENSE_TAIL_FROM = 512  # CUDA: tail nodes from which the top face's tail is condensed (``condense_tail_for``) ...
-CONDENSE_TAIL_FROM_FLOAT32_SWEEPS = 4096  # ... and with the float32 sweeps (few sweeps a step, so a whole face
+CONDENSE_TAIL_FROM_FLOAT32_SWEEPS = 2048  # ... and with the float32 sweeps (few sweeps a step, so a whole face
 # costs less, and the tails' kernels pay only on longer faces)
 SPARE_SM_BELOW = 10_000_000  # CUDA: grid points below which the interior leaves an SM free (``spare_sm_for``)
 FORK_AT_SEARCH_FROM = 100_000  # CUDA: grid points from which the second stream forks just before the search
@@ -160,10 +160,11 @@ def condense_tail_for(cuda: bool, face_solve: str, precision: str) -> int | None
     at 1e6 points 11.74 against 11.71 ms a step, float64, condensed against whole); on CUDA from
     CONDENSE_TAIL_FROM tail nodes, from CONDENSE_TAIL_FROM_FLOAT32_SWEEPS with the float32 sweeps (the contact
     step on an H200, condensed against whole, the second stream forked before the search: float64 direct 80.5
-    against 89.1 us at 2e5 points (666 tail nodes), 114 against 158 us at 1e6, 259 against 344 us at 4e6; float32
-    sweeps 76.4 against 53.3 us at 2e5, 89.2 against 73.6 at 1e6, 185 against 183 at 4e6 (2997 tail nodes), 1.12
-    against 1.18 ms at 6.4e7: docs/performance.md, "The condensed tail, the fork and several steps a graph
-    on an H200")."""
+    against 89.1 us at 2e5 points (666 tail nodes), 114 against 158 us at 1e6, 259 against 344 us at 4e6: docs/
+    performance.md, "The condensed tail, the fork and several steps a graph on an H200"). The float32 sweeps'
+    threshold as measured in the sixteenth session (an H200, ``gpu_session.sh s33``, ``bench_step.py --tail
+    auto on``): condensed against whole 53.4 against 50.7 us at 1e6 points (1497 tail nodes), 68.4 against 77.0
+    at 2e6 (2119), 90.9 against 162.4 at 4e6 (2997), 109.1 against 202.0 at 6e6 (3670)."""
     if not cuda:
         return None
     float32_sweeps = face_solve == "sweeps" and precision == "float32"

@@ -28,7 +28,8 @@ import warp as wp
 from .control import (BOUNDARY_NOT_CONVERGED, CONTACT_BEYOND_OBSERVE, CONTACT_NOT_RESOLVED, ERROR, ERROR_STEP,
                       LOG_FORCE, LOG_INNER, LOG_NODES, LOG_OUTCOME, LOG_OVERLAP, LOG_PENETRATION, LOG_PREVIOUS,
                       LOG_RELEASED, LOG_SXX, LOG_SXX_NODE, LOG_TENSION, LOG_TRIALS, LOG_WORK, LOG_ZONES, STEP,
-                      STEP_SWEEPS, SWEEPS, block_sync, close_step, global_ns, pass_on_skip, skipped, sm_clock)
+                      STEP_SWEEPS, SWEEPS, block_reduction, block_sync, block_vector_sum, close_step, global_ns,
+                      lane_xor, pass_on_skip, skipped, sm_clock)
 from .diagnostics import stress_at
 from .elastodynamics import lateral_weight
 from .surfaces import DISPLACEMENT, TRACTION, band_force, face_body_in_block, face_solve, write_tail_node
@@ -80,6 +81,27 @@ def trial_join(a: vec12d, b: vec12d):
         at = b[9]
     return vec12d(a[0] + b[0], wp.max(a[1], b[1]), wp.max(a[2], b[2]), wp.max(a[3], b[3]), wp.max(a[4], b[4]),
                   wp.max(a[5], b[5]), wp.max(a[6], b[6]), sxx, a[8] + b[8], at, a[10] + b[10], wp.float64(0.0))
+
+
+@wp.func
+def trial_join_lanes(a: vec12d, t: int):
+    # trial_join(a, a of lane (this lane xor t)), component by component
+    r = a
+    for k in range(11):
+        b = lane_xor(a[k], t)
+        if k == 0 or k == 8 or k == 10:
+            r[k] = a[k] + b
+        elif k != 7 and k != 9:
+            r[k] = wp.max(a[k], b)
+    s = lane_xor(a[7], t)
+    at = lane_xor(a[9], t)
+    if s > a[7] or (s == a[7] and at < a[9]):
+        r[7] = s
+        r[9] = at
+    return r
+
+
+block_trial_join = block_reduction(trial_join, trial_join_lanes)  # trial_join over a block
 
 
 @wp.func
@@ -320,7 +342,7 @@ def search_contact_kernel(direct: bool, timed: bool = False, held: int = 0, cond
             trial_part = vec12d(wp.float64(f_sum), wp.float64(s_max), wp.float64(failed), wp.float64(outer),
                                 -wp.float64(inner), wp.float64(tension), wp.float64(overlap), wp.float64(sxx),
                                 wp.float64(zones), wp.float64(sxx_at), wp.float64(penetrating), wp.float64(0.0))
-            reaction = wp.tile_extract(wp.tile_reduce(trial_join, wp.tile(trial_part, preserve_type=True)), 0)
+            reaction = block_trial_join(trial_part, lane, threads)
             force = h.dtype(reaction[0])
             tol_stress = h.dtype(1.0e-9) * h.dtype(reaction[1])
             failed = int(reaction[2])  # (the direct solve's is this thread's)
@@ -358,7 +380,7 @@ def search_contact_kernel(direct: bool, timed: bool = False, held: int = 0, cond
                         tally[6] = tally[6] + wp.float64(1.0)
                     verdict[i] = v
                     i = i + threads
-                tot = wp.tile_extract(wp.tile_sum(wp.tile(tally, preserve_type=True)), 0)
+                tot = block_vector_sum(tally, lane, threads)
             if wp.static(timed):
                 stamp_trial(clock, trial, 2, lane, sm_clock())
             # decide (every thread alike): the set after the move, and whether it was met before in this step
@@ -531,7 +553,7 @@ def tail_test(
     part = vec12d(wp.float64(0.0), wp.float64(0.0), wp.float64(0.0), wp.float64(0.0), wp.float64(-1.0e30),
                   wp.float64(-1.0e30), wp.float64(over), wp.float64(sxx), wp.float64(0.0), wp.float64(at),
                   wp.float64(pen), wp.float64(0.0))
-    red = wp.tile_extract(wp.tile_reduce(trial_join, wp.tile(part, preserve_type=True)), 0)
+    red = block_trial_join(part, lane, wp.block_dim())
     if lane == 0:
         partial[b] = red
 
@@ -562,7 +584,7 @@ def tail_close(
     while q < partial.shape[0]:
         acc = trial_join(acc, partial[q])
         q = q + wp.block_dim()
-    red = wp.tile_extract(wp.tile_reduce(trial_join, wp.tile(acc, preserve_type=True)), 0)
+    red = block_trial_join(acc, lane, wp.block_dim())
     if lane == 0:
         n = ctl[STEP] + 1
         row = (n - 1) % log.shape[0]

@@ -7,7 +7,8 @@ and a step runs only while the device has not stopped: each kernel of a step rea
 parity of its level count, a launch constant of the captured step) and returns at once if it is 0 (``skipped``);
 the kernel that closes a step sets the other slot, the next step's, to ``running`` (0 once stopped), and the
 closer of a skipped step sets it to 0. So a graph of several steps needs no conditional node, and the kernels of
-a step never see a flag that the same step changes (its interior runs beside the closing kernel).
+a step never see a flag that the same step changes (its interior runs beside the closing kernel). The one-block
+kernels' barrier (``block_sync``) and block reductions (``block_reduction``) are here too.
 
 ``ctl`` (int32) slots, and the error codes a step can stop with (the host turns them into exceptions):
 """
@@ -77,6 +78,132 @@ def block_sync():
     # all threads of the block wait here and see each other's earlier writes (__syncthreads; the CPU's blocks
     # of cooperative threads alike)
     ...
+
+
+# Block reductions (every thread of the block calls one and gets the same bits): on CUDA, where the block is a
+# power of two of whole warps, the values are combined across each warp's 32 lanes by butterfly shuffles
+# (x = join(x, x of lane l xor t), t = 16, 8, .., 1), each warp's result goes through a shared buffer (one
+# barrier), and every group of `warps` lanes joins the buffer's values by butterflies again; else (the CPU, one
+# lane a warp; other CUDA blocks) the threads' values go through the buffer REDUCE_SLOTS at a time and every
+# thread joins them in the same order. One barrier more before the buffer is reused.
+REDUCE_SLOTS = wp.constant(32)  # the buffer: a warp's result each (up to 1024 CUDA threads), or a round's values
+
+
+@wp.func_native("""
+#if defined(__CUDA_ARCH__)
+return 32;
+#else
+return 1;
+#endif
+""")
+def warp_lanes() -> int:
+    # threads a warp has (the CPU: 1)
+    ...
+
+
+LANE_XOR = """
+#if defined(__CUDA_ARCH__)
+return __shfl_xor_sync(0xffffffffu, x, offset);
+#else
+return x;
+#endif
+"""
+
+
+@wp.func_native(LANE_XOR)
+def lane_xor(x: wp.float64, offset: int) -> wp.float64:
+    # x of lane (this lane xor offset) of the warp, every lane taking part (the CPU: x)
+    ...
+
+
+@wp.func_native(LANE_XOR)
+def lane_xor(x: wp.float32, offset: int) -> wp.float32:
+    # the float32 overload
+    ...
+
+
+@wp.func_native(LANE_XOR)
+def lane_xor(x: wp.int32, offset: int) -> wp.int32:
+    # the int32 overload
+    ...
+
+
+def block_reduction(join, join_lanes):
+    """A block reduction (above) by ``join`` (a @wp.func of two values); ``join_lanes(x, t)``: join(x, x of lane
+    (this lane xor t)) (``lane_xor``)."""
+
+    @wp.func
+    def reduce(x: Any, lane: int, threads: int):
+        # join over the `threads` threads' x of the block; `lane` this thread's index in it
+        part = wp.tile_empty(shape=(REDUCE_SLOTS,), dtype=type(x), storage="shared")
+        warps = threads >> 5
+        if warp_lanes() == 32 and warps * 32 == threads and (warps & (warps - 1)) == 0:
+            # CUDA, a power of two of whole warps: butterflies within each warp, its result to the buffer, then
+            # each group of `warps` lanes of every warp joins the buffer by butterflies again
+            x = join_lanes(x, 16)
+            x = join_lanes(x, 8)
+            x = join_lanes(x, 4)
+            x = join_lanes(x, 2)
+            x = join_lanes(x, 1)
+            wp.tile_scatter_masked(part, lane >> 5, x, (lane & 31) == 0)  # (a barrier)
+            x = part[lane & (warps - 1)]
+            t = warps >> 1
+            while t > 0:
+                x = join_lanes(x, t)
+                t = t >> 1
+            block_sync()
+            return x
+        # else (the CPU's one lane a warp; other CUDA blocks): the threads' values REDUCE_SLOTS at a time, joined
+        # in order
+        r = x
+        base = int(0)
+        while base < threads:
+            k = lane - base
+            wp.tile_scatter_masked(part, k, x, k >= 0 and k < REDUCE_SLOTS)  # (a barrier)
+            for q in range(wp.min(REDUCE_SLOTS, threads - base)):
+                v = part[q]
+                if base == 0 and q == 0:
+                    r = v
+                else:
+                    r = join(r, v)
+            block_sync()
+            base = base + REDUCE_SLOTS
+        return r
+
+    return reduce
+
+
+@wp.func
+def larger(a: Any, b: Any):
+    return wp.max(a, b)
+
+
+@wp.func
+def larger_lanes(x: Any, t: int):
+    return wp.max(x, lane_xor(x, t))
+
+
+@wp.func
+def plus(a: Any, b: Any):
+    return a + b
+
+
+@wp.func
+def plus_lanes(x: Any, t: int):
+    return x + lane_xor(x, t)
+
+
+@wp.func
+def vector_plus_lanes(v: Any, t: int):
+    r = v
+    for k in range(len(v)):
+        r[k] = v[k] + lane_xor(v[k], t)
+    return r
+
+
+block_max = block_reduction(larger, larger_lanes)  # the largest value (float32, float64, int32)
+block_sum = block_reduction(plus, plus_lanes)  # the sum
+block_vector_sum = block_reduction(plus, vector_plus_lanes)  # the sum of vectors (float64 components)
 
 
 @wp.func_native("""

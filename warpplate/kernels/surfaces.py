@@ -47,8 +47,8 @@ from typing import Any
 
 import warp as wp
 
-from .control import (BOUNDARY_NOT_CONVERGED, ERROR, ERROR_STEP, STEP, STEP_SWEEPS, SWEEPS, block_sync, close_step,
-                      pass_on_skip, skipped)
+from .control import (BOUNDARY_NOT_CONVERGED, ERROR, ERROR_STEP, STEP, STEP_SWEEPS, SWEEPS, block_max, block_sum,
+                      block_sync, close_step, pass_on_skip, skipped)
 from .elastodynamics import edge_index, lateral_weight, stencil_row
 
 wp.set_module_options({"enable_backward": False})  # no adjoints: compile the forward kernels only
@@ -213,12 +213,6 @@ def relax_face_node(
 
 
 @wp.func
-def block_barrier(x: Any):
-    # all threads of the block wait here (a block reduction), and see each other's earlier writes
-    return wp.tile_extract(wp.tile_max(wp.tile(x)), 0)
-
-
-@wp.func
 def face_body_in_block(u: wp.array2d(dtype=Any), w: wp.array2d(dtype=Any), stencil: wp.array2d(dtype=Any),
                        mirror: int, body: wp.array3d(dtype=Any), faces: int, cols: int, lane: int, threads: int):
     # face_body of the first `cols` nodes of the faces by the threads of one block, seen by all of them after
@@ -316,9 +310,9 @@ def sweep_to_tolerance(
                     size_odd = wp.max(size_odd, wp.max(sa, sb))
                 node = node + 2 * threads
             if color == 0:
-                scale = block_barrier(size)
+                scale = block_max(size, lane, threads)  # (its barrier: the colour's updates seen by all)
             else:
-                change_max = block_barrier(change)
+                change_max = block_max(change, lane, threads)
         sweeps = sweeps + 1
         if change_max <= tolerance * scale:
             going = 0
@@ -997,7 +991,7 @@ def tail_interfaces(
     while q < g.shape[0]:
         acc = acc + rinv[r, q] * g[q]
         q = q + threads
-    total = wp.tile_extract(wp.tile_sum(wp.tile(acc)), 0)
+    total = block_sum(acc, lane, threads)
     if lane == 0:
         z[r] = total
 
@@ -1186,7 +1180,7 @@ def solve_faces_kernel(direct: bool, held: int = 0):
                                                              max_sweeps, system, lane, wp.block_dim(), 0, tail,
                                                              tail_z)
         if wp.static(direct):  # (this thread's failure: over the block)
-            failed = wp.tile_extract(wp.tile_max(wp.tile(failed)), 0)
+            failed = block_max(failed, lane, wp.block_dim())
         if lane == 0:
             ctl[SWEEPS] = sweeps
             ctl[STEP_SWEEPS] = ctl[STEP_SWEEPS] + sweeps
