@@ -173,7 +173,7 @@
 #   bash benchmarks/gpu_session.sh s34-here  the contact step at the defaults, 1e4 .. 1.6e7, both precisions (s34-base:
 #                                            the same in .baseline); s34-phases: search_phases.py with the primitives
 #   bash benchmarks/gpu_session.sh s35-here  the same with 2e6 and 4e6 points (s35-base: in .baseline); s35-small-here,
-#                                            s35-small-base: 1e4, 5e4, 2e5 only
+#                                            s35-small-base: 1e4, 5e4, 2e5 only; s36-prims: the block primitives alone
 #   bash benchmarks/gpu_session.sh runs6    where a whole run's time goes (run_profile.py: the sphere at 20, 40, 80 cells/H,
 #                                            graphs of several steps against one step a graph: captures, reads, checks)
 # (on the GPU host, warp importable: benchmarks/gpu_site.sh packs it into two upload parts; each part fits one 10-minute device call; .baseline is made here before the
@@ -676,6 +676,10 @@ axisymmetric and not random and not wide)" 16
         --scene contact --repeats 3 --min-block 0.1 --eager-up-to 0 --sizes 1e4 5e4 2e5 --copy-mib 1024 \
         --precision float32 float64 2>&1) | grep -v "^Module\|^Warp" | tee -a "$out/bench-contact35-$part.log" \
         | grep -E "^ +[0-9]" ;;
+    s36-prims)  # the block primitives alone (search_phases.py --sizes with none; the reductions' loops from one
+      # kernel factory since df802dc)
+      timeout 200 python3 benchmarks/search_phases.py --device cuda --sizes 2>&1 | grep -v "^Module\|^Warp" \
+        | tee "$out/primitives36.log" | tail -10 ;;
     runs6)
       timeout 150 python3 benchmarks/run_profile.py --device cuda --cells 20 40 80 --graph-steps many one 2>&1 \
         | grep -v "^Module\|^Warp" | tee "$out/run-profile6.log" | head -12 ;;

@@ -107,68 +107,42 @@ def loop_sync(loops: int, clock: wp.array(dtype=wp.int64)):
     loop_end(lane, clock, t0, g0)
 
 
-@wp.kernel
-def loop_max(loops: int, clock: wp.array(dtype=wp.int64), sink: wp.array(dtype=wp.float64)):
-    lane = wp.tid()
-    x = wp.float64(lane)
-    block_sync()
-    t0 = sm_clock()
-    g0 = global_ns()
-    for _ in range(loops):
-        x = wp.tile_extract(wp.tile_max(wp.tile(x)), 0) - wp.float64(lane)
-    loop_end(lane, clock, t0, g0)
-    if lane == 0:
-        sink[0] = x
+@wp.func
+def tile_max_of(x: Any, lane: int, threads: int):
+    # Warp's block maximum of one value a thread
+    return wp.tile_extract(wp.tile_max(wp.tile(x)), 0)
 
 
-@wp.kernel
-def loop_trial(loops: int, clock: wp.array(dtype=wp.int64), sink: wp.array(dtype=wp.float64)):
-    lane = wp.tid()
-    x = vec12d()
-    x[0] = wp.float64(lane)
-    block_sync()
-    t0 = sm_clock()
-    g0 = global_ns()
-    for _ in range(loops):
-        r = wp.tile_extract(wp.tile_reduce(trial_join, wp.tile(x, preserve_type=True)), 0)
-        x[0] = r[0] - wp.float64(lane)
-    loop_end(lane, clock, t0, g0)
-    if lane == 0:
-        sink[0] = x[0]
+@wp.func
+def tile_trial_join(x: vec12d, lane: int, threads: int):
+    # Warp's block reduction of a trial's vec12d by trial_join
+    return wp.tile_extract(wp.tile_reduce(trial_join, wp.tile(x, preserve_type=True)), 0)
 
 
-@wp.kernel
-def loop_block_max(loops: int, clock: wp.array(dtype=wp.int64), sink: wp.array(dtype=wp.float64)):
-    # the same with warpplate's block_max (warp shuffles, then a shared buffer)
-    lane = wp.tid()
-    n = wp.block_dim()
-    x = wp.float64(lane)
-    block_sync()
-    t0 = sm_clock()
-    g0 = global_ns()
-    for _ in range(loops):
-        x = block_max(x, lane, n) - wp.float64(lane)
-    loop_end(lane, clock, t0, g0)
-    if lane == 0:
-        sink[0] = x
+def reduction_loop(reduce, vector: bool):
+    """A kernel that loops ``reduce`` (x, lane, threads) of one value a thread (``vector``: a trial's vec12d),
+    each result feeding the next."""
 
+    @wp.kernel(module="unique")
+    def loop(loops: int, clock: wp.array(dtype=wp.int64), sink: wp.array(dtype=wp.float64)):
+        lane = wp.tid()
+        n = wp.block_dim()
+        x = vec12d()
+        x[0] = wp.float64(lane)
+        block_sync()
+        t0 = sm_clock()
+        g0 = global_ns()
+        for _ in range(loops):
+            if wp.static(vector):
+                r = reduce(x, lane, n)
+                x[0] = r[0] - wp.float64(lane)
+            else:
+                x[0] = reduce(x[0], lane, n) - wp.float64(lane)
+        loop_end(lane, clock, t0, g0)
+        if lane == 0:
+            sink[0] = x[0]
 
-@wp.kernel
-def loop_block_trial(loops: int, clock: wp.array(dtype=wp.int64), sink: wp.array(dtype=wp.float64)):
-    # the same with warpplate's block_trial_join
-    lane = wp.tid()
-    n = wp.block_dim()
-    x = vec12d()
-    x[0] = wp.float64(lane)
-    block_sync()
-    t0 = sm_clock()
-    g0 = global_ns()
-    for _ in range(loops):
-        r = block_trial_join(x, lane, n)
-        x[0] = r[0] - wp.float64(lane)
-    loop_end(lane, clock, t0, g0)
-    if lane == 0:
-        sink[0] = x[0]
+    return loop
 
 
 @wp.kernel
@@ -240,10 +214,11 @@ def primitives(device, loops: int) -> list[tuple[str, float, float]]:
     sink = wp.zeros(2 * PRIMITIVE_THREADS + 1, dtype=wp.float64, device=device)
     out = []
     for name, kernel, extra in (("barrier (block_sync)", loop_sync, []),
-                                ("scalar block max (tile_max)", loop_max, [sink]),
-                                ("scalar block max (block_max)", loop_block_max, [sink]),
-                                ("a trial's reduction (trial_join)", loop_trial, [sink]),
-                                ("a trial's reduction (block_trial_join)", loop_block_trial, [sink]),
+                                ("scalar block max (tile_max)", reduction_loop(tile_max_of, False), [sink]),
+                                ("scalar block max (block_max)", reduction_loop(block_max, False), [sink]),
+                                ("a trial's reduction (trial_join)", reduction_loop(tile_trial_join, True), [sink]),
+                                ("a trial's reduction (block_trial_join)", reduction_loop(block_trial_join, True),
+                                 [sink]),
                                 ("global store, barrier, load", loop_global, [sink]),
                                 ("shared scatter (barrier), load", loop_shared, [sink]),
                                 ("a PCR level, float64 (reduce_reduced)", loop_pcr, [sink, wp.float64(0.005)]),
@@ -263,7 +238,8 @@ def primitives(device, loops: int) -> list[tuple[str, float, float]]:
 def main(argv=None) -> int:
     p = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     p.add_argument("--device", default="cuda")
-    p.add_argument("--sizes", nargs="+", type=float, default=[1e4, 2e5, 1.6e7])
+    p.add_argument("--sizes", nargs="*", type=float, default=[1e4, 2e5, 1.6e7],
+                   help="grid points of the phases' scenes (none: the primitives only)")
     p.add_argument("--precision", nargs="+", choices=("float32", "float64"), default=["float32", "float64"])
     p.add_argument("--face-solve", nargs="+", choices=("direct", "sweeps"), default=["direct", "sweeps"])
     p.add_argument("--steps", type=int, default=40, help="timed steps per case (median reported)")
