@@ -160,9 +160,9 @@ def condense_tail_for(cuda: bool, face_solve: str, precision: str) -> int | None
     at 1e6 points 11.74 against 11.71 ms a step, float64, condensed against whole); on CUDA from
     CONDENSE_TAIL_FROM tail nodes, from CONDENSE_TAIL_FROM_FLOAT32_SWEEPS with the float32 sweeps (the contact
     step on an H200, condensed against whole, the second stream forked before the search: float64 direct 80.5
-    against 89.1 us at 2e5 points (666 tail nodes), 114 against 158 us at 1e6, 259 against 344 us at 4e6: docs/
-    performance.md, "The condensed tail, the fork and several steps a graph on an H200"). The float32 sweeps'
-    threshold as measured in the sixteenth session (an H200, ``gpu_session.sh s33``, ``bench_step.py --tail
+    against 89.1 us at 2e5 points (666 tail nodes), 114 against 158 us at 1e6, 259 against 344 us at 4e6:
+    docs/performance.md, "The condensed tail, the fork and several steps a graph on an H200"). The float32
+    sweeps' threshold as measured in the sixteenth session (an H200, ``gpu_session.sh s33``, ``bench_step.py --tail
     auto on``): condensed against whole 53.4 against 50.7 us at 1e6 points (1497 tail nodes), 68.4 against 77.0
     at 2e6 (2119), 90.9 against 162.4 at 4e6 (2997), 109.1 against 202.0 at 6e6 (3670)."""
     if not cuda:
