@@ -316,7 +316,7 @@ def run_case(wp, size: int, precision: str, geometry: str, device, device_name: 
     condensed = solver.contact.tail() if solver.contact is not None else None
     row = {"size": size, "nx": g.nx, "ny": g.ny, "points": g.points, "precision": precision, "setup_s": setup,
            "error": None, "face_solve": solver.face_solve,
-           "interior": interior.replace("auto", "pairs" if solver._pairs() else "march", 1),  # (as run)
+           "interior": interior_as_run(interior, solver),
            "tail": "-" if condensed is None else str(condensed.chunks),
            "fork": solver.fork_at if solver.overlapped() else "-"}
 
@@ -413,6 +413,11 @@ def interior_choice(name: str) -> tuple[int | None, int | None, int | None, int 
         return None
     return (*(int(v) if v else None for v in (m[2], m[4], m[3], m[5])), {"auto": None, "march": False,
                                                                          "pairs": True}[m[1]])
+
+
+def interior_as_run(name: str, solver) -> str:
+    """``--interior`` ``name`` with ``auto`` replaced by the march ``solver`` runs (``pairs`` or ``march``)."""
+    return name.replace("auto", "pairs" if solver._pairs() else "march", 1)
 
 
 def configure_interior(solver, name: str) -> None:

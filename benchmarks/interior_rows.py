@@ -28,7 +28,7 @@ from typing import Any
 sys.path.insert(0, os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
 
 from benchmarks.bench_step import (INTERIOR_HELP, build_solver, configure_interior, copy_bandwidth,  # noqa: E402
-                                   fill_random, fmt_t, interior_choice, time_per_call)
+                                   fill_random, fmt_t, interior_as_run, interior_choice, time_per_call)
 
 CHOICES = (1, 2, 4, 8, 16, 32)
 LAUNCHES = 10  # launches per timed call (one graph on CUDA)
@@ -167,8 +167,7 @@ def main(argv=None) -> int:
                 ratio = f"({times[picked] / times[best]:.2f}x best)" if picked in times else ""
                 rate = (s.grid.ny - 4) * (s.grid.nx - 4) / times[best] if best else float("nan")
                 bound = bandwidth / (24 if prec == "float32" else 48)
-                label = interior.replace("auto", "pairs" if s._pairs() else "march", 1)  # (as run)
-                print(f"| {size:.0e} | {s.grid.nx} x {s.grid.ny} | {prec} | {label} | {block} | {cells} | {best} | {picked} "
+                print(f"| {size:.0e} | {s.grid.nx} x {s.grid.ny} | {prec} | {interior_as_run(interior, s)} | {block} | {cells} | {best} | {picked} "
                       f"{ratio} | {rate / 1e6:.0f} | {100 * rate / bound:.1f} |", flush=True)
     print("(each cell: time per interior update (threads launched); picked: solver.interior_rows, the chain not at "
           "the higher priority)")

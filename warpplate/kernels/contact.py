@@ -29,7 +29,7 @@ from .control import (BOUNDARY_NOT_CONVERGED, CONTACT_BEYOND_OBSERVE, CONTACT_NO
                       LOG_FORCE, LOG_INNER, LOG_NODES, LOG_OUTCOME, LOG_OVERLAP, LOG_PENETRATION, LOG_PREVIOUS,
                       LOG_RELEASED, LOG_SXX, LOG_SXX_NODE, LOG_TENSION, LOG_TRIALS, LOG_WORK, LOG_ZONES, STEP,
                       STEP_SWEEPS, SWEEPS, block_reduction, block_sync, block_vector_sum, close_step, global_ns,
-                      lane_xor, pass_on_skip, skipped, sm_clock)
+                      pass_on_skip, skipped, sm_clock, vector_lane_xor)
 from .diagnostics import stress_at
 from .elastodynamics import lateral_weight
 from .surfaces import DISPLACEMENT, TRACTION, band_force, face_body_in_block, face_solve, write_tail_node
@@ -83,25 +83,7 @@ def trial_join(a: vec12d, b: vec12d):
                   wp.max(a[5], b[5]), wp.max(a[6], b[6]), sxx, a[8] + b[8], at, a[10] + b[10], wp.float64(0.0))
 
 
-@wp.func
-def trial_join_lanes(a: vec12d, t: int):
-    # trial_join(a, a of lane (this lane xor t)), component by component
-    r = a
-    for k in range(11):
-        b = lane_xor(a[k], t)
-        if k == 0 or k == 8 or k == 10:
-            r[k] = a[k] + b
-        elif k != 7 and k != 9:
-            r[k] = wp.max(a[k], b)
-    s = lane_xor(a[7], t)
-    at = lane_xor(a[9], t)
-    if s > a[7] or (s == a[7] and at < a[9]):
-        r[7] = s
-        r[9] = at
-    return r
-
-
-block_trial_join = block_reduction(trial_join, trial_join_lanes)  # trial_join over a block
+block_trial_join = block_reduction(trial_join, vector_lane_xor)  # trial_join over a block
 
 
 @wp.func

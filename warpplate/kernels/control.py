@@ -128,9 +128,9 @@ def lane_xor(x: wp.int32, offset: int) -> wp.int32:
     ...
 
 
-def block_reduction(join, join_lanes):
-    """A block reduction (above) by ``join`` (a @wp.func of two values); ``join_lanes(x, t)``: join(x, x of lane
-    (this lane xor t)) (``lane_xor``)."""
+def block_reduction(join, exchange):
+    """A block reduction (above) by ``join`` (a @wp.func of two values); ``exchange(x, t)``: x of lane (this lane
+    xor t) (``lane_xor`` for scalars, ``vector_lane_xor`` for vectors)."""
 
     @wp.func
     def reduce(x: Any, lane: int, threads: int):
@@ -140,16 +140,16 @@ def block_reduction(join, join_lanes):
         if warp_lanes() == 32 and warps * 32 == threads and (warps & (warps - 1)) == 0:
             # CUDA, a power of two of whole warps: butterflies within each warp, its result to the buffer, then
             # each group of `warps` lanes of every warp joins the buffer by butterflies again
-            x = join_lanes(x, 16)
-            x = join_lanes(x, 8)
-            x = join_lanes(x, 4)
-            x = join_lanes(x, 2)
-            x = join_lanes(x, 1)
+            x = join(x, exchange(x, 16))
+            x = join(x, exchange(x, 8))
+            x = join(x, exchange(x, 4))
+            x = join(x, exchange(x, 2))
+            x = join(x, exchange(x, 1))
             wp.tile_scatter_masked(part, lane >> 5, x, (lane & 31) == 0)  # (a barrier)
             x = part[lane & (warps - 1)]
             t = warps >> 1
             while t > 0:
-                x = join_lanes(x, t)
+                x = join(x, exchange(x, t))
                 t = t >> 1
             block_sync()
             return x
@@ -179,31 +179,22 @@ def larger(a: Any, b: Any):
 
 
 @wp.func
-def larger_lanes(x: Any, t: int):
-    return wp.max(x, lane_xor(x, t))
-
-
-@wp.func
 def plus(a: Any, b: Any):
     return a + b
 
 
 @wp.func
-def plus_lanes(x: Any, t: int):
-    return x + lane_xor(x, t)
-
-
-@wp.func
-def vector_plus_lanes(v: Any, t: int):
+def vector_lane_xor(v: Any, offset: int):
+    # lane_xor of each component
     r = v
     for k in range(len(v)):
-        r[k] = v[k] + lane_xor(v[k], t)
+        r[k] = lane_xor(v[k], offset)
     return r
 
 
-block_max = block_reduction(larger, larger_lanes)  # the largest value (float32, float64, int32)
-block_sum = block_reduction(plus, plus_lanes)  # the sum
-block_vector_sum = block_reduction(plus, vector_plus_lanes)  # the sum of vectors (float64 components)
+block_max = block_reduction(larger, lane_xor)  # the largest value (float32, float64, int32)
+block_sum = block_reduction(plus, lane_xor)  # the sum
+block_vector_sum = block_reduction(plus, vector_lane_xor)  # the sum of vectors (float64 components)
 
 
 @wp.func_native("""
