@@ -174,6 +174,13 @@
 #                                            the same in .baseline); s34-phases: search_phases.py with the primitives
 #   bash benchmarks/gpu_session.sh s35-here  the same with 2e6 and 4e6 points (s35-base: in .baseline); s35-small-here,
 #                                            s35-small-base: 1e4, 5e4, 2e5 only; s36-prims: the block primitives alone
+#   bash benchmarks/gpu_session.sh s37-test  the direct solve four equations a thread (surfaces.solve_quad_system):
+#                                            the wide faces' and the contact scenes' CPU-against-GPU tests
+#   bash benchmarks/gpu_session.sh s37-solves  the contact step from 1e4 to 2.6e5 points, both precisions, the
+#                                            direct solve and the sweeps, the tail as the solver chooses and on
+#                                            (a face held four a thread condensed too)
+#   bash benchmarks/gpu_session.sh s37-small-here  the contact step at the defaults, 1e4 .. 4e5 points, both
+#                                            precisions (s37-small-base: the same in .baseline)
 #   bash benchmarks/gpu_session.sh runs6    where a whole run's time goes (run_profile.py: the sphere at 20, 40, 80 cells/H,
 #                                            graphs of several steps against one step a graph: captures, reads, checks)
 # (on the GPU host, warp importable: benchmarks/gpu_site.sh packs it into two upload parts; each part fits one 10-minute device call; .baseline is made here before the
@@ -680,6 +687,23 @@ axisymmetric and not random and not wide)" 16
       # kernel factory since df802dc)
       timeout 200 python3 benchmarks/search_phases.py --device cuda --sizes 2>&1 | grep -v "^Module\|^Warp" \
         | tee "$out/primitives36.log" | tail -10 ;;
+    s37-test)  # the direct solve four equations a thread: the wide faces' (held 0, 2, 4) and the contact
+      # scenes' CPU-against-GPU tests
+      timeout 500 python3 -m pytest -q -p no:cacheprovider tests/test_devices.py -rA \
+        -k "wide_faces or agree_on_contact or condensed_tail" 2>&1 | grep -v "^Module\|^Warp" \
+        | tee "$out/devices-s37.log" | tail -14 ;;
+    s37-solves)  # the contact step where a face fits the block four equations a thread (up to 1024 nodes of
+      # one face: 2.6e5 points at nx = 4 ny), the direct solve and the sweeps, the tail auto and on
+      timeout 560 python3 benchmarks/bench_step.py --device cuda --scene contact --repeats 3 --min-block 0.1 \
+        --eager-up-to 0 --sizes 1e4 1e5 2e5 2.6e5 --copy-mib 1024 --precision float32 float64 \
+        --face-solve direct sweeps --tail auto on 2>&1 | grep -v "^Module\|^Warp" \
+        | tee "$out/bench-contact37-solves.log" | grep -E "^ +[0-9]" ;;
+    s37-small-here|s37-small-base)  # the contact step at the defaults from 1e4 to 4e5 points, here or in .baseline
+      tree=$([ "$part" = s37-small-here ] && echo "$here" || echo "$here/.baseline")
+      (cd "$tree" && PYTHONPATH=$PWD:${PYTHONPATH:-} timeout 300 python3 benchmarks/bench_step.py --device cuda \
+        --scene contact --repeats 3 --min-block 0.1 --eager-up-to 0 --sizes 1e4 5e4 1e5 2e5 2.6e5 4e5 \
+        --copy-mib 1024 --precision float32 float64 2>&1) | grep -v "^Module\|^Warp" \
+        | tee -a "$out/bench-contact37-$part.log" | grep -E "^ +[0-9]" ;;
     runs6)
       timeout 150 python3 benchmarks/run_profile.py --device cuda --cells 20 40 80 --graph-steps many one 2>&1 \
         | grep -v "^Module\|^Warp" | tee "$out/run-profile6.log" | head -12 ;;

@@ -134,14 +134,15 @@ def instantiate() -> None:
         # the search of a top face whose tail is condensed (from 32 tail nodes, the whole grid from the start),
         # each solve, the direct one also on a held head (a block of 256 cooperative CPU threads, as on CUDA,
         # which makes the direct solve's kernels for held faces)
-        # (and with half the threads the whole grid's faces need: two equations a thread, Solver.held = 2)
+        # (and with a half and a quarter of the threads the whole grid's faces need: two and four equations a
+        # thread, Solver.held = 2 and 4)
         for face_solve, threads, tail in (("direct", 1, 32), ("sweeps", 1, 32), ("direct", 256, 32),
-                                          ("direct", 256, None), ("direct", "half", None)):
+                                          ("direct", 256, None), ("direct", 2, None), ("direct", 4, None)):
             p = paper_case("sphere", "clamped", cells_per_h=20, t_end=3.0, precision=precision, device="cpu")
             s = Solver(dataclasses.replace(p, numerics=dataclasses.replace(p.numerics, face_solve=face_solve)))
             s.condense_tail_from, s.use_active_region = tail, False
-            if threads == "half":
-                threads = -(-s.free_faces * (s.grid.nx - 1) // 2)
+            if threads in (2, 4):  # (equations a thread)
+                threads = -(-s.free_faces * (s.grid.nx - 1) // threads)
             blocks, wp.config.enable_cpu_blocks = wp.config.enable_cpu_blocks, threads > 1
             s._face_threads = threads
             for _ in range(2):
@@ -173,9 +174,9 @@ def main(argv=None) -> int:
     units = [(m.__name__.rsplit(".", 1)[1], m, lambda name, m=m: getattr(m, name), "")
              for m in (elastodynamics, surfaces, control, diagnostics, contact)]  # (and the search: its factory's)
     for short, factory in (("surfaces", surfaces.solve_faces_kernel), ("contact", contact.search_contact_kernel)):
-        for direct, held in ((True, 1), (True, 2), (True, 0), (False, 0)):  # the one-block kernels, built for
-            k = factory(direct, held=held)  # each face solve in a module of their own
-            label = {1: " (held)", 2: " (paired)", 0: " (direct)" if direct else " (sweeps)"}[held]
+        for direct, held in ((True, 1), (True, 2), (True, 4), (True, 0), (False, 0)):  # the one-block kernels,
+            k = factory(direct, held=held)  # built for each face solve in a module of their own
+            label = {1: " (held)", 2: " (paired)", 4: " (quad)", 0: " (direct)" if direct else " (sweeps)"}[held]
             units.append((short, k.module, lambda name, k=k: k, label))
             if short == "contact":  # and the search for a condensed tail
                 k = factory(direct, held=held, condensed=True)

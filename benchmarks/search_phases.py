@@ -201,7 +201,7 @@ def loop_pcr(loops: int, clock: wp.array(dtype=wp.int64), sink: wp.array(dtype=w
     t0 = sm_clock()
     g0 = global_ns()
     for _ in range(loops):
-        q = reduce_reduced(q, pcr, src, lane - 1, lane >= 1, lane + 1, lane + 1 < n)
+        q = reduce_reduced(q, pcr, src, lane - 1, lane >= 1, src, lane + 1, lane + 1 < n)
         wp.tile_scatter_masked(pcr, 1 - src, lane, q, True)
         src = 1 - src
     loop_end(lane, clock, t0, g0)

@@ -189,8 +189,9 @@ def test_direct_solve_and_sweeps_agree_on_gpu(case, bottom, precision, tol):
 
 def _wide_run(scene: str, device: str, steps: int = 40, nx: int = 700):
     """A run on faces wider than the GPU's block of 256 threads (``nx`` columns, the whole width every step):
-    at 700 the direct solve's cyclic reduction down to 256 equations, then its parallel levels in shared
-    memory; where two equations a thread fit, those in registers (``surfaces.solve_paired_system``)."""
+    where the faces' equations do not fit the block four a thread, the direct solve's cyclic reduction down to
+    256 equations, then its parallel levels in shared memory; where two or four a thread fit, those in
+    registers (``surfaces.solve_paired_system``, ``solve_quad_system``)."""
     import dataclasses
 
     from warpplate.grid import Grid
@@ -215,14 +216,16 @@ def _wide_run(scene: str, device: str, steps: int = 40, nx: int = 700):
 
 
 @pytest.mark.skipif(not _cuda_available(), reason="no CUDA device here (CI has none; run on a GPU machine)")
-@pytest.mark.parametrize("scene,nx,held", [("contact", 700, 0), ("load", 700, 0), ("contact", 400, 2),
-                                           ("load", 250, 2)])
+@pytest.mark.parametrize("scene,nx,held", [("contact", 1100, 0), ("load", 700, 0), ("contact", 700, 4),
+                                           ("load", 400, 4), ("contact", 400, 2), ("load", 250, 2)])
 def test_cpu_and_gpu_agree_on_wide_faces(scene, nx, held):
-    """Faces of 699 moving nodes (one, under a flat punch; two, a free plate under a pressure load): on the GPU
-    the direct solve reduces cyclically to at most 256 equations, solves those by parallel levels through shared
-    memory and substitutes back; of 399 (one face) and 249 (two), two equations a thread of the block, in
-    registers (``Solver.held`` = 2); on the CPU one thread reduces all the way. float64 agrees to 1e-12 of max
-    |w|, the contact's force to 1e-12 of its largest, with the same contact nodes at every step."""
+    """Faces of 1099 moving nodes (one, under a flat punch) and 699 (two, a free plate under a pressure load):
+    on the GPU the direct solve reduces cyclically to at most 256 equations, solves those by parallel levels
+    through shared memory and substitutes back; of 699 (one face) and 399 (two), four equations a thread of the
+    block (``Solver.held`` = 4: two levels of cyclic reduction in registers and the shared buffer first); of
+    399 (one face) and 249 (two), two a thread (``Solver.held`` = 2); on the CPU one thread reduces all the
+    way. float64 agrees to 1e-12 of max |w|, the contact's force to 1e-12 of its largest, with the same contact
+    nodes at every step."""
     (uc, wc), fc, nc, _ = _wide_run(scene, "cpu", nx=nx)
     (ug, wg), fg, ng, held_gpu = _wide_run(scene, "cuda", nx=nx)
     assert held_gpu == held

@@ -261,7 +261,7 @@ def test_material_scales_convert_si_once():
 
 def test_face_solve_auto_picks_the_measured_faster_one():
     """``face_solve = 'auto'`` (the default): the sweeps for float32 on a CUDA device where the faces' nodes
-    outgrow the one block's solve in registers, two equations a thread (``held_equations`` with FACE_BLOCK
+    outgrow the one block's solve in registers, four equations a thread (``held_equations`` with FACE_BLOCK
     threads), below DIRECT_FROM_FLOAT32 grid points, where they were faster on an H100 (docs/performance.md),
     else the direct solve; an explicit
     choice is kept; the sweeps' controls are refused unless the sweeps are asked for by name."""
@@ -270,8 +270,10 @@ def test_face_solve_auto_picks_the_measured_faster_one():
 
     assert Numerics().face_solve == "auto"
     for faces in (1, 2):
-        fits = 2 * FACE_BLOCK // faces  # the widest faces of two equations a thread
-        assert held_equations(faces, fits, FACE_BLOCK) == 2 and held_equations(faces, fits + 1, FACE_BLOCK) == 0
+        fits = 4 * FACE_BLOCK // faces  # the widest faces of four equations a thread
+        assert held_equations(faces, fits, FACE_BLOCK) == 4 and held_equations(faces, fits + 1, FACE_BLOCK) == 0
+        assert held_equations(faces, fits // 2, FACE_BLOCK) == 2 and held_equations(faces, fits // 2 + 1,
+                                                                                    FACE_BLOCK) == 4
         assert held_equations(faces, FACE_BLOCK // faces, FACE_BLOCK) == 1
         assert face_solve_for("auto", True, "float32", faces, fits + 1) == "sweeps"
         big = DIRECT_FROM_FLOAT32  # (from there direct: the chain at the higher priority beside the interior)
@@ -283,7 +285,8 @@ def test_face_solve_auto_picks_the_measured_faster_one():
             assert face_solve_for("auto", False, "float32", faces, m) == "direct"
             assert face_solve_for("auto", False, "float64", faces, m) == "direct"
         assert face_solve_for("direct", True, "float32", faces, 10 * fits) == "direct"
-    assert held_equations(2, 3, 4) == 2 and held_equations(2, 5, 4) == 0  # (odd m: ceil(m / 2) threads a face)
+    assert held_equations(2, 3, 4) == 2 and held_equations(2, 5, 4) == 4  # (odd m: ceil(m / k) threads a face)
+    assert held_equations(2, 8, 4) == 4 and held_equations(2, 9, 4) == 0
     assert held_equations(1, 2, 1) == 0  # (one thread: never)
     assert face_solve_for("sweeps", False, "float64", 1, 10) == "sweeps"
     with pytest.raises(ValueError, match="boundary_tol"):

@@ -162,16 +162,17 @@ def test_direct_solve_satisfies_the_surface_conditions(geometry, bottom, symmetr
     assert_surface_conditions(s, before, after, top, 1e-13)
 
 
-@pytest.mark.parametrize("precision,cells", [("float64", 16), ("float64", 15), ("float32", 16)])
+@pytest.mark.parametrize("precision,cells", [("float64", 16), ("float64", 15), ("float64", 14), ("float32", 16)])
 def test_held_faces_solve_as_the_general_kernel(precision, cells, monkeypatch):
-    """Faces whose equations fit the block's threads, one or two a thread, get kernels of their own
-    (``Solver.held`` = 1 or 2: each thread sets its equations in registers, no ``system``). ``held`` says which
-    exactly, up to twice the block's threads (a free plate's two faces of m moving nodes need 2 ceil(m / 2) threads); with
-    one equation a thread (2 m threads) the general kernel on the same faces (its equations through ``system``, in the field's
-    precision) gives the same solution, float64 bit for bit; with two a thread (each odd node
-    eliminated from its even neighbours' equations first) the surface conditions hold as tightly, prescribed
-    values exactly, and the solution is the general kernel's to rounding; and the held kernel given faces that
-    do not fit reports a failed solve instead of a wrong one."""
+    """Faces whose equations fit the block's threads, one, two or four a thread, get kernels of their own
+    (``Solver.held`` = 1, 2 or 4: each thread sets its equations in registers, no ``system``). ``held`` says which
+    exactly, up to four times the block's threads (a free plate's two faces of m moving nodes need 2 ceil(m / k)
+    threads for k a thread); with one equation a thread (2 m threads) the general kernel on the same faces (its
+    equations through ``system``, in the field's precision) gives the same solution, float64 bit for bit; with
+    two or four a thread (one or two levels of cyclic reduction first: each odd node eliminated from its even
+    neighbours' equations, then with four the nodes 4l + 2 from the nodes 4l) the surface conditions hold as
+    tightly, prescribed values exactly, and the solution is the general kernel's to rounding; and the held
+    kernel given faces that do not fit reports a failed solve instead of a wrong one."""
     from warpplate.solver import BoundaryNotConverged
 
     def solver():
@@ -183,11 +184,12 @@ def test_held_faces_solve_as_the_general_kernel(precision, cells, monkeypatch):
     m = min(s._box[1], s.grid.nx - 1)
     odd = 1 if precision == "float32" else cells % 2  # (a float32 mirror grid has an even nx, Grid.for_problem)
     assert s.free_faces == 2 and m > 8 and m % 2 == odd  # (odd m: a face's last thread has no odd node)
-    need = 2 * ((m + 1) // 2)  # threads for two equations a thread: one a pair of nodes of each face
-    for threads, per_thread in ((1, 0), (need - 1, 0), (need, 2), (2 * m - 1, 2), (2 * m, 1), (256, 1)):
+    need = {k: 2 * -(-m // k) for k in (1, 2, 4)}  # threads for k equations a thread: k nodes of each face
+    for threads, per_thread in ((1, 0), (need[4] - 1, 0), (need[4], 4), (need[2] - 1, 4), (need[2], 2),
+                                (need[1] - 1, 2), (need[1], 1), (256, 1)):
         s._face_threads = threads
         assert s.held() == per_thread
-    for threads, per_thread in ((2 * m, 1), (need, 2)):
+    for threads, per_thread in ((need[1], 1), (need[2], 2), (need[4], 4)):
         results = []
         for held in (per_thread, 0):
             s = solver()
@@ -197,13 +199,13 @@ def test_held_faces_solve_as_the_general_kernel(precision, cells, monkeypatch):
                 assert_surface_conditions(s, before, after, top, 1e-13)
             results.append([a.numpy() for a in after])
         for a, b in zip(*results):
-            if precision == "float64" and threads == 2 * m:
+            if precision == "float64" and per_thread == 1:
                 np.testing.assert_array_equal(a, b)
             elif precision == "float64":
                 np.testing.assert_allclose(a, b, rtol=0, atol=1e-12 * np.abs(b).max())
             else:
                 np.testing.assert_allclose(a, b, rtol=0, atol=1e-5 * np.abs(b).max())
-    for threads, per_thread in ((2 * m - 1, 1), (need - 1, 2)):
+    for threads, per_thread in ((need[1] - 1, 1), (need[2] - 1, 2), (need[4] - 1, 4)):
         s = solver()
         monkeypatch.setattr(Solver, "held", lambda self, tail=None, h=per_thread: h)
         with pytest.raises(BoundaryNotConverged):

@@ -127,11 +127,11 @@ def interior_pairs_for(cuda: bool, precision: str, points: int = 0) -> bool:
 
 def held_equations(faces: int, m: int, slots: int) -> int:
     """Equations a thread of a one-block direct solve of ``slots`` threads takes where ``faces`` faces of ``m``
-    moving nodes fit it one (1) or two (2) to a thread (in registers: ``surfaces.solve_held_system``,
-    ``solve_paired_system``), else 0 (through ``system``); 0 with one thread (the CPU)."""
+    moving nodes fit it one (1), two (2) or four (4) to a thread (in registers: ``surfaces.solve_held_system``,
+    ``solve_paired_system``, ``solve_quad_system``), else 0 (through ``system``); 0 with one thread (the CPU)."""
     if m < 2 or slots < 2:
         return 0
-    return next((k for k in (1, 2) if faces * -(-m // k) <= slots), 0)
+    return next((k for k in (1, 2, 4) if faces * -(-m // k) <= slots), 0)
 
 
 def face_solve_for(face_solve: str, cuda: bool, precision: str, faces: int, m: int, points: int = 0) -> str:
@@ -413,6 +413,8 @@ class Solver:
     condense_tail_from = "auto"  # contact (either face solve): from this many traction-free nodes beyond observe on,
     # the top face's tail is condensed out of the search, and a free bottom whole (``warpplate.face_tail``); None:
     # never; auto: ``condense_tail_for``
+    condense_held = False  # ... also where the whole face's equations fit the one block held (``held``, up to four
+    # a thread): TODO measured
     tail_chunk_nodes = CHUNK_NODES  # nodes a chunk of a condensed tail's partitioned solve at least (``face_tail``)
     steps_per_graph = "auto"  # ``advance``: the steps one graph may hold (the largest that fits is launched), or
     # auto: ``graph_steps_for`` the box's steps left
@@ -1018,9 +1020,10 @@ class Solver:
 
     def held(self, tail=None) -> int:
         """How many equations a thread of the one-block kernel the direct solve's faces (the top face's head,
-        where its tail is condensed: ``tail``) need where that is at most two: 1 or 2, the kernel then built with
-        ``surfaces.solve_held_system`` or ``solve_paired_system`` only (each thread sets its equations in
-        registers, no ``system``); else 0, and never with one thread a block (the CPU)."""
+        where its tail is condensed: ``tail``) need where that is at most four: 1, 2 or 4, the kernel then built
+        with ``surfaces.solve_held_system``, ``solve_paired_system`` or ``solve_quad_system`` only (each thread
+        sets its equations in registers, no ``system`` but the quads' parking); else 0, and never with one thread
+        a block (the CPU)."""
         m = min(self._box[1], self.grid.nx - 1)
         faces = self.free_faces
         if tail is not None:

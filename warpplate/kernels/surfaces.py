@@ -37,9 +37,10 @@ each thread holding one equation and reading its neighbours' from a buffer in th
 halves, ping-pong); back-substitution solves the eliminated ones level by level,
 x_k = B_k^-1 (d_k - A_k x_{k-s} - C_k x_{k+s}). Work ~ 2 m reductions, 2 log2(m / threads) + log2(threads)
 levels, each closed by a barrier. ``system[side, i, :]`` holds A, B, C (row-major 2 x 2) and d for CR. Faces
-whose equations fit the block's threads, one a thread (``solve_held_system``) or two (``solve_paired_system``,
-each a kernel of its own), need no ``system``: each thread sets its equations in registers (where two, its odd
-node's eliminated from its even neighbours' through the shared buffer) and PCR solves them.
+whose equations fit the block's threads, one a thread (``solve_held_system``), two (``solve_paired_system``) or
+four (``solve_quad_system``), each a kernel of its own, need no ``system``: each thread sets its equations in
+registers (where two or four, one or two levels of CR eliminate its odd nodes through the shared buffer) and PCR
+solves them.
 """
 
 import functools
@@ -484,9 +485,10 @@ def substitute(q: Any, n: Any, at: int, m0: Any, m1: Any, m2: Any, m3: Any, r0: 
 
 
 @wp.func
-def reduce_reduced(q: Any, pcr: Any, src: int, lo: int, has_lo: bool, hi: int, has_hi: bool):
+def reduce_reduced(q: Any, pcr: Any, lo_half: int, lo: int, has_lo: bool, hi_half: int, hi: int, has_hi: bool):
     # a level of parallel cyclic reduction on held equations: q, x_k + A x_{k-t} + C x_{k+t} = d, with its
-    # neighbours' (read from the shared buffer's half `src`, slots lo and hi, each just before it is folded in)
+    # neighbours' (read from the shared buffer's slots pcr[lo_half, lo] and pcr[hi_half, hi], each just before it
+    # is folded in)
     #   x_{k-t} + A_l x_{k-2t} + C_l x_k = d_l,   x_{k+t} + A_h x_k + C_h x_{k+2t} = d_h
     # substituted: M x_k - A A_l x_{k-2t} - C C_h x_{k+2t} = d - A d_l - C d_h, M = I - A C_l - C A_h, then
     # divided through by M (no neighbour k - t: A = 0; none at k + t: C = 0)
@@ -506,9 +508,9 @@ def reduce_reduced(q: Any, pcr: Any, src: int, lo: int, has_lo: bool, hi: int, h
     r0 = q[8]
     r1 = q[9]
     if has_lo:
-        m0, m1, m2, m3, r0, r1, a0, a1, a2, a3 = substitute(q, pcr[src, lo], 0, m0, m1, m2, m3, r0, r1)
+        m0, m1, m2, m3, r0, r1, a0, a1, a2, a3 = substitute(q, pcr[lo_half, lo], 0, m0, m1, m2, m3, r0, r1)
     if has_hi:
-        m0, m1, m2, m3, r0, r1, c0, c1, c2, c3 = substitute(q, pcr[src, hi], 4, m0, m1, m2, m3, r0, r1)
+        m0, m1, m2, m3, r0, r1, c0, c1, c2, c3 = substitute(q, pcr[hi_half, hi], 4, m0, m1, m2, m3, r0, r1)
     i0, i1, i2, i3 = inverse22(m0, m1, m2, m3)
     x0, x1, x2, x3 = product22(i0, i1, i2, i3, a0, a1, a2, a3)
     y0, y1, y2, y3 = product22(i0, i1, i2, i3, c0, c1, c2, c3)
@@ -622,7 +624,7 @@ def reduced_levels(q: Any, pcr: Any, mine: bool, lane: int, k: int, base: int, m
     while t < m:
         if mine:
             step = t / base
-            q = reduce_reduced(q, pcr, src, lane - step, k >= t, lane + step, k + t < m)
+            q = reduce_reduced(q, pcr, src, lane - step, k >= t, src, lane + step, k + t < m)
         wp.tile_scatter_masked(pcr, 1 - src, lane, q, mine)
         src = 1 - src
         t = 2 * t
@@ -846,7 +848,7 @@ def solve_paired_system(
     if mine:  # x_k + A x_{k-1} + C x_{k+1} = d with x_{k-1}, x_{k+1} from their (odd) equations
         qe = normalized(face_equation(u, w, top_mode, top_value, band, body, h, axisymmetric, mirror, j, side, k,
                                       m, closed, tail, tail_z), h)
-        qe = reduce_reduced(qe, pcr, 1, lane - 1, k > 0, lane, odd)
+        qe = reduce_reduced(qe, pcr, 1, lane - 1, k > 0, 1, lane, odd)
     qe, src = reduced_levels(qe, pcr, mine, lane, k, 2, m)
     wp.tile_scatter_masked(pcr, 1 - src, lane, qe, mine)  # (the half no thread reads any more)
     bad = int(0)
@@ -859,6 +861,128 @@ def solve_paired_system(
             n = pcr[1 - src, lane + 1]
             r0 = r0 - qo[4] * n[8] - qo[5] * n[9]
             r1 = r1 - qo[6] * n[8] - qo[7] * n[9]
+        bad = wp.max(bad, store_solved(u, w, r0, r1, j, k + 1))
+    block_sync()
+    return int(0), bad
+
+
+@wp.func
+def park(system: wp.array3d(dtype=Any), side: int, i: int, q: Any):
+    # a held, reduced equation of node i kept in its row of ``system`` (read back by the same thread: registers
+    # it does not need meanwhile)
+    for e in range(10):
+        system[side, i, e] = q[e]
+
+
+@wp.func
+def parked(system: wp.array3d(dtype=Any), side: int, i: int, h: Any):
+    # the equation ``park`` kept
+    q = reduced_like(h)
+    for e in range(10):
+        q[e] = system[side, i, e]
+    return q
+
+
+@wp.func
+def solve_quad_system(
+    u: wp.array2d(dtype=Any),
+    w: wp.array2d(dtype=Any),
+    top_mode: wp.array(dtype=wp.int32),
+    top_value: wp.array(dtype=Any),
+    band: wp.array3d(dtype=Any),
+    body: wp.array3d(dtype=Any),
+    h: Any,
+    axisymmetric: int,
+    mirror: int,
+    faces: int,
+    cols: int,
+    tolerance: Any,
+    max_sweeps: int,
+    system: wp.array3d(dtype=Any),
+    lane: int,
+    threads: int,
+    closed: int,
+    tail: wp.array2d(dtype=wp.float64),
+    tail_z: wp.array(dtype=wp.float64),
+):
+    # ``solve_held_system`` for faces of up to four equations a thread (faces * ceil(m / 4) <= the slots: the
+    # kernel is built for such faces, ``solver.Solver.held`` = 4; the same signature): thread l sets the
+    # equations of nodes k = 4l .. 4l + 3 of its face in registers (nodes k + 1 .. k + 3 parked in their rows of
+    # ``system`` while the reduction runs). Two levels of cyclic reduction, each through the shared buffer:
+    # the odd nodes' x eliminated from the even nodes' equations (node k's with node k - 1's from thread l - 1),
+    # then node k + 2's x from node k's (node k - 2's from thread l - 1); ``reduced_levels`` solves the nodes k,
+    # now coupled at stride 4, and back-substitution gives x_{k+2} from x_k and x_{k+4} (thread l + 1's), then
+    # x_{k+1} and x_{k+3}. Faces that do not fit return failed = 1
+    ny = u.shape[0]
+    nx = u.shape[1]
+    m = wp.min(cols, nx - 1)
+    quads = (m + 3) / 4  # threads a face
+    if m < 2 or faces * quads > wp.min(threads, PCR_SLOTS):  # (the same in every thread)
+        return int(0), int(1)
+    mine = lane < faces * quads
+    side = lane / quads
+    k = 4 * (lane - side * quads)
+    has1 = mine and k + 1 < m
+    has2 = mine and k + 2 < m
+    has3 = mine and k + 3 < m
+    ahead = mine and k + 4 < m  # (thread l + 1 holds node k + 4)
+    j = side * (ny - 1)
+    q0 = reduced_like(h)
+    pcr = wp.tile_empty(shape=(2, PCR_SLOTS), dtype=type(q0), storage="shared")
+    two = wp.min(m, 2)  # (2: a loop the compiler does not unroll, so that each of them holds one face_equation)
+    for r in range(two):  # the odd nodes k + 1 (into pcr[0, lane]) and k + 3 (pcr[1, lane])
+        q = reduced_like(h)
+        odd = (has1 and r == 0) or (has3 and r == 1)
+        if odd:
+            q = normalized(face_equation(u, w, top_mode, top_value, band, body, h, axisymmetric, mirror, j, side,
+                                         k + 2 * r + 1, m, closed, tail, tail_z), h)
+            park(system, side, k + 2 * r + 1, q)
+        wp.tile_scatter_masked(pcr, r, lane, q, odd)
+    # stride 1 to 2: x_k + A x_{k-2} + C x_{k+2} = d (x_{k-1}: thread l - 1's node 3, pcr[1, lane - 1]), and
+    # x_{k+2} + A x_k + C x_{k+4} = d'
+    q2 = reduced_like(h)
+    for r in range(two):
+        if (mine and r == 0) or (has2 and r == 1):
+            q = normalized(face_equation(u, w, top_mode, top_value, band, body, h, axisymmetric, mirror, j, side,
+                                         k + 2 * r, m, closed, tail, tail_z), h)
+            if r == 0:
+                q0 = reduce_reduced(q, pcr, 1, lane - 1, k > 0, 0, lane, has1)
+            else:
+                q2 = reduce_reduced(q, pcr, 0, lane, True, 1, lane, has3)
+                park(system, side, k + 2, q2)
+    # stride 2 to 4, x_{k+2} from pcr[0, lane] (which thread l alone read above, so it takes node k + 2's at once)
+    wp.tile_scatter_masked(pcr, 0, lane, q2, has2)
+    if mine:
+        q0 = reduce_reduced(q0, pcr, 0, lane - 1, k > 0, 0, lane, has2)
+    block_sync()  # (before reduced_levels writes pcr[0, lane], which thread l + 1 read)
+    q0, src = reduced_levels(q0, pcr, mine, lane, k, 4, m)
+    wp.tile_scatter_masked(pcr, 1 - src, lane, q0, mine)  # (the half no thread reads any more)
+    bad = int(0)
+    if mine:
+        bad = store_solved(u, w, q0[8], q0[9], j, k)
+    x0 = h.dtype(0.0)
+    x1 = h.dtype(0.0)
+    if ahead:
+        n = pcr[1 - src, lane + 1]
+        x0 = n[8]
+        x1 = n[9]
+    # x_{k+2} = d - A x_k - C x_{k+4}, then x_{k+1} = d - A x_k - C x_{k+2}, x_{k+3} = d - A x_{k+2} - C x_{k+4}
+    if has2:
+        q2 = parked(system, side, k + 2, h)
+        y0 = q2[8] - q2[0] * q0[8] - q2[1] * q0[9] - q2[4] * x0 - q2[5] * x1
+        y1 = q2[9] - q2[2] * q0[8] - q2[3] * q0[9] - q2[6] * x0 - q2[7] * x1
+        bad = wp.max(bad, store_solved(u, w, y0, y1, j, k + 2))
+        if has3:
+            q = parked(system, side, k + 3, h)
+            r0 = q[8] - q[0] * y0 - q[1] * y1 - q[4] * x0 - q[5] * x1
+            r1 = q[9] - q[2] * y0 - q[3] * y1 - q[6] * x0 - q[7] * x1
+            bad = wp.max(bad, store_solved(u, w, r0, r1, j, k + 3))
+        x0 = y0
+        x1 = y1
+    if has1:
+        q = parked(system, side, k + 1, h)
+        r0 = q[8] - q[0] * q0[8] - q[1] * q0[9] - q[4] * x0 - q[5] * x1
+        r1 = q[9] - q[2] * q0[8] - q[3] * q0[9] - q[6] * x0 - q[7] * x1
         bad = wp.max(bad, store_solved(u, w, r0, r1, j, k + 1))
     block_sync()
     return int(0), bad
@@ -1127,10 +1251,11 @@ def face_solve_sweeps(
 def face_solve(direct: bool, held: int = 0):
     """The one-block face solve of a kernel built for it (``wp.static``: the others are not compiled in, so that
     they cost no registers): the sweeps, the direct solve, or the direct solve of faces whose equations fit the
-    block's threads ``held`` = 1 or 2 to a thread (``solve_held_system``, ``solve_paired_system``)."""
+    block's threads ``held`` = 1, 2 or 4 to a thread (``solve_held_system``, ``solve_paired_system``,
+    ``solve_quad_system``)."""
     if not direct:
         return face_solve_sweeps
-    return {0: face_solve_direct, 1: solve_held_system, 2: solve_paired_system}[int(held)]
+    return {0: face_solve_direct, 1: solve_held_system, 2: solve_paired_system, 4: solve_quad_system}[int(held)]
 
 
 @functools.cache
