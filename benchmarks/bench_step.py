@@ -299,7 +299,6 @@ def run_case(wp, size: int, precision: str, geometry: str, device, device_name: 
         s.fork_at = fork_at_for(s.device.is_cuda, s.grid.points, s.search_priority) if fork == "auto" else fork
         name, _, chunk = tail.partition("@")
         s.condense_tail_from = {"auto": s.condense_tail_from, "on": CONDENSE_TAIL_FROM, "off": None}[name]
-        s.condense_held = s.condense_held or name == "on"  # (on: a face that fits the block held too)
         if chunk:
             s.tail_chunk_nodes = int(chunk)
         s.steps_per_graph = {"auto": s.steps_per_graph, "many": GRAPH_STEPS, "one": (1,)}[graph_steps]
@@ -463,7 +462,7 @@ def parse_args(argv=None):
                    help="contact: the top face's traction-free tail condensed out of the search as the solver "
                         "chooses (auto: Solver.condense_tail_from: on CUDA from CONDENSE_TAIL_FROM tail nodes, from "
                         "CONDENSE_TAIL_FROM_FLOAT32_SWEEPS with the float32 sweeps; never on the CPU), from "
-                        "CONDENSE_TAIL_FROM nodes on, a face that fits the block held too (on: Solver.condense_held), or never (off); on@N: on, in chunks of at least N nodes "
+                        "CONDENSE_TAIL_FROM nodes on (on), or never (off); on@N: on, in chunks of at least N nodes "
                         "(Solver.tail_chunk_nodes, 2 <= N; default face_tail.CHUNK_NODES); several: side by side "
                         "(column 'tail': its chunks, - where not condensed)")
     p.add_argument("--graph-steps", choices=("auto", "many", "one"), default="auto",

@@ -181,6 +181,8 @@
 #                                            (a face held four a thread condensed too)
 #   bash benchmarks/gpu_session.sh s37-small-here  the contact step at the defaults, 1e4 .. 4e5 points, both
 #                                            precisions (s37-small-base: the same in .baseline)
+#   bash benchmarks/gpu_session.sh s37-large-here  the same from 1e4 to 1.6e7 points (s37-large-base76: in
+#                                            .baseline76, the tree of 76ac119)
 #   bash benchmarks/gpu_session.sh runs6    where a whole run's time goes (run_profile.py: the sphere at 20, 40, 80 cells/H,
 #                                            graphs of several steps against one step a graph: captures, reads, checks)
 # (on the GPU host, warp importable: benchmarks/gpu_site.sh packs it into two upload parts; each part fits one 10-minute device call; .baseline is made here before the
@@ -698,6 +700,13 @@ axisymmetric and not random and not wide)" 16
         --eager-up-to 0 --sizes 1e4 1e5 2e5 2.6e5 --copy-mib 1024 --precision float32 float64 \
         --face-solve direct sweeps --tail auto on 2>&1 | grep -v "^Module\|^Warp" \
         | tee "$out/bench-contact37-solves.log" | grep -E "^ +[0-9]" ;;
+    s37-large-here|s37-large-base76)  # the contact step at the defaults, 1e4 .. 1.6e7 points with 2e6 and 4e6, here
+      # or in .baseline76 (76ac119: before the block reductions and float32's tail from 2048 nodes, for an H100)
+      tree=$([ "$part" = s37-large-here ] && echo "$here" || echo "$here/.baseline76")
+      (cd "$tree" && PYTHONPATH=$PWD:${PYTHONPATH:-} timeout 500 python3 benchmarks/bench_step.py --device cuda \
+        --scene contact --repeats 3 --min-block 0.1 --eager-up-to 0 --sizes 1e4 2e5 1e6 2e6 4e6 1.6e7 \
+        --copy-mib 1024 --precision float32 float64 2>&1) | grep -v "^Module\|^Warp" \
+        | tee -a "$out/bench-contact37-$part.log" | grep -E "^ +[0-9]" ;;
     s37-small-here|s37-small-base)  # the contact step at the defaults from 1e4 to 4e5 points, here or in .baseline
       tree=$([ "$part" = s37-small-here ] && echo "$here" || echo "$here/.baseline")
       (cd "$tree" && PYTHONPATH=$PWD:${PYTHONPATH:-} timeout 300 python3 benchmarks/bench_step.py --device cuda \

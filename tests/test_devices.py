@@ -191,7 +191,8 @@ def _wide_run(scene: str, device: str, steps: int = 40, nx: int = 700):
     """A run on faces wider than the GPU's block of 256 threads (``nx`` columns, the whole width every step):
     where the faces' equations do not fit the block four a thread, the direct solve's cyclic reduction down to
     256 equations, then its parallel levels in shared memory; where two or four a thread fit, those in
-    registers (``surfaces.solve_paired_system``, ``solve_quad_system``)."""
+    registers (``surfaces.solve_paired_system``, ``solve_quad_system``). Returns the displacement, the
+    contact's forces and nodes a step, ``Solver.held()`` and whether the top face's tail is condensed."""
     import dataclasses
 
     from warpplate.grid import Grid
@@ -212,23 +213,24 @@ def _wide_run(scene: str, device: str, steps: int = 40, nx: int = 700):
     s.sync()
     forces = [r.force for r in s.contact.history] if s.contact is not None else []
     nodes = [r.contact_nodes for r in s.contact.history] if s.contact is not None else []
-    return s.displacement(), forces, nodes, s.held()
+    return s.displacement(), forces, nodes, s.held(), s.contact is not None and s.contact.tail() is not None
 
 
 @pytest.mark.skipif(not _cuda_available(), reason="no CUDA device here (CI has none; run on a GPU machine)")
-@pytest.mark.parametrize("scene,nx,held", [("contact", 1100, 0), ("load", 700, 0), ("contact", 700, 4),
+@pytest.mark.parametrize("scene,nx,held", [("contact", 1100, 0), ("load", 700, 0), ("contact", 540, 4),
                                            ("load", 400, 4), ("contact", 400, 2), ("load", 250, 2)])
 def test_cpu_and_gpu_agree_on_wide_faces(scene, nx, held):
     """Faces of 1099 moving nodes (one, under a flat punch) and 699 (two, a free plate under a pressure load):
     on the GPU the direct solve reduces cyclically to at most 256 equations, solves those by parallel levels
-    through shared memory and substitutes back; of 699 (one face) and 399 (two), four equations a thread of the
-    block (``Solver.held`` = 4: two levels of cyclic reduction in registers and the shared buffer first); of
+    through shared memory and substitutes back (the punch's face with its tail condensed); of 539 (one face,
+    its tail too short to condense) and 399 (two), four equations a thread of the block (``Solver.held`` = 4:
+    two levels of cyclic reduction in registers and the shared buffer first); of
     399 (one face) and 249 (two), two a thread (``Solver.held`` = 2); on the CPU one thread reduces all the
     way. float64 agrees to 1e-12 of max |w|, the contact's force to 1e-12 of its largest, with the same contact
     nodes at every step."""
-    (uc, wc), fc, nc, _ = _wide_run(scene, "cpu", nx=nx)
-    (ug, wg), fg, ng, held_gpu = _wide_run(scene, "cuda", nx=nx)
-    assert held_gpu == held
+    (uc, wc), fc, nc, _, _ = _wide_run(scene, "cpu", nx=nx)
+    (ug, wg), fg, ng, held_gpu, tail_gpu = _wide_run(scene, "cuda", nx=nx)
+    assert held_gpu == held and tail_gpu == (scene == "contact" and nx == 1100)
     scale = np.abs(wc).max()
     assert scale > 0
     d = max(np.abs(ug - uc).max(), np.abs(wg - wc).max()) / scale

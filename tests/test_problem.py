@@ -261,8 +261,9 @@ def test_material_scales_convert_si_once():
 
 def test_face_solve_auto_picks_the_measured_faster_one():
     """``face_solve = 'auto'`` (the default): the sweeps for float32 on a CUDA device where the faces' nodes
-    outgrow the one block's solve in registers, four equations a thread (``held_equations`` with FACE_BLOCK
-    threads), below DIRECT_FROM_FLOAT32 grid points, where they were faster on an H100 (docs/performance.md),
+    outgrow the one block's solve in registers two equations a thread (``held_equations`` with FACE_BLOCK
+    threads, which takes four where two do not fit), below DIRECT_FROM_FLOAT32 grid points, where they were
+    faster on an H100 (docs/performance.md),
     else the direct solve; an explicit
     choice is kept; the sweeps' controls are refused unless the sweeps are asked for by name."""
     from warpplate.problem import Numerics
@@ -275,11 +276,13 @@ def test_face_solve_auto_picks_the_measured_faster_one():
         assert held_equations(faces, fits // 2, FACE_BLOCK) == 2 and held_equations(faces, fits // 2 + 1,
                                                                                     FACE_BLOCK) == 4
         assert held_equations(faces, FACE_BLOCK // faces, FACE_BLOCK) == 1
-        assert face_solve_for("auto", True, "float32", faces, fits + 1) == "sweeps"
+        pairs = fits // 2  # the widest faces of two equations a thread
+        for m in (pairs + 1, fits, fits + 1):
+            assert face_solve_for("auto", True, "float32", faces, m) == "sweeps"
         big = DIRECT_FROM_FLOAT32  # (from there direct: the chain at the higher priority beside the interior)
         assert face_solve_for("auto", True, "float32", faces, fits + 1, big - 1) == "sweeps"
         assert face_solve_for("auto", True, "float32", faces, fits + 1, big) == "direct"
-        assert face_solve_for("auto", True, "float32", faces, fits) == "direct"
+        assert face_solve_for("auto", True, "float32", faces, pairs) == "direct"
         assert face_solve_for("auto", True, "float64", faces, 10 * fits) == "direct"
         for m in (fits, 10 * fits):
             assert face_solve_for("auto", False, "float32", faces, m) == "direct"

@@ -315,16 +315,13 @@ class Contact:
     def tail(self):
         """The condensed tail of the top face for the step's box (``warpplate.face_tail``: its device arrays), or
         None where the search solves the whole face: fewer than ``Solver.condense_tail_from`` nodes beyond
-        observe and its margin (None: never), or a whole face that fits the block held (``Solver.held``) unless
-        ``Solver.condense_held``. Its ``bottom``:
+        observe and its margin (None: never). Its ``bottom``:
         a free bottom face condensed whole (or None), which the search then leaves out."""
         s = self.solver
         m = min(s._box[1], s.grid.nx - 1)
         start = s.condense_tail_from
         chunk = s.tail_chunk_nodes
         if not (start is not None and m - self._head >= max(start, 2 * chunk)):
-            return None
-        if s.held() and not s.condense_held:  # (the whole face's equations fit the block: solved whole)
             return None
         if (m, chunk) not in self._tails:
             band = s._band.numpy().astype(np.float64)

@@ -144,13 +144,15 @@ def face_solve_for(face_solve: str, cuda: bool, precision: str, faces: int, m: i
     26.3 / 27.3 at 2e4 / 3e4 / 5e4, 282 / 345 / 446 columns), else the sweeps, which the cyclic reduction
     through ``system`` needed beyond makes the faster (32.7 against 40.9 us at 1e5 points, 633 columns; 307
     against 327 us at 1.6e7; in the thirteenth session 34.2 against 45.5 us at 2e5, 49.7 against 51.7 at 1e6,
-    221.3 against 226.7 at 1.6e7, even at 2.5e7), except from DIRECT_FROM_FLOAT32 grid ``points``, where
+    221.3 against 226.7 at 1.6e7, even at 2.5e7; and against four equations a thread, ``solve_quad_system``, on
+    an H100 in the seventeenth session: 31.2 against 37.5 us at 1e5, 33.4 against 42.2 at 2e5, 33.4 against
+    42.7 at 2.6e5, 1019 moving nodes), except from DIRECT_FROM_FLOAT32 grid ``points``, where
     the step's chain runs at the higher priority beside the interior (``search_priority_for``) and direct was
     the faster or even (438.9 against 472.3 us at 4e7, even at 6.4e7 and 1e8); on the CPU direct (263-266
     against 271-317 us at 1e4)."""
     if face_solve != "auto":
         return face_solve
-    wide = held_equations(faces, m, FACE_BLOCK) == 0
+    wide = held_equations(faces, m, FACE_BLOCK) not in (1, 2)
     sweeps = cuda and precision == "float32" and wide and points < DIRECT_FROM_FLOAT32
     return "sweeps" if sweeps else "direct"
 
@@ -413,8 +415,6 @@ class Solver:
     condense_tail_from = "auto"  # contact (either face solve): from this many traction-free nodes beyond observe on,
     # the top face's tail is condensed out of the search, and a free bottom whole (``warpplate.face_tail``); None:
     # never; auto: ``condense_tail_for``
-    condense_held = False  # ... also where the whole face's equations fit the one block held (``held``, up to four
-    # a thread): TODO measured
     tail_chunk_nodes = CHUNK_NODES  # nodes a chunk of a condensed tail's partitioned solve at least (``face_tail``)
     steps_per_graph = "auto"  # ``advance``: the steps one graph may hold (the largest that fits is launched), or
     # auto: ``graph_steps_for`` the box's steps left
