@@ -175,7 +175,8 @@
 #   bash benchmarks/gpu_session.sh s35-here  the same with 2e6 and 4e6 points (s35-base: in .baseline); s35-small-here,
 #                                            s35-small-base: 1e4, 5e4, 2e5 only; s36-prims: the block primitives alone
 #   bash benchmarks/gpu_session.sh s37-test  the direct solve four equations a thread (surfaces.solve_quad_system):
-#                                            the wide faces' and the contact scenes' CPU-against-GPU tests
+#                                            the wide faces' and the contact scenes' CPU-against-GPU tests, and
+#                                            the block reductions' (a sweep's one reduction, block_vector_max)
 #   bash benchmarks/gpu_session.sh s37-solves  the contact step from 1e4 to 2.6e5 points, both precisions, the
 #                                            direct solve and the sweeps, the tail as the solver chooses and on
 #                                            (a face held four a thread condensed too)
@@ -691,8 +692,9 @@ axisymmetric and not random and not wide)" 16
         | tee "$out/primitives36.log" | tail -10 ;;
     s37-test)  # the direct solve four equations a thread: the wide faces' (held 0, 2, 4) and the contact
       # scenes' CPU-against-GPU tests
-      timeout 500 python3 -m pytest -q -p no:cacheprovider tests/test_devices.py -rA \
-        -k "wide_faces or agree_on_contact or condensed_tail" 2>&1 | grep -v "^Module\|^Warp" \
+      # (and the block reductions' GPU test: a sweep's one reduction of a pair, block_vector_max)
+      timeout 500 python3 -m pytest -q -p no:cacheprovider tests/test_devices.py tests/test_block_reduction.py -rA \
+        -k "wide_faces or agree_on_contact or condensed_tail or block_reductions" 2>&1 | grep -v "^Module\|^Warp" \
         | tee "$out/devices-s37.log" | tail -14 ;;
     s37-solves)  # the contact step where a face fits the block four equations a thread (up to 1024 nodes of
       # one face: 2.6e5 points at nx = 4 ny), the direct solve and the sweeps, the tail auto and on

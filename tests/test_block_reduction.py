@@ -2,7 +2,7 @@
 buffer), which the sweeps' colour checks, the contact trials' summary and tally, and the condensed tail's sums
 use. On random values, in blocks of several sizes (the CPU's as cooperative fibers, more of them than the buffer
 holds in one round; CUDA's where a GPU is present), every thread must get the same bits, and the result must be
-numpy's: the maximum exactly, a sum to rounding, ``trial_join`` as a fold of the threads' values in order (its
+numpy's: the maximum exactly (of each component of a vector too), a sum to rounding, ``trial_join`` as a fold of the threads' values in order (its
 tie rule: of equal sigma_xx the smaller node)."""
 
 from __future__ import annotations
@@ -17,7 +17,7 @@ def _kernel():
     import warp as wp
 
     from warpplate.kernels.contact import block_trial_join, trial_join, vec12d
-    from warpplate.kernels.control import block_max, block_sum, block_vector_sum
+    from warpplate.kernels.control import block_max, block_sum, block_vector_max, block_vector_sum
 
     @wp.kernel(module="unique", enable_backward=False)
     def reductions(x: wp.array2d(dtype=wp.float64), xs: wp.array(dtype=wp.float32), k: wp.array(dtype=wp.int32),
@@ -28,6 +28,7 @@ def _kernel():
         s = wp.float64(0.0)
         v = vec12d()
         f = wp.float32(-1.0e30)
+        g = wp.float32(-1.0e30)
         n = int(-(1 << 30))
         j = vec12d(wp.float64(0.0), wp.float64(0.0), wp.float64(0.0), wp.float64(0.0), wp.float64(-1.0e30),
                    wp.float64(-1.0e30), wp.float64(-1.0e30), wp.float64(-1.0e30), wp.float64(0.0),
@@ -39,6 +40,7 @@ def _kernel():
             for c in range(12):
                 v[c] = v[c] + x[i, c]
             f = wp.max(f, xs[i])
+            g = wp.max(g, -xs[i])
             n = wp.max(n, k[i])
             j = trial_join(j, parts[i])
             i = i + threads
@@ -49,6 +51,9 @@ def _kernel():
         r = block_vector_sum(v, lane, threads)
         out[lane, 4] = r[0]
         out[lane, 5] = r[11]
+        both = block_vector_max(wp.vector(f, g), lane, threads)  # (the sweeps' pair of maxima, float32)
+        out[lane, 6] = wp.float64(both[0])
+        out[lane, 7] = wp.float64(both[1])
         joined[lane] = block_trial_join(j, lane, threads)
 
     return reductions
@@ -71,7 +76,7 @@ def _reduce(device: str, threads: int, seed: int = 5):
         with wp.ScopedDevice(device):
             a = [wp.array(v, dtype=t) for v, t in ((x, wp.float64), (xs, wp.float32), (k, wp.int32))]
             p = wp.array(parts, dtype=wp.types.vector(length=12, dtype=wp.float64))
-            out = wp.zeros((threads, 6), dtype=wp.float64)
+            out = wp.zeros((threads, 8), dtype=wp.float64)
             joined = wp.zeros(threads, dtype=p.dtype)
             wp.launch(_kernel(), dim=threads, block_dim=threads, inputs=[*a, p, out, joined])
             return (x, xs, k, parts), out.numpy(), joined.numpy()
@@ -83,6 +88,7 @@ def _check(inputs, out, joined):
     x, xs, k, parts = inputs
     assert (out == out[0]).all() and (joined == joined[0]).all()  # every thread the same bits
     assert out[0, 0] == x[:, 0].max() and out[0, 2] == xs.max() and out[0, 3] == k.max()
+    assert out[0, 6] == xs.max() and out[0, 7] == -xs.min()
     np.testing.assert_allclose(out[0, [1, 4, 5]], [x[:, 1].sum(), x[:, 0].sum(), x[:, 11].sum()], rtol=0, atol=1e-11)
     j = joined[0]
     np.testing.assert_allclose(j[[0, 8, 10]], parts[:, [0, 8, 10]].sum(axis=0), rtol=0, atol=1e-11)

@@ -195,6 +195,7 @@ def vector_lane_xor(v: Any, offset: int):
 block_max = block_reduction(larger, lane_xor)  # the largest value (float32, float64, int32)
 block_sum = block_reduction(plus, lane_xor)  # the sum
 block_vector_sum = block_reduction(plus, vector_lane_xor)  # the sum of vectors (float64 components)
+block_vector_max = block_reduction(larger, vector_lane_xor)  # the largest of each component of vectors
 
 
 @wp.func_native("""

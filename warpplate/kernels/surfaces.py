@@ -49,7 +49,7 @@ from typing import Any
 import warp as wp
 
 from .control import (BOUNDARY_NOT_CONVERGED, ERROR, ERROR_STEP, STEP, STEP_SWEEPS, SWEEPS, block_max, block_sum,
-                      block_sync, close_step, pass_on_skip, skipped)
+                      block_sync, block_vector_max, close_step, pass_on_skip, skipped)
 from .elastodynamics import edge_index, lateral_weight, stencil_row
 
 wp.set_module_options({"enable_backward": False})  # no adjoints: compile the forward kernels only
@@ -246,11 +246,10 @@ def sweep_to_tolerance(
 ):
     # red-black sweeps of the first `cols` nodes of the free faces by the `threads` threads of one block until
     # the largest change of a sweep is <= tolerance x the largest face displacement; fails after max_sweeps (or a
-    # change that is not finite). A block reduction closes each colour, so that the next colour sees all of its
-    # updates: colour 0's reduces the largest displacement (colour 0's new values, colour 1's of the sweep
-    # before: they differ from this sweep's by at most the change the check allows), colour 1's the sweep's
-    # largest change. Returns (sweeps, failed); every thread of the block must call it. closed = 1: the top
-    # face's nodes from `cols` on are its condensed tail (``relax_face_node``; the check is over [0, cols))
+    # change that is not finite). A barrier closes colour 0, so that colour 1 sees all of its updates; one block
+    # reduction closes the sweep, of both the largest change and the largest displacement (the sweep's new
+    # values of both colours). Returns (sweeps, failed); every thread of the block must call it. closed = 1: the
+    # top face's nodes from `cols` on are its condensed tail (``relax_face_node``; the check is over [0, cols))
     ny = u.shape[0]
     nx = u.shape[1]
     zero = h.dtype(0.0)
@@ -260,18 +259,15 @@ def sweep_to_tolerance(
     sweeps = int(0)
     going = int(1)
     failed = int(0)
-    size_odd = zero  # this thread's largest |value| of its colour-1 nodes after the last sweep
     while going == 1:
         change = zero
-        size = size_odd
+        size = zero
         scale = zero
         change_max = zero
         for color in range(2):
             half = (cols - color + 1) / 2  # nodes i = 2 q + color < cols of one face
             nodes = faces * half
             node = lane
-            if color == 1:
-                size_odd = zero
             while node < nodes:
                 # two nodes of the colour at a time (they do not interact): both are relaxed before either
                 # is stored, so that their loads are in flight together
@@ -305,15 +301,14 @@ def sweep_to_tolerance(
                     u[j, i_b] = ub
                     w[j, i_b] = wb
                 change = wp.max(change, wp.max(da, db))
-                if color == 0:
-                    size = wp.max(size, wp.max(sa, sb))
-                else:
-                    size_odd = wp.max(size_odd, wp.max(sa, sb))
+                size = wp.max(size, wp.max(sa, sb))
                 node = node + 2 * threads
             if color == 0:
-                scale = block_max(size, lane, threads)  # (its barrier: the colour's updates seen by all)
+                block_sync()
             else:
-                change_max = block_max(change, lane, threads)
+                both = block_vector_max(wp.vector(change, size), lane, threads)
+                change_max = both[0]
+                scale = both[1]
         sweeps = sweeps + 1
         if change_max <= tolerance * scale:
             going = 0
