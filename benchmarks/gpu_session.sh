@@ -182,6 +182,8 @@
 #                                            (a face held four a thread condensed too)
 #   bash benchmarks/gpu_session.sh s37-small-here  the contact step at the defaults, 1e4 .. 4e5 points, both
 #                                            precisions (s37-small-base: the same in .baseline)
+#   bash benchmarks/gpu_session.sh s37-phases-here  the search phase by phase, the sweeps at 1e5 and 2e5 points
+#                                            (s37-phases-base: in .baseline)
 #   bash benchmarks/gpu_session.sh s37-large-here  the same from 1e4 to 1.6e7 points (s37-large-base76: in
 #                                            .baseline76, the tree of 76ac119)
 #   bash benchmarks/gpu_session.sh runs6    where a whole run's time goes (run_profile.py: the sphere at 20, 40, 80 cells/H,
@@ -709,6 +711,12 @@ axisymmetric and not random and not wide)" 16
         --scene contact --repeats 3 --min-block 0.1 --eager-up-to 0 --sizes 1e4 2e5 1e6 2e6 4e6 1.6e7 \
         --copy-mib 1024 --precision float32 float64 2>&1) | grep -v "^Module\|^Warp" \
         | tee -a "$out/bench-contact37-$part.log" | grep -E "^ +[0-9]" ;;
+    s37-phases-here|s37-phases-base)  # the search phase by phase with the sweeps at 1e5 and 2e5 points, here or in
+      # .baseline (a sweep's one reduction against two)
+      tree=$([ "$part" = s37-phases-here ] && echo "$here" || echo "$here/.baseline")
+      (cd "$tree" && PYTHONPATH=$PWD:${PYTHONPATH:-} timeout 200 python3 benchmarks/search_phases.py --device cuda \
+        --sizes 1e5 2e5 --face-solve sweeps --precision float32 2>&1) | grep -v "^Module\|^Warp" \
+        | tee "$out/search-phases37-$part.log" | grep -E "^ +[0-9]" ;;
     s37-small-here|s37-small-base)  # the contact step at the defaults from 1e4 to 4e5 points, here or in .baseline
       tree=$([ "$part" = s37-small-here ] && echo "$here" || echo "$here/.baseline")
       (cd "$tree" && PYTHONPATH=$PWD:${PYTHONPATH:-} timeout 300 python3 benchmarks/bench_step.py --device cuda \
