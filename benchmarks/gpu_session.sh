@@ -186,6 +186,10 @@
 #                                            (s37-phases-base: in .baseline)
 #   bash benchmarks/gpu_session.sh s37-large-here  the same from 1e4 to 1.6e7 points (s37-large-base76: in
 #                                            .baseline76, the tree of 76ac119)
+#   bash benchmarks/gpu_session.sh s37-f64-mid  the float64 step at 2e6 and 4e6 points, .baseline76 and here twice
+#   bash benchmarks/gpu_session.sh s38-anatomy-here  the float64 step at 1e6 .. 4e6 taken apart (step_anatomy.py;
+#                                            s38-anatomy-base76: in .baseline76); s38-phases-here, s38-phases-base76:
+#                                            its search phase by phase (search_phases.py)
 #   bash benchmarks/gpu_session.sh runs6    where a whole run's time goes (run_profile.py: the sphere at 20, 40, 80 cells/H,
 #                                            graphs of several steps against one step a graph: captures, reads, checks)
 # (on the GPU host, warp importable: benchmarks/gpu_site.sh packs it into two upload parts; each part fits one 10-minute device call; .baseline is made here before the
@@ -717,6 +721,25 @@ axisymmetric and not random and not wide)" 16
       (cd "$tree" && PYTHONPATH=$PWD:${PYTHONPATH:-} timeout 200 python3 benchmarks/search_phases.py --device cuda \
         --sizes 1e5 2e5 --face-solve sweeps --precision float32 2>&1) | grep -v "^Module\|^Warp" \
         | tee "$out/search-phases37-$part.log" | grep -E "^ +[0-9]" ;;
+    s37-f64-mid)  # the float64 step at 2e6 and 4e6 points in .baseline76 (76ac119) and here, twice in turn (the
+      # block reductions by shuffles slower there on an H100)
+      for t in "$here/.baseline76" "$here" "$here/.baseline76" "$here"; do
+        (cd "$t" && PYTHONPATH=$PWD:${PYTHONPATH:-} timeout 100 python3 benchmarks/bench_step.py --device cuda \
+          --scene contact --repeats 3 --min-block 0.1 --eager-up-to 0 --sizes 2e6 4e6 --copy-mib 1024 \
+          --precision float64 2>&1 | grep -E "^ +[0-9]" | sed "s|^|$(basename "$t") |")
+      done | tee "$out/f64-2e6-4e6-base76-here.log" ;;
+    s38-anatomy-here|s38-anatomy-base76)  # where the float64 step at 1e6 .. 4e6 points spends its device time
+      # (step_anatomy.py: the search, the tails' solves and finish, edges, interior), here or in .baseline76
+      tree=$([ "$part" = s38-anatomy-here ] && echo "$here" || echo "$here/.baseline76")
+      (cd "$tree" && PYTHONPATH=$PWD:${PYTHONPATH:-} timeout 300 python3 benchmarks/step_anatomy.py --device cuda \
+        --sizes 1e6 2e6 4e6 --precision float64 2>&1) | grep -v "^Module\|^Warp" \
+        | tee "$out/anatomy38-$part.log" | tail -8 ;;
+    s38-phases-here|s38-phases-base76)  # the float64 search phase by phase at 1e6 .. 4e6 points, here or in
+      # .baseline76
+      tree=$([ "$part" = s38-phases-here ] && echo "$here" || echo "$here/.baseline76")
+      (cd "$tree" && PYTHONPATH=$PWD:${PYTHONPATH:-} timeout 200 python3 benchmarks/search_phases.py --device cuda \
+        --sizes 1e6 2e6 4e6 --face-solve direct --precision float64 2>&1) | grep -v "^Module\|^Warp" \
+        | tee "$out/search-phases38-$part.log" | grep -E "^ +[0-9]" ;;
     s37-small-here|s37-small-base)  # the contact step at the defaults from 1e4 to 4e5 points, here or in .baseline
       tree=$([ "$part" = s37-small-here ] && echo "$here" || echo "$here/.baseline")
       (cd "$tree" && PYTHONPATH=$PWD:${PYTHONPATH:-} timeout 300 python3 benchmarks/bench_step.py --device cuda \

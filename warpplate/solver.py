@@ -128,7 +128,11 @@ def interior_pairs_for(cuda: bool, precision: str, points: int = 0) -> bool:
 def held_equations(faces: int, m: int, slots: int) -> int:
     """Equations a thread of a one-block direct solve of ``slots`` threads takes where ``faces`` faces of ``m``
     moving nodes fit it one (1), two (2) or four (4) to a thread (in registers: ``surfaces.solve_held_system``,
-    ``solve_paired_system``, ``solve_quad_system``), else 0 (through ``system``); 0 with one thread (the CPU)."""
+    ``solve_paired_system``, ``solve_quad_system``), else 0 (through ``system``); 0 with one thread (the CPU).
+    Four a thread, on an H100 (docs/performance.md, seventeenth session): the float64 contact step at 1e5 points
+    (633 columns, one face, its tail too short to condense) 49.1-50.4 against 52.7-53.8 us through ``system``;
+    where the tail is condensed its head held is the faster (47.1 against 56.7 us at 2e5), and float32's sweeps
+    beat four a thread (``face_solve_for``)."""
     if m < 2 or slots < 2:
         return 0
     return next((k for k in (1, 2, 4) if faces * -(-m // k) <= slots), 0)
