@@ -135,14 +135,17 @@ def instantiate() -> None:
         # each solve, the direct one also on a held head (a block of 256 cooperative CPU threads, as on CUDA,
         # which makes the direct solve's kernels for held faces)
         # (and with a half and a quarter of the threads the whole grid's faces need: two and four equations a
-        # thread, Solver.held = 2 and 4)
+        # thread, Solver.held = 2 and 4; and a quarter of those a condensed tail's head needs)
         for face_solve, threads, tail in (("direct", 1, 32), ("sweeps", 1, 32), ("direct", 256, 32),
-                                          ("direct", 256, None), ("direct", 2, None), ("direct", 4, None)):
+                                          ("direct", 256, None), ("direct", "/2", None), ("direct", "/4", None),
+                                          ("direct", "head/4", 32)):
             p = paper_case("sphere", "clamped", cells_per_h=20, t_end=3.0, precision=precision, device="cpu")
             s = Solver(dataclasses.replace(p, numerics=dataclasses.replace(p.numerics, face_solve=face_solve)))
             s.condense_tail_from, s.use_active_region = tail, False
-            if threads in (2, 4):  # (equations a thread)
-                threads = -(-s.free_faces * (s.grid.nx - 1) // threads)
+            if threads in ("/2", "/4"):  # (equations a thread)
+                threads = -(-s.free_faces * (s.grid.nx - 1) // int(threads[1]))
+            elif threads == "head/4":
+                threads = -(-s.contact._head // 4)
             blocks, wp.config.enable_cpu_blocks = wp.config.enable_cpu_blocks, threads > 1
             s._face_threads = threads
             for _ in range(2):

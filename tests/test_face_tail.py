@@ -118,10 +118,13 @@ def test_condensed_sweeps_equal_the_whole_face(case, bottom, monkeypatch):
     _condensed_against_whole(case, bottom, "float64", "sweeps", monkeypatch, tol=1e-9)
 
 
-def test_condensed_contact_in_a_block_equals_the_whole_face(monkeypatch):
-    """The same with the condensed search in a block of 26 cooperative CPU threads (as on CUDA), so that a head
-    of up to 52 nodes (the last box's is 50) is solved two equations a thread (``Solver.held`` = 2:
-    ``surfaces.solve_paired_system`` on a condensed head), against the whole face solved by one thread."""
+@pytest.mark.parametrize("threads", [26, 13])
+def test_condensed_contact_in_a_block_equals_the_whole_face(threads, monkeypatch):
+    """The same with the condensed search in a block of cooperative CPU threads (as on CUDA), against the whole
+    face solved by one thread: 26, so that a head of up to 52 nodes (the last box's is 50) is solved two
+    equations a thread (``Solver.held`` = 2: ``surfaces.solve_paired_system`` on a condensed head); 13, so that
+    a head of 27-52 nodes, which would fit four a thread, goes through ``system`` (a head is held at most two a
+    thread: ``Solver.held``)."""
     import warp as wp
 
     seen = set()
@@ -135,9 +138,9 @@ def test_condensed_contact_in_a_block_equals_the_whole_face(monkeypatch):
 
     monkeypatch.setattr(Solver, "held", recorded)
     monkeypatch.setattr(wp.config, "enable_cpu_blocks", True)
-    _condensed_against_whole("sphere", "clamped", "float64", "direct", monkeypatch, threads=26)
+    _condensed_against_whole("sphere", "clamped", "float64", "direct", monkeypatch, threads=threads)
     print("equations a thread of the condensed heads' solves (0: through system):", sorted(seen))
-    assert 2 in seen
+    assert (2 in seen) if threads == 26 else (0 in seen and 4 not in seen)
 
 
 def _condensed_against_whole(case, bottom, precision, face_solve, monkeypatch, tol=None, threads=1):

@@ -290,6 +290,7 @@ def test_face_solve_auto_picks_the_measured_faster_one():
         assert face_solve_for("direct", True, "float32", faces, 10 * fits) == "direct"
     assert held_equations(2, 3, 4) == 2 and held_equations(2, 5, 4) == 4  # (odd m: ceil(m / k) threads a face)
     assert held_equations(2, 8, 4) == 4 and held_equations(2, 9, 4) == 0
+    assert held_equations(2, 4, 4, 2) == 2 and held_equations(2, 5, 4, 2) == 0  # (at most two a thread)
     assert held_equations(1, 2, 1) == 0  # (one thread: never)
     assert face_solve_for("sweeps", False, "float64", 1, 10) == "sweeps"
     with pytest.raises(ValueError, match="boundary_tol"):

@@ -125,17 +125,18 @@ def interior_pairs_for(cuda: bool, precision: str, points: int = 0) -> bool:
     return precision == "float32" and (not cuda or points >= PAIRS_FROM_CUDA)
 
 
-def held_equations(faces: int, m: int, slots: int) -> int:
+def held_equations(faces: int, m: int, slots: int, most: int = 4) -> int:
     """Equations a thread of a one-block direct solve of ``slots`` threads takes where ``faces`` faces of ``m``
-    moving nodes fit it one (1), two (2) or four (4) to a thread (in registers: ``surfaces.solve_held_system``,
-    ``solve_paired_system``, ``solve_quad_system``), else 0 (through ``system``); 0 with one thread (the CPU).
+    moving nodes fit it one (1), two (2) or four (4) to a thread, at most ``most`` (in registers:
+    ``surfaces.solve_held_system``, ``solve_paired_system``, ``solve_quad_system``), else 0 (through
+    ``system``); 0 with one thread (the CPU).
     Four a thread, on an H100 (docs/performance.md, seventeenth session): the float64 contact step at 1e5 points
     (633 columns, one face, its tail too short to condense) 49.1-50.4 against 52.7-53.8 us through ``system``;
     where the tail is condensed its head held is the faster (47.1 against 56.7 us at 2e5), and float32's sweeps
     beat four a thread (``face_solve_for``)."""
     if m < 2 or slots < 2:
         return 0
-    return next((k for k in (1, 2, 4) if faces * -(-m // k) <= slots), 0)
+    return next((k for k in (1, 2, 4) if k <= most and faces * -(-m // k) <= slots), 0)
 
 
 def face_solve_for(face_solve: str, cuda: bool, precision: str, faces: int, m: int, points: int = 0) -> str:
@@ -156,7 +157,7 @@ def face_solve_for(face_solve: str, cuda: bool, precision: str, faces: int, m: i
     against 271-317 us at 1e4)."""
     if face_solve != "auto":
         return face_solve
-    wide = held_equations(faces, m, FACE_BLOCK) not in (1, 2)
+    wide = held_equations(faces, m, FACE_BLOCK, 2) == 0
     sweeps = cuda and precision == "float32" and wide and points < DIRECT_FROM_FLOAT32
     return "sweeps" if sweeps else "direct"
 
@@ -1023,16 +1024,21 @@ class Solver:
                 int(tail is None and self._body_here()), self._system, coef, z]
 
     def held(self, tail=None) -> int:
-        """How many equations a thread of the one-block kernel the direct solve's faces (the top face's head,
-        where its tail is condensed: ``tail``) need where that is at most four: 1, 2 or 4, the kernel then built
-        with ``surfaces.solve_held_system``, ``solve_paired_system`` or ``solve_quad_system`` only (each thread
-        sets its equations in registers, no ``system`` but the quads' parking); else 0, and never with one thread
-        a block (the CPU)."""
+        """How many equations a thread of the one-block kernel the direct solve's faces need where that is at
+        most four (1, 2 or 4), or the top face's head where its tail is condensed (``tail``) at most two; the
+        kernel is then built with ``surfaces.solve_held_system``, ``solve_paired_system`` or
+        ``solve_quad_system`` only (each thread sets its equations in registers, no ``system`` but the quads'
+        parking); else 0, and never with one thread a block (the CPU). A head four a thread is not taken: with
+        it the float64 step at 2e6 / 4e6 points (heads of 709 / 1002 nodes) was 6-9% slower on an H100 than at
+        76ac119 (whose reductions were Warp's; the shuffles alone were even / 3% slower on an H200), its search
+        kernel 1024 B of stack a thread against 312 through ``system`` (docs/performance.md, seventeenth
+        session)."""
         m = min(self._box[1], self.grid.nx - 1)
-        faces = self.free_faces
+        faces, most = self.free_faces, 4
         if tail is not None:
-            m, faces = min(m, tail.head), 1
-        return held_equations(faces, m, min(self._face_threads, int(self._k_surf.PCR_SLOTS))) if self.direct else 0
+            m, faces, most = min(m, tail.head), 1, 2
+        slots = min(self._face_threads, int(self._k_surf.PCR_SLOTS))
+        return held_equations(faces, m, slots, most) if self.direct else 0
 
     def _body_here(self) -> bool:
         """Whether the one-block solve computes the face body force itself (up to FACE_BODY_IN_BLOCK face nodes)."""
