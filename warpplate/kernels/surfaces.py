@@ -879,6 +879,13 @@ def parked(system: wp.array3d(dtype=Any), side: int, i: int, h: Any):
 
 
 @wp.func
+def back_substituted(q: Any, l0: Any, l1: Any, r0: Any, r1: Any):
+    # x_k = d - A x_{k-t} - C x_{k+t} of a reduced equation q, given x_{k-t} = (l0, l1) and x_{k+t} = (r0, r1)
+    return (q[8] - q[0] * l0 - q[1] * l1 - q[4] * r0 - q[5] * r1,
+            q[9] - q[2] * l0 - q[3] * l1 - q[6] * r0 - q[7] * r1)
+
+
+@wp.func
 def solve_quad_system(
     u: wp.array2d(dtype=Any),
     w: wp.array2d(dtype=Any),
@@ -961,23 +968,17 @@ def solve_quad_system(
         n = pcr[1 - src, lane + 1]
         x0 = n[8]
         x1 = n[9]
-    # x_{k+2} = d - A x_k - C x_{k+4}, then x_{k+1} = d - A x_k - C x_{k+2}, x_{k+3} = d - A x_{k+2} - C x_{k+4}
+    # x_{k+2} from x_k and x_{k+4}, then x_{k+3} from x_{k+2} and x_{k+4}, x_{k+1} from x_k and x_{k+2}
     if has2:
-        q2 = parked(system, side, k + 2, h)
-        y0 = q2[8] - q2[0] * q0[8] - q2[1] * q0[9] - q2[4] * x0 - q2[5] * x1
-        y1 = q2[9] - q2[2] * q0[8] - q2[3] * q0[9] - q2[6] * x0 - q2[7] * x1
+        y0, y1 = back_substituted(parked(system, side, k + 2, h), q0[8], q0[9], x0, x1)
         bad = wp.max(bad, store_solved(u, w, y0, y1, j, k + 2))
         if has3:
-            q = parked(system, side, k + 3, h)
-            r0 = q[8] - q[0] * y0 - q[1] * y1 - q[4] * x0 - q[5] * x1
-            r1 = q[9] - q[2] * y0 - q[3] * y1 - q[6] * x0 - q[7] * x1
+            r0, r1 = back_substituted(parked(system, side, k + 3, h), y0, y1, x0, x1)
             bad = wp.max(bad, store_solved(u, w, r0, r1, j, k + 3))
         x0 = y0
         x1 = y1
     if has1:
-        q = parked(system, side, k + 1, h)
-        r0 = q[8] - q[0] * q0[8] - q[1] * q0[9] - q[4] * x0 - q[5] * x1
-        r1 = q[9] - q[2] * q0[8] - q[3] * q0[9] - q[6] * x0 - q[7] * x1
+        r0, r1 = back_substituted(parked(system, side, k + 1, h), q0[8], q0[9], x0, x1)
         bad = wp.max(bad, store_solved(u, w, r0, r1, j, k + 1))
     block_sync()
     return int(0), bad
