@@ -135,7 +135,7 @@ def instantiate() -> None:
         # each solve, the direct one also on a held head (a block of 256 cooperative CPU threads, as on CUDA,
         # which makes the direct solve's kernels for held faces)
         # (and with a half and a quarter of the threads the whole grid's faces need: two and four equations a
-        # thread, Solver.held = 2 and 4; and a quarter of those a condensed tail's head needs)
+        # thread, Solver.held = 2 and 4; and a quarter of those a condensed tail's head needs, four a thread)
         for face_solve, threads, tail in (("direct", 1, 32), ("sweeps", 1, 32), ("direct", 256, 32),
                                           ("direct", 256, None), ("direct", "/2", None), ("direct", "/4", None),
                                           ("direct", "head/4", 32)):
@@ -144,8 +144,9 @@ def instantiate() -> None:
             s.condense_tail_from, s.use_active_region = tail, False
             if threads in ("/2", "/4"):  # (equations a thread)
                 threads = -(-s.free_faces * (s.grid.nx - 1) // int(threads[1]))
-            elif threads == "head/4":
-                threads = -(-s.contact._head // 4)
+            elif threads == "head/4":  # (the search of a head four a thread, which Solver.held no longer
+                threads = -(-s.contact._head // 4)  # takes: built here for its registers)
+                s.held = lambda tail=None, s=s: 4 if tail is not None else Solver.held(s, tail)
             blocks, wp.config.enable_cpu_blocks = wp.config.enable_cpu_blocks, threads > 1
             s._face_threads = threads
             for _ in range(2):

@@ -224,10 +224,9 @@ def test_cpu_and_gpu_agree_on_wide_faces(scene, nx, held):
     on the GPU the direct solve reduces cyclically to at most 256 equations, solves those by parallel levels
     through shared memory and substitutes back (the punch's face with its tail condensed); of 539 (one face,
     its tail too short to condense) and 399 (two), four equations a thread of the block (``Solver.held`` = 4:
-    two levels of cyclic reduction in registers and the shared buffer first); of
-    399 (one face) and 249 (two), two a thread (``Solver.held`` = 2); on the CPU one thread reduces all the
-    way. float64 agrees to 1e-12 of max |w|, the contact's force to 1e-12 of its largest, with the same contact
-    nodes at every step."""
+    two levels of cyclic reduction in registers and the shared buffer first); of 399 (one face) and 249 (two),
+    two a thread (``Solver.held`` = 2); on the CPU one thread reduces all the way. float64 agrees to 1e-12 of
+    max |w|, the contact's force to 1e-12 of its largest, with the same contact nodes at every step."""
     (uc, wc), fc, nc, _, _ = _wide_run(scene, "cpu", nx=nx)
     (ug, wg), fg, ng, held_gpu, tail_gpu = _wide_run(scene, "cuda", nx=nx)
     assert held_gpu == held and tail_gpu == (scene == "contact" and nx == 1100)

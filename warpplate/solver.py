@@ -132,8 +132,8 @@ def held_equations(faces: int, m: int, slots: int, most: int = 4) -> int:
     ``system``); 0 with one thread (the CPU).
     Four a thread, on an H100 (docs/performance.md, seventeenth session): the float64 contact step at 1e5 points
     (633 columns, one face, its tail too short to condense) 49.1-50.4 against 52.7-53.8 us through ``system``;
-    where the tail is condensed its head held is the faster (47.1 against 56.7 us at 2e5), and float32's sweeps
-    beat four a thread (``face_solve_for``)."""
+    where the tail is long enough to condense, the condensed tail is the faster (47.1 against 56.7 us at 2e5),
+    and float32's sweeps beat four a thread (``face_solve_for``)."""
     if m < 2 or slots < 2:
         return 0
     return next((k for k in (1, 2, 4) if k <= most and faces * -(-m // k) <= slots), 0)
