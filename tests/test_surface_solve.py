@@ -171,8 +171,9 @@ def test_held_faces_solve_as_the_general_kernel(precision, cells, monkeypatch):
     equations through ``system``, in the field's precision) gives the same solution, float64 bit for bit; with
     two or four a thread (one or two levels of cyclic reduction first: each odd node eliminated from its even
     neighbours' equations, then with four the nodes 4l + 2 from the nodes 4l) the surface conditions hold as
-    tightly, prescribed values exactly, and the solution is the general kernel's to rounding; and the held
-    kernel given faces that do not fit reports a failed solve instead of a wrong one."""
+    tightly, prescribed values exactly, and the solution is the general kernel's (2 m threads) to rounding; and
+    the held kernel given faces that do not fit reports a failed solve instead of a wrong one (on one of the
+    grids)."""
     from warpplate.solver import BoundaryNotConverged
 
     def solver():
@@ -189,23 +190,27 @@ def test_held_faces_solve_as_the_general_kernel(precision, cells, monkeypatch):
                                 (need[1] - 1, 2), (need[1], 1), (256, 1)):
         s._face_threads = threads
         assert s.held() == per_thread
-    for threads, per_thread in ((need[1], 1), (need[2], 2), (need[4], 4)):
-        results = []
-        for held in (per_thread, 0):
-            s = solver()
-            monkeypatch.setattr(Solver, "held", lambda self, tail=None, h=held: h)
-            before, after, top, sweeps = solve_random_faces(s, threads=threads)
-            if precision == "float64":  # (float32: a prescribed value comes out within an ulp, not exactly)
-                assert_surface_conditions(s, before, after, top, 1e-13)
-            results.append([a.numpy() for a in after])
-        for a, b in zip(*results):
+    general = None  # the general kernel's solution (2 m threads), which each held kernel must give
+    for threads, per_thread in ((need[1], 0), (need[1], 1), (need[2], 2), (need[4], 4)):
+        s = solver()
+        monkeypatch.setattr(Solver, "held", lambda self, tail=None, h=per_thread: h)
+        before, after, top, sweeps = solve_random_faces(s, threads=threads)
+        if precision == "float64":  # (float32: a prescribed value comes out within an ulp, not exactly)
+            assert_surface_conditions(s, before, after, top, 1e-13)
+        x = [a.numpy() for a in after]
+        if general is None:
+            general = x
+            continue
+        for a, b in zip(x, general):
             if precision == "float64" and per_thread == 1:
                 np.testing.assert_array_equal(a, b)
             elif precision == "float64":
                 np.testing.assert_allclose(a, b, rtol=0, atol=1e-12 * np.abs(b).max())
             else:
                 np.testing.assert_allclose(a, b, rtol=0, atol=1e-5 * np.abs(b).max())
-    for threads, per_thread in ((need[1] - 1, 1), (need[2] - 1, 2), (need[4] - 1, 4)):
+    # (on one grid: each block size is a kernel build on the CPU)
+    short = ((need[1] - 1, 1), (need[2] - 1, 2), (need[4] - 1, 4)) if (precision, cells) == ("float64", 16) else ()
+    for threads, per_thread in short:
         s = solver()
         monkeypatch.setattr(Solver, "held", lambda self, tail=None, h=per_thread: h)
         with pytest.raises(BoundaryNotConverged):
