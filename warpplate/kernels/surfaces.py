@@ -84,8 +84,7 @@ TAIL_W = wp.constant(16)
 TAIL_S = wp.constant(20)
 TAIL_MASK = wp.constant(24)
 TAIL_AHEAD = wp.constant(4)  # tail nodes a thread of tail_chunks loads at once (each pass is a recurrence along
-# its chunk: a node's loads do not depend on it, so a group of them is in flight together, and the next group's
-# while this one is worked)
+# its chunk: a node's loads do not depend on it, so a group of them is in flight together)
 TailGroup = wp.types.vector(length=4, dtype=wp.float64)  # a value of each node of such a group
 TailBlocks = wp.types.matrix(shape=(4, 4), dtype=wp.float64)  # a 2 x 2 block (row-major) of each node of it
 
@@ -991,42 +990,6 @@ def times22(coef: wp.array2d(dtype=wp.float64), t: int, at: int, x0: wp.float64,
     return (coef[t, at] * x0 + coef[t, at + 1] * x1, coef[t, at + 2] * x0 + coef[t, at + 3] * x1)
 
 
-@wp.func
-def chunk_forward_group(body: wp.array3d(dtype=Any), coef: wp.array2d(dtype=wp.float64), side: int, head: int,
-                        t0: int, hi: int):
-    # the loads of forward group [t0, t0 + TAIL_AHEAD) of a chunk (past the chunk: its last node again, not used):
-    # d_k = -body_k masked, and G_k
-    d0s = TailGroup()
-    d1s = TailGroup()
-    gs = TailBlocks()
-    for q in range(TAIL_AHEAD):
-        t = wp.min(t0 + q, hi - 1)
-        k = head + t
-        d0s[q] = -wp.float64(body[side, k, 0]) * coef[t, TAIL_MASK]
-        d1s[q] = -wp.float64(body[side, k, 1]) * coef[t, TAIL_MASK + 1]
-        for e in range(4):
-            gs[q, e] = coef[t, TAIL_G + e]
-    return d0s, d1s, gs
-
-
-@wp.func
-def chunk_back_group(y: wp.array2d(dtype=wp.float64), coef: wp.array2d(dtype=wp.float64), t0: int, lo: int):
-    # the loads of back group (t0 - TAIL_AHEAD, t0] of a chunk (before the chunk: its first node again, not
-    # used): the forward pass' r'_k, C_k and B'_k^-1
-    r0s = TailGroup()
-    r1s = TailGroup()
-    cs = TailBlocks()
-    bs = TailBlocks()
-    for q in range(TAIL_AHEAD):
-        t = wp.max(t0 - q, lo)
-        r0s[q] = y[t, 0]
-        r1s[q] = y[t, 1]
-        for e in range(4):
-            cs[q, e] = coef[t, TAIL_C + e]
-            bs[q, e] = coef[t, TAIL_BINV + e]
-    return r0s, r1s, cs, bs
-
-
 @wp.kernel
 def tail_chunks(
     u: wp.array2d(dtype=Any),
@@ -1046,8 +1009,8 @@ def tail_chunks(
     # the fixed node m = head + tail nodes moved in: - C_{m-1} x_m), by its block LU factors:
     #   forward  r'_k = d_k - G_k r'_{k-1};   back  y_k = B'_k^-1 (r'_k - C_k y_{k+1})
     # and its end nodes' values into g[4 c .. 4 c + 3] (first, last: the right-hand side of tail_interfaces).
-    # Both passes go TAIL_AHEAD nodes at a time, and a group's loads (which do not depend on the recurrence) are
-    # issued before the group before it is worked, so that a pass waits for memory about once, not once a group
+    # Both passes go TAIL_AHEAD nodes at a time: the group's loads first (they do not depend on the recurrence),
+    # then its nodes in order, so that a group waits for memory once, not once a node
     if skipped(ctl, slot):
         return
     c = wp.tid()
@@ -1055,28 +1018,31 @@ def tail_chunks(
     hi = starts[c + 1]
     last = y.shape[0] - 1
     j = face_row(side, u.shape[0])
-    # x_m's part of the last node's right-hand side (only the last chunk uses it; loaded by all, ahead)
-    km = head + last
-    um = wp.float64(u[j, km + 1])
-    wm = wp.float64(w[j, km + 1])
-    bu0 = wp.float64(band[side, km, 2])
-    bw0 = wp.float64(band[side, km, 5])
-    bu1 = wp.float64(band[side, km, 8])
-    bw1 = wp.float64(band[side, km, 11])
     r0 = wp.float64(0.0)
     r1 = wp.float64(0.0)
     t0 = lo
-    d0s, d1s, gs = chunk_forward_group(body, coef, side, head, t0, hi)
     while t0 < hi:
-        n0s, n1s, ngs = chunk_forward_group(body, coef, side, head, t0 + TAIL_AHEAD, hi)
+        d0s = TailGroup()
+        d1s = TailGroup()
+        gs = TailBlocks()
+        for q in range(TAIL_AHEAD):
+            t = wp.min(t0 + q, hi - 1)  # (past the chunk: its last node again, not used)
+            k = head + t
+            d0s[q] = -wp.float64(body[side, k, 0]) * coef[t, TAIL_MASK]
+            d1s[q] = -wp.float64(body[side, k, 1]) * coef[t, TAIL_MASK + 1]
+            for e in range(4):
+                gs[q, e] = coef[t, TAIL_G + e]
         for q in range(TAIL_AHEAD):
             t = t0 + q
             if t < hi:
                 d0 = d0s[q]
                 d1 = d1s[q]
                 if t == last:  # x_m: the fixed node's (zero on the far edge and beyond the active box)
-                    d0 = d0 - bu0 * um - bw0 * wm
-                    d1 = d1 - bu1 * um - bw1 * wm
+                    k = head + t
+                    um = wp.float64(u[j, k + 1])
+                    wm = wp.float64(w[j, k + 1])
+                    d0 = d0 - wp.float64(band[side, k, 2]) * um - wp.float64(band[side, k, 5]) * wm
+                    d1 = d1 - wp.float64(band[side, k, 8]) * um - wp.float64(band[side, k, 11]) * wm
                 if t > lo:
                     d0 = d0 - (gs[q, 0] * r0 + gs[q, 1] * r1)
                     d1 = d1 - (gs[q, 2] * r0 + gs[q, 3] * r1)
@@ -1084,16 +1050,22 @@ def tail_chunks(
                 r1 = d1
                 y[t, 0] = r0
                 y[t, 1] = r1
-        d0s = n0s
-        d1s = n1s
-        gs = ngs
         t0 = t0 + TAIL_AHEAD
     x0 = wp.float64(0.0)
     x1 = wp.float64(0.0)
     t0 = hi - 1
-    r0s, r1s, cs, bs = chunk_back_group(y, coef, t0, lo)
     while t0 >= lo:
-        n0s, n1s, ncs, nbs = chunk_back_group(y, coef, t0 - TAIL_AHEAD, lo)
+        r0s = TailGroup()
+        r1s = TailGroup()
+        cs = TailBlocks()
+        bs = TailBlocks()
+        for q in range(TAIL_AHEAD):
+            t = wp.max(t0 - q, lo)
+            r0s[q] = y[t, 0]
+            r1s[q] = y[t, 1]
+            for e in range(4):
+                cs[q, e] = coef[t, TAIL_C + e]
+                bs[q, e] = coef[t, TAIL_BINV + e]
         for q in range(TAIL_AHEAD):
             t = t0 - q
             if t >= lo:
@@ -1109,10 +1081,6 @@ def tail_chunks(
                 if t == hi - 1:
                     g[4 * c + 2] = x0
                     g[4 * c + 3] = x1
-        r0s = n0s
-        r1s = n1s
-        cs = ncs
-        bs = nbs
         t0 = t0 - TAIL_AHEAD
     g[4 * c] = x0
     g[4 * c + 1] = x1
