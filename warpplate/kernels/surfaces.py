@@ -50,7 +50,7 @@ import warp as wp
 
 from .control import (BOUNDARY_NOT_CONVERGED, ERROR, ERROR_STEP, STEP, STEP_SWEEPS, SWEEPS, block_max, block_sum,
                       block_sync, block_vector_max, close_step, pass_on_skip, skipped)
-from .elastodynamics import edge_index, lateral_weight, prefetch_l2, stencil_row
+from .elastodynamics import edge_index, lateral_weight, stencil_row
 
 wp.set_module_options({"enable_backward": False})  # no adjoints: compile the forward kernels only
 
@@ -1010,18 +1010,12 @@ def tail_chunks(
     #   forward  r'_k = d_k - G_k r'_{k-1};   back  y_k = B'_k^-1 (r'_k - C_k y_{k+1})
     # and its end nodes' values into g[4 c .. 4 c + 3] (first, last: the right-hand side of tail_interfaces).
     # Both passes go TAIL_AHEAD nodes at a time: the group's loads first (they do not depend on the recurrence),
-    # then its nodes in order, so that a group waits for memory once, not once a node; and the chunk's
-    # coefficient rows are first fetched into L2 all at once (CUDA; no register waits for them), so that the
-    # groups wait for L2, not for the DRAM (the interior's stream has evicted them since the step before)
+    # then its nodes in order, so that a group waits for memory once, not once a node
     if skipped(ctl, slot):
         return
     c = wp.tid()
     lo = starts[c]
     hi = starts[c + 1]
-    for t in range(lo, hi):  # (a row of coef: 26 float64, 208 B, on at most three lines of 128 B)
-        prefetch_l2(coef, t, 0)
-        prefetch_l2(coef, t, 12)
-        prefetch_l2(coef, t, 25)
     last = y.shape[0] - 1
     j = face_row(side, u.shape[0])
     r0 = wp.float64(0.0)
