@@ -1,7 +1,7 @@
 #!/usr/bin/env python
 """warpplate's interior displacement update against peers: plain numpy and Devito, on the same grid, in one run.
 
-The update is the interior of warpplate's explicit three-level scheme (the kernel ``advance_interior`` in
+The update is the interior of warpplate's explicit three-level scheme (the kernel ``advance_interior_rows`` in
 ``warpplate/kernels/elastodynamics.py``, branch-free, for 2 <= j <= ny-3, 2 <= i <= nx-3; the nodes near the
 faces and edges have their own kernel, ``advance_edges``). In plane strain (nondimensional c1 = 1, k2 = (c2/c1)^2) it is the central scheme
 
@@ -12,7 +12,7 @@ faces and edges have their own kernel, ``advance_edges``). In plane strain (nond
 the 1/r terms exactly as the kernel writes them. Three implementations:
 
 (a) numpy: vectorised slices on the interior block [2:ny-2, 2:nx-2], both geometries, written to follow the
-    kernel's arithmetic. CHECKED against a direct ``wp.launch(advance_interior, ...)`` on random data: the
+    kernel's arithmetic. CHECKED against a direct ``wp.launch(advance_interior_rows, ...)`` on random data: the
     interior block must agree to 1e-13 relative (float64) / 1e-5 (float32).
 (b) Devito (plane strain): ``TimeFunction(time_order=2, space_order=2)``, an ``Eq`` per component and one
     ``Operator``; OpenMP (DEVITO_LANGUAGE=openmp) with ``nthreads`` = 1 and = 2 at apply time. CHECKED against
@@ -20,7 +20,8 @@ the 1/r terms exactly as the kernel writes them. Three implementations:
     derivative at space_order=2 defaults to the 2-point (one-sided, half-node) stencil, so ``w.dydx`` is the
     compact 4-point stencil centred at (j+1/2, i+1/2); the scheme's centred cross derivative is
     ``w.dydx(side=centered)`` (= ``w.dyc.dxc``), which is what is used (the default is reported for contrast).
-(c) warpplate: the ``advance_interior`` kernel alone, one launch over the interior block (the Warp CPU backend
+(c) warpplate: the ``advance_interior_rows`` kernel alone (the CPU Solver's interior, one row a thread, its loop
+    along the row vectorised by the compiler), one launch over the interior block (the Warp CPU backend
     runs a launch on ONE core), and split in one row block per core launched from parallel threads (what
     ``Solver.advance_interior`` does; 2 cores here); plus the whole ``Solver.step()`` (plane strain, free bottom,
     pressure load, random data at rest: interior + load + face Gauss-Seidel sweeps) on the same grid, with the
@@ -192,35 +193,34 @@ def _warp_cpu():
 
 
 def advance_inputs(kernel, **values) -> list:
-    """The launch inputs of the interior march (``elastodynamics.march_kernel``) by argument name (so a
-    reordering of its arguments is followed; a new argument is reported instead of guessed). Values for
+    """The launch inputs of the CPU's interior update (``elastodynamics.advance_interior_rows``) by argument name
+    (so a reordering of its arguments is followed; a new argument is reported instead of guessed). Values for
     arguments the kernel does not take (an older kernel: no absorbing layer) are dropped."""
     names = [a.label for a in kernel.adj.args]
     missing = [n for n in names if n not in values]
     if missing:
-        raise RuntimeError(f"the march now takes {names}; bench_peers has no value for {missing}: "
+        raise RuntimeError(f"the interior update now takes {names}; bench_peers has no value for {missing}: "
                            f"adapt bench_peers.WarpUpdate")
     return [values[n] for n in names]
 
 
 class WarpUpdate:
-    """warpplate's interior update on given host data: one launch over the interior block [2, ny-2) x [2, nx-2),
-    or one per row block from parallel threads (``Solver.advance_interior``'s CPU split)."""
+    """warpplate's interior update on given host data, the kernel the CPU's Solver runs (one row a thread:
+    ``Solver.interior_by_rows``): one launch over the interior block [2, ny-2) x [2, nx-2), or one per row block
+    from parallel threads (``Solver.advance_interior``'s CPU split)."""
 
     def __init__(self, u, w, u_prev, w_prev, k2: float, h: float, dt2: float, axisymmetric: bool):
         wp, device = _warp_cpu()
         from warpplate.kernels import control, elastodynamics
-        from warpplate.solver import interior_ahead_for
 
         dt = {np.dtype(np.float32): wp.float32, np.dtype(np.float64): wp.float64}[u.dtype]
-        self.kernel = elastodynamics.march_kernel(interior_ahead_for(True, "float32" if dt is wp.float32 else
-                                                                     "float64"))
+        self.kernel = elastodynamics.advance_interior_rows
         self.wp, self.device = wp, device
         self.shape = u.shape
         with wp.ScopedDevice(device):
             self.u, self.w, self.u_prev, self.w_prev = (wp.array(np.ascontiguousarray(a), dtype=dt)
                                                         for a in (u, w, u_prev, w_prev))
-        # (the march takes the four contiguous arrays as pointers and one shape: Solver._interior_args)
+        # (the kernel takes the four contiguous arrays as pointers and one shape: Solver._interior_args)
         self.values = dict(pu=wp.uint64(self.u.ptr), pw=wp.uint64(self.w.ptr), pu_prev=wp.uint64(self.u_prev.ptr),
                            pw_prev=wp.uint64(self.w_prev.ptr), ny=u.shape[0], nx=u.shape[1], k2=dt(k2), h=dt(h),
                            dt2=dt(dt2), axisymmetric=int(axisymmetric),
@@ -233,12 +233,8 @@ class WarpUpdate:
 
     def launch(self, j0: int = 2, j1: int | None = None) -> None:
         j1 = self.shape[0] - 2 if j1 is None else j1
-        from warpplate.solver import interior_rows
-
-        rows = interior_rows(self.wp.get_device(self.device).is_cpu, j1 - j0, self.shape[1] - 4)
-        inputs = advance_inputs(self.kernel, first_row=j0, last_row=j1, rows=rows, **self.values)
-        runs = -(-(j1 - j0) // rows)
-        self.wp.launch(self.kernel, dim=(runs, self.shape[1] - 4), inputs=inputs, device=self.device)
+        inputs = advance_inputs(self.kernel, first_row=j0, width=self.shape[1] - 4, **self.values)
+        self.wp.launch(self.kernel, dim=j1 - j0, inputs=inputs, device=self.device)
 
     def launch_split(self, threads: int) -> None:
         if self._pool is None or self._pool._max_workers != threads:
@@ -635,7 +631,7 @@ def print_tables(rows, axi_rows, nthr: int, have_devito: bool) -> None:
     print()
     print("columns: numpy = numpy_advance (interior block only); DevitoN = Operator.apply, nthreads=N, wall clock per "
           "step of a many-step apply;")
-    print("warp1 = one advance_interior launch (one core); warpN = N row blocks launched from N threads; step = "
+    print("warp1 = one advance_interior_rows launch (one core); warpN = N row blocks launched from N threads; step = "
           "Solver.step() (interior +")
     print("load + face Gauss-Seidel sweeps to tolerance, the Solver's own core split); ratios from the Mpt/s figures.")
     print()

@@ -176,20 +176,19 @@ def launch_overhead(wp, device, repeats: int, min_block: float) -> tuple[float, 
     return t_launch, max(t_read - t_launch, 0.0)
 
 
-def march_launch_overhead(wp, device, device_name: str, repeats: int, min_block: float) -> tuple[float, float]:
-    """(seconds per wp.launch, seconds per replay of a recorded wp.Launch) of the march (``march_kernel``,
-    19 arguments, generic) over one node: the host's cost of a launch the step does not capture (the CPU's
-    threaded interior, which replays recorded launches: ``Solver._cpu_launches``)."""
+def interior_launch_overhead(wp, device, device_name: str, repeats: int, min_block: float) -> tuple[float, float, str]:
+    """(seconds per launch, seconds per replay of a recorded wp.Launch, the kernel's key) of the interior kernel the
+    solver runs on ``device`` (``Solver._launch_rows``; the CPU's: one row a thread, generic) over one node: the
+    host's cost of a launch the step does not capture (the CPU's threaded interior, which replays recorded
+    launches: ``Solver._cpu_launches``)."""
     solver = build_contact_solver(1e4, "float32", "axisymmetric", device_name)
-    solver.interior_pairs = False  # (the one-column march, as the CPU's)
     sync = lambda: wp.synchronize_device(device)  # noqa: E731
-    args = solver._march_inputs(solver._interior_args(), 2, 3, 1, 1)
-    kernel = solver._march()
-    launch = lambda: wp.launch(kernel, dim=[1, 1], inputs=args, device=device)  # noqa: E731
+    args = solver._interior_args()
+    launch = lambda: solver._launch_rows(args, 2, 3, 1)  # noqa: E731
     launch()
-    recorded = wp.launch(kernel, dim=[1, 1], inputs=args, device=device, record_cmd=True)
+    recorded = solver._launch_rows(args, 2, 3, 1, record=True)
     return (time_per_call(launch, sync, repeats, min_block)[0],
-            time_per_call(recorded.launch, sync, repeats, min_block)[0])
+            time_per_call(recorded.launch, sync, repeats, min_block)[0], solver._march().key)
 
 
 # -- one benchmark case -------------------------------------------------------------------------------------
@@ -389,8 +388,9 @@ BATCH = 64  # steps of one Solver.advance call (column 'batch')
 ISSUED = 64  # steps issued back to back for the host's part of a CUDA step (column 'host')
 
 
-INTERIOR_CHOICE = re.compile(r"(auto|march|pairs)(?:\+([1-3]))?(?:p(\d{1,2}))?(?:@(\d{1,3}))?(?:r(\d{1,2}))?")
-INTERIOR_HELP = ("auto (the solver's own), march (each thread down rows of a column) or pairs (two columns a thread, "
+INTERIOR_CHOICE = re.compile(r"(auto|march|pairs|rows)(?:\+([1-3]))?(?:p(\d{1,2}))?(?:@(\d{1,3}))?(?:r(\d{1,2}))?")
+INTERIOR_HELP = ("auto (the solver's own), rows (each thread one whole row: Solver.interior_by_rows, the CPU's; no "
+                 "options), march (each thread down rows of a column) or pairs (two columns a thread, "
                  "each row's two values one load: Solver.interior_pairs, grids of an even number of columns; one "
                  "node ahead, no register cap), optionally +K (K = 1 to 3 "
                  "nodes loaded ahead, Solver.interior_ahead), pP (the lines P = 2 to 64 rows ahead fetched into "
@@ -399,33 +399,39 @@ INTERIOR_HELP = ("auto (the solver's own), march (each thread down rows of a col
                  "Solver.interior_rows; none: by the launch's waves), in that order: e.g. march+3p8@80r16")
 
 
-def interior_choice(name: str) -> tuple[int | None, int | None, int | None, int | None, bool] | None:
+def interior_choice(name: str) -> tuple[int | None, int | None, int | None, int | None, bool | None,
+                                         bool | None] | None:
     """(``Solver.interior_ahead``, ``Solver.interior_registers``, ``Solver.interior_prefetch``,
-    ``Solver.interior_rows``, ``Solver.interior_pairs``) for an ``--interior`` choice (None: the solver's own), or
-    None where ``name`` is not one (``INTERIOR_HELP``)."""
+    ``Solver.interior_rows``, ``Solver.interior_pairs``, ``Solver.interior_by_rows``) for an ``--interior`` choice
+    (None: the solver's own), or None where ``name`` is not one (``INTERIOR_HELP``)."""
     from warpplate.kernels.elastodynamics import prefetch_allowed
 
     m = INTERIOR_CHOICE.fullmatch(name)
     if (m is None or (m[4] is not None and not 16 <= int(m[4]) <= 255)
             or (m[3] is not None and not prefetch_allowed(int(m[3])))
             or (m[5] is not None and not 1 <= int(m[5]) <= 64)
-            or (m[1] != "march" and (m[2] is not None or m[4] is not None))):
+            or (m[1] != "march" and (m[2] is not None or m[4] is not None))
+            or (m[1] == "rows" and name != "rows")):
         return None
-    return (*(int(v) if v else None for v in (m[2], m[4], m[3], m[5])), {"auto": None, "march": False,
-                                                                         "pairs": True}[m[1]])
+    return (*(int(v) if v else None for v in (m[2], m[4], m[3], m[5])),
+            {"auto": None, "march": False, "pairs": True, "rows": None}[m[1]],
+            {"auto": None, "march": False, "pairs": False, "rows": True}[m[1]])
 
 
 def interior_as_run(name: str, solver) -> str:
-    """``--interior`` ``name`` with ``auto`` replaced by the march ``solver`` runs (``pairs`` or ``march``)."""
-    return name.replace("auto", "pairs" if solver._pairs() else "march", 1)
+    """``--interior`` ``name`` with ``auto`` replaced by the update ``solver`` runs (``rows``, ``pairs`` or
+    ``march``)."""
+    return name.replace("auto", "rows" if solver._by_rows() else "pairs" if solver._pairs() else "march", 1)
 
 
 def configure_interior(solver, name: str) -> None:
-    """The march of ``--interior`` ``name`` on ``solver``."""
-    *march, pairs = interior_choice(name)
+    """The interior update of ``--interior`` ``name`` on ``solver``."""
+    *march, pairs, by_rows = interior_choice(name)
     solver.interior_ahead, solver.interior_registers, solver.interior_prefetch, solver.interior_rows = march
     if pairs is not None:
         solver.interior_pairs = pairs
+    if by_rows is not None:
+        solver.interior_by_rows = by_rows
 
 
 # -- the driver ---------------------------------------------------------------------------------------------
@@ -551,8 +557,8 @@ def main(argv=None) -> int:
     t_launch, t_read = launch_overhead(wp, device, args.repeats, args.min_block)
     print(f"  overhead    : {t_launch * 1e6:.1f} us per wp.launch (one-thread kernel), {t_read * 1e6:.1f} us per "
           f"host read of the convergence scalar (after a launch)")
-    t_march, t_replay = march_launch_overhead(wp, device, device_name, args.repeats, args.min_block)
-    print(f"  march       : {t_march * 1e6:.1f} us per wp.launch of advance_interior (15 generic arguments), "
+    t_march, t_replay, name = interior_launch_overhead(wp, device, device_name, args.repeats, args.min_block)
+    print(f"  interior    : {t_march * 1e6:.1f} us per launch of {name} (Solver._launch_rows, generic arguments), "
           f"{t_replay * 1e6:.1f} us per replay of it recorded (wp.launch(record_cmd=True))")
     print()
 

@@ -121,6 +121,9 @@ def main(argv=None) -> int:
     for name in a.interior:
         if interior_choice(name) is None:
             p.error(f"--interior {name!r} is out of range: allowed {INTERIOR_HELP}")
+        if name == "rows" or (name.startswith("auto") and a.device == "cpu"):
+            p.error(f"--interior {name!r}: one whole row a thread (the CPU's interior) has no rows a thread to "
+                    "choose; allowed here: march or pairs (bench_step.py --interior rows times it)")
     from warpplate.kernels.elastodynamics import prefetch_allowed
 
     if not all(prefetch_allowed(c) for c in a.ceiling or []):

@@ -141,6 +141,7 @@ def test_a_float32_mirror_grid_has_an_even_number_of_columns_and_the_same_answer
     g = Grid.for_problem(p32)
     narrower = dataclasses.replace(g, nx=g.nx - 1)
     wide, narrow = Solver(p32, g), Solver(p32, narrower)
+    wide.interior_by_rows = narrow.interior_by_rows = False  # (the march's: the CPU's own is one row a thread)
     assert wide._pairs() and not narrow._pairs()
     n_obs = int((g.x <= p32.observe + 1e-9).sum())
     diff = wmax = 0.0

@@ -49,7 +49,7 @@ def test_every_march_build_equals_the_march_through_a_contact_run():
                                              (None, None, None, 3), (2, None, None, 13)):
         s = Solver(p)
         s.interior_ahead, s.interior_registers, s.interior_prefetch = ahead, registers, prefetch
-        s.interior_rows = rows
+        s.interior_rows, s.interior_by_rows = rows, False
         assert s._march() is E.march_kernel(ahead or interior_ahead_for(True, "float64"), registers or 0,
                                             prefetch or 0)
         run = run_contact(p, solver=s)[0]
@@ -89,32 +89,36 @@ def test_the_chain_runs_at_the_higher_priority_from_its_size():
 
 
 def test_the_benchmarks_interior_choices():
-    """``--interior`` of the benchmarks (``bench_step.interior_choice``): auto|march|pairs[+K][pP][@R][rN] maps to
-    (interior_ahead, interior_registers, interior_prefetch, interior_rows, interior_pairs), None where the solver's own; out-of-range values are
-    refused (None), so the script's error names them."""
+    """``--interior`` of the benchmarks (``bench_step.interior_choice``): rows, or auto|march|pairs[+K][pP][@R][rN],
+    maps to (interior_ahead, interior_registers, interior_prefetch, interior_rows, interior_pairs,
+    interior_by_rows), None where the solver's own; out-of-range values are refused (None), so the script's error
+    names them."""
     from benchmarks.bench_step import interior_choice
 
-    assert interior_choice("march") == (None, None, None, None, False)
-    assert interior_choice("march+1p4") == (1, None, 4, None, False)
-    assert interior_choice("march+2p0@80") == (2, 80, 0, None, False)
-    assert interior_choice("marchp4") == (None, None, 4, None, False)
-    assert interior_choice("march+1p4r24") == (1, None, 4, 24, False) and interior_choice("marchr16")[3] == 16
-    assert interior_choice("pairs") == (None, None, None, None, True)
-    assert interior_choice("pairsp4r31") == (None, None, 4, 31, True)
-    assert interior_choice("auto") == (None, None, None, None, None) and interior_choice("autor8")[3] == 8
+    assert interior_choice("march") == (None, None, None, None, False, False)
+    assert interior_choice("march+1p4") == (1, None, 4, None, False, False)
+    assert interior_choice("march+2p0@80") == (2, 80, 0, None, False, False)
+    assert interior_choice("marchp4") == (None, None, 4, None, False, False)
+    assert interior_choice("march+1p4r24") == (1, None, 4, 24, False, False) and interior_choice("marchr16")[3] == 16
+    assert interior_choice("pairs") == (None, None, None, None, True, False)
+    assert interior_choice("pairsp4r31") == (None, None, 4, 31, True, False)
+    assert interior_choice("rows") == (None, None, None, None, None, True)
+    assert interior_choice("auto") == (None,) * 6 and interior_choice("autor8")[3] == 8
     for bad in ("march+4", "march+2p1", "march+2p65", "march@15", "march@256", "march@80p4", "lanes+2", "marchr0",
-                "marchr65", "marchr16p4", "pairs+2", "pairs@64", "auto+1"):
+                "marchr65", "marchr16p4", "pairs+2", "pairs@64", "auto+1", "rows+1", "rowsp4", "rowsr8"):
         assert interior_choice(bad) is None, bad
 
 
 @pytest.mark.parametrize("precision", ["float64", "float32"])
 @pytest.mark.parametrize("geometry", ["axisymmetric", "plane"])
-def test_the_march_two_columns_a_thread_equals_one_column(precision, geometry):
-    """``Solver.interior_pairs`` (``march_pairs_kernel``: two columns a thread, each row's pair one load) on the
-    CPU: one interior launch over random levels n and n-1 (an absorbing layer reaching into the interior), for
-    even and odd widths (the last thread's second column then not its own) and row ranges not a whole number of
-    threads' rows, gives level n+1 bit for bit as the march one column a thread, and leaves every node outside
-    the launch's rows and columns as it was; on a grid of an odd number of columns it falls back to that march."""
+def test_two_columns_and_one_row_a_thread_equal_the_march(precision, geometry):
+    """``Solver.interior_pairs`` (``march_pairs_kernel``: two columns a thread, each row's pair one load) and
+    ``Solver.interior_by_rows`` (``advance_interior_rows``: one whole row a thread, the CPU's vectorised loop) on
+    the CPU: one interior launch over random levels n and n-1 (an absorbing layer reaching into the interior),
+    for even and odd widths (the last thread's second column then not its own) and row ranges not a whole number
+    of threads' rows, gives level n+1 bit for bit as the march one column a thread, and leaves every node outside
+    the launch's rows and columns as it was; on a grid of an odd number of columns pairs fall back to that
+    march."""
     import dataclasses
 
     from warpplate.grid import Grid
@@ -127,20 +131,21 @@ def test_the_march_two_columns_a_thread_equals_one_column(precision, geometry):
     rng = np.random.default_rng(7)
     levels = [rng.random(g.shape) - 0.5 for _ in range(4)]
     results = {}
-    for pairs in (False, True):
+    for kind in ("march", "pairs", "rows"):
         s = Solver(p, g)
-        s.interior_pairs, s.interior_rows = pairs, 5
-        assert s._pairs() is pairs and s._march() is (E.march_pairs_kernel(precision) if pairs else
-                                                       E.march_kernel(1))
+        s.interior_pairs, s.interior_rows, s.interior_by_rows = kind == "pairs", 5, kind == "rows"
+        assert s._pairs() is (kind == "pairs") and s._march() is {
+            "march": E.march_kernel(1), "pairs": E.march_pairs_kernel(precision),
+            "rows": E.advance_interior_rows}[kind]
         for j0, j1, width in ((2, 38, 86), (3, 31, 85), (2, 9, 17), (2, 38, 1)):
             for a, v in zip((s.state.u, s.state.w, s.state.u_prev, s.state.w_prev), levels):
                 a.assign(v.astype(s.np_dtype))
             s._launch_rows(s._interior_args(), j0, j1, width)
-            results[pairs, j0, j1, width] = (s.state.u_prev.numpy().copy(), s.state.w_prev.numpy().copy())
-    for (pairs, j0, j1, width), (u, w) in results.items():
-        if not pairs:
+            results[kind, j0, j1, width] = (s.state.u_prev.numpy().copy(), s.state.w_prev.numpy().copy())
+    for (kind, j0, j1, width), (u, w) in results.items():
+        if kind == "march":
             continue
-        u1, w1 = results[False, j0, j1, width]
+        u1, w1 = results["march", j0, j1, width]
         np.testing.assert_array_equal(u, u1)
         np.testing.assert_array_equal(w, w1)
         inside = np.zeros(g.shape, bool)
@@ -151,14 +156,15 @@ def test_the_march_two_columns_a_thread_equals_one_column(precision, geometry):
         s.interior_rows = 0
         s._launch_rows(s._interior_args(), 2, 38, 86)
     odd = Solver(p, dataclasses.replace(g, nx=91))
-    odd.interior_pairs = True
+    odd.interior_pairs, odd.interior_by_rows = True, False
     assert not odd._pairs() and odd._march() is E.march_kernel(1)
 
 
-def test_a_contact_run_two_columns_a_thread_equals_one_column():
+def test_a_contact_run_two_columns_or_one_row_a_thread_equals_one_column():
     """The paper's sphere on a free plate over a grid of 400 columns (even: ``Solver.interior_pairs`` applies)
-    with the active region growing: the contact history and the final field bit for bit as the march one column a
-    thread (the CPU's two threads of row blocks)."""
+    with the active region growing: with two columns a thread and with one row a thread (the CPU's default,
+    ``Solver.interior_by_rows`` None), the contact history and the final field bit for bit as the march one column
+    a thread (the CPU's two threads of row blocks)."""
     import dataclasses
 
     from warpplate.grid import Grid
@@ -166,39 +172,51 @@ def test_a_contact_run_two_columns_a_thread_equals_one_column():
     p = paper_case("sphere", "free", cells_per_h=60, t_end=0.6, device="cpu")
     g = dataclasses.replace(Grid.for_problem(p), nx=400, reason="a test's grid")
     runs = []
-    for pairs in (False, True):
+    for pairs, by_rows in ((False, False), (True, False), (False, None)):
         s = Solver(p, g)
-        s.interior_pairs = pairs
+        s.interior_pairs, s.interior_by_rows = pairs, by_rows
         run = run_contact(p, solver=s)[0]
-        assert s._pairs() is pairs and s.use_active_region
+        assert s._pairs() is pairs and s._by_rows() is (by_rows is None) and s.use_active_region
         runs.append((run, s.displacement()))
-    (a, (ua, wa)), (b, (ub, wb)) = runs
+    (a, (ua, wa)) = runs[0]
     assert np.abs(a.force).max() > 0
-    for name in ("force", "contact_radius", "trials"):
-        np.testing.assert_array_equal(getattr(a, name), getattr(b, name))
-    np.testing.assert_array_equal(ua, ub)
-    np.testing.assert_array_equal(wa, wb)
+    for b, (ub, wb) in runs[1:]:
+        for name in ("force", "contact_radius", "trials"):
+            np.testing.assert_array_equal(getattr(a, name), getattr(b, name))
+        np.testing.assert_array_equal(ua, ub)
+        np.testing.assert_array_equal(wa, wb)
 
 
 def test_two_columns_a_thread_by_default_in_float32():
-    """``Solver.interior_pairs`` auto (``solver.interior_pairs_for``): two columns a thread in float32 on the CPU
-    and on CUDA from PAIRS_FROM_CUDA grid points (on a grid of an even number of columns), one column in float64
-    and on smaller CUDA grids; a value given stands."""
+    """``Solver.interior_pairs`` auto (``solver.interior_pairs_for``): two columns a thread in float32 on the CPU's
+    march (``Solver.interior_by_rows`` False) and on CUDA from PAIRS_FROM_CUDA grid points (on a grid of an even
+    number of columns), one column in float64 and on smaller CUDA grids; a value given stands. The CPU's own
+    interior is one row a thread (``interior_by_rows_for``), CUDA's the march."""
     import dataclasses
 
     from warpplate.grid import Grid
-    from warpplate.solver import PAIRS_FROM_CUDA, interior_pairs_for
+    from warpplate.solver import PAIRS_FROM_CUDA, interior_by_rows_for, interior_pairs_for
 
     assert interior_pairs_for(False, "float32") and not interior_pairs_for(False, "float64")
     assert interior_pairs_for(True, "float32", PAIRS_FROM_CUDA) and not interior_pairs_for(True, "float32",
                                                                                             PAIRS_FROM_CUDA - 1)
     assert not interior_pairs_for(True, "float64", 10**9)
+    assert interior_by_rows_for(True) and not interior_by_rows_for(False)
     p = paper_case("sphere", "free", cells_per_h=10, t_end=0.2, device="cpu")
     p32 = dataclasses.replace(p, numerics=dataclasses.replace(p.numerics, precision="float32"))
     even = dataclasses.replace(Grid.for_problem(p32), nx=40, reason="a test's grid")
-    assert Solver(p32, even)._pairs() and Solver(p32, even)._march() is E.march_pairs_kernel("float32")
-    assert not Solver(p32, dataclasses.replace(even, nx=41))._pairs()
-    assert not Solver(p, dataclasses.replace(even, nx=40))._pairs()
-    s = Solver(p32, even)
+
+    def solver(problem, grid, by_rows=False):
+        s = Solver(problem, grid)
+        s.interior_by_rows = by_rows
+        return s
+
+    assert solver(p32, even)._pairs() and solver(p32, even)._march() is E.march_pairs_kernel("float32")
+    assert not solver(p32, dataclasses.replace(even, nx=41))._pairs()
+    assert not solver(p, dataclasses.replace(even, nx=40))._pairs()
+    s = solver(p32, even)
     s.interior_pairs = False
     assert not s._pairs() and Solver.interior_pairs == "auto"
+    own = solver(p32, even, None)  # the CPU's own: one row a thread, two columns or not
+    assert own._by_rows() and not own._pairs() and own._march() is E.advance_interior_rows
+    assert own.interior_pairs is True and Solver.interior_by_rows is None

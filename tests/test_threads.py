@@ -2,26 +2,30 @@
 same result as one launch: each node reads level n around it and writes only its own level n+1."""
 
 import numpy as np
+import pytest
 
 import warpplate.solver as solver_module
 from warpplate.scenes import paper_case
 from warpplate.solver import Solver
 
 
-def _run(monkeypatch, cores: int, split_points: int):
+def _run(monkeypatch, cores: int, split_points: int, by_rows=None):
     monkeypatch.setattr(solver_module.os, "cpu_count", lambda: cores)
     monkeypatch.setattr(solver_module, "CPU_SPLIT_POINTS", split_points)
     s = Solver(paper_case("sphere", "free", cells_per_h=24, t_end=0.5, device="cpu"))
+    s.interior_by_rows = by_rows
     for _ in range(s.n_steps):
         s.step()
     return len(s._row_blocks), s.displacement(), [c.force for c in s.contact.history], s._recorded
 
 
-def test_row_blocks_are_bitwise_equal_to_one_launch(monkeypatch):
+@pytest.mark.parametrize("by_rows", [None, False])
+def test_row_blocks_are_bitwise_equal_to_one_launch(monkeypatch, by_rows):
     """Three row blocks, their launches recorded once per level parity and box and replayed
-    (``Solver._cpu_launches``), against one launch: the same field and forces bit for bit."""
-    blocks1, (u1, w1), f1, recorded1 = _run(monkeypatch, 1, 0)
-    blocks3, (u3, w3), f3, recorded3 = _run(monkeypatch, 3, 0)
+    (``Solver._cpu_launches``), against one launch: the same field and forces bit for bit, with the CPU's
+    interior (one row a thread) and with the march (``Solver.interior_by_rows`` False)."""
+    blocks1, (u1, w1), f1, recorded1 = _run(monkeypatch, 1, 0, by_rows)
+    blocks3, (u3, w3), f3, recorded3 = _run(monkeypatch, 3, 0, by_rows)
     assert blocks1 == 1 and blocks3 == 3
     assert not recorded1 and len(recorded3) >= 2  # (both parities of the level arrays)
     for edges, rows, far in recorded3.values():  # the edges, three row blocks and no far-field edges
@@ -56,8 +60,6 @@ def test_row_blocks_with_far_field_edges_are_bitwise_equal_to_one_launch(monkeyp
 def test_a_failed_graph_capture_falls_back_to_eager_launches(monkeypatch):
     """If the device cannot capture the step (a capture error), the solver
     warns once and runs the same launches eagerly: the same history bit for bit."""
-    import pytest
-
     problem = paper_case("cone", "free", cells_per_h=12, t_end=1.0, device="cpu")
     ref = Solver(problem)
     for _ in range(ref.n_steps):
@@ -77,12 +79,12 @@ def test_a_failed_graph_capture_falls_back_to_eager_launches(monkeypatch):
 
 def test_rows_per_thread_do_not_change_the_result(monkeypatch):
     """A thread of advance_interior marches down R rows of its column, loading ahead of its stores (CUDA picks
-    R = 1 ... 16 by grid size, the CPU 8): every R gives the same step bit for bit, including R that do not
-    divide the rows and R = 1 (no reuse of the neighbourhood)."""
+    R = 1 ... 16 by grid size, the march on the CPU 8): every R gives the same step bit for bit, including R that
+    do not divide the rows and R = 1 (no reuse of the neighbourhood)."""
     runs = []
     for rows in (1, 3, 8, 16):
         monkeypatch.setattr(solver_module, "INTERIOR_ROWS_CPU", rows)
-        runs.append(_run(monkeypatch, 1, 0))
+        runs.append(_run(monkeypatch, 1, 0, by_rows=False))
     for blocks, (u, w), f, _ in runs[1:]:
         assert np.array_equal(u, runs[0][1][0]) and np.array_equal(w, runs[0][1][1]) and f == runs[0][2]
     assert np.abs(runs[0][1][1]).max() > 0

@@ -41,10 +41,11 @@ FACE_BODY_IN_BLOCK = 1024  # up to this many face nodes the one-block solve comp
 # few nodes per thread, one kernel fewer); wider faces get a launch of face_body_force over them first
 FACE_BLOCK = 256  # threads of the one block that solves the faces on CUDA (one thread on the CPU; a module is
 # compiled per block size, so it is fixed)
-# rows one thread of advance_interior marches down (``interior_rows``): on the CPU (one core runs the threads in
-# turn) 8 keeps the rows a column touches in the caches (the interior at 1e7 points: 101 / 99 ms against
-# 143 / 202 ms with 16, float32 / float64, bench_step --scene contact); on CUDA 16 (the one value measured on a
-# GPU so far), halved while the launch would have fewer than INTERIOR_THREADS_CUDA threads, about one wave
+# rows one thread of advance_interior marches down (``interior_rows``): on the CPU's march
+# (``Solver.interior_by_rows`` False; the CPU's own interior is one row a thread, ``interior_by_rows_for``; one
+# core runs the threads in turn) 8 keeps the rows a column touches in the caches (the interior at 1e7 points:
+# 101 / 99 ms against 143 / 202 ms with 16, float32 / float64, bench_step --scene contact); on CUDA 16 (the one
+# value measured on a GPU so far), halved while the launch would have fewer than INTERIOR_THREADS_CUDA threads, about one wave
 # of the H100 at the kernel's registers (132 SMs x 672 threads in float32): with 16 rows a grid of 1e4 points
 # has ~600 threads, each a chain of 16 dependent nodes (not yet measured on a GPU: benchmarks/interior_rows.py)
 INTERIOR_ROWS_CPU = 8
@@ -108,9 +109,22 @@ def interior_ahead_for(cpu: bool, precision: str) -> int:
     return INTERIOR_AHEAD_CUDA[precision]
 
 
+def interior_by_rows_for(cpu: bool) -> bool:
+    """``Solver.interior_by_rows`` for None: on the CPU, where the compiler vectorises the loop along a row (on
+    this 2-core AMD EPYC, AVX-512: 16 float32 or 8 float64 nodes an instruction, by clang's remarks) and not a
+    march down a column. The contact step's batch of 64 steps (``bench_step.py --device cpu --scene contact --sizes
+    1e4 1e5 1e6 1e7 --interior rows march pairs``, docs/performance.md, eighteenth session), a step: 48.3
+    against 146.1 us at 1e4 points and 16.1 against 133.7 ms at 1e7 in float32 (against two columns a thread,
+    the default it replaced), 103.9 against 235.9 us and 26.5 against 207.8 ms in float64 (against the march);
+    bit for bit the march's field (tests/test_interior_launch.py). Not on CUDA, where a warp's threads must take
+    neighbouring columns for their loads to coalesce."""
+    return cpu
+
+
 def interior_pairs_for(cuda: bool, precision: str, points: int = 0) -> bool:
-    """``Solver.interior_pairs`` for ``auto``: two columns a thread in float32, on the CPU and on CUDA from
-    PAIRS_FROM_CUDA grid ``points``. On the CPU the field is the same bits as one column's
+    """``Solver.interior_pairs`` for ``auto``: two columns a thread in float32, on the CPU's march (where the
+    interior goes by rows, ``interior_by_rows_for``, it is not used) and on CUDA from PAIRS_FROM_CUDA grid
+    ``points``. On the CPU the field is the same bits as one column's
     (tests/test_interior_launch.py) and this 2-core machine ran the interior alone
     (``interior_rows.py --device cpu --sizes 1e5 1e6 --interior march pairs march pairs --rows 8``, process CPU
     time) in 1.71 / 1.71 ms against 1.91 / 1.85 at 1e5 points and 17.10 / 16.98 against 18.44 / 20.74 ms at
@@ -412,6 +426,9 @@ class Solver:
     interior_pairs = "auto"  # the march two columns a thread, each row's two values one load
     # (``march_pairs_kernel``; grids of an even number of columns; one node ahead, no register cap); auto:
     # ``interior_pairs_for``
+    interior_by_rows = None  # each thread one whole row (``advance_interior_rows``: the loop along the row, which
+    # the CPU compiler vectorises) in place of the march (whose settings, interior_pairs to interior_prefetch, are
+    # then not used); None: ``interior_by_rows_for`` (on the CPU)
     interior_rows = None  # rows a thread of the march goes down; None: ``interior_rows`` (by device and precision)
     interior_ahead = None  # nodes a thread of the march loads ahead (1 to 3, ``march_kernel``); None:
     # ``interior_ahead_for`` (by device and precision)
@@ -898,13 +915,18 @@ class Solver:
         the blocks of ``_spare_sm`` where the launch would fill every SM (``record``: not launched, returned as a
         ``wp.Launch``)."""
         wp = self._wp
+        if self.interior_rows is not None and not 1 <= self.interior_rows <= 1024:
+            raise ValueError(f"Solver.interior_rows = {self.interior_rows}: allowed 1 to 1024 rows a thread, or "
+                             "None (the solver's choice)")
+        if self._by_rows():  # one whole row a thread
+            self.interior_blocks, self.interior_rows_used = (INTERIOR_BLOCK, 0), 1
+            with wp.ScopedDevice(self.device):
+                return wp.launch(self._march(), dim=j1 - j0, inputs=args + [j0, width, self._ctl, self._slot],
+                                 stream=stream, record_cmd=record)
         cpu = self.device.is_cpu
         long_rows = self.problem.numerics.precision == "float32" and not self.search_priority
         pairs = self._pairs()
         columns = -(-width // 2) if pairs else width  # threads a row of threads
-        if self.interior_rows is not None and not 1 <= self.interior_rows <= 1024:
-            raise ValueError(f"Solver.interior_rows = {self.interior_rows}: allowed 1 to 1024 rows a thread, or "
-                             "None (the solver's choice)")
         rows = self.interior_rows or interior_rows(cpu, j1 - j0, columns, long_rows, pairs)
         dim = [-(-(j1 - j0) // rows), columns]
         block_dim, max_blocks = INTERIOR_BLOCK, 0
@@ -925,8 +947,14 @@ class Solver:
 
     def _pairs(self) -> bool:
         """Whether the march goes two columns a thread (``interior_pairs``, on a grid of an even number of
-        columns)."""
-        return bool(self.interior_pairs) and self.grid.nx % 2 == 0
+        columns; not where the interior goes by rows, ``_by_rows``)."""
+        return bool(self.interior_pairs) and self.grid.nx % 2 == 0 and not self._by_rows()
+
+    def _by_rows(self) -> bool:
+        """Whether the interior goes one whole row a thread (``interior_by_rows``)."""
+        if self.interior_by_rows is None:
+            return interior_by_rows_for(self.device.is_cpu)
+        return bool(self.interior_by_rows)
 
     def _spare_sm(self) -> tuple[int, int]:
         """(threads per block, blocks) of an interior launch that leaves one SM free, or (256, 0) where none
@@ -955,6 +983,8 @@ class Solver:
     def _march(self):
         """The march's kernel (``march_kernel``): ``interior_ahead`` nodes ahead, at most ``interior_registers``,
         ``interior_prefetch`` rows fetched into L2 ahead."""
+        if self._by_rows():
+            return self._k_elasto.advance_interior_rows
         precision = self.problem.numerics.precision
         ahead = self.interior_ahead or interior_ahead_for(self.device.is_cpu, precision)
         prefetch = self.interior_prefetch

@@ -588,6 +588,31 @@ def march_pairs_kernel(precision: str, prefetch: int = 0):
     return wp.kernel(advance_interior_pairs, module="unique", enable_backward=False)
 
 
+@wp.kernel
+def advance_interior_rows(pu: wp.uint64, pw: wp.uint64, pu_prev: wp.uint64, pw_prev: wp.uint64, ny: int, nx: int,
+                          k2: Any, h: Any, dt2: Any, axisymmetric: int, layer_i: int, layer_j: int,
+                          layer_cells: Any, layer_gamma: Any, first_row: int, width: int,
+                          ctl: wp.array(dtype=wp.int32), slot: int):
+    # the CPU's interior update: thread t updates row first_row + t from column 2 over `width` columns, level
+    # n-1 -> n+1 in place (``interior_node``, the march's arithmetic). Along a row the values are contiguous and
+    # the loop is a plain counted `while`, which the CPU compiler vectorises (a `for` over `range` it does not:
+    # Warp's range iterator allows either sign of step, so the compiler finds no induction variable); the four
+    # arrays come as pointers with one shape, as the march's (``march_kernel``)
+    if skipped(ctl, slot):  # (a step after the device stopped)
+        return
+    j = first_row + wp.tid()
+    u = wp.array(ptr=pu, shape=(ny, nx), dtype=type(h))
+    w = wp.array(ptr=pw, shape=(ny, nx), dtype=type(h))
+    u_prev = wp.array(ptr=pu_prev, shape=(ny, nx), dtype=type(h))
+    w_prev = wp.array(ptr=pw_prev, shape=(ny, nx), dtype=type(h))
+    i = int(2)
+    end = 2 + width
+    while i < end:
+        interior_node(u, w, u_prev, w_prev, j, i, k2, h, dt2, axisymmetric, layer_i, layer_j, layer_cells,
+                      layer_gamma)
+        i += 1
+
+
 @wp.func
 def edge_node(k: int, rows: int, cols: int, ny: int, nx: int):
     # the k-th node of the box rows x cols outside the interior [2, ny-2) x [2, nx-2): the top rows 0, 1, the
