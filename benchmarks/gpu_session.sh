@@ -190,6 +190,15 @@
 #   bash benchmarks/gpu_session.sh s38-anatomy-here  the float64 step at 1e6 .. 4e6 taken apart (step_anatomy.py;
 #                                            s38-anatomy-base76: in .baseline76); s38-phases-here, s38-phases-base76:
 #                                            its search phase by phase (search_phases.py)
+#   bash benchmarks/gpu_session.sh s39-test  two variants of the condensed tail's chunk solves (surfaces.tail_chunks),
+#                                            each a commit reverted by the next: .pipelined (5581855, the next group's
+#                                            loads before this one's recurrence) and .prefetched (a46c0bd, the chunk's
+#                                            coefficient rows fetched into L2 first); their GPU tests (condensed tail)
+#   bash benchmarks/gpu_session.sh s39-anatomy  step_anatomy at 1e6 and 1.6e7, both precisions, in .baseline0 (0383326,
+#                                            the chunks before), .pipelined and .prefetched
+#   bash benchmarks/gpu_session.sh s39-step-a  the contact step at the defaults, 1e6 .. 1.6e7 points, both precisions,
+#                                            in the same three trees (s39-step-b: in the reverse order)
+#   (make each tree before the lease: mkdir .T && git archive SHA warpplate benchmarks tests | tar -x -C .T)
 #   bash benchmarks/gpu_session.sh runs6    where a whole run's time goes (run_profile.py: the sphere at 20, 40, 80 cells/H,
 #                                            graphs of several steps against one step a graph: captures, reads, checks)
 # (on the GPU host, warp importable: benchmarks/gpu_site.sh packs it into two upload parts; each part fits one 10-minute device call; .baseline is made here before the
@@ -746,6 +755,25 @@ axisymmetric and not random and not wide)" 16
         --scene contact --repeats 3 --min-block 0.1 --eager-up-to 0 --sizes 1e4 5e4 1e5 2e5 2.6e5 4e5 \
         --copy-mib 1024 --precision float32 float64 2>&1) | grep -v "^Module\|^Warp" \
         | tee -a "$out/bench-contact37-$part.log" | grep -E "^ +[0-9]" ;;
+    s39-test)  # the two chunk-solve variants' GPU tests: the condensed tail, CPU against GPU
+      for t in "$here/.pipelined" "$here/.prefetched"; do
+        (cd "$t" && PYTHONPATH=$PWD:${PYTHONPATH:-} timeout 280 python3 -m pytest -q -p no:cacheprovider \
+          tests/test_devices.py -rA -k "condensed_tail" 2>&1 | grep -v "^Module\|^Warp" | tail -8 \
+          | sed "s|^|$(basename "$t") |")
+      done | tee "$out/devices-s39.log" ;;
+    s39-anatomy)  # where the step's time goes (the body's chunks apart) in the three trees
+      for t in "$here/.baseline0" "$here/.pipelined" "$here/.prefetched"; do
+        (cd "$t" && PYTHONPATH=$PWD:${PYTHONPATH:-} timeout 200 python3 benchmarks/step_anatomy.py --device cuda \
+          --sizes 1e6 1.6e7 --precision float32 float64 2>&1 | grep -v "^Module\|^Warp" | sed "s|^|$(basename "$t") |")
+      done | tee -a "$out/anatomy39.log" ;;
+    s39-step-a|s39-step-b)  # the contact step at the defaults in the three trees, in turn (b: the reverse order)
+      trees=("$here/.baseline0" "$here/.pipelined" "$here/.prefetched")
+      [ "$part" = s39-step-b ] && trees=("$here/.prefetched" "$here/.pipelined" "$here/.baseline0")
+      for t in "${trees[@]}"; do
+        (cd "$t" && PYTHONPATH=$PWD:${PYTHONPATH:-} timeout 200 python3 benchmarks/bench_step.py --device cuda \
+          --scene contact --repeats 3 --min-block 0.1 --eager-up-to 0 --sizes 1e6 2e6 4e6 1.6e7 --copy-mib 1024 \
+          --precision float32 float64 2>&1 | grep -E "^ +[0-9]|GiB" | sed "s|^|$(basename "$t") |")
+      done | tee -a "$out/bench-contact39-$part.log" ;;
     runs6)
       timeout 150 python3 benchmarks/run_profile.py --device cuda --cells 20 40 80 --graph-steps many one 2>&1 \
         | grep -v "^Module\|^Warp" | tee "$out/run-profile6.log" | head -12 ;;
