@@ -174,7 +174,7 @@ def test_a_contact_run_two_columns_or_one_row_a_thread_equals_one_column():
     runs = []
     for pairs, by_rows in ((False, False), (True, False), (False, None)):
         s = Solver(p, g)
-        s.interior_pairs, s.interior_by_rows = pairs, by_rows
+        s.interior_pairs, s.interior_by_rows, s.cpu_split_points = pairs, by_rows, 0  # (threads from any box)
         run = run_contact(p, solver=s)[0]
         assert s._pairs() is pairs and s._by_rows() is (by_rows is None) and s.use_active_region
         runs.append((run, s.displacement()))

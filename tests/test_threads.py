@@ -204,3 +204,17 @@ def test_the_branch_order_check_sees_the_search_reading_row_two(monkeypatch):
     assert moved[0] >= moved[1] - 2
     assert [c.max_sigma_xx for c in moved[3]] != [c.max_sigma_xx for c in ref[3]]
     assert [c.force for c in moved[3]] == [c.force for c in ref[3]]
+
+
+def test_the_split_starts_at_cpu_split_points(monkeypatch):
+    """``Solver.row_blocks``: one row block a core from ``cpu_split_points`` points of the box on (None:
+    CPU_SPLIT_POINTS), one block below it; on a machine of one core, or one launch, one block always."""
+    monkeypatch.setattr(solver_module.os, "cpu_count", lambda: 2)
+    s = Solver(paper_case("sphere", "free", cells_per_h=24, t_end=0.5, device="cpu"))
+    split = solver_module.CPU_SPLIT_POINTS
+    assert s.cpu_split_points is None and s.grid.ny > 22
+    assert len(s.row_blocks(20, split // 20)) == 2 and len(s.row_blocks(20, split // 20 - 1)) == 1
+    s.cpu_split_points = 0
+    assert s.row_blocks(20, 10) == [(2, 11), (11, 20)]
+    monkeypatch.setattr(solver_module.os, "cpu_count", lambda: 1)
+    assert len(Solver(s.problem).row_blocks(20, split // 20)) == 1

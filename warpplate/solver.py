@@ -19,7 +19,12 @@ __all__ = ["Solver", "State", "BoundaryNotConverged", "stable_time_step", "spect
            "face_relaxation", "face_solve_for"]
 
 
-CPU_SPLIT_POINTS = 20000  # below this a single launch is faster than threads
+CPU_SPLIT_POINTS = 600_000  # from this many points of the step's box the CPU's interior is one row block a core from
+# parallel threads, below one launch in the step's graph (then several steps a graph): with the interior one row a
+# thread, vectorised, threads cost 1.1-2.1x a step of the contact scene from 2e4 to 1e5 points, were even at 2e5 and 5e5
+# and paid from 7e5 (0.79 / 0.96, float32 / float64) and 1e6 (0.78 / 0.79); whole runs to c1 t/H = 5 with the threshold
+# at 2e4, the march's value, were 1.04-1.81x slower (``benchmarks/cpu_split.py --sizes 2e4 5e4 1e5 2e5 5e5 1e6 --split
+# 2e4 never --runs 40 80``, docs/performance.md, eighteenth session)
 ACTIVE_MARGIN_CELLS = 24  # cells beyond c1 t that the active region keeps (the scheme's signal ahead of c1 t)
 ACTIVE_CHUNKS = 8  # the active region grows in steps of 1/8 of the grid (one captured graph per size)
 ACTIVE_MIN_POINTS = 20000  # below this the captures of the region's sizes cost more than the region saves
@@ -41,13 +46,13 @@ FACE_BODY_IN_BLOCK = 1024  # up to this many face nodes the one-block solve comp
 # few nodes per thread, one kernel fewer); wider faces get a launch of face_body_force over them first
 FACE_BLOCK = 256  # threads of the one block that solves the faces on CUDA (one thread on the CPU; a module is
 # compiled per block size, so it is fixed)
-# rows one thread of advance_interior marches down (``interior_rows``): on the CPU's march
-# (``Solver.interior_by_rows`` False; the CPU's own interior is one row a thread, ``interior_by_rows_for``; one
-# core runs the threads in turn) 8 keeps the rows a column touches in the caches (the interior at 1e7 points:
-# 101 / 99 ms against 143 / 202 ms with 16, float32 / float64, bench_step --scene contact); on CUDA 16 (the one
-# value measured on a GPU so far), halved while the launch would have fewer than INTERIOR_THREADS_CUDA threads, about one wave
-# of the H100 at the kernel's registers (132 SMs x 672 threads in float32): with 16 rows a grid of 1e4 points
-# has ~600 threads, each a chain of 16 dependent nodes (not yet measured on a GPU: benchmarks/interior_rows.py)
+# rows one thread of advance_interior marches down (``interior_rows``): on the CPU's march (``Solver.interior_by_rows``
+# False; the CPU's own interior is one row a thread, ``interior_by_rows_for``; one core runs the threads in turn) 8
+# keeps the rows a column touches in the caches (the interior at 1e7 points: 101 / 99 ms against 143 / 202 ms with 16,
+# float32 / float64, bench_step --scene contact); on CUDA 16 (the one value measured on a GPU so far), halved while the
+# launch would have fewer than INTERIOR_THREADS_CUDA threads, about one wave of the H100 at the kernel's registers (132
+# SMs x 672 threads in float32): with 16 rows a grid of 1e4 points has ~600 threads, each a chain of 16 dependent nodes
+# (not yet measured on a GPU: benchmarks/interior_rows.py)
 INTERIOR_ROWS_CPU = 8
 INTERIOR_ROWS_CUDA = 16
 INTERIOR_THREADS_CUDA = 1 << 16
@@ -426,6 +431,8 @@ class Solver:
     interior_pairs = "auto"  # the march two columns a thread, each row's two values one load
     # (``march_pairs_kernel``; grids of an even number of columns; one node ahead, no register cap); auto:
     # ``interior_pairs_for``
+    cpu_split_points = None  # the CPU: boxes of at least this many points split the interior into one row block a
+    # core, launched from parallel threads (``row_blocks``); None: CPU_SPLIT_POINTS
     interior_by_rows = None  # each thread one whole row (``advance_interior_rows``: the loop along the row, which
     # the CPU compiler vectorises) in place of the march (whose settings, interior_pairs to interior_prefetch, are
     # then not used); None: ``interior_by_rows_for`` (on the CPU)
@@ -612,11 +619,12 @@ class Solver:
     # -- the time step --------------------------------------------------------------------------------------
     def row_blocks(self, rows: int, cols: int) -> list[tuple[int, int]]:
         """The interior rows [2, min(rows, ny - 2)) of a box rows x cols, split into one block per core on the CPU
-        (one block on CUDA, or below CPU_SPLIT_POINTS points, where a single launch is faster)."""
+        (one block on CUDA, or below ``cpu_split_points`` points, where a single launch is faster)."""
         last = min(rows, self.grid.ny - 2)
         if last <= 2:
             return []
-        if self._threads > 1 and rows * cols >= CPU_SPLIT_POINTS:
+        split = CPU_SPLIT_POINTS if self.cpu_split_points is None else self.cpu_split_points
+        if self._threads > 1 and rows * cols >= split:
             edges = np.linspace(2, last, self._threads + 1).round().astype(int)
             return [(int(a), int(b)) for a, b in zip(edges[:-1], edges[1:])]
         return [(2, last)]
