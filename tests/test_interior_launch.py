@@ -220,3 +220,10 @@ def test_two_columns_a_thread_by_default_in_float32():
     own = solver(p32, even, None)  # the CPU's own: one row a thread, two columns or not
     assert own._by_rows() and not own._pairs() and own._march() is E.advance_interior_rows
     assert own.interior_pairs is True and Solver.interior_by_rows is None
+    import types
+
+    own.device = types.SimpleNamespace(is_cpu=False, is_cuda=True)  # (as a CUDA solver sees it)
+    assert not own._by_rows()  # None: the march
+    own.interior_by_rows = True
+    with pytest.raises(ValueError, match=r"Solver.interior_by_rows = True on .*: allowed on the CPU only"):
+        own._by_rows()

@@ -918,8 +918,8 @@ class Solver:
         return (min(rows, 2) + max(0, rows - max(2, ny - 2))) * cols + middle * per_row
 
     def _launch_rows(self, args, j0: int, j1: int, width: int, stream=None, record: bool = False):
-        """The interior update of rows [j0, j1) and ``width`` columns from column 2, each thread marching down
-        rows of a column (``advance_interior``); on the second stream of an ``overlapped`` step (``stream``) in
+        """The interior update of rows [j0, j1) and ``width`` columns from column 2, each thread one whole row
+        (``_by_rows``: the CPU's) or marching down rows of a column (``advance_interior``); on the second stream of an ``overlapped`` step (``stream``) in
         the blocks of ``_spare_sm`` where the launch would fill every SM (``record``: not launched, returned as a
         ``wp.Launch``)."""
         wp = self._wp
@@ -959,9 +959,13 @@ class Solver:
         return bool(self.interior_pairs) and self.grid.nx % 2 == 0 and not self._by_rows()
 
     def _by_rows(self) -> bool:
-        """Whether the interior goes one whole row a thread (``interior_by_rows``)."""
+        """Whether the interior goes one whole row a thread (``interior_by_rows``: the CPU's; refused on CUDA,
+        where its loads would not coalesce and the overlapped step's blocks are sized for the march)."""
         if self.interior_by_rows is None:
             return interior_by_rows_for(self.device.is_cpu)
+        if self.interior_by_rows and not self.device.is_cpu:
+            raise ValueError(f"Solver.interior_by_rows = {self.interior_by_rows!r} on {self.device}: allowed on the "
+                             "CPU only; on CUDA False or None (the march)")
         return bool(self.interior_by_rows)
 
     def _spare_sm(self) -> tuple[int, int]:
@@ -989,8 +993,9 @@ class Solver:
         return self._spare[kernel]
 
     def _march(self):
-        """The march's kernel (``march_kernel``): ``interior_ahead`` nodes ahead, at most ``interior_registers``,
-        ``interior_prefetch`` rows fetched into L2 ahead."""
+        """The interior's kernel: one row a thread (``advance_interior_rows``) where it goes by rows (``_by_rows``),
+        else the march (``march_kernel``, ``march_pairs_kernel``): ``interior_ahead`` nodes ahead, at most
+        ``interior_registers``, ``interior_prefetch`` rows fetched into L2 ahead."""
         if self._by_rows():
             return self._k_elasto.advance_interior_rows
         precision = self.problem.numerics.precision
