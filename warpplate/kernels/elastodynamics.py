@@ -362,14 +362,26 @@ def interior_update(ua: Any, ub: Any, uc_: Any, wa: Any, wb: Any, wc_: Any,
 @wp.func
 def interior_node(u: wp.array2d(dtype=Any), w: wp.array2d(dtype=Any), u_prev: wp.array2d(dtype=Any),
                   w_prev: wp.array2d(dtype=Any), j: int, i: int, k2: Any, h: Any, dt2: Any, axisymmetric: int,
-                  layer_i: int, layer_j: int, layer_cells: Any, layer_gamma: Any):
-    # one interior node, level n-1 -> n+1 in place: advance_interior's update of a node without the march
+                  layer_i: int, layer_j: int, layer_cells: Any, layer_gamma: Any, damped: int):
+    # one interior node, level n-1 -> n+1 in place: advance_interior's update of a node without the march.
+    # damped = 0 (a constant at the call): the caller knows the node to lie outside the absorbing layer, where
+    # its damping is zero (layer_damping), and the leapfrog's undamped branch is all that is compiled
     ua, ub, uc_, wa, wb, wc_ = row_values(u, w, j - 1, i)
     um, uc, up, wm, wc, wq = row_values(u, w, j, i)
     da, db, dc, ea, eb, ec = row_values(u, w, j + 1, i)
-    u_new, w_new = interior_update(ua, ub, uc_, wa, wb, wc_, um, uc, up, wm, wc, wq, da, db, dc, ea, eb, ec,
-                                   u_prev[j, i], w_prev[j, i], j, i, k2, h, dt2, axisymmetric, layer_i, layer_j,
-                                   layer_cells, layer_gamma)
+    uo = u_prev[j, i]
+    wo = w_prev[j, i]
+    u_new = uo
+    w_new = wo
+    if damped == 1:
+        u_new, w_new = interior_update(ua, ub, uc_, wa, wb, wc_, um, uc, up, wm, wc, wq, da, db, dc, ea, eb, ec,
+                                       uo, wo, j, i, k2, h, dt2, axisymmetric, layer_i, layer_j, layer_cells,
+                                       layer_gamma)
+    else:
+        au, aw = interior_acceleration(ua, ub, uc_, wa, wb, wc_, um, uc, up, wm, wc, wq, da, db, dc, ea, eb, ec,
+                                       i, k2, h, axisymmetric)
+        u_new = leapfrog(uc, uo, au, dt2, h.dtype(0.0))
+        w_new = leapfrog(wc, wo, aw, dt2, h.dtype(0.0))
     u_prev[j, i] = u_new
     w_prev[j, i] = w_new
 
@@ -595,9 +607,10 @@ def advance_interior_rows(pu: wp.uint64, pw: wp.uint64, pu_prev: wp.uint64, pw_p
                           ctl: wp.array(dtype=wp.int32), slot: int):
     # the CPU's interior update: thread t updates row first_row + t from column 2 over `width` columns, level
     # n-1 -> n+1 in place (``interior_node``, the march's arithmetic). Along a row the values are contiguous and
-    # the loop is a plain counted `while`, which the CPU compiler vectorises (a `for` over `range` it does not:
-    # Warp's range iterator allows either sign of step, so the compiler finds no induction variable); the four
-    # arrays come as pointers with one shape, as the march's (``march_kernel``)
+    # each loop is a plain counted `while`, which the CPU compiler vectorises (a `for` over `range` it does not:
+    # Warp's range iterator allows either sign of step, so the compiler finds no induction variable): first the
+    # columns before the absorbing layer (i < layer_i on rows j < layer_j: no damping, none computed), then the
+    # rest. The four arrays come as pointers with one shape, as the march's (``march_kernel``)
     if skipped(ctl, slot):  # (a step after the device stopped)
         return
     j = first_row + wp.tid()
@@ -607,9 +620,16 @@ def advance_interior_rows(pu: wp.uint64, pw: wp.uint64, pu_prev: wp.uint64, pw_p
     w_prev = wp.array(ptr=pw_prev, shape=(ny, nx), dtype=type(h))
     i = int(2)
     end = 2 + width
+    free = i  # the end of the undamped columns
+    if j < layer_j:
+        free = wp.max(i, wp.min(end, layer_i))
+    while i < free:
+        interior_node(u, w, u_prev, w_prev, j, i, k2, h, dt2, axisymmetric, layer_i, layer_j, layer_cells,
+                      layer_gamma, 0)
+        i += 1
     while i < end:
         interior_node(u, w, u_prev, w_prev, j, i, k2, h, dt2, axisymmetric, layer_i, layer_j, layer_cells,
-                      layer_gamma)
+                      layer_gamma, 1)
         i += 1
 
 
@@ -709,7 +729,7 @@ def advance_edges(
     k = wp.tid()
     if k >= edges:
         interior_node(u, w, u_prev, w_prev, 2, 2 + k - edges, k2, h, dt2, axisymmetric, layer_i, layer_j,
-                      layer_cells, layer_gamma)
+                      layer_cells, layer_gamma, 1)
         return
     j, i = edge_node(k, rows, cols, ny, nx)
     if is_fixed(j, i, ny, nx, mirror, bottom_free):
