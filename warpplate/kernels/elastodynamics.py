@@ -695,6 +695,30 @@ def stencil_row(u: wp.array2d(dtype=Any), w: wp.array2d(dtype=Any), stencil: wp.
     return au, aw
 
 
+@wp.func
+def edge_update(u: wp.array2d(dtype=Any), w: wp.array2d(dtype=Any), u_prev: wp.array2d(dtype=Any),
+                w_prev: wp.array2d(dtype=Any), stencil: wp.array2d(dtype=Any), dt2: Any, mirror: int,
+                bottom_free: int, layer_i: int, layer_j: int, layer_cells: Any, layer_gamma: Any, j: int, i: int):
+    # edge node (j, i), level n-1 -> n+1 in place: a = F / m from the probed 3 x 3 stencil of the general force
+    # (faces, axis, edges); the massless faces get an extrapolated first guess
+    ny = u.shape[0]
+    nx = u.shape[1]
+    if is_fixed(j, i, ny, nx, mirror, bottom_free):
+        return
+    if j == 0 or (j == ny - 1 and bottom_free == 1):
+        # massless face: extrapolated first guess, solved by the surface sweeps
+        u_prev[j, i] = dt2.dtype(2.0) * u[j, i] - u_prev[j, i]
+        w_prev[j, i] = dt2.dtype(2.0) * w[j, i] - w_prev[j, i]
+        return
+    s = edge_index(j, i, ny, nx)
+    au, aw = stencil_row(u, w, stencil, s, j, i, -1)
+    bu, bw = stencil_row(u, w, stencil, s, j, i, 0)
+    cu, cw = stencil_row(u, w, stencil, s, j, i, 1)
+    g = layer_damping(j, i, layer_i, layer_j, layer_cells, layer_gamma)
+    u_prev[j, i] = leapfrog(u[j, i], u_prev[j, i], au + bu + cu, dt2, g)
+    w_prev[j, i] = leapfrog(w[j, i], w_prev[j, i], aw + bw + cw, dt2, g)
+
+
 @wp.kernel
 def advance_edges(
     u: wp.array2d(dtype=Any),
@@ -712,40 +736,62 @@ def advance_edges(
     rows: int,
     cols: int,
     edges: int,
+    first: int,
     k2: Any,
     h: Any,
     axisymmetric: int,
     ctl: wp.array(dtype=wp.int32),
     slot: int,
 ):
-    # the `edges` nodes of the box rows x cols that advance_interior does not update (``edge_node``): a = F / m
-    # from the probed 3 x 3 stencil of the general force (faces, axis, edges); the massless faces get an
-    # extrapolated first guess. Threads from `edges` on: row 2 from column 2 (``interior_node``; a two-stream
-    # step, Solver.overlapped, whose face stress reads row 2)
+    # the `edges` nodes of the box rows x cols that advance_interior does not update (``edge_node``), from node
+    # `first` on (``edge_update``; before it: advance_edge_rows, the CPU's). Threads from `edges` on: row 2 from
+    # column 2 (``interior_node``; a two-stream step, Solver.overlapped, whose face stress reads row 2)
     if skipped(ctl, slot):
         return
-    ny = u.shape[0]
-    nx = u.shape[1]
-    k = wp.tid()
+    k = first + wp.tid()
     if k >= edges:
         interior_node(u, w, u_prev, w_prev, 2, 2 + k - edges, k2, h, dt2, axisymmetric, layer_i, layer_j,
                       layer_cells, layer_gamma, 1)
         return
-    j, i = edge_node(k, rows, cols, ny, nx)
-    if is_fixed(j, i, ny, nx, mirror, bottom_free):
+    j, i = edge_node(k, rows, cols, u.shape[0], u.shape[1])
+    edge_update(u, w, u_prev, w_prev, stencil, dt2, mirror, bottom_free, layer_i, layer_j, layer_cells,
+                layer_gamma, j, i)
+
+
+@wp.kernel
+def advance_edge_rows(
+    u: wp.array2d(dtype=Any),
+    w: wp.array2d(dtype=Any),
+    u_prev: wp.array2d(dtype=Any),
+    w_prev: wp.array2d(dtype=Any),
+    stencil: wp.array2d(dtype=Any),
+    dt2: Any,
+    mirror: int,
+    bottom_free: int,
+    layer_i: int,
+    layer_j: int,
+    layer_cells: Any,
+    layer_gamma: Any,
+    rows: int,
+    cols: int,
+    ctl: wp.array(dtype=wp.int32),
+    slot: int,
+):
+    # the CPU's update of the box's whole edge rows (the top rows 0, 1 and the bottom rows from ny - 2: the first
+    # nodes of ``edge_node``'s order), one row a thread along its `cols` nodes (``edge_update``): one thread's
+    # loop where advance_edges would run a thread a node (its index arithmetic and the launch's per-thread work)
+    if skipped(ctl, slot):
         return
-    if j == 0 or (j == ny - 1 and bottom_free == 1):
-        # massless face: extrapolated first guess, solved by the surface sweeps
-        u_prev[j, i] = dt2.dtype(2.0) * u[j, i] - u_prev[j, i]
-        w_prev[j, i] = dt2.dtype(2.0) * w[j, i] - w_prev[j, i]
-        return
-    s = edge_index(j, i, ny, nx)
-    au, aw = stencil_row(u, w, stencil, s, j, i, -1)
-    bu, bw = stencil_row(u, w, stencil, s, j, i, 0)
-    cu, cw = stencil_row(u, w, stencil, s, j, i, 1)
-    g = layer_damping(j, i, layer_i, layer_j, layer_cells, layer_gamma)
-    u_prev[j, i] = leapfrog(u[j, i], u_prev[j, i], au + bu + cu, dt2, g)
-    w_prev[j, i] = leapfrog(w[j, i], w_prev[j, i], aw + bw + cw, dt2, g)
+    t = wp.tid()
+    top = wp.min(rows, 2)
+    j = t
+    if t >= top:
+        j = wp.max(2, u.shape[0] - 2) + t - top
+    i = int(0)
+    while i < cols:
+        edge_update(u, w, u_prev, w_prev, stencil, dt2, mirror, bottom_free, layer_i, layer_j, layer_cells,
+                    layer_gamma, j, i)
+        i += 1
 
 
 @wp.kernel
