@@ -29,7 +29,7 @@ def test_row_blocks_are_bitwise_equal_to_one_launch(monkeypatch, by_rows):
     assert blocks1 == 1 and blocks3 == 3
     assert not recorded1 and len(recorded3) >= 2  # (both parities of the level arrays)
     for edges, rows, far in recorded3.values():  # the edges, three row blocks and no far-field edges
-        assert edges is not None and len(rows) == 3 and far == []
+        assert edges and len(rows) == 3 and far == []
     assert np.array_equal(u1, u3) and np.array_equal(w1, w3) and f1 == f3
 
 

@@ -853,8 +853,8 @@ class Solver:
         if width > 0 and len(blocks) > 1:  # CPU threads: the row blocks from the pool, the edges from here
             edges, row_launches, far = self._cpu_launches(rows, cols, width, blocks)
             futures = [_cpu_pool().submit(launch.launch) for launch in row_launches]
-            if edges is not None:
-                edges.launch()
+            for launch in edges:
+                launch.launch()
             for f in futures:
                 f.result()
             for launch in far:
@@ -880,8 +880,8 @@ class Solver:
         return min(cols, self.grid.nx - 2) - 2
 
     def _cpu_launches(self, rows: int, cols: int, width: int, blocks) -> tuple:
-        """The launches of a threaded CPU interior update: the edges' (None if the box has no edge nodes), one
-        per row block, and the far-field edges' (``_launch_far_field``), recorded once for each level parity, box
+        """The launches of a threaded CPU interior update: the edges' (``_launch_edges``), one per row block, and
+        the far-field edges' (``_launch_far_field``), recorded once for each level parity, box
         and dt (``wp.launch(record_cmd=True)``) and replayed: a replay costs ~5 us of Python where a launch of
         these generic kernels costs ~70 us (their argument types inferred and packed each time), which a step
         paid per launch, in part under the GIL."""
@@ -897,21 +897,26 @@ class Solver:
                                    self._launch_far_field(record=True))
         return self._recorded[key]
 
-    def _launch_edges(self, rows: int, cols: int, row_two: int, record: bool = False):
-        """``advance_edges`` over the box's edge nodes (where the interior goes by rows, the CPU's, ``_by_rows``: the
-        whole edge rows one row a thread), and the first ``row_two`` nodes of row 2 from column 2 (``record``: not
-        launched, returned as a ``wp.Launch``, or None where there is nothing to launch)."""
-        s = self.state
+    def _launch_edges(self, rows: int, cols: int, row_two: int, record: bool = False) -> list:
+        """The box's edge nodes, and the first ``row_two`` nodes of row 2 from column 2: ``advance_edges`` a node
+        a thread, where the interior goes by rows (the CPU's, ``_by_rows``) after ``advance_edge_rows`` over the
+        whole edge rows (``record``: not launched, returned as ``wp.Launch``es; the launches, none where there is
+        nothing to launch)."""
+        s, wp = self.state, self._wp
         edges = self._edge_nodes(rows, cols)
-        whole = self._edge_rows(rows) if self._by_rows() else 0
-        threads = whole + edges - whole * cols + row_two
-        if threads:
-            return self._wp.launch(self._k_elasto.advance_edges, dim=threads,
-                                   inputs=[s.u, s.w, s.u_prev, s.w_prev, self._stencil, self._dt2, self._flags[1],
-                                           self._bottom_free, *self._layer, rows, cols, edges, whole, self._k2,
-                                           self._h, self._flags[0], self._ctl, self._slot], device=self.device,
-                                   record_cmd=record)
-        return None
+        common = [s.u, s.w, s.u_prev, s.w_prev, self._stencil, self._dt2, self._flags[1], self._bottom_free,
+                  *self._layer, rows, cols]
+        launches, first = [], 0
+        if self._by_rows() and self._edge_rows(rows):
+            launches.append(wp.launch(self._k_elasto.advance_edge_rows, dim=self._edge_rows(rows),
+                                      inputs=common + [self._ctl, self._slot], device=self.device,
+                                      record_cmd=record))
+            first = self._edge_rows(rows) * cols
+        if edges - first + row_two:
+            launches.append(wp.launch(self._k_elasto.advance_edges, dim=edges - first + row_two,
+                                      inputs=common + [edges, first, self._k2, self._h, self._flags[0], self._ctl,
+                                                       self._slot], device=self.device, record_cmd=record))
+        return launches
 
     def _edge_rows(self, rows: int) -> int:
         """The whole rows of a box ``rows`` deep outside the interior: its top rows 0, 1 and those from ny - 2."""

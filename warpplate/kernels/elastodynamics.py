@@ -736,43 +736,62 @@ def advance_edges(
     rows: int,
     cols: int,
     edges: int,
-    whole_rows: int,
+    first: int,
     k2: Any,
     h: Any,
     axisymmetric: int,
     ctl: wp.array(dtype=wp.int32),
     slot: int,
 ):
-    # the `edges` nodes of the box rows x cols that advance_interior does not update (``edge_node``'s order;
-    # ``edge_update``). The first `whole_rows` threads take the first whole rows of that order (the top rows 0, 1,
-    # then the bottom rows from ny - 2) one row a thread, a loop along it (the CPU's: a thread a node costs its
-    # index arithmetic and the launch's per-thread work; 0 on CUDA), the threads after a node each. Threads past
-    # the edge nodes: row 2 from column 2 (``interior_node``; a two-stream step, Solver.overlapped, whose face
-    # stress reads row 2)
+    # the `edges` nodes of the box rows x cols that advance_interior does not update (``edge_node``), from node
+    # `first` on (``edge_update``; before it: advance_edge_rows, the CPU's). Threads from `edges` on: row 2 from
+    # column 2 (``interior_node``; a two-stream step, Solver.overlapped, whose face stress reads row 2)
     if skipped(ctl, slot):
         return
-    ny = u.shape[0]
-    nx = u.shape[1]
-    t = wp.tid()
-    if t < whole_rows:
-        top = wp.min(rows, 2)
-        j = t
-        if t >= top:
-            j = wp.max(2, ny - 2) + t - top
-        i = int(0)
-        while i < cols:
-            edge_update(u, w, u_prev, w_prev, stencil, dt2, mirror, bottom_free, layer_i, layer_j, layer_cells,
-                        layer_gamma, j, i)
-            i += 1
-        return
-    k = whole_rows * cols + t - whole_rows
+    k = first + wp.tid()
     if k >= edges:
         interior_node(u, w, u_prev, w_prev, 2, 2 + k - edges, k2, h, dt2, axisymmetric, layer_i, layer_j,
                       layer_cells, layer_gamma, 1)
         return
-    j, i = edge_node(k, rows, cols, ny, nx)
+    j, i = edge_node(k, rows, cols, u.shape[0], u.shape[1])
     edge_update(u, w, u_prev, w_prev, stencil, dt2, mirror, bottom_free, layer_i, layer_j, layer_cells,
                 layer_gamma, j, i)
+
+
+@wp.kernel
+def advance_edge_rows(
+    u: wp.array2d(dtype=Any),
+    w: wp.array2d(dtype=Any),
+    u_prev: wp.array2d(dtype=Any),
+    w_prev: wp.array2d(dtype=Any),
+    stencil: wp.array2d(dtype=Any),
+    dt2: Any,
+    mirror: int,
+    bottom_free: int,
+    layer_i: int,
+    layer_j: int,
+    layer_cells: Any,
+    layer_gamma: Any,
+    rows: int,
+    cols: int,
+    ctl: wp.array(dtype=wp.int32),
+    slot: int,
+):
+    # the CPU's update of the box's whole edge rows (the top rows 0, 1 and the bottom rows from ny - 2: the first
+    # nodes of ``edge_node``'s order), one row a thread along its `cols` nodes (``edge_update``): one thread's
+    # loop where advance_edges would run a thread a node (its index arithmetic and the launch's per-thread work)
+    if skipped(ctl, slot):
+        return
+    t = wp.tid()
+    top = wp.min(rows, 2)
+    j = t
+    if t >= top:
+        j = wp.max(2, u.shape[0] - 2) + t - top
+    i = int(0)
+    while i < cols:
+        edge_update(u, w, u_prev, w_prev, stencil, dt2, mirror, bottom_free, layer_i, layer_j, layer_cells,
+                    layer_gamma, j, i)
+        i += 1
 
 
 @wp.kernel
