@@ -13,6 +13,12 @@ the first tree.
 
     mkdir .baseline && git archive REV warpplate benchmarks | tar -x -C .baseline
     python benchmarks/cpu_interior.py --trees .baseline . --sizes 1e5 1e6 --rounds 5
+
+``--remarks`` instead builds this tree's CPU kernels of the interior and the edges once more, in a fresh kernel
+cache with clang's loop-vectorizer remarks on (``wp.config.cpu_compiler_flags``), and prints for each loop of
+those kernels whether it was vectorised, at what width, or why not:
+
+    python benchmarks/cpu_interior.py --remarks
 """
 
 import argparse
@@ -44,6 +50,61 @@ def child(size: float, precision: str, launches: int) -> float:
     return statistics.median(times)
 
 
+REMARKS = " -Rpass=loop-vectorize -Rpass-missed=loop-vectorize -Rpass-analysis=loop-vectorize"
+KERNELS = ("advance_interior_rows", "advance_edge_rows", "advance_edges")  # (the loops --remarks reports)
+
+
+def child_remarks() -> None:
+    """Build (in this process's fresh cache) the CPU Solver's interior and edge kernels in both precisions, with
+    clang's remarks on; they go to this process's stderr."""
+    import dataclasses
+
+    import warp as wp
+
+    wp.config.cpu_compiler_flags = (wp.config.cpu_compiler_flags or "-march=native") + REMARKS
+    sys.path.insert(0, os.getcwd())
+    from warpplate.scenes import paper_case
+    from warpplate.solver import Solver
+
+    for precision in ("float32", "float64"):
+        p = paper_case("cone", "halfspace", cells_per_h=10, t_end=0.1, device="cpu")
+        s = Solver(dataclasses.replace(p, numerics=dataclasses.replace(p.numerics, precision=precision)))
+        s.advance_interior()
+
+
+def remarks() -> list[tuple[str, str, str]]:
+    """(kernel, its field type, remark) for each loop of KERNELS: clang's remark at the loop's line of the generated
+    source, with the analysis remark before it (the reason a loop was not vectorised)."""
+    import re
+    import tempfile
+
+    with tempfile.TemporaryDirectory() as cache:
+        out = subprocess.run([sys.executable, os.path.abspath(__file__), "--child-remarks"], cwd=HERE,
+                             capture_output=True, text=True, check=True,
+                             env={**os.environ, "WARP_CACHE_PATH": cache, "PYTHONPATH": HERE})
+        sources = {}
+        rows, reason = [], ""
+        for line in out.stderr.splitlines():
+            m = re.match(r"(\S+\.cpp):(\d+):\d+: remark: (.*?) \[-Rpass", line)
+            if m is None:
+                m2 = re.search(r"remark: (loop not vectorized: .*?) \[-Rpass-analysis", line)
+                reason = m2[1] if m2 else reason
+                continue
+            path, at, text = re.sub(r"_p\d+_t\d+(?=/)", "", m[1]), int(m[2]), m[3]  # (the build's folder, renamed)
+            if path not in sources:
+                sources[path] = open(path).read().splitlines()
+            lines = sources[path]
+            start = next((k for k in range(at - 1, -1, -1) if "_cpu_kernel_forward(" in lines[k]), None)
+            name = re.search(r"void (\w+?)_[0-9a-f]{8}_cpu_kernel_forward", lines[start]) if start else None
+            if name and name[1] in KERNELS and ("vectorized loop" in text or "not vectorized" in text):
+                args = "\n".join(lines[start:at])  # (its argument vars: the field type of dt2)
+                dtype = "float64" if re.search(r"wp::float64 var_dt2 = _wp_args", args) else "float32"
+                rows.append((name[1], dtype, text if "not vectorized" not in text or not reason
+                             else f"{text}: {reason.removeprefix('loop not vectorized: ')}"))
+            reason = ""
+    return sorted(set(rows))
+
+
 def main(argv=None) -> int:
     p = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     p.add_argument("--trees", nargs="+", default=["."], help="trees to time side by side (default: this one)")
@@ -51,8 +112,19 @@ def main(argv=None) -> int:
     p.add_argument("--precision", nargs="+", choices=("float32", "float64"), default=["float32", "float64"])
     p.add_argument("--launches", type=int, default=40, help="launches a process times (median; default 40)")
     p.add_argument("--rounds", type=int, default=3, help="processes a tree and case, alternating (default 3)")
+    p.add_argument("--remarks", action="store_true", help="clang's vectorizer remarks on this tree's interior and "
+                   "edge kernels (a fresh build), instead of timings")
     p.add_argument("--child", nargs=3, metavar=("SIZE", "PRECISION", "LAUNCHES"), help=argparse.SUPPRESS)
+    p.add_argument("--child-remarks", action="store_true", help=argparse.SUPPRESS)
     a = p.parse_args(argv)
+    if a.child_remarks:
+        child_remarks()
+        return 0
+    if a.remarks:
+        print("clang's loop-vectorizer remarks on the CPU's interior and edge kernels (a fresh build of this tree):")
+        for kernel, dtype, text in remarks():
+            print(f"  {kernel:<22} {dtype:<8} {text}")
+        return 0
     if a.child:
         print(json.dumps(child(float(a.child[0]), a.child[1], int(a.child[2]))))
         return 0

@@ -115,14 +115,14 @@ def interior_ahead_for(cpu: bool, precision: str) -> int:
 
 
 def interior_by_rows_for(cpu: bool) -> bool:
-    """``Solver.interior_by_rows`` for None: on the CPU, where the compiler vectorises the loop along a row (on
-    this 2-core AMD EPYC, AVX-512: 16 float32 or 8 float64 nodes an instruction, by clang's remarks) and not a
-    march down a column. The contact step's batch of 64 steps (``bench_step.py --device cpu --scene contact --sizes
-    1e4 1e5 1e6 1e7 --interior rows march pairs``, docs/performance.md, eighteenth session), a step: 48.3
-    against 146.1 us at 1e4 points and 16.1 against 133.7 ms at 1e7 in float32 (against two columns a thread,
-    the default it replaced), 103.9 against 235.9 us and 26.5 against 207.8 ms in float64 (against the march);
-    bit for bit the march's field (tests/test_interior_launch.py). Not on CUDA, where a warp's threads must take
-    neighbouring columns for their loads to coalesce."""
+    """``Solver.interior_by_rows`` for None: on the CPU, where the compiler vectorises the loop along a row (on this
+    2-core AMD EPYC, AVX-512: 16 float32 or 8 float64 nodes an instruction, ``benchmarks/cpu_interior.py
+    --remarks``) and not a march down a column. The contact step's batch of 64 steps (``bench_step.py --device cpu
+    --scene contact --sizes 1e4 1e5 1e6 1e7 --interior rows march pairs``, docs/performance.md, eighteenth session),
+    a step: 48.3 against 146.1 us at 1e4 points and 16.1 against 133.7 ms at 1e7 in float32 (against two columns a
+    thread, the default it replaced), 103.9 against 235.9 us and 26.5 against 207.8 ms in float64 (against the
+    march); bit for bit the march's field (tests/test_interior_launch.py). Not on CUDA, where a warp's threads must
+    take neighbouring columns for their loads to coalesce."""
     return cpu
 
 
@@ -906,12 +906,13 @@ class Solver:
         edges = self._edge_nodes(rows, cols)
         common = [s.u, s.w, s.u_prev, s.w_prev, self._stencil, self._dt2, self._flags[1], self._bottom_free,
                   *self._layer, rows, cols]
-        launches, first = [], 0
-        if self._by_rows() and self._edge_rows(rows):
-            launches.append(wp.launch(self._k_elasto.advance_edge_rows, dim=self._edge_rows(rows),
+        launches = []
+        whole = self._edge_rows(rows) if self._by_rows() else 0
+        if whole:
+            launches.append(wp.launch(self._k_elasto.advance_edge_rows, dim=whole,
                                       inputs=common + [self._ctl, self._slot], device=self.device,
                                       record_cmd=record))
-            first = self._edge_rows(rows) * cols
+        first = whole * cols
         if edges - first + row_two:
             launches.append(wp.launch(self._k_elasto.advance_edges, dim=edges - first + row_two,
                                       inputs=common + [edges, first, self._k2, self._h, self._flags[0], self._ctl,
