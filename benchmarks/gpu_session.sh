@@ -191,14 +191,21 @@
 #                                            s38-anatomy-base76: in .baseline76); s38-phases-here, s38-phases-base76:
 #                                            its search phase by phase (search_phases.py)
 #   bash benchmarks/gpu_session.sh s39-test  two variants of the condensed tail's chunk solves (surfaces.tail_chunks),
-#                                            each a commit reverted by the next: .pipelined (5581855, the next group's
-#                                            loads before this one's recurrence) and .prefetched (a46c0bd, the chunk's
-#                                            coefficient rows fetched into L2 first); their GPU tests (condensed tail)
-#   bash benchmarks/gpu_session.sh s39-anatomy  step_anatomy at 1e6 and 1.6e7, both precisions, in .baseline0 (0383326,
-#                                            the chunks before), .pipelined and .prefetched
-#   bash benchmarks/gpu_session.sh s39-step-a  the contact step at the defaults, 1e6 .. 1.6e7 points, both precisions,
-#                                            in the same three trees (s39-step-b: in the reverse order)
-#   (make each tree before the lease: mkdir .T && git archive SHA warpplate benchmarks tests | tar -x -C .T)
+#                                            each this tree with one commit's surfaces.py: .pipelined (5581855, the next
+#                                            group's loads before this one's recurrence) and .prefetched (a46c0bd, the
+#                                            chunk's coefficient rows fetched into L2 first); their GPU tests (condensed tail)
+#   bash benchmarks/gpu_session.sh s39-anatomy  step_anatomy at 1e6 and 1.6e7, both precisions, here, in .pipelined and
+#                                            .prefetched
+#   bash benchmarks/gpu_session.sh s39-step-a  the contact step at the defaults, 1e6, 4e6, 1.6e7 points, both
+#                                            precisions, in the same three trees (s39-step-b: in the reverse order)
+#   (make each tree before the lease: mkdir .T && git archive HEAD warpplate benchmarks tests | tar -x -C .T, then
+#    git diff SHA~1 SHA -- warpplate/kernels/surfaces.py | (cd .T && patch -p1))
+#   bash benchmarks/gpu_session.sh s40-devices  every CPU-against-GPU test (tests/test_devices.py) of this tree
+#   bash benchmarks/gpu_session.sh s40-overlap  float32 at 1.6e7 and 2.2e7: --overlap on spare priority x --fork
+#                                            search start x --interior auto pairsr4
+#   bash benchmarks/gpu_session.sh s40-rows  the chain at the higher priority forked at the start, the interior's
+#                                            rows a thread 3 to 8 (float32, 8e6 .. 2.2e7) and 4 to 16 (float64), then
+#                                            the defaults
 #   bash benchmarks/gpu_session.sh runs6    where a whole run's time goes (run_profile.py: the sphere at 20, 40, 80 cells/H,
 #                                            graphs of several steps against one step a graph: captures, reads, checks)
 # (on the GPU host, warp importable: benchmarks/gpu_site.sh packs it into two upload parts; each part fits one 10-minute device call; .baseline is made here before the
@@ -762,18 +769,43 @@ axisymmetric and not random and not wide)" 16
           | sed "s|^|$(basename "$t") |")
       done | tee "$out/devices-s39.log" ;;
     s39-anatomy)  # where the step's time goes (the body's chunks apart) in the three trees
-      for t in "$here/.baseline0" "$here/.pipelined" "$here/.prefetched"; do
+      for t in "$here" "$here/.pipelined" "$here/.prefetched"; do
         (cd "$t" && PYTHONPATH=$PWD:${PYTHONPATH:-} timeout 200 python3 benchmarks/step_anatomy.py --device cuda \
           --sizes 1e6 1.6e7 --precision float32 float64 2>&1 | grep -v "^Module\|^Warp" | sed "s|^|$(basename "$t") |")
       done | tee -a "$out/anatomy39.log" ;;
     s39-step-a|s39-step-b)  # the contact step at the defaults in the three trees, in turn (b: the reverse order)
-      trees=("$here/.baseline0" "$here/.pipelined" "$here/.prefetched")
-      [ "$part" = s39-step-b ] && trees=("$here/.prefetched" "$here/.pipelined" "$here/.baseline0")
+      trees=("$here" "$here/.pipelined" "$here/.prefetched")
+      [ "$part" = s39-step-b ] && trees=("$here/.prefetched" "$here/.pipelined" "$here")
       for t in "${trees[@]}"; do
         (cd "$t" && PYTHONPATH=$PWD:${PYTHONPATH:-} timeout 200 python3 benchmarks/bench_step.py --device cuda \
-          --scene contact --repeats 3 --min-block 0.1 --eager-up-to 0 --sizes 1e6 2e6 4e6 1.6e7 --copy-mib 1024 \
+          --scene contact --repeats 3 --min-block 0.1 --eager-up-to 0 --sizes 1e6 4e6 1.6e7 --copy-mib 1024 \
           --precision float32 float64 2>&1 | grep -E "^ +[0-9]|GiB" | sed "s|^|$(basename "$t") |")
       done | tee -a "$out/bench-contact39-$part.log" ;;
+    s40-devices)  # every CPU-against-GPU test of this tree (the eighteenth session changed the kernels the GPU
+      # shares with the CPU's rows: interior_node's damped columns, advance_edges' first node)
+      timeout 430 python3 -m pytest -q -p no:cacheprovider tests/test_devices.py -rA 2>&1 \
+        | grep -v "^Module\|^Warp" | tee "$out/devices-s40.log" | tail -8 ;;
+    s40-overlap)  # float32 at 1.6e7 and 2.2e7 points, where the 70% target is not met: the interior over every SM
+      # (on), leaving one free (spare) or under the chain at the higher priority, forked at the search or the start,
+      # the solver's rows and 4 a thread (shorter blocks, for the chain's kernels waiting among them)
+      timeout 400 python3 benchmarks/bench_step.py --device cuda --scene contact --repeats 3 --min-block 0.1 \
+        --eager-up-to 0 --sizes 1.6e7 2.2e7 --copy-mib 1024 --precision float32 --overlap on spare priority \
+        --fork search start --interior auto pairsr4 2>&1 | grep -v "^Module\|^Warp" \
+        | tee "$out/bench-contact40-overlap.log" | grep -E "^ +[0-9]|GiB" ;;
+    s40-rows)  # the chain at the higher priority, forked at the start, with the interior's blocks shorter: float32
+      # two columns a thread 3, 4, 6 and the solver's 8 rows a thread from 8e6 to 2.2e7 points, float64's march 4,
+      # 8 and its 16 at 1.6e7 and 2.5e7 (the solver's defaults beside: --overlap auto, the fork auto)
+      timeout 250 python3 benchmarks/bench_step.py --device cuda --scene contact --repeats 3 --min-block 0.1 \
+        --eager-up-to 0 --sizes 8e6 1.6e7 2.2e7 --copy-mib 1024 --precision float32 --overlap priority \
+        --fork start --interior pairsr3 pairsr4 pairsr6 pairs 2>&1 | grep -v "^Module\|^Warp" \
+        | tee "$out/bench-contact40-rows.log" | grep -E "^ +[0-9]|GiB"
+      timeout 250 python3 benchmarks/bench_step.py --device cuda --scene contact --repeats 3 --min-block 0.1 \
+        --eager-up-to 0 --sizes 1.6e7 2.5e7 --copy-mib 1024 --precision float64 --overlap priority \
+        --fork start --interior marchr4 marchr8 march 2>&1 | grep -v "^Module\|^Warp" \
+        | tee -a "$out/bench-contact40-rows.log" | grep -E "^ +[0-9]"
+      timeout 200 python3 benchmarks/bench_step.py --device cuda --scene contact --repeats 3 --min-block 0.1 \
+        --eager-up-to 0 --sizes 8e6 1.6e7 2.2e7 --copy-mib 1024 --precision float32 float64 2>&1 \
+        | grep -v "^Module\|^Warp" | tee -a "$out/bench-contact40-rows.log" | grep -E "^ +[0-9]" ;;
     runs6)
       timeout 150 python3 benchmarks/run_profile.py --device cuda --cells 20 40 80 --graph-steps many one 2>&1 \
         | grep -v "^Module\|^Warp" | tee "$out/run-profile6.log" | head -12 ;;
