@@ -206,6 +206,8 @@
 #   bash benchmarks/gpu_session.sh s40-rows  the chain at the higher priority forked at the start, the interior's
 #                                            rows a thread 3 to 8 (float32, 8e6 .. 2.2e7) and 4 to 16 (float64), then
 #                                            the defaults
+#   bash benchmarks/gpu_session.sh s40-rows2 the same between: float32 1.4e7 .. 1.9e7 (3 rows), float64 1.2e7 .. 2.2e7
+#   bash benchmarks/gpu_session.sh s40-defaults  the defaults that followed (1.2e7 .. 2.2e7) and the priority's GPU test
 #   bash benchmarks/gpu_session.sh runs6    where a whole run's time goes (run_profile.py: the sphere at 20, 40, 80 cells/H,
 #                                            graphs of several steps against one step a graph: captures, reads, checks)
 # (on the GPU host, warp importable: benchmarks/gpu_site.sh packs it into two upload parts; each part fits one 10-minute device call; .baseline is made here before the
@@ -793,10 +795,11 @@ axisymmetric and not random and not wide)" 16
         --fork search start --interior auto pairsr4 2>&1 | grep -v "^Module\|^Warp" \
         | tee "$out/bench-contact40-overlap.log" | grep -E "^ +[0-9]|GiB" ;;
     s40-rows)  # the chain at the higher priority, forked at the start, with the interior's blocks shorter: float32
-      # two columns a thread 3, 4, 6 and the solver's 8 rows a thread from 8e6 to 2.2e7 points, float64's march 4,
+      # two columns a thread 3, 4, 6 and the solver's 8 rows a thread from 8e6 to 2.2e7 points (1.2e7 from the
+      # second run on, the H100's), float64's march 4,
       # 8 and its 16 at 1.6e7 and 2.5e7 (the solver's defaults beside: --overlap auto, the fork auto)
       timeout 250 python3 benchmarks/bench_step.py --device cuda --scene contact --repeats 3 --min-block 0.1 \
-        --eager-up-to 0 --sizes 8e6 1.6e7 2.2e7 --copy-mib 1024 --precision float32 --overlap priority \
+        --eager-up-to 0 --sizes 8e6 1.2e7 1.6e7 2.2e7 --copy-mib 1024 --precision float32 --overlap priority \
         --fork start --interior pairsr3 pairsr4 pairsr6 pairs 2>&1 | grep -v "^Module\|^Warp" \
         | tee "$out/bench-contact40-rows.log" | grep -E "^ +[0-9]|GiB"
       timeout 250 python3 benchmarks/bench_step.py --device cuda --scene contact --repeats 3 --min-block 0.1 \
@@ -804,8 +807,24 @@ axisymmetric and not random and not wide)" 16
         --fork start --interior marchr4 marchr8 march 2>&1 | grep -v "^Module\|^Warp" \
         | tee -a "$out/bench-contact40-rows.log" | grep -E "^ +[0-9]"
       timeout 200 python3 benchmarks/bench_step.py --device cuda --scene contact --repeats 3 --min-block 0.1 \
-        --eager-up-to 0 --sizes 8e6 1.6e7 2.2e7 --copy-mib 1024 --precision float32 float64 2>&1 \
+        --eager-up-to 0 --sizes 8e6 1.2e7 1.6e7 2.2e7 --copy-mib 1024 --precision float32 float64 2>&1 \
         | grep -v "^Module\|^Warp" | tee -a "$out/bench-contact40-rows.log" | grep -E "^ +[0-9]" ;;
+    s40-rows2)  # the same at the sizes between (float32 1.4e7 .. 1.9e7 with 3 and the solver's rows, float64 1.2e7
+      # .. 2.2e7 with 8 and 16), the chain at the default priority too (its rows "2 ... start": forked at the start)
+      (python3 benchmarks/bench_step.py --device cuda --scene contact --repeats 3 --min-block 0.1 --eager-up-to 0 \
+        --sizes 1.4e7 1.6e7 1.9e7 --copy-mib 1024 --precision float32 --overlap auto priority --fork start \
+        --interior pairsr3 pairs 2>&1; python3 benchmarks/bench_step.py --device cuda --scene contact --repeats 3 \
+        --min-block 0.1 --eager-up-to 0 --sizes 1.2e7 1.6e7 2.2e7 --copy-mib 1024 --precision float64 \
+        --overlap auto priority --fork start --interior marchr8 march 2>&1) | grep -v "^Module\|^Warp" \
+        | tee "$out/bench-contact40-rows2.log" | grep -E "^ +[0-9]" ;;
+    s40-defaults)  # the solver's defaults after s40-rows (the chain at the higher priority from 1.6e7 points, its
+      # interior's rows a thread at most 3 / 8 below 2e7): the contact step at 1.2e7 .. 2.2e7 in both precisions,
+      # then the priority's GPU test (its bits against one stream)
+      timeout 200 python3 benchmarks/bench_step.py --device cuda --scene contact --repeats 3 --min-block 0.1 \
+        --eager-up-to 0 --sizes 1.2e7 1.6e7 2.2e7 --copy-mib 1024 --precision float32 float64 2>&1 \
+        | grep -v "^Module\|^Warp" | tee "$out/bench-contact40-defaults.log" | grep -E "^ +[0-9]|GiB"
+      timeout 150 python3 -m pytest -q -p no:cacheprovider tests/test_devices.py -rA -k "priority" 2>&1 \
+        | grep -v "^Module\|^Warp" | tee "$out/devices-s40-priority.log" | tail -6 ;;
     runs6)
       timeout 150 python3 benchmarks/run_profile.py --device cuda --cells 20 40 80 --graph-steps many one 2>&1 \
         | grep -v "^Module\|^Warp" | tee "$out/run-profile6.log" | head -12 ;;

@@ -218,3 +218,39 @@ def test_the_split_starts_at_cpu_split_points(monkeypatch):
     assert s.row_blocks(20, 10) == [(2, 11), (11, 20)]
     monkeypatch.setattr(solver_module.os, "cpu_count", lambda: 1)
     assert len(Solver(s.problem).row_blocks(20, split // 20)) == 1
+
+
+def test_interior_rows_shorter_beside_the_chain_at_the_higher_priority(monkeypatch):
+    """Below PRIORITY_ROWS_BELOW grid points on CUDA, beside the step's chain at the higher priority, a thread of
+    the interior marches at most PRIORITY_ROWS[precision] rows (``priority_rows_for``; 0: no limit elsewhere);
+    ``interior_rows`` takes that as its ``most``, and the solver's launch passes it on: a CPU solver whose
+    ``priority_rows_for`` is told it runs on CUDA (the march, not the CPU's rows) launches the short rows with
+    the chain at the higher priority and its own without."""
+    from warpplate.solver import (INTERIOR_ROWS_CPU, PRIORITY_FROM, PRIORITY_ROWS, PRIORITY_ROWS_BELOW,
+                                  interior_rows, priority_rows_for)
+
+    for precision, rows in PRIORITY_ROWS.items():
+        assert PRIORITY_FROM[precision] < PRIORITY_ROWS_BELOW
+        assert priority_rows_for(True, PRIORITY_FROM[precision], precision, True) == rows
+        assert priority_rows_for(True, PRIORITY_ROWS_BELOW - 1, precision, True) == rows
+        assert priority_rows_for(True, PRIORITY_ROWS_BELOW, precision, True) == 0
+        assert priority_rows_for(True, PRIORITY_FROM[precision], precision, False) == 0
+        assert priority_rows_for(False, PRIORITY_FROM[precision], precision, True) == 0
+    assert interior_rows(False, 1996, 3998, False, True, 3) == 3  # 1.6e7 points, two columns: 8 -> 3
+    assert interior_rows(False, 1996, 7996, False, False, 8) == 8  # one column: 16 -> 8
+    assert interior_rows(False, 1996, 7996, True, False, 8) == 8  # (long rows too)
+    assert interior_rows(False, 46, 196, most=3) == 1  # a small launch keeps its fewer rows
+    assert interior_rows(False, 1996, 3998, False, True) == 8 and interior_rows(True, 1996, 3998, most=3) == 3
+
+    real = solver_module.priority_rows_for
+    monkeypatch.setattr(solver_module, "priority_rows_for", lambda cuda, points, precision, priority:
+                        real(True, points, precision, priority))
+    monkeypatch.setattr(solver_module, "PRIORITY_ROWS_BELOW", 10**9)
+    monkeypatch.setattr(solver_module, "PRIORITY_ROWS", {"float32": 5, "float64": 5})  # (neither the CPU's 8)
+    used = {}
+    for priority in (True, False):
+        s = Solver(paper_case("sphere", "free", cells_per_h=16, t_end=0.2, device="cpu"))
+        s.interior_by_rows, s.search_priority, s.cpu_split_points = False, priority, 10**9
+        s.step()
+        used[priority] = s.interior_rows_used
+    assert used == {True: 5, False: INTERIOR_ROWS_CPU}

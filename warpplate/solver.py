@@ -36,9 +36,10 @@ SPARE_SM_BELOW = 10_000_000  # CUDA: grid points below which the interior leaves
 FORK_AT_SEARCH_FROM = 100_000  # CUDA: grid points from which the second stream forks just before the search
 DIRECT_FROM_FLOAT32 = 39_000_000  # CUDA: grid points from which float32's wide faces take the direct solve
 PAIRS_FROM_CUDA = 8_000_000  # CUDA: grid points from which float32's march goes two columns a thread
-PRIORITY_FROM = {"float32": 23_000_000, "float64": 25_000_000}  # CUDA: grid points from which the step's chain
-# runs at the higher priority, the second stream forked at the start (``search_priority_for``; the benchmarks'
-# grid of 4e7 points has 12650 x 3162 = 39,999,300)
+PRIORITY_FROM = {"float32": 16_000_000, "float64": 16_000_000}  # CUDA: grid points from which the step's chain
+# runs at the higher priority, the second stream forked at the start (``search_priority_for``) ...
+PRIORITY_ROWS_BELOW = 20_000_000  # ... and below which the interior beside it marches PRIORITY_ROWS[precision]
+PRIORITY_ROWS = {"float32": 3, "float64": 8}  # rows a thread at most (shorter blocks: ``priority_rows_for``)
 GRAPH_STEPS = (32, 8, 2)  # steps one graph of ``Solver.advance`` holds (the largest that fits is launched) ...
 GRAPH_AMORTIZE_CPU = 64  # ... where the box of the active region serves this many times more steps (CPU) ...
 GRAPH_AMORTIZE_CUDA = 256  # ... (CUDA; ``graph_steps_for``)
@@ -69,9 +70,11 @@ ENERGY_ROWS_CUDA = 64  # rows of a column one thread of the energy's sums adds u
 _POOL = None
 
 
-def interior_rows(cpu: bool, rows: int, width: int, long_rows: bool = False, pairs: bool = False) -> int:
+def interior_rows(cpu: bool, rows: int, width: int, long_rows: bool = False, pairs: bool = False,
+                  most: int = 0) -> int:
     """Rows one thread of ``advance_interior`` marches down, for an update of ``rows`` x ``width`` threads' columns
-    (``pairs``: each thread two columns, ``Solver.interior_pairs``). On CUDA 16, halved while the launch would
+    (``pairs``: each thread two columns, ``Solver.interior_pairs``), at most ``most`` where that is not 0
+    (``priority_rows_for``: on CUDA only). On CUDA 16, halved while the launch would
     have fewer than INTERIOR_THREADS_CUDA threads; where 16 fill that, INTERIOR_ROWS_PAIRS_CUDA with ``pairs``
     (two columns of 8 rows are the work of one column of 16: on an H100 the interior alone was fastest with 8 at
     4000^2, 5000^2 and 10000^2 points, 157.9 / 240.8 / 929.1 us against 160.5 / 250.4 / 983.3 with 16 and 165.9
@@ -87,13 +90,29 @@ def interior_rows(cpu: bool, rows: int, width: int, long_rows: bool = False, pai
     against 499.1 with 31): the chain's kernels wait for the interior's blocks to end, and longer rows make
     longer blocks."""
     if cpu:
-        return INTERIOR_ROWS_CPU
-    r = INTERIOR_ROWS_CUDA
-    while r > 1 and width * -(-rows // r) < INTERIOR_THREADS_CUDA:
-        r //= 2
-    if r < INTERIOR_ROWS_CUDA:
-        return r
-    return INTERIOR_ROWS_PAIRS_CUDA if pairs else INTERIOR_ROWS_FLOAT32_CUDA if long_rows else r
+        r = INTERIOR_ROWS_CPU
+    else:
+        r = INTERIOR_ROWS_CUDA
+        while r > 1 and width * -(-rows // r) < INTERIOR_THREADS_CUDA:
+            r //= 2
+        if r == INTERIOR_ROWS_CUDA:
+            r = INTERIOR_ROWS_PAIRS_CUDA if pairs else INTERIOR_ROWS_FLOAT32_CUDA if long_rows else r
+    return min(r, most) if most else r
+
+
+def priority_rows_for(cuda: bool, points: int, precision: str, priority: bool) -> int:
+    """The most rows a thread of the interior marches beside the step's chain at the higher priority
+    (``search_priority``) below PRIORITY_ROWS_BELOW grid points on CUDA: PRIORITY_ROWS[precision] (0: no limit).
+    The chain's kernels wait among the interior's blocks for room on an SM, the longer the blocks the longer;
+    shorter blocks make the interior itself slower (more threads, each row's neighbours loaded by more of them),
+    which the larger grids, whose interior outlasts the chain the more, do not repay. On an H100 and an H200
+    (docs/performance.md, nineteenth session; the contact step, ``bench_step.py --overlap priority --fork start
+    --interior pairsrN``, float32 two columns a thread): at 1.6e7 points 186.4-189.2 us with 3 rows against
+    204.2-210.3 with 8 (H100; H200 167.3 against 175.5-177.3), at 1.9e7 213.6 against 228.8 (H100), at 2.2e7
+    243.7 against 240.7 (H100; H200 222.5 against 207.5); float64 (the march, ``marchrN``) at 1.6e7 323.7-325.1
+    us with 8 against 333.2-336.2 with 16 and 351.6 with 4, at 2.2e7 415.2 against 418.3 (H100), at 2.5e7 468.4
+    against 458.7 (H100; H200 419.1 against 394.5)."""
+    return PRIORITY_ROWS[precision] if cuda and priority and points < PRIORITY_ROWS_BELOW else 0
 
 
 def interior_ahead_for(cpu: bool, precision: str) -> int:
@@ -220,7 +239,13 @@ def search_priority_for(cuda: bool, points: int, precision: str) -> bool:
     it (the search itself is as fast beside the interior as alone). With float32's march two columns a thread
     (``interior_pairs_for``, fifteenth session) the interior is shorter and the chain's priority pays from fewer
     points: 274.0-282.4 against 293.8-297.4 us at 2.5e7, even at 2.2e7 (264.5 against 264.4), and it costs at
-    1.6e7 (219.3 against 209.1); so float32 from 2.3e7. Measured on an H100 only."""
+    1.6e7 (219.3 against 209.1), all with the interior's blocks as long as over every SM. With shorter blocks
+    beside the chain below PRIORITY_ROWS_BELOW (``priority_rows_for``, nineteenth session) it pays from fewer
+    points still, on an H100: float32 at 1.6e7 186.4-189.2 against 204.0 us (the fork at the search), float64
+    323.7-325.1 against 337.5 at 1.6e7 and 418.3 (its 16 rows there; 415.2 with 8) against 441.8 at 2.2e7; at
+    1.2e7 even (float32 167.8 against 165.9, float64 276.7 against 275.2); at 8e6 it costs (float32 142.1
+    against 132.3); so both from 1.6e7 (the 8000 x 2000 grid measured). An H200 agreed at 1.6e7 (float32 167.3
+    against 178.9-181.3, float64 279.6 against 291.3-292.1) and 8e6 (129.0 against 118.1)."""
     return cuda and points >= PRIORITY_FROM[precision]
 
 
@@ -945,10 +970,12 @@ class Solver:
                 return wp.launch(self._march(), dim=j1 - j0, inputs=args + [j0, width, self._ctl, self._slot],
                                  stream=stream, record_cmd=record)
         cpu = self.device.is_cpu
-        long_rows = self.problem.numerics.precision == "float32" and not self.search_priority
+        precision = self.problem.numerics.precision
+        long_rows = precision == "float32" and not self.search_priority
         pairs = self._pairs()
         columns = -(-width // 2) if pairs else width  # threads a row of threads
-        rows = self.interior_rows or interior_rows(cpu, j1 - j0, columns, long_rows, pairs)
+        most = priority_rows_for(not cpu, self.grid.points, precision, self.search_priority)
+        rows = self.interior_rows or interior_rows(cpu, j1 - j0, columns, long_rows, pairs, most)
         dim = [-(-(j1 - j0) // rows), columns]
         block_dim, max_blocks = INTERIOR_BLOCK, 0
         if stream is not None and self.spare_sm:
