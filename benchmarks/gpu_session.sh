@@ -796,8 +796,8 @@ axisymmetric and not random and not wide)" 16
         | tee "$out/bench-contact40-overlap.log" | grep -E "^ +[0-9]|GiB" ;;
     s40-rows)  # the chain at the higher priority, forked at the start, with the interior's blocks shorter: float32
       # two columns a thread 3, 4, 6 and the solver's 8 rows a thread from 8e6 to 2.2e7 points (1.2e7 from the
-      # second run on, the H100's), float64's march 4,
-      # 8 and its 16 at 1.6e7 and 2.5e7 (the solver's defaults beside: --overlap auto, the fork auto)
+      # second run on, the H100's), float64's march 4, 8 and its 16 at 1.6e7 and 2.5e7 (the solver's defaults
+      # beside: --overlap auto, the fork auto)
       timeout 250 python3 benchmarks/bench_step.py --device cuda --scene contact --repeats 3 --min-block 0.1 \
         --eager-up-to 0 --sizes 8e6 1.2e7 1.6e7 2.2e7 --copy-mib 1024 --precision float32 --overlap priority \
         --fork start --interior pairsr3 pairsr4 pairsr6 pairs 2>&1 | grep -v "^Module\|^Warp" \
