@@ -328,7 +328,10 @@ def run_case(wp, size: int, precision: str, geometry: str, device, device_name: 
         t_step, c_step, calls = time_per_call(solver.step, sync, repeats, min_block)
         row["step_s"], row["step_cpu_s"], row["step_calls"] = t_step, c_step, calls
         row["sweeps"] = (solver.total_sweeps - sweeps0) / (solver.state.step - steps0)
-        row["rows"] = getattr(solver, "interior_rows_used", None)  # the step's interior: rows a thread
+        row["rows"] = getattr(solver, "interior_rows_used", None)  # the step's interior: rows a thread (its
+        lead = getattr(solver, "interior_lead_used", (0, 0))  # lead's first, where it has one)
+        if lead[0] and row["rows"]:
+            row["rows"] = f"{lead[1]}/{row['rows']}"
         row["streams"] = ("2" + "s" * bool(solver.spare_sm) + "p" * bool(solver.search_priority)
                           if solver.overlapped() else "1")
         # the same steps as Solver.advance takes them in a run: BATCH at a time (graphs of several steps)
@@ -388,7 +391,7 @@ BATCH = 64  # steps of one Solver.advance call (column 'batch')
 ISSUED = 64  # steps issued back to back for the host's part of a CUDA step (column 'host')
 
 
-INTERIOR_CHOICE = re.compile(r"(auto|march|pairs|rows)(?:\+([1-3]))?(?:p(\d{1,2}))?(?:@(\d{1,3}))?(?:r(\d{1,2}))?")
+INTERIOR_CHOICE = re.compile(r"(auto|march|pairs|rows)(?:\+([1-3]))?(?:p(\d{1,2}))?(?:@(\d{1,3}))?(?:r(\d{1,2}))?(?:l(\d{1,3}))?")
 INTERIOR_HELP = ("auto (the solver's own), rows (each thread one whole row: Solver.interior_by_rows, the CPU's; no "
                  "options), march (each thread down rows of a column) or pairs (two columns a thread, "
                  "each row's two values one load: Solver.interior_pairs, grids of an even number of columns; one "
@@ -396,26 +399,31 @@ INTERIOR_HELP = ("auto (the solver's own), rows (each thread one whole row: Solv
                  "nodes loaded ahead, Solver.interior_ahead), pP (the lines P = 2 to 64 rows ahead fetched into "
                  "L2, p0 none: Solver.interior_prefetch), @R (at most R registers a thread on CUDA, "
                  "Solver.interior_registers, 16 <= R <= 255) and rN (N = 1 to 64 rows a thread on CUDA, "
-                 "Solver.interior_rows; none: by the launch's waves), in that order: e.g. march+3p8@80r16")
+                 "Solver.interior_rows; none: by the launch's waves) and lP (the first P = 0 to 100 percent of "
+                 "the rows, dispatched first, 3 (float32) / 8 (float64) rows a thread, the rest at the rows of rN "
+                 "or the solver's: Solver.interior_lead), in that order: e.g. march+3p8@80r16, pairsr8l40")
 
 
 def interior_choice(name: str) -> tuple[int | None, int | None, int | None, int | None, bool | None,
-                                         bool | None] | None:
+                                         bool | None, float | None] | None:
     """(``Solver.interior_ahead``, ``Solver.interior_registers``, ``Solver.interior_prefetch``,
-    ``Solver.interior_rows``, ``Solver.interior_pairs``, ``Solver.interior_by_rows``) for an ``--interior`` choice
-    (None: the solver's own), or None where ``name`` is not one (``INTERIOR_HELP``)."""
+    ``Solver.interior_rows``, ``Solver.interior_pairs``, ``Solver.interior_by_rows``, ``Solver.interior_lead``)
+    for an ``--interior`` choice (None: the solver's own), or None where ``name`` is not one
+    (``INTERIOR_HELP``)."""
     from warpplate.kernels.elastodynamics import prefetch_allowed
 
     m = INTERIOR_CHOICE.fullmatch(name)
     if (m is None or (m[4] is not None and not 16 <= int(m[4]) <= 255)
             or (m[3] is not None and not prefetch_allowed(int(m[3])))
             or (m[5] is not None and not 1 <= int(m[5]) <= 64)
+            or (m[6] is not None and not 0 <= int(m[6]) <= 100)
             or (m[1] != "march" and (m[2] is not None or m[4] is not None))
             or (m[1] == "rows" and name != "rows")):
         return None
     return (*(int(v) if v else None for v in (m[2], m[4], m[3], m[5])),
             {"auto": None, "march": False, "pairs": True, "rows": None}[m[1]],
-            {"auto": None, "march": False, "pairs": False, "rows": True}[m[1]])
+            {"auto": None, "march": False, "pairs": False, "rows": True}[m[1]],
+            None if m[6] is None else int(m[6]) / 100)
 
 
 def interior_as_run(name: str, solver) -> str:
@@ -426,8 +434,9 @@ def interior_as_run(name: str, solver) -> str:
 
 def configure_interior(solver, name: str) -> None:
     """The interior update of ``--interior`` ``name`` on ``solver``."""
-    *march, pairs, by_rows = interior_choice(name)
+    *march, pairs, by_rows, lead = interior_choice(name)
     solver.interior_ahead, solver.interior_registers, solver.interior_prefetch, solver.interior_rows = march
+    solver.interior_lead = "auto" if lead is None else lead
     if pairs is not None:
         solver.interior_pairs = pairs
     if by_rows is not None:
@@ -596,7 +605,7 @@ def main(argv=None) -> int:
                   f"{row['step_calls']} calls per block", flush=True)
 
     print()
-    head = (f"{'points':>9} {'nx x ny':>13} {'prec':>7} {'solve':>6} {'str':>3} {'intr':>9} {'R':>2} {'tail':>4} {'fork':>6} | {'interior':>10} {'Mpt/s':>9} {'%bound':>7} | "
+    head = (f"{'points':>9} {'nx x ny':>13} {'prec':>7} {'solve':>6} {'str':>3} {'intr':>9} {'R':>4} {'tail':>4} {'fork':>6} | {'interior':>10} {'Mpt/s':>9} {'%bound':>7} | "
             f"{'step':>10} {'Mpt/s':>9} {'%bound':>7} {'host':>8} {'batch':>8} {'%bound':>7} {'GS/step':>7} {'int/step':>8} {'us/sweep':>8} | {'bound Mpt/s':>11}"
             f" | {'eager step':>10} {'graph x':>7}")
     print(head)
@@ -608,7 +617,7 @@ def main(argv=None) -> int:
             continue
         pi = r["points"] / r["interior_s"]
         ps = r["points"] / r["step_s"]
-        print(f"{r['points']:>9.2e} {grid:>13} {r['precision']:>7} {r['face_solve']:>6} {r['streams']:>3} {r['interior']:>9} {r.get('rows') or '-':>2} {r['tail']:>4} {r['fork']:>6} | "
+        print(f"{r['points']:>9.2e} {grid:>13} {r['precision']:>7} {r['face_solve']:>6} {r['streams']:>3} {r['interior']:>9} {r.get('rows') or '-':>4} {r['tail']:>4} {r['fork']:>6} | "
               f"{fmt_t(r['interior_s']):>10} {pi / 1e6:>9.1f} "
               f"{100 * pi / r['bound']:>6.1f}% | {fmt_t(r['step_s']):>10} {ps / 1e6:>9.1f} "
               f"{100 * ps / r['bound']:>6.1f}% {fmt_t(r['issue_s']) if 'issue_s' in r else '':>8} "
@@ -623,7 +632,8 @@ def main(argv=None) -> int:
           "device can;")
     print("str: the CUDA streams of the step (2: the interior below row 2 beside the face solve, Solver.overlapped; "
           "2s: in blocks that leave one SM free for it, Solver.spare_sm; 2p: the face solve's stream at the higher "
-          "priority, Solver.search_priority); R: rows a thread of the step's interior launch (Solver.interior_rows);")
+          "priority, Solver.search_priority); R: rows a thread of the step's interior launch (Solver.interior_rows; "
+          "L/R: L in its lead, Solver.interior_lead);")
     print(f"host (CUDA): the host's time to issue one step (Solver.step() of {ISSUED} steps back to back, not waiting for "
           "the device): near step, the host sets the pace;")
     print(f"batch: the time per step of Solver.advance({BATCH}), as a run takes its steps (graphs of "

@@ -362,9 +362,10 @@ def test_search_priority_keeps_the_bits_and_ranks_the_interior_below(precision, 
 def test_every_march_build_equals_the_solvers_on_gpu(precision):
     """The march loading 1, 2 and 3 nodes ahead (``Solver.interior_ahead``), 3 ahead capped at 64 registers,
     with the lines 4, 8 and 16 rows ahead fetched into L2 (``Solver.interior_prefetch``), and 13, 16 and 31 rows a
-    thread (``Solver.interior_rows``), on the GPU: a flat punch on a clamped plate over the whole grid (no active
-    region), 41 x 164 points (one row a thread) and 201 x 8000 (16 rows a thread, 31 in float32, 8 with two
-    columns a thread), 20 steps,
+    thread (``Solver.interior_rows``), 13 and 7 after a lead of 40% / 50% of the rows (``Solver.interior_lead``,
+    its rows 8 a thread in float64, 3 in float32), on the GPU: a flat punch on a clamped plate over the whole
+    grid (no active region), 41 x 164 points (one row a thread) and 201 x 8000 (16 rows a thread, 31 in float32,
+    8 with two columns a thread), 20 steps,
     gives the same contact history and field bit for bit as the march one column a thread as the solver builds
     it. Two columns a thread (``Solver.interior_pairs``, on CUDA by default from 8e6 points in float32; here
     asked for, with other rows and prefetches)
@@ -377,16 +378,18 @@ def test_every_march_build_equals_the_solvers_on_gpu(precision):
     for cells, nx in ((40, 164), (200, 8000)):
         p, g = _punch_on_gpu(cells, nx, precision)
         runs = {False: [], True: []}
-        for ahead, registers, prefetch, rows, pairs in (
-                (None, None, None, None, False), (1, None, 0, None, False), (2, None, 0, None, False),
-                (3, None, 0, None, False), (3, 64, 0, None, False), (3, None, 8, None, False),
-                (2, None, 8, None, False), (3, None, 4, None, False), (2, None, 16, None, False),
-                (1, None, 4, None, False), (2, None, 4, None, False), (None, None, None, 16, False),
-                (None, None, None, 13, False), (1, None, 4, 31, False), (None, None, None, None, True),
-                (None, None, 0, 7, True), (None, None, 8, 31, True)):
+        for ahead, registers, prefetch, rows, pairs, lead in (
+                (None, None, None, None, False, 0), (1, None, 0, None, False, 0), (2, None, 0, None, False, 0),
+                (3, None, 0, None, False, 0), (3, 64, 0, None, False, 0), (3, None, 8, None, False, 0),
+                (2, None, 8, None, False, 0), (3, None, 4, None, False, 0), (2, None, 16, None, False, 0),
+                (1, None, 4, None, False, 0), (2, None, 4, None, False, 0), (None, None, None, 16, False, 0),
+                (None, None, None, 13, False, 0), (1, None, 4, 31, False, 0), (None, None, None, 13, False, 0.4),
+                (None, None, None, None, True, 0), (None, None, 0, 7, True, 0), (None, None, 8, 31, True, 0),
+                (None, None, 0, 7, True, 0.5)):
             s = Solver(p, g)
             s.use_active_region, s.interior_ahead, s.interior_registers = False, ahead, registers
             s.interior_prefetch, s.interior_rows, s.interior_pairs = prefetch, rows, pairs
+            s.interior_lead = lead
             for _ in range(20):
                 s.step()
             s.sync()

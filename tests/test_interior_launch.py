@@ -35,8 +35,9 @@ def test_resident_blocks_by_registers_and_threads():
 def test_every_march_build_equals_the_march_through_a_contact_run():
     """The paper's sphere on a free plate with the march loading 1, 2 and 3 nodes ahead, built with at most 64
     registers a thread, with the lines 8 rows ahead fetched into L2 (nothing on the CPU; built and run), and
-    with 3 and 13 rows a thread (``Solver.interior_rows``): the contact history and the final field bit for bit
-    against the solver's own march."""
+    with 3 and 13 rows a thread (``Solver.interior_rows``), and with a lead (``Solver.interior_lead``: the first
+    40% / 100% of the rows 8 a thread, the rest 5 / the solver's 8): the contact history and the final field bit
+    for bit against the solver's own march."""
     assert E.march_kernel(1, 64) is E.march_kernel(1, 64) and E.march_kernel(1, 64) is not E.march_kernel(1)
     with pytest.raises(ValueError, match="ahead = 4: allowed 1, 2 or 3"):
         E.march_kernel(4)
@@ -44,17 +45,24 @@ def test_every_march_build_equals_the_march_through_a_contact_run():
         E.march_kernel(2, 0, 1)
     p = paper_case("sphere", "free", cells_per_h=14, t_end=1.0, device="cpu")
     runs = []
-    for ahead, registers, prefetch, rows in ((None, None, None, None), (1, None, None, None), (2, None, None, None),
-                                             (3, None, None, None), (3, 64, None, None), (3, None, 8, None),
-                                             (None, None, None, 3), (2, None, None, 13)):
+    for ahead, registers, prefetch, rows, lead in ((None, None, None, None, 0), (1, None, None, None, 0),
+                                                   (2, None, None, None, 0), (3, None, None, None, 0),
+                                                   (3, 64, None, None, 0), (3, None, 8, None, 0),
+                                                   (None, None, None, 3, 0), (2, None, None, 13, 0),
+                                                   (None, None, None, 5, 0.4), (None, None, None, None, 1)):
         s = Solver(p)
         s.interior_ahead, s.interior_registers, s.interior_prefetch = ahead, registers, prefetch
-        s.interior_rows, s.interior_by_rows = rows, False
+        s.interior_rows, s.interior_by_rows, s.interior_lead = rows, False, lead
         assert s._march() is E.march_kernel(ahead or interior_ahead_for(True, "float64"), registers or 0,
                                             prefetch or 0)
         run = run_contact(p, solver=s)[0]
         assert s.interior_rows_used == (rows or INTERIOR_ROWS_CPU)
+        n = s.grid.ny - 4  # the march's rows (the box is the whole grid at the end)
+        assert s.interior_lead_used[0] == (0 if not lead else min(-(-round(lead * n) // 8), -(-n // 8)))
         runs.append((run, s.displacement()))
+    with pytest.raises(ValueError, match="Solver.interior_lead = 1.5: allowed a share from 0 to 1"):
+        s.interior_lead = 1.5
+        s.step()
     (a, (ua, wa)) = runs[0]
     assert np.abs(a.force).max() > 0
     for b, (ub, wb) in runs[1:]:
@@ -89,23 +97,27 @@ def test_the_chain_runs_at_the_higher_priority_from_its_size():
 
 
 def test_the_benchmarks_interior_choices():
-    """``--interior`` of the benchmarks (``bench_step.interior_choice``): rows, or auto|march|pairs[+K][pP][@R][rN],
-    maps to (interior_ahead, interior_registers, interior_prefetch, interior_rows, interior_pairs,
-    interior_by_rows), None where the solver's own; out-of-range values are refused (None), so the script's error
-    names them."""
+    """``--interior`` of the benchmarks (``bench_step.interior_choice``): rows, or
+    auto|march|pairs[+K][pP][@R][rN][lP], maps to (interior_ahead, interior_registers, interior_prefetch,
+    interior_rows, interior_pairs, interior_by_rows, interior_lead), None where the solver's own; out-of-range
+    values are refused (None), so the script's error names them."""
     from benchmarks.bench_step import interior_choice
 
-    assert interior_choice("march") == (None, None, None, None, False, False)
-    assert interior_choice("march+1p4") == (1, None, 4, None, False, False)
-    assert interior_choice("march+2p0@80") == (2, 80, 0, None, False, False)
-    assert interior_choice("marchp4") == (None, None, 4, None, False, False)
-    assert interior_choice("march+1p4r24") == (1, None, 4, 24, False, False) and interior_choice("marchr16")[3] == 16
-    assert interior_choice("pairs") == (None, None, None, None, True, False)
-    assert interior_choice("pairsp4r31") == (None, None, 4, 31, True, False)
-    assert interior_choice("rows") == (None, None, None, None, None, True)
-    assert interior_choice("auto") == (None,) * 6 and interior_choice("autor8")[3] == 8
+    assert interior_choice("march") == (None, None, None, None, False, False, None)
+    assert interior_choice("march+1p4") == (1, None, 4, None, False, False, None)
+    assert interior_choice("march+2p0@80") == (2, 80, 0, None, False, False, None)
+    assert interior_choice("marchp4") == (None, None, 4, None, False, False, None)
+    assert interior_choice("march+1p4r24") == (1, None, 4, 24, False, False, None)
+    assert interior_choice("marchr16")[3] == 16
+    assert interior_choice("pairs") == (None, None, None, None, True, False, None)
+    assert interior_choice("pairsp4r31") == (None, None, 4, 31, True, False, None)
+    assert interior_choice("pairsr8l40") == (None, None, None, 8, True, False, 0.4)
+    assert interior_choice("marchl0")[6] == 0 and interior_choice("pairsl100")[6] == 1
+    assert interior_choice("rows") == (None, None, None, None, None, True, None)
+    assert interior_choice("auto") == (None,) * 7 and interior_choice("autor8")[3] == 8
     for bad in ("march+4", "march+2p1", "march+2p65", "march@15", "march@256", "march@80p4", "lanes+2", "marchr0",
-                "marchr65", "marchr16p4", "pairs+2", "pairs@64", "auto+1", "rows+1", "rowsp4", "rowsr8"):
+                "marchr65", "marchr16p4", "pairs+2", "pairs@64", "auto+1", "rows+1", "rowsp4", "rowsr8", "pairsl101",
+                "pairsl40r8", "rowsl40"):
         assert interior_choice(bad) is None, bad
 
 

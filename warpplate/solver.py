@@ -39,7 +39,8 @@ PAIRS_FROM_CUDA = 8_000_000  # CUDA: grid points from which float32's march goes
 PRIORITY_FROM = {"float32": 16_000_000, "float64": 16_000_000}  # CUDA: grid points from which the step's chain
 # runs at the higher priority, the second stream forked at the start (``search_priority_for``) ...
 PRIORITY_ROWS_BELOW = 20_000_000  # ... and below which the interior beside it marches PRIORITY_ROWS[precision]
-PRIORITY_ROWS = {"float32": 3, "float64": 8}  # rows a thread at most (shorter blocks: ``priority_rows_for``)
+PRIORITY_ROWS = {"float32": 3, "float64": 8}  # rows a thread at most (shorter blocks: ``priority_rows_for``),
+# and the rows a thread of the interior's lead (``Solver.interior_lead``: its first blocks, dispatched first)
 GRAPH_STEPS = (32, 8, 2)  # steps one graph of ``Solver.advance`` holds (the largest that fits is launched) ...
 GRAPH_AMORTIZE_CPU = 64  # ... where the box of the active region serves this many times more steps (CPU) ...
 GRAPH_AMORTIZE_CUDA = 256  # ... (CUDA; ``graph_steps_for``)
@@ -113,6 +114,13 @@ def priority_rows_for(cuda: bool, points: int, precision: str, priority: bool) -
     us with 8 against 333.2-336.2 with 16 and 351.6 with 4, at 2.2e7 415.2 against 418.3 (H100), at 2.5e7 468.4
     against 458.7 (H100; H200 419.1 against 394.5)."""
     return PRIORITY_ROWS[precision] if cuda and priority and points < PRIORITY_ROWS_BELOW else 0
+
+
+def interior_lead_for(cuda: bool, points: int, precision: str, priority: bool) -> float:
+    """The share of the interior's rows in its lead (``Solver.interior_lead``): none (0.0) so far, every
+    thread of the march the same rows (``interior_rows``, ``priority_rows_for``); ``bench_step.py --interior
+    pairslP`` measures leads of P percent."""
+    return 0.0
 
 
 def interior_ahead_for(cpu: bool, precision: str) -> int:
@@ -462,6 +470,10 @@ class Solver:
     # the CPU compiler vectorises) in place of the march (whose settings, interior_pairs to interior_prefetch, are
     # then not used); None: ``interior_by_rows_for`` (on the CPU)
     interior_rows = None  # rows a thread of the march goes down; None: ``interior_rows`` (by device and precision)
+    interior_lead = "auto"  # the share (0 to 1) of the march's rows that its first blocks, dispatched first, go
+    # down PRIORITY_ROWS[precision] rows a thread, the rest at ``interior_rows`` (not limited by
+    # ``priority_rows_for``): short blocks while the step's chain runs beside them, long ones after; 0: none
+    # (every thread the same rows); auto: ``interior_lead_for``
     interior_ahead = None  # nodes a thread of the march loads ahead (1 to 3, ``march_kernel``); None:
     # ``interior_ahead_for`` (by device and precision)
     interior_prefetch = None  # CUDA: rows ahead whose lines the march fetches into L2 (0: none, 2 to 64,
@@ -709,6 +721,7 @@ class Solver:
         column 'batch')."""
         wp = self._wp
         s = self.state
+        self._check_interior()
         tabled = self._load_factor is not None or (self.contact is not None and not self.contact.drive.impact)
         while steps > 0 and not self.stopped:
             if s.step >= self.n_steps and tabled:  # a prescribed history is tabulated to t_end
@@ -736,7 +749,7 @@ class Solver:
                     side = self.overlapped(not threaded)
                     # (captured again if dt or the launches changed)
                     key = (box, threaded, self._dt2, self.log_energy, side, self.spare_sm, self.search_priority,
-                           self._march(), self.interior_rows, self.fork_at, k)
+                           self._march(), self.interior_rows, self.interior_lead, self.fork_at, k)
                     if key not in self._graphs:
                         try:
                             self._graphs[key] = self._capture(box, interior=not threaded, steps=k)
@@ -912,7 +925,7 @@ class Solver:
         paid per launch, in part under the GIL."""
         s = self.state
         key = (id(s.u), rows, cols, width, tuple(blocks), float(self._dt2), self._march(), self.interior_rows,
-               self._slot)
+               self.interior_lead, self._slot)
         if key not in self._recorded:
             if len(self._recorded) >= 4 * ACTIVE_CHUNKS:  # (boxes of a grown active region are not used again)
                 self._recorded.clear()
@@ -961,9 +974,7 @@ class Solver:
         an ``overlapped`` step (``stream``) in the blocks of ``_spare_sm`` where the launch would fill every SM
         (``record``: not launched, returned as a ``wp.Launch``)."""
         wp = self._wp
-        if self.interior_rows is not None and not 1 <= self.interior_rows <= 1024:
-            raise ValueError(f"Solver.interior_rows = {self.interior_rows}: allowed 1 to 1024 rows a thread, or "
-                             "None (the solver's choice)")
+        self._check_interior()
         if self._by_rows():  # one whole row a thread
             self.interior_blocks, self.interior_rows_used = (INTERIOR_BLOCK, 0), 1
             with wp.ScopedDevice(self.device):
@@ -974,24 +985,50 @@ class Solver:
         long_rows = precision == "float32" and not self.search_priority
         pairs = self._pairs()
         columns = -(-width // 2) if pairs else width  # threads a row of threads
-        most = priority_rows_for(not cpu, self.grid.points, precision, self.search_priority)
-        rows = self.interior_rows or interior_rows(cpu, j1 - j0, columns, long_rows, pairs, most)
-        dim = [-(-(j1 - j0) // rows), columns]
+        n = j1 - j0
+        share = self._lead_share()
+        most = 0 if share else priority_rows_for(not cpu, self.grid.points, precision, self.search_priority)
+        rows = self.interior_rows or interior_rows(cpu, n, columns, long_rows, pairs, most)
+        lead = (0, rows)  # (thread rows of the lead, its rows a thread): ``elastodynamics.thread_rows``
+        if share:
+            lead_rows = PRIORITY_ROWS[precision]
+            lead = (min(-(-round(share * n) // lead_rows), -(-n // lead_rows)), lead_rows)
+        dim = [lead[0] + -(-max(0, n - lead[0] * lead[1]) // rows), columns]
         block_dim, max_blocks = INTERIOR_BLOCK, 0
         if stream is not None and self.spare_sm:
             spare_dim, spare_blocks = self._spare_sm()
             if spare_blocks and dim[0] * dim[1] / spare_dim > spare_blocks:
                 block_dim, max_blocks = spare_dim, spare_blocks
         self.interior_blocks = (block_dim, max_blocks)  # the last launch's (block size, cap; 0: none)
-        self.interior_rows_used = rows  # the last launch's rows a thread
+        self.interior_rows_used = rows  # the last launch's rows a thread (beyond its lead)
+        self.interior_lead_used = lead  # ... and its lead: (thread rows, rows a thread)
         with wp.ScopedDevice(self.device):
-            return wp.launch(self._march(), dim=dim, inputs=self._march_inputs(args, j0, j1, rows, width),
+            return wp.launch(self._march(), dim=dim, inputs=self._march_inputs(args, j0, j1, rows, width, lead),
                              stream=stream, block_dim=block_dim, max_blocks=max_blocks, record_cmd=record)
 
-    def _march_inputs(self, args: list, j0: int, j1: int, rows: int, width: int) -> list:
+    def _check_interior(self) -> None:
+        """One clear error for a march setting out of range (before a capture, which would hide it)."""
+        if self.interior_rows is not None and not 1 <= self.interior_rows <= 1024:
+            raise ValueError(f"Solver.interior_rows = {self.interior_rows}: allowed 1 to 1024 rows a thread, or "
+                             "None (the solver's choice)")
+        self._lead_share()
+
+    def _lead_share(self) -> float:
+        """The share of the march's rows in its lead (``interior_lead``; 0: none)."""
+        share = self.interior_lead
+        if share == "auto":
+            return interior_lead_for(self.device.is_cuda, self.grid.points, self.problem.numerics.precision,
+                                     self.search_priority)
+        if isinstance(share, bool) or not isinstance(share, (int, float)) or not 0 <= share <= 1:
+            raise ValueError(f"Solver.interior_lead = {share!r}: allowed a share from 0 to 1 of the interior's "
+                             "rows, or 'auto' (the solver's choice)")
+        return float(share)
+
+    def _march_inputs(self, args: list, j0: int, j1: int, rows: int, width: int, lead=(0, 1)) -> list:
         """The inputs of the march's launch (``_march``) over rows [j0, j1) and ``width`` columns from column 2,
-        ``rows`` rows a thread, after ``args`` (``_interior_args``)."""
-        return args + [j0, j1, rows] + [width] * self._pairs() + [self._ctl, self._slot]
+        ``rows`` rows a thread beyond a lead of ``lead[0]`` thread rows of ``lead[1]`` rows each, after ``args``
+        (``_interior_args``)."""
+        return args + [j0, j1, rows, *lead] + [width] * self._pairs() + [self._ctl, self._slot]
 
     def _pairs(self) -> bool:
         """Whether the march goes two columns a thread (``interior_pairs``, on a grid of an even number of

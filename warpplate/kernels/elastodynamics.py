@@ -478,6 +478,18 @@ def prefetch_allowed(prefetch: int) -> bool:
     return prefetch == 0 or 2 <= prefetch <= 64
 
 
+@wp.func
+def thread_rows(jb: int, first_row: int, last_row: int, rows: int, lead_groups: int, lead_rows: int):
+    # rows [j0, j1) of the march's thread row jb: the first lead_groups thread rows `lead_rows` rows each (the
+    # launch's first blocks, dispatched first: ``Solver.interior_lead``), the rest `rows` rows each
+    j0 = first_row + jb * lead_rows
+    n = lead_rows
+    if jb >= lead_groups:
+        j0 = first_row + lead_groups * lead_rows + (jb - lead_groups) * rows
+        n = rows
+    return j0, wp.min(j0 + n, last_row)
+
+
 @functools.cache
 def march_kernel(ahead: int, max_registers: int = 0, prefetch: int = 0):
     """The interior update (``march_rows``) with ``ahead`` (1 to 3) nodes a thread loaded ahead, the lines of
@@ -492,21 +504,22 @@ def march_kernel(ahead: int, max_registers: int = 0, prefetch: int = 0):
     def advance_interior(pu: wp.uint64, pw: wp.uint64, pu_prev: wp.uint64, pw_prev: wp.uint64, ny: int, nx: int,
                          k2: Any, h: Any, dt2: Any, axisymmetric: int, layer_i: int, layer_j: int,
                          layer_cells: Any, layer_gamma: Any, first_row: int, last_row: int, rows: int,
-                         ctl: wp.array(dtype=wp.int32), slot: int):
+                         lead_groups: int, lead_rows: int, ctl: wp.array(dtype=wp.int32), slot: int):
         # the interior nodes (2 <= j <= ny-3, 2 <= i <= nx-3) of rows [first_row, last_row), level n-1 -> n+1 in
         # place (u, w: level n; u_prev, w_prev: level n-1 in, n+1 out), launched over (ceil((last_row -
-        # first_row) / rows), columns - 2) from column 2: each thread marches down `rows` rows of its column
-        # (``march_rows``). Each node reads level n around it and only its own level n-1, so blocks of rows are
-        # independent. The four ny x nx arrays (contiguous) come as pointers and are made here with one shape:
-        # they share one row stride and a known column step, so a row's address serves all four and the
-        # neighbours are constant offsets (fewer instructions and registers than four arrays' own strides)
+        # first_row) / rows), columns - 2) from column 2 (with a lead: lead_groups + the rest's thread rows,
+        # ``thread_rows``): each thread marches down `rows` rows of its column (``march_rows``). Each node reads
+        # level n around it and only its own level n-1, so blocks of rows are independent. The four ny x nx
+        # arrays (contiguous) come as pointers and are made here with one shape: they share one row stride and a
+        # known column step, so a row's address serves all four and the neighbours are constant offsets (fewer
+        # instructions and registers than four arrays' own strides)
         if skipped(ctl, slot):  # (a step after the device stopped)
             return
         jb, ib = wp.tid()
-        j0 = first_row + jb * rows
+        j0, j1 = thread_rows(jb, first_row, last_row, rows, lead_groups, lead_rows)
         march_rows(wp.array(ptr=pu, shape=(ny, nx), dtype=type(h)), wp.array(ptr=pw, shape=(ny, nx), dtype=type(h)),
                    wp.array(ptr=pu_prev, shape=(ny, nx), dtype=type(h)),
-                   wp.array(ptr=pw_prev, shape=(ny, nx), dtype=type(h)), j0, wp.min(j0 + rows, last_row), 2 + ib,
+                   wp.array(ptr=pw_prev, shape=(ny, nx), dtype=type(h)), j0, j1, 2 + ib,
                    k2, h, dt2, axisymmetric, layer_i, layer_j, layer_cells, layer_gamma, wp.static(ahead),
                    wp.static(prefetch))
 
@@ -576,13 +589,15 @@ def march_pairs_kernel(precision: str, prefetch: int = 0):
     def advance_interior_pairs(pu: wp.uint64, pw: wp.uint64, pu_prev: wp.uint64, pw_prev: wp.uint64, ny: int,
                                nx: int, k2: scalar, h: scalar, dt2: scalar, axisymmetric: int, layer_i: int,
                                layer_j: int, layer_cells: scalar, layer_gamma: scalar, first_row: int,
-                               last_row: int, rows: int, width: int, ctl: wp.array(dtype=wp.int32), slot: int):
-        # advance_interior over (ceil((last_row - first_row) / rows), ceil(width / 2)) threads: thread (jb, ib)
-        # marches columns 2 + 2 ib and 3 + 2 ib (the second only while < 2 + width) down `rows` rows; nx even
+                               last_row: int, rows: int, lead_groups: int, lead_rows: int, width: int,
+                               ctl: wp.array(dtype=wp.int32), slot: int):
+        # advance_interior over (ceil((last_row - first_row) / rows), ceil(width / 2)) threads (with a lead, as
+        # advance_interior's): thread (jb, ib) marches columns 2 + 2 ib and 3 + 2 ib (the second only while
+        # < 2 + width) down its rows (``thread_rows``); nx even
         if skipped(ctl, slot):  # (a step after the device stopped)
             return
         jb, ib = wp.tid()
-        j0 = first_row + jb * rows
+        j0, j1 = thread_rows(jb, first_row, last_row, rows, lead_groups, lead_rows)
         i = 2 + 2 * ib
         both = 0
         if i + 1 < 2 + width:
@@ -593,7 +608,7 @@ def march_pairs_kernel(precision: str, prefetch: int = 0):
                     wp.array(ptr=pu_prev, shape=(ny, nx), dtype=scalar),
                     wp.array(ptr=pw_prev, shape=(ny, nx), dtype=scalar),
                     wp.array(ptr=pu_prev, shape=(ny, nx // 2), dtype=pair),
-                    wp.array(ptr=pw_prev, shape=(ny, nx // 2), dtype=pair), j0, wp.min(j0 + rows, last_row), i,
+                    wp.array(ptr=pw_prev, shape=(ny, nx // 2), dtype=pair), j0, j1, i,
                     both, k2, h, dt2, axisymmetric, layer_i, layer_j, layer_cells, layer_gamma,
                     wp.static(prefetch))
 
