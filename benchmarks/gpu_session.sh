@@ -211,8 +211,8 @@
 #   bash benchmarks/gpu_session.sh s41-test  the march's GPU tests (its builds, rows and leads against the solver's) and
 #                                            the priority's
 #   bash benchmarks/gpu_session.sh s41-lead  the interior's lead beside the chain at the higher priority: float32 3 rows
-#                                            throughout, leads of 30, 50, 70% (3 rows, then 8), 8 throughout at 1.2e7
-#                                            .. 2.2e7; float64 8 throughout, leads of 30, 50% (8, then 16), 16
+#                                            throughout, leads of 15, 25, 40% (3 rows, then 8), 8 throughout at 1.2e7
+#                                            .. 2.2e7; float64 8 throughout, leads of 25, 50% (8, then 16), 16
 #   bash benchmarks/gpu_session.sh runs6    where a whole run's time goes (run_profile.py: the sphere at 20, 40, 80 cells/H,
 #                                            graphs of several steps against one step a graph: captures, reads, checks)
 # (on the GPU host, warp importable: benchmarks/gpu_site.sh packs it into two upload parts; each part fits one 10-minute device call; .baseline is made here before the
@@ -833,14 +833,15 @@ axisymmetric and not random and not wide)" 16
     s41-test)  # the march's builds against the solver's on the GPU (rows, leads, prefetches) and the priority's test
       device_tests 400 s41 "every_march_build or priority" 8 ;;
     s41-lead)  # the interior's first rows (its lead, dispatched first) short beside the chain at the higher priority,
-      # the rest long: float32 two columns a thread, float64 the march (the fork at the start)
+      # the rest long: float32 two columns a thread, float64 the march (the fork at the start); the first H200 run
+      # had leads of 25, 40, 60% and the solver's rows (3 below 2e7) in place of 15, 25, 40% and 8 (r8, r16)
       timeout 330 python3 benchmarks/bench_step.py --device cuda --scene contact --repeats 3 --min-block 0.1 \
         --eager-up-to 0 --sizes 1.2e7 1.6e7 1.9e7 2.2e7 --copy-mib 1024 --precision float32 --overlap priority \
-        --fork start --interior pairsr3 pairsl30 pairsl50 pairsl70 pairs 2>&1 | grep -v "^Module\|^Warp" \
+        --fork start --interior pairsr3 pairsl15 pairsl25 pairsl40 pairsr8 2>&1 | grep -v "^Module\|^Warp" \
         | tee "$out/bench-contact41-lead.log" | grep -E "^ +[0-9]|GiB"
       timeout 200 python3 benchmarks/bench_step.py --device cuda --scene contact --repeats 3 --min-block 0.1 \
         --eager-up-to 0 --sizes 1.6e7 2.2e7 --copy-mib 1024 --precision float64 --overlap priority \
-        --fork start --interior marchr8 marchl30 marchl50 march 2>&1 | grep -v "^Module\|^Warp" \
+        --fork start --interior marchr8 marchl25 marchl50 marchr16 2>&1 | grep -v "^Module\|^Warp" \
         | tee -a "$out/bench-contact41-lead.log" | grep -E "^ +[0-9]" ;;
     runs6)
       timeout 150 python3 benchmarks/run_profile.py --device cuda --cells 20 40 80 --graph-steps many one 2>&1 \
