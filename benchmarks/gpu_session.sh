@@ -213,6 +213,7 @@
 #   bash benchmarks/gpu_session.sh s41-lead  the interior's lead beside the chain at the higher priority: float32 3 rows
 #                                            throughout, leads of 15, 25, 40% (3 rows, then 8), 8 throughout at 1.2e7
 #                                            .. 2.2e7; float64 8 throughout, leads of 25, 50% (8, then 16), 16
+#   bash benchmarks/gpu_session.sh s41-anatomy  where the step's time goes at 1.6e7 and 2.2e7 points (the chain alone)
 #   bash benchmarks/gpu_session.sh runs6    where a whole run's time goes (run_profile.py: the sphere at 20, 40, 80 cells/H,
 #                                            graphs of several steps against one step a graph: captures, reads, checks)
 # (on the GPU host, warp importable: benchmarks/gpu_site.sh packs it into two upload parts; each part fits one 10-minute device call; .baseline is made here before the
@@ -843,6 +844,9 @@ axisymmetric and not random and not wide)" 16
         --eager-up-to 0 --sizes 1.6e7 2.2e7 --copy-mib 1024 --precision float64 --overlap priority \
         --fork start --interior marchr8 marchl25 marchl50 marchr16 2>&1 | grep -v "^Module\|^Warp" \
         | tee -a "$out/bench-contact41-lead.log" | grep -E "^ +[0-9]" ;;
+    s41-anatomy)  # the step taken apart at 1.6e7 and 2.2e7 points: the chain (search, body, edges) alone, the interior
+      timeout 200 python3 benchmarks/step_anatomy.py --device cuda --sizes 1.6e7 2.2e7 --precision float32 float64 \
+        2>&1 | grep -v "^Module\|^Warp" | tee "$out/anatomy41.log" | tail -12 ;;
     runs6)
       timeout 150 python3 benchmarks/run_profile.py --device cuda --cells 20 40 80 --graph-steps many one 2>&1 \
         | grep -v "^Module\|^Warp" | tee "$out/run-profile6.log" | head -12 ;;
