@@ -213,6 +213,7 @@
 #   bash benchmarks/gpu_session.sh s41-lead  the interior's lead beside the chain at the higher priority: float32 3 rows
 #                                            throughout, leads of 15, 25, 40% (3 rows, then 8), 8 throughout at 1.2e7
 #                                            .. 2.2e7; float64 8 throughout, leads of 25, 50% (8, then 16), 16
+#   bash benchmarks/gpu_session.sh s41-short the least of s41-lead: float32 at 1.6e7 and 1.9e7, 3 rows against leads of 25, 40%
 #   bash benchmarks/gpu_session.sh s41-fork  the same leads at 1.6e7 and 1.9e7 (float32) with the fork at the search
 #   bash benchmarks/gpu_session.sh s41-anatomy  where the step's time goes at 1.6e7 and 2.2e7 points (the chain alone)
 #   bash benchmarks/gpu_session.sh runs6    where a whole run's time goes (run_profile.py: the sphere at 20, 40, 80 cells/H,
@@ -845,6 +846,11 @@ axisymmetric and not random and not wide)" 16
         --eager-up-to 0 --sizes 1.6e7 2.2e7 --copy-mib 1024 --precision float64 --overlap priority \
         --fork start --interior marchr8 marchl25 marchl50 marchr16 2>&1 | grep -v "^Module\|^Warp" \
         | tee -a "$out/bench-contact41-lead.log" | grep -E "^ +[0-9]" ;;
+    s41-short)  # the least of s41-lead (for a lease with little time): float32 at 1.6e7 and 1.9e7
+      timeout 150 python3 benchmarks/bench_step.py --device cuda --scene contact --repeats 3 --min-block 0.1 \
+        --eager-up-to 0 --sizes 1.6e7 1.9e7 --copy-mib 1024 --precision float32 --overlap priority \
+        --fork start --interior pairsr3 pairsl25 pairsl40 2>&1 | grep -v "^Module\|^Warp" \
+        | tee "$out/bench-contact41-short.log" | grep -E "^ +[0-9]|GiB" ;;
     s41-fork)  # the leads with the chain at the higher priority forked at the search (the body and tails on the
       # whole device first, the interior beside the one-block search): float32 at 1.6e7 and 1.9e7
       timeout 200 python3 benchmarks/bench_step.py --device cuda --scene contact --repeats 3 --min-block 0.1 \
