@@ -4,6 +4,8 @@ and a register cap, ``Solver.interior_registers``), which must give the same res
 ignored, so this checks the build and the solver's use of it; tests/test_devices.py checks it bit for bit on a
 GPU)."""
 
+import warnings
+
 import numpy as np
 import pytest
 
@@ -60,9 +62,15 @@ def test_every_march_build_equals_the_march_through_a_contact_run():
         n = s.grid.ny - 4  # the march's rows (the box is the whole grid at the end)
         assert s.interior_lead_used[0] == (0 if not lead else min(-(-round(lead * n) // 8), -(-n // 8)))
         runs.append((run, s.displacement()))
-    with pytest.raises(ValueError, match="Solver.interior_lead = 1.5: allowed a share from 0 to 1"):
-        s.interior_lead = 1.5
-        s.step()
+    for name, value, message in (("interior_lead", 1.5, "Solver.interior_lead = 1.5: allowed a share from 0 to 1"),
+                                 ("interior_lead", True, "Solver.interior_lead = True: allowed a share"),
+                                 ("interior_rows", 0, "Solver.interior_rows = 0: allowed 1 to 1024 rows a thread")):
+        bad = Solver(p)
+        setattr(bad, name, value)
+        with warnings.catch_warnings():  # one error, before any capture (no fallback warning first)
+            warnings.simplefilter("error")
+            with pytest.raises(ValueError, match=message):
+                bad.step()
     (a, (ua, wa)) = runs[0]
     assert np.abs(a.force).max() > 0
     for b, (ub, wb) in runs[1:]:
