@@ -436,7 +436,8 @@ def configure_interior(solver, name: str) -> None:
     """The interior update of ``--interior`` ``name`` on ``solver``."""
     *march, pairs, by_rows, lead = interior_choice(name)
     solver.interior_ahead, solver.interior_registers, solver.interior_prefetch, solver.interior_rows = march
-    solver.interior_lead = "auto" if lead is None else lead
+    if lead is not None:
+        solver.interior_lead = lead
     if pairs is not None:
         solver.interior_pairs = pairs
     if by_rows is not None:

@@ -116,13 +116,6 @@ def priority_rows_for(cuda: bool, points: int, precision: str, priority: bool) -
     return PRIORITY_ROWS[precision] if cuda and priority and points < PRIORITY_ROWS_BELOW else 0
 
 
-def interior_lead_for(cuda: bool, points: int, precision: str, priority: bool) -> float:
-    """The share of the interior's rows in its lead (``Solver.interior_lead``): none (0.0) so far, every
-    thread of the march the same rows (``interior_rows``, ``priority_rows_for``); ``bench_step.py --interior
-    pairslP`` measures leads of P percent."""
-    return 0.0
-
-
 def interior_ahead_for(cpu: bool, precision: str) -> int:
     """Nodes a thread of the interior march loads ahead of the one it updates (``elastodynamics.march_kernel``).
     CUDA: float32 1 and float64 2, with the lines 4 rows ahead fetched into L2 (``INTERIOR_PREFETCH_CUDA``), the
@@ -470,10 +463,11 @@ class Solver:
     # the CPU compiler vectorises) in place of the march (whose settings, interior_pairs to interior_prefetch, are
     # then not used); None: ``interior_by_rows_for`` (on the CPU)
     interior_rows = None  # rows a thread of the march goes down; None: ``interior_rows`` (by device and precision)
-    interior_lead = "auto"  # the share (0 to 1) of the march's rows that its first blocks, dispatched first, go
+    interior_lead = 0.0  # the share (0 to 1) of the march's rows that its first blocks, dispatched first, go
     # down PRIORITY_ROWS[precision] rows a thread, the rest at ``interior_rows`` (not limited by
     # ``priority_rows_for``): short blocks while the step's chain runs beside them, long ones after; 0: none
-    # (every thread the same rows); auto: ``interior_lead_for``
+    # (every thread the same rows; the default, as no GPU measured so far repays a lead: docs/performance.md,
+    # twentieth session; ``bench_step.py --interior pairslP`` times a lead of P percent)
     interior_ahead = None  # nodes a thread of the march loads ahead (1 to 3, ``march_kernel``); None:
     # ``interior_ahead_for`` (by device and precision)
     interior_prefetch = None  # CUDA: rows ahead whose lines the march fetches into L2 (0: none, 2 to 64,
@@ -1016,12 +1010,9 @@ class Solver:
     def _lead_share(self) -> float:
         """The share of the march's rows in its lead (``interior_lead``; 0: none)."""
         share = self.interior_lead
-        if share == "auto":
-            return interior_lead_for(self.device.is_cuda, self.grid.points, self.problem.numerics.precision,
-                                     self.search_priority)
         if isinstance(share, bool) or not isinstance(share, (int, float)) or not 0 <= share <= 1:
             raise ValueError(f"Solver.interior_lead = {share!r}: allowed a share from 0 to 1 of the interior's "
-                             "rows, or 'auto' (the solver's choice)")
+                             "rows (0: none)")
         return float(share)
 
     def _march_inputs(self, args: list, j0: int, j1: int, rows: int, width: int, lead=(0, 1)) -> list:
